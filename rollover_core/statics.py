@@ -1,0 +1,125 @@
+"""Level-ground statics of the unit (appendix 6.2, sec. 2.10.1) and static stability."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import InputError
+from .rigid_unit import GRAVITY, RigidUnit
+
+
+def normal_forces(unit: RigidUnit) -> tuple[float, float, float]:
+    """Normal forces on level ground at A, B and the coupling C (eq. 37–41) [N].
+
+    N'_A, N'_B and N_C carry the weight of platform + cargo by force and moment balance
+    (about C, eq. 37–38); the running-gear sets add their own weight at A and B
+    (N_A = N'_A + m_A g, N_B = N'_B + m_B g, eq. 39–40).
+
+    Returns
+    -------
+    (N_A, N_B, N_C) : tuple of float [N]
+    """
+    (x_B, y_B, _), (x_C, y_C, _), (x_G, y_G, _) = unit.r_B_m, unit.r_C_m, unit.r_G_m
+    balance = np.array([[1.0, 1.0, 1.0], [0.0, y_B, y_C], [0.0, x_B, x_C]])
+    load = unit.mass_G_kg * GRAVITY * np.array([1.0, y_G, x_G])
+    n_a, n_b, n_c = np.linalg.solve(balance, load)
+    return (
+        float(n_a + unit.mass_A_kg * GRAVITY),
+        float(n_b + unit.mass_B_kg * GRAVITY),
+        float(n_c),
+    )
+
+
+def tyre_compression(normal_force_n: float, stiffness_n_per_m: float) -> float:
+    """Static tyre compression dz = N/k of one running-gear set (eq. 42) [m].
+
+    Parameters
+    ----------
+    normal_force_n : float
+        Normal force on the set [N].
+    stiffness_n_per_m : float
+        Vertical tyre stiffness of the set, k [N/m].
+    """
+    if not (math.isfinite(stiffness_n_per_m) and stiffness_n_per_m > 0.0):
+        raise InputError("stiffness_n_per_m", "must be a finite number greater than zero")
+    return normal_force_n / stiffness_n_per_m
+
+
+def effective_damping_ratio(damping_ns_per_m: float, stiffness_n_per_m: float, normal_force_b_n: float) -> float:
+    """Effective damping ratio ζ_eff = c / (2√(k N_B / g)) (eq. 36) [-].
+
+    Parameters
+    ----------
+    damping_ns_per_m : float
+        Tyre damping c [N·s/m].
+    stiffness_n_per_m : float
+        Tyre stiffness k [N/m].
+    normal_force_b_n : float
+        Static normal force N_B on the set that drops [N]; N_B/g is the mass it carries.
+    """
+    if not (math.isfinite(damping_ns_per_m) and damping_ns_per_m >= 0.0):
+        raise InputError("damping_ns_per_m", "must be a finite number, zero or more")
+    if not (math.isfinite(stiffness_n_per_m) and stiffness_n_per_m > 0.0):
+        raise InputError("stiffness_n_per_m", "must be a finite number greater than zero")
+    if not (math.isfinite(normal_force_b_n) and normal_force_b_n > 0.0):
+        raise InputError("normal_force_b_n", "must be greater than zero (the set must carry load)")
+    return damping_ns_per_m / (2.0 * math.sqrt(stiffness_n_per_m * normal_force_b_n / GRAVITY))
+
+
+def damping_for_ratio(zeta_eff: float, stiffness_n_per_m: float, normal_force_b_n: float) -> float:
+    """Tyre damping c that gives the effective damping ratio ζ_eff (eq. 36 solved for c) [N·s/m]."""
+    if not (math.isfinite(zeta_eff) and zeta_eff >= 0.0):
+        raise InputError("zeta_eff", "must be a finite number, zero or more")
+    return zeta_eff * 2.0 * math.sqrt(stiffness_n_per_m * normal_force_b_n / GRAVITY)
+
+
+def stable_at_rest(unit: RigidUnit) -> bool:
+    """Whether G projects inside triangle ABC on level ground (sec. 2.4)."""
+    a = np.zeros(2)
+    b = np.array(unit.r_B_m[:2])
+    c = np.array(unit.r_C_m[:2])
+    g = np.array(unit.r_G_m[:2])
+
+    def side(p, q, r):
+        return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+
+    signs = np.array([side(a, b, g), side(b, c, g), side(c, a, g)])
+    return bool(np.all(signs > 0.0) or np.all(signs < 0.0))
+
+
+def _combined_cg(unit: RigidUnit) -> np.ndarray:
+    masses = np.array([unit.mass_G_kg, unit.mass_A_kg, unit.mass_B_kg])
+    points = np.array([unit.r_G_m, (0.0, 0.0, 0.0), unit.r_B_m])
+    return masses @ points / masses.sum()
+
+
+def _tilt_about_right_axis(unit: RigidUnit) -> float:
+    """Side slope about the y axis, right side down, at which the CG stands over B–C [rad]."""
+    r_B = np.array(unit.r_B_m)
+    axis = np.array(unit.r_C_m) - r_B
+    axis /= np.linalg.norm(axis)
+    moment_arm = np.cross(_combined_cg(unit) - r_B, axis)
+    # Gravity in the tilted body frame is (sin β, 0, −cos β); the CG is over the axis
+    # where it lies in the plane of the axis and gravity.
+    return float(math.atan2(-moment_arm[2], -moment_arm[0]))
+
+
+def static_tilt_angles(unit: RigidUnit) -> tuple[float, float]:
+    """Static tilt angles: the side slopes at which the unit tips (left, right) [rad].
+
+    Left tips about A–C, right about B–C. The combined centre of gravity of platform,
+    cargo and running gear is used. A negative angle means it tips on level ground.
+    """
+    return _tilt_about_right_axis(unit.mirrored()), _tilt_about_right_axis(unit)
+
+
+def static_rollover_threshold_g(unit: RigidUnit) -> float:
+    """Lateral acceleration at which the rigid unit tips, in units of g [-].
+
+    For a rigid body a steady lateral acceleration a tilts the apparent gravity by
+    atan(a/g), so the threshold is tan of the smaller static tilt angle: the quantity a
+    tilt-table test or the static stability factor measures.
+    """
+    return math.tan(min(static_tilt_angles(unit)))
