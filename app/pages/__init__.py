@@ -1,0 +1,28 @@
+"""The planner and approver pages: server-rendered HTML behind a login.
+
+``install(app)`` is called by the service's ``create_app``; it adds the HTML routes and the
+browser security (signed session cookie, CSRF protection, security headers).
+"""
+
+from __future__ import annotations
+
+from fastapi import FastAPI
+
+from app.pages.routes import router
+from app.web_security import add_browser_security
+
+
+def install(app: FastAPI) -> None:
+    """Mount the pages and the middleware they rely on onto the service's app."""
+    from app.settings import get_settings
+
+    settings = get_settings()
+    app.include_router(router)
+    add_browser_security(
+        app,
+        secret_key=settings.secret_key,
+        cookie_secure=settings.session_cookie_secure,
+    )
+
+
+__all__ = ["install"]
