@@ -61,32 +61,15 @@ def tilt_angle(r_axis, r_cg, r_inner):
     return np.arctan2(r_cg[2] - axis_height, offset * inner_side)
 
 
-def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
-    """ϕ0, ϕ1, ϕ2 and the energy book of the bump under B (eq. 13–26), shape-generic.
+def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
+    """Rotation 0–1 and the impact (eq. 13–19): the state from which rotation 1–2 starts.
 
-    Parameters
-    ----------
-    r_B, r_C, r_G : array_like, shape (3, ...)
-        Pivot B, coupling C and centre of gravity G in the model frame, A at the origin [m].
-    m_G, m_A, m_B : array_like, shape (...)
-        Mass of platform + cargo and of the running-gear sets at A and B [kg].
-    inertia_G : array_like, shape (3, 3, ...)
-        Inertia tensor of platform + cargo about G [kg·m²].
-    d : array_like, shape (...)
-        Bump height: how far the ground under B drops [m].
-    thesis : bool
-        Use the thesis' printed full lengths in eq. 15–17 instead of perpendicular distances.
-
-    Returns
-    -------
-    dict of numpy.ndarray
-        ``phi0``, ``phi1``, ``phi2`` [rad] (ϕ2 is π/2 where it rolls over), ``rollover``
-        [bool], ``excess`` [kg·m] (energy after impact minus the energy needed to lift the
-        centre of gravity over B–C, divided by g: positive means rollover; +inf where the
-        unit already tips in rotation 0–1), and the energy book [J]:
-        ``energy_released_j`` (potential energy released in 0–1, equal to the kinetic
-        energy at impact), ``energy_after_impact_j`` (eq. 17), ``energy_absorbed_j``,
-        ``energy_to_tip_j`` (what lifting G over B–C after impact takes).
+    Arguments as :func:`bump_arrays`. Returns a dict with ``phi0``, ``phi1`` [rad], the
+    axis ``u_BC1`` and vector ``r_B_C1`` [m], ``r_B_AG1`` [kg·m], ``r_B_A1`` [m],
+    ``lift`` (energy after impact over g) [kg·m], ``reserve`` (the rise of the
+    mass-weighted centre of gravity that brings it over B–C) [kg·m], ``excess`` =
+    lift − reserve (+inf where the unit tips already in rotation 0–1) [kg·m],
+    ``m_BAG`` [kg], and the energies ``energy_released_j``, ``energy_after_impact_j`` [J].
     """
     r_A_B = np.asarray(r_B, dtype=float)
     r_C = np.asarray(r_C, dtype=float)
@@ -121,8 +104,7 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
     else:
         lever_G_sq = dot(r_A_G, r_A_G) - dot(u_AC, r_A_G) ** 2
         lever_B_sq = dot(r_A_B, r_A_B) - dot(u_AC, r_A_B) ** 2
-    drop_G = r_A_G[2] - r_A_G1[2]
-    released_over_g = m_G * drop_G + m_B * d
+    released_over_g = m_G * (r_A_G[2] - r_A_G1[2]) + m_B * d
     half_omega1_sq = GRAVITY * released_over_g / (inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq)
 
     # Impact (eq. 17): keep the motion compatible with the new axis B–C.
@@ -132,33 +114,75 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
     n_ACG1 = cross(u_AC, r_A_G1)
     n_BCG1 = cross(u_BC1, r_B_G1)
     cos_normals = dot(n_ACG1, n_BCG1) / (norm(n_ACG1) * norm(n_BCG1))
-    energy_after = half_omega1_sq * (
-        inertia_AC * dot(u_AC, u_BC1) ** 2 + m_G * lever_G_sq * cos_normals**2
-    )
+    energy_after = half_omega1_sq * (inertia_AC * dot(u_AC, u_BC1) ** 2 + m_G * lever_G_sq * cos_normals**2)
 
-    # Rotation 1–2 about B–C (eq. 18–21) with the mass-weighted vector of G and A.
+    # Start of rotation 1–2 (eq. 18–19): the mass-weighted vector of G and A about B–C.
     r_B_AG1 = r_B_G1 * m_G + (-r_A_B1) * m_A
     phi1 = tilt_angle(r_B_C1, r_B_AG1 / m_BAG, -r_A_B1)
-    lift_over_g = energy_after / GRAVITY
+    lift = energy_after / GRAVITY
     reserve = height_reserve(u_BC1, r_B_AG1)
     tips_in_01 = np.isnan(theta01) | (phi1 >= np.pi / 2) | (phi0 >= np.pi / 2)
-    excess = np.where(tips_in_01, np.inf, lift_over_g - reserve)
-    rollover = excess >= 0.0
-    theta12 = delta_theta(u_BC1, r_B_AG1, np.where(rollover, 0.0, lift_over_g))
-    r_B_AG2 = rotate(r_B_AG1, u_BC1, theta12)
-    phi2 = np.where(rollover, np.pi / 2, tilt_angle(r_B_C1, r_B_AG2 / m_BAG, -r_A_B1))
-
-    released_j = GRAVITY * released_over_g
     return {
         "phi0": phi0,
         "phi1": phi1,
-        "phi2": phi2,
-        "rollover": rollover,
-        "excess": excess,
-        "energy_released_j": released_j,
+        "u_BC1": u_BC1,
+        "r_B_C1": r_B_C1,
+        "r_B_AG1": r_B_AG1,
+        "r_B_A1": -r_A_B1,
+        "lift": lift,
+        "reserve": reserve,
+        "excess": np.where(tips_in_01, np.inf, lift - reserve),
+        "m_BAG": m_BAG,
+        "energy_released_j": GRAVITY * released_over_g,
         "energy_after_impact_j": energy_after,
-        "energy_absorbed_j": released_j - energy_after,
-        "energy_to_tip_j": GRAVITY * reserve,
+    }
+
+
+def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
+    """ϕ0, ϕ1, ϕ2 and the energy book of the bump under B (eq. 13–26), shape-generic.
+
+    Parameters
+    ----------
+    r_B, r_C, r_G : array_like, shape (3, ...)
+        Pivot B, coupling C and centre of gravity G in the model frame, A at the origin [m].
+    m_G, m_A, m_B : array_like, shape (...)
+        Mass of platform + cargo and of the running-gear sets at A and B [kg].
+    inertia_G : array_like, shape (3, 3, ...)
+        Inertia tensor of platform + cargo about G [kg·m²].
+    d : array_like, shape (...)
+        Bump height: how far the ground under B drops [m].
+    thesis : bool
+        Use the thesis' printed full lengths in eq. 15–17 instead of perpendicular distances.
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        ``phi0``, ``phi1``, ``phi2`` [rad] (ϕ2 is π/2 where it rolls over), ``rollover``
+        [bool], ``excess`` [kg·m] (energy after impact minus the energy needed to lift the
+        centre of gravity over B–C, divided by g: zero or more means rollover; +inf where
+        the unit already tips in rotation 0–1), and the energy book [J]:
+        ``energy_released_j`` (potential energy released in 0–1, equal to the kinetic
+        energy at impact), ``energy_after_impact_j`` (eq. 17), ``energy_absorbed_j``,
+        ``energy_to_tip_j`` (what lifting G over B–C after impact takes).
+    """
+    state = impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=thesis)
+    rollover = state["excess"] >= 0.0
+    # Rotation 1–2 (eq. 20–21) to the turning point, then its tilt (eq. 22–26).
+    theta12 = delta_theta(state["u_BC1"], state["r_B_AG1"], np.where(rollover, 0.0, state["lift"]))
+    r_B_AG2 = rotate(state["r_B_AG1"], state["u_BC1"], theta12)
+    phi2 = tilt_angle(state["r_B_C1"], r_B_AG2 / state["m_BAG"], state["r_B_A1"])
+    released = state["energy_released_j"]
+    after = state["energy_after_impact_j"]
+    return {
+        "phi0": state["phi0"],
+        "phi1": state["phi1"],
+        "phi2": np.where(rollover, np.pi / 2, phi2),
+        "rollover": rollover,
+        "excess": state["excess"],
+        "energy_released_j": released,
+        "energy_after_impact_j": after,
+        "energy_absorbed_j": released - after,
+        "energy_to_tip_j": GRAVITY * state["reserve"],
     }
 
 

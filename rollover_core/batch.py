@@ -1,0 +1,137 @@
+"""The 3D bump model over many setups at once: no Python loop per scenario.
+
+Inputs are arrays that broadcast together; vectors carry their components on axis 0.
+Work is done in chunks that fit the processor cache, which is several times faster than
+whole-array passes over millions of scenarios.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .bump import bump_arrays, check_formulation
+from .critical import DEFAULT_XTOL, MAX_BUMP_HEIGHT_M, critical_bump_height_arrays
+from .errors import InputError
+from .rigid_unit import THESIS_STANDARD
+
+CHUNK = 16384
+"""Scenarios per pass; 16k float64 arrays fit the L2 cache of current processors."""
+
+
+def thesis_arrays(**variables) -> dict:
+    """Broadcast the thesis' tuneable variables (eq. 32–33) to model-frame arrays.
+
+    Any of :data:`rollover_core.rigid_unit.THESIS_STANDARD` may be a scalar or an array;
+    the rest take their standard values. All arrays are broadcast to one shape (N,).
+
+    Returns
+    -------
+    dict
+        Keyword arguments of :func:`rollover_core.bump.bump_arrays`, with ``d`` from dz.
+    """
+    unknown = set(variables) - set(THESIS_STANDARD)
+    if unknown:
+        name = sorted(unknown)[0]
+        raise InputError(name, f"unknown variable; expected one of {', '.join(THESIS_STANDARD)}")
+    values = {name: np.asarray(variables.get(name, default), dtype=float) for name, default in THESIS_STANDARD.items()}
+    for name, value in values.items():
+        if not np.all(np.isfinite(value)):
+            raise InputError(name, "must be finite")
+    for name in ("wheelbase_w", "load_m", "load_w", "load_d", "load_h"):
+        if np.any(values[name] <= 0.0):
+            raise InputError(name, "must be greater than zero")
+    for name in ("sup_m", "dz"):
+        if np.any(values[name] < 0.0):
+            raise InputError(name, "must not be negative")
+    if np.any(values["rC_y"] <= 0.0):
+        raise InputError("rC_y", "the coupling must lie ahead of the pivot line")
+    v = dict(zip(values, np.broadcast_arrays(*values.values())))
+    shape = v["wheelbase_w"].shape
+    zero = np.zeros(shape)
+    w = v["wheelbase_w"]
+    m = v["load_m"]
+    w2, d2, h2 = v["load_w"] ** 2, v["load_d"] ** 2, v["load_h"] ** 2
+    inertia = np.zeros((3, 3) + shape)
+    inertia[0, 0] = m / 12.0 * (d2 + h2)
+    inertia[1, 1] = m / 12.0 * (w2 + h2)
+    inertia[2, 2] = m / 12.0 * (w2 + d2)
+    return {
+        "r_B": np.stack((w, zero, zero)),
+        "r_C": np.stack((w / 2.0, v["rC_y"], v["rC_z"])),
+        "r_G": np.stack((w / 2.0 + v["Gdisp_x"], v["rG_y"], v["rG_z"])),
+        "m_G": m,
+        "m_A": v["sup_m"],
+        "m_B": v["sup_m"],
+        "inertia_G": inertia,
+        "d": v["dz"],
+    }
+
+
+def _flat(arrays: dict, n: int) -> dict:
+    """Every input broadcast to n scenarios on its last axis."""
+    out = {}
+    for name, value in arrays.items():
+        value = np.asarray(value, dtype=float)
+        lead = {"r_B": 1, "r_C": 1, "r_G": 1, "inertia_G": 2}.get(name, 0)
+        out[name] = np.broadcast_to(value.reshape(value.shape[:lead] + (-1,)) if value.ndim > lead else value[..., None],
+                                    value.shape[:lead] + (n,))
+    return out
+
+
+def _count(arrays: dict) -> int:
+    sizes = set()
+    for name, value in arrays.items():
+        lead = {"r_B": 1, "r_C": 1, "r_G": 1, "inertia_G": 2}.get(name, 0)
+        shape = np.shape(value)[lead:]
+        sizes.add(int(np.prod(shape)) if shape else 1)
+    sizes.discard(1)
+    if len(sizes) > 1:
+        raise InputError("arrays", f"scenario counts differ: {sorted(sizes)}")
+    return sizes.pop() if sizes else 1
+
+
+def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = "exact") -> dict:
+    """The bump under B (eq. 13–26) for N setups at once.
+
+    Arguments as :func:`rollover_core.bump.bump_arrays`, each given once per scenario
+    (vectors (3, N), inertia (3, 3, N), the rest (N,)) or once for all.
+
+    Returns
+    -------
+    dict of numpy.ndarray, shape (N,)
+        ``phi0_deg``, ``phi1_deg``, ``phi2_deg`` [°], ``rollover`` [bool] and the energy
+        book of :func:`rollover_core.bump.bump_arrays` [J].
+    """
+    thesis = check_formulation(formulation)
+    inputs = {"r_B": r_B, "r_C": r_C, "r_G": r_G, "m_G": m_G, "m_A": m_A, "m_B": m_B, "inertia_G": inertia_G, "d": d}
+    n = _count(inputs)
+    flat = _flat(inputs, n)
+    keys = ("phi0", "phi1", "phi2", "rollover", "energy_released_j", "energy_after_impact_j",
+            "energy_absorbed_j", "energy_to_tip_j")
+    out = {k: np.empty(n, dtype=bool if k == "rollover" else float) for k in keys}
+    for start in range(0, n, CHUNK):
+        part = slice(start, min(start + CHUNK, n))
+        chunk = {name: value[..., part] for name, value in flat.items()}
+        result = bump_arrays(**chunk, thesis=thesis)
+        for k in keys:
+            out[k][part] = result[k]
+    for k in ("phi0", "phi1", "phi2"):
+        out[f"{k}_deg"] = np.degrees(out.pop(k))
+    return out
+
+
+def critical_bump_heights(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation: str = "exact",
+                          max_height_m: float = MAX_BUMP_HEIGHT_M, xtol: float = DEFAULT_XTOL) -> np.ndarray:
+    """Critical bump heights of N setups at once [m]; see
+    :func:`rollover_core.critical.critical_bump_height_arrays` (0: unstable at rest,
+    +inf: no rollover up to ``max_height_m``)."""
+    thesis = check_formulation(formulation)
+    inputs = {"r_B": r_B, "r_C": r_C, "r_G": r_G, "m_G": m_G, "m_A": m_A, "m_B": m_B, "inertia_G": inertia_G}
+    n = _count(inputs)
+    flat = _flat(inputs, n)
+    out = np.empty(n)
+    for start in range(0, n, CHUNK):
+        part = slice(start, min(start + CHUNK, n))
+        chunk = {name: value[..., part] for name, value in flat.items()}
+        out[part] = critical_bump_height_arrays(**chunk, thesis=thesis, max_height_m=max_height_m, xtol=xtol)
+    return out

@@ -1,0 +1,138 @@
+"""Critical values: the input at which the unit starts to roll over.
+
+One vectorised root finder serves all of them. It brackets the first sign change of a
+signed margin (negative = survives, positive = rolls over) on a grid, then narrows the
+bracket by the Illinois variant of false position, falling back to bisection where an end
+is infinite (the unit already tips before the impact). Tolerance: the bracket is narrowed
+to ``xtol`` (default 1e-9 in the input's own units, i.e. 1 nm for a bump height); the
+value returned is the bracket's midpoint, so it is within ``xtol/2`` of the crossing.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from .bump import check_formulation, impact_state, unit_arrays
+from .errors import InputError
+from .rigid_unit import RigidUnit
+
+DEFAULT_XTOL = 1e-9
+BUMP_GRID = 4
+"""Steps of the scan that brackets a critical bump height (0.25 m each over 0–1 m)."""
+MAX_BUMP_HEIGHT_M = 1.0
+"""Bump heights searched for rollover: 0 to 1 m. Port bumps and edges are centimetres."""
+
+
+def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid: int = 8, max_iter: int = 200):
+    """Smallest x in [lo, hi] where ``margin(x)`` changes sign, element-wise.
+
+    Parameters
+    ----------
+    margin : callable
+        Vectorised: takes an array of x of shape (k,) + the broadcast shape of ``lo`` and
+        ``hi`` (k samples of every element) and returns margins of that shape; +inf is
+        allowed.
+    lo, hi : array_like
+        Search interval, lo < hi, in the input's units.
+    xtol : float
+        Width to which the bracket is narrowed, in the input's units.
+    grid : int
+        Number of equal steps scanned for the first sign change; a crossing narrower
+        than a step can be missed, so choose it for the margin at hand.
+
+    Returns
+    -------
+    (x, found) : (numpy.ndarray, numpy.ndarray of bool)
+        The crossing (NaN where ``found`` is False). Where the margin's sign at ``lo``
+        already differs from zero's side, i.e. margin(lo) ≥ 0, x = lo.
+    """
+    if not (xtol > 0.0 and np.isfinite(xtol)):
+        raise InputError("xtol", "must be a finite number greater than zero")
+    if grid < 1:
+        raise InputError("grid", "must be at least 1")
+    lo = np.asarray(lo, dtype=float)
+    hi = np.asarray(hi, dtype=float)
+    if np.any(~(hi > lo)):
+        raise InputError("hi", "must be greater than lo")
+    steps = np.linspace(0.0, 1.0, grid + 1).reshape((grid + 1,) + (1,) * max(lo.ndim, hi.ndim))
+    points = lo + (hi - lo) * steps
+    values = np.asarray(margin(points), dtype=float)
+    positive = values >= 0.0
+    found = positive.any(axis=0)
+    first = np.argmax(positive, axis=0)
+    at_lo = positive[0]
+    upper_index = np.where(found, first, grid)
+    lower_index = np.maximum(upper_index - 1, 0)
+    a = np.take_along_axis(points, lower_index[None], axis=0)[0]
+    b = np.take_along_axis(points, upper_index[None], axis=0)[0]
+    fa = np.take_along_axis(values, lower_index[None], axis=0)[0]
+    fb = np.take_along_axis(values, upper_index[None], axis=0)[0]
+    active = found & ~at_lo
+    last_moved = np.zeros(a.shape, dtype=np.int8)  # +1: b moved last, −1: a moved last
+    for _ in range(max_iter):
+        active &= (b - a) > xtol
+        if not active.any():
+            break
+        finite = np.isfinite(fa) & np.isfinite(fb) & (fb != fa)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            secant = b - fb * (b - a) / (fb - fa)
+        x = np.where(finite & (secant > a) & (secant < b), secant, 0.5 * (a + b))
+        fx = np.asarray(margin(np.where(active, x, a)[None]), dtype=float)[0]
+        rolls = fx >= 0.0
+        move_b = active & rolls
+        move_a = active & ~rolls
+        # Illinois: when the same end moves twice running, halve the margin kept at the
+        # other end, so that false position cannot stall on one side.
+        fa = np.where(move_b & (last_moved == 1), fa * 0.5, fa)
+        fb = np.where(move_a & (last_moved == -1), fb * 0.5, fb)
+        b = np.where(move_b, x, b)
+        fb = np.where(move_b, fx, fb)
+        a = np.where(move_a, x, a)
+        fa = np.where(move_a, fx, fa)
+        a = np.where(active & (fx == 0.0), x, a)
+        last_moved = np.where(move_b, 1, np.where(move_a, -1, last_moved)).astype(np.int8)
+        active &= fx != 0.0
+    result = np.where(at_lo, lo, np.where(found, 0.5 * (a + b), np.nan))
+    return result, found
+
+
+def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=False,
+                                max_height_m=MAX_BUMP_HEIGHT_M, xtol=DEFAULT_XTOL):
+    """Critical bump height (ϕ2 reaches 90°) for the bump under B, shape-generic [m].
+
+    Arguments as :func:`rollover_core.bump.bump_arrays`, without ``d``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The smallest drop d ∈ [0, max_height_m] at which the unit rolls over; 0 where it
+        is unstable at rest; +inf where it survives every drop up to ``max_height_m``.
+    """
+    shape = np.broadcast_shapes(np.shape(m_G), np.shape(m_A), np.shape(m_B), np.shape(r_G)[1:],
+                                np.shape(r_B)[1:], np.shape(r_C)[1:], np.shape(inertia_G)[2:])
+
+    # A leading sample axis on every input lets one call evaluate many bump heights.
+    r_B, r_C, r_G = (np.asarray(v, dtype=float)[:, None] for v in (r_B, r_C, r_G))
+    inertia_G = np.asarray(inertia_G, dtype=float)[:, :, None]
+
+    def margin(d):
+        return impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=thesis)["excess"]
+
+    # The margin rises steadily with the drop, so a coarse scan suffices to bracket it.
+    heights, found = first_crossing(margin, np.zeros(shape), np.full(shape, float(max_height_m)), xtol=xtol,
+                                    grid=BUMP_GRID)
+    return np.where(found, heights, np.inf)
+
+
+def critical_bump_height(unit: RigidUnit, formulation: str = "exact", *,
+                         max_height_m: float = MAX_BUMP_HEIGHT_M, xtol: float = DEFAULT_XTOL) -> float:
+    """Critical bump height of one unit: the drop under B at which ϕ2 reaches 90° [m].
+
+    Returns 0.0 for a unit that is unstable at rest and ``math.inf`` for one that
+    survives every drop up to ``max_height_m`` [m]. Accurate to ``xtol``/2 [m].
+    """
+    thesis = check_formulation(formulation)
+    return float(critical_bump_height_arrays(**unit_arrays(unit), thesis=thesis,
+                                             max_height_m=max_height_m, xtol=xtol))

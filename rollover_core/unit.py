@@ -1,0 +1,242 @@
+"""From a trailer type and a cargo to one rigid unit in the model frame.
+
+The platform is a homogeneous slab (tare minus the two running-gear sets) covering the
+deck, from pivot height up to the deck surface. The cargo is a homogeneous box centred
+horizontally on its centre of gravity and standing on the deck, unless a measured inertia
+is given. Platform and cargo combine into G by the parallel-axis theorem. The model frame
+has its origin at pivot A (left), x to the right, y forward, z up from pivot height.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+from .rigid_unit import RigidUnit, box_inertia
+
+
+def _require(name: str, value, *, minimum=None, strictly=True, maximum=None) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(name, "must be a number")
+    if not math.isfinite(value):
+        raise InputError(name, "must be a finite number")
+    if minimum is not None:
+        if strictly and value <= minimum:
+            raise InputError(name, f"must be greater than {minimum:g}")
+        if not strictly and value < minimum:
+            raise InputError(name, f"must be at least {minimum:g}")
+    if maximum is not None and value > maximum:
+        raise InputError(name, f"must be at most {maximum:g}")
+
+
+@dataclass(frozen=True)
+class TrailerType:
+    """A rolltrailer type: the figures the model needs.
+
+    Attributes
+    ----------
+    name : str
+        Type designation.
+    pivot_track_m : float
+        Lateral distance between the running-gear pivots A and B, w [m].
+    pivot_height_m : float
+        Pivot (rocker-arm oscillation axis) height above ground [m].
+    pivot_from_rear_m : float
+        Distance of the pivot line from the trailer's rear end [m].
+    coupling_ahead_of_pivots_m : float
+        Gooseneck coupling C ahead of the pivot line, rC_y [m].
+    coupling_height_above_pivots_m : float
+        Height of C relative to the pivots, rC_z [m].
+    deck_height_m : float
+        Deck surface height above ground [m].
+    platform_length_m, platform_width_m : float
+        Deck length and width [m].
+    tare_mass_kg : float
+        Empty trailer mass including the running gear [kg].
+    running_gear_set_mass_kg : float
+        Mass of each of the two running-gear sets, m_A = m_B [kg].
+    swl_kg : float
+        Safe working load [kg].
+    axle_oscillation_limit_deg : float
+        Largest oscillation of the running gear about its pivot [°].
+    tyre_stiffness_n_per_m : float
+        Vertical tyre stiffness of one running-gear set, k [N/m].
+    tyre_damping_ns_per_m : float
+        Tyre damping of one running-gear set, c [N·s/m].
+    """
+
+    name: str
+    pivot_track_m: float
+    pivot_height_m: float
+    pivot_from_rear_m: float
+    coupling_ahead_of_pivots_m: float
+    coupling_height_above_pivots_m: float
+    deck_height_m: float
+    platform_length_m: float
+    platform_width_m: float
+    tare_mass_kg: float
+    running_gear_set_mass_kg: float
+    swl_kg: float
+    axle_oscillation_limit_deg: float
+    tyre_stiffness_n_per_m: float = 1.0e7
+    tyre_damping_ns_per_m: float = 1.5e5
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise InputError("name", "must be a non-empty text")
+        for field_name in (
+            "pivot_track_m",
+            "pivot_height_m",
+            "pivot_from_rear_m",
+            "coupling_ahead_of_pivots_m",
+            "deck_height_m",
+            "platform_length_m",
+            "platform_width_m",
+            "tare_mass_kg",
+            "swl_kg",
+            "tyre_stiffness_n_per_m",
+        ):
+            _require(field_name, getattr(self, field_name), minimum=0.0)
+        _require("coupling_height_above_pivots_m", self.coupling_height_above_pivots_m)
+        _require("running_gear_set_mass_kg", self.running_gear_set_mass_kg, minimum=0.0, strictly=False)
+        _require("tyre_damping_ns_per_m", self.tyre_damping_ns_per_m, minimum=0.0, strictly=False)
+        _require("axle_oscillation_limit_deg", self.axle_oscillation_limit_deg, minimum=0.0, maximum=90.0)
+        if self.deck_height_m <= self.pivot_height_m:
+            raise InputError("deck_height_m", "must be above the pivot height")
+        if self.pivot_track_m > self.platform_width_m:
+            raise InputError("pivot_track_m", "must not exceed the platform width")
+        if self.pivot_from_rear_m >= self.platform_length_m:
+            raise InputError("pivot_from_rear_m", "must lie within the platform length")
+        if 2.0 * self.running_gear_set_mass_kg > self.tare_mass_kg:
+            raise InputError("running_gear_set_mass_kg", "two sets must not weigh more than the tare mass")
+
+    @property
+    def platform_mass_kg(self) -> float:
+        """Tare minus the two running-gear sets: the slab part of G [kg]."""
+        return self.tare_mass_kg - 2.0 * self.running_gear_set_mass_kg
+
+
+@dataclass(frozen=True)
+class Cargo:
+    """A high-and-heavy cargo item.
+
+    Attributes
+    ----------
+    mass_kg : float
+        Cargo mass [kg].
+    length_m, width_m, height_m : float
+        Outer dimensions: along the trailer, across it, and up [m].
+    cg_lateral_offset_m : float
+        Centre of gravity's offset from the trailer centreline, positive to the right
+        (towards pivot B) [m].
+    cg_from_rear_m : float
+        Centre of gravity's distance from the trailer's rear end [m].
+    cg_height_above_deck_m : float
+        Centre of gravity's height above the deck surface [m].
+    inertia_kgm2 : (float, float, float) or None
+        Measured principal inertia (Ixx lateral, Iyy longitudinal, Izz vertical axis)
+        about the cargo's centre of gravity [kg·m²]; None for a homogeneous box.
+    """
+
+    mass_kg: float
+    length_m: float
+    width_m: float
+    height_m: float
+    cg_lateral_offset_m: float
+    cg_from_rear_m: float
+    cg_height_above_deck_m: float
+    inertia_kgm2: tuple[float, float, float] | None = None
+
+    def __post_init__(self):
+        for field_name in ("mass_kg", "length_m", "width_m", "height_m", "cg_from_rear_m", "cg_height_above_deck_m"):
+            _require(field_name, getattr(self, field_name), minimum=0.0)
+        _require("cg_lateral_offset_m", self.cg_lateral_offset_m)
+        if self.cg_height_above_deck_m > self.height_m:
+            raise InputError(
+                "cg_height_above_deck_m", "the centre of gravity must lie inside the cargo, not above its top"
+            )
+        if self.inertia_kgm2 is not None:
+            inertia = tuple(self.inertia_kgm2)
+            if len(inertia) != 3:
+                raise InputError("inertia_kgm2", "must give three values (Ixx, Iyy, Izz)")
+            for axis, value in zip(("Ixx", "Iyy", "Izz"), inertia):
+                _require(f"inertia_kgm2.{axis}", value, minimum=0.0)
+            i_xx, i_yy, i_zz = inertia
+            if i_xx + i_yy < i_zz or i_yy + i_zz < i_xx or i_zz + i_xx < i_yy:
+                raise InputError(
+                    "inertia_kgm2", "no rigid body has these inertias (each must not exceed the sum of the others)"
+                )
+            object.__setattr__(self, "inertia_kgm2", tuple(float(v) for v in inertia))
+
+    def inertia_tensor(self) -> np.ndarray:
+        """Inertia about the cargo's centre of gravity, model axes [kg·m²]."""
+        if self.inertia_kgm2 is not None:
+            return np.diag(self.inertia_kgm2)
+        return box_inertia(self.mass_kg, self.width_m, self.length_m, self.height_m)
+
+
+def check_cargo_fits(trailer: TrailerType, cargo: Cargo) -> None:
+    """Raise :class:`InputError` unless the cargo box stands on the deck without overhang."""
+    if cargo.length_m > trailer.platform_length_m:
+        raise InputError("length_m", f"the cargo is longer than the deck ({trailer.platform_length_m:g} m)")
+    if cargo.width_m > trailer.platform_width_m:
+        raise InputError("width_m", f"the cargo is wider than the deck ({trailer.platform_width_m:g} m)")
+    half_length = cargo.length_m / 2.0
+    if cargo.cg_from_rear_m - half_length < 0.0:
+        raise InputError("cg_from_rear_m", "the cargo would overhang the rear end of the deck")
+    if cargo.cg_from_rear_m + half_length > trailer.platform_length_m:
+        raise InputError("cg_from_rear_m", "the cargo would overhang the front end of the deck")
+    if abs(cargo.cg_lateral_offset_m) + cargo.width_m / 2.0 > trailer.platform_width_m / 2.0:
+        raise InputError("cg_lateral_offset_m", "the cargo would overhang the side of the deck")
+
+
+def _shifted_inertia(inertia: np.ndarray, mass: float, offset: np.ndarray) -> np.ndarray:
+    """Parallel-axis theorem: inertia about a point ``offset`` away from the body's CG."""
+    return inertia + mass * (offset @ offset * np.eye(3) - np.outer(offset, offset))
+
+
+def assemble_unit(trailer: TrailerType, cargo: Cargo) -> RigidUnit:
+    """Combine platform and cargo into the rigid unit G in the model frame.
+
+    Returns
+    -------
+    RigidUnit
+        m_G = platform + cargo mass [kg], r_G their combined centre of gravity [m], I_G the
+        combined inertia about r_G [kg·m²], m_A = m_B the running-gear sets [kg],
+        r_C = (w/2, rC_y, rC_z) [m].
+
+    Raises
+    ------
+    InputError
+        If the cargo does not stand on the deck (see :func:`check_cargo_fits`).
+    """
+    check_cargo_fits(trailer, cargo)
+    centre_x = trailer.pivot_track_m / 2.0
+    deck_z = trailer.deck_height_m - trailer.pivot_height_m
+    platform_mass = trailer.platform_mass_kg
+    platform_cg = np.array([centre_x, trailer.platform_length_m / 2.0 - trailer.pivot_from_rear_m, deck_z / 2.0])
+    platform_inertia = box_inertia(platform_mass, trailer.platform_width_m, trailer.platform_length_m, deck_z)
+    cargo_cg = np.array(
+        [
+            centre_x + cargo.cg_lateral_offset_m,
+            cargo.cg_from_rear_m - trailer.pivot_from_rear_m,
+            deck_z + cargo.cg_height_above_deck_m,
+        ]
+    )
+    mass = platform_mass + cargo.mass_kg
+    cg = (platform_mass * platform_cg + cargo.mass_kg * cargo_cg) / mass
+    inertia = _shifted_inertia(platform_inertia, platform_mass, platform_cg - cg) + _shifted_inertia(
+        cargo.inertia_tensor(), cargo.mass_kg, cargo_cg - cg
+    )
+    return RigidUnit(
+        pivot_track_m=trailer.pivot_track_m,
+        r_C_m=(centre_x, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m),
+        r_G_m=tuple(cg),
+        mass_G_kg=mass,
+        mass_A_kg=trailer.running_gear_set_mass_kg,
+        mass_B_kg=trailer.running_gear_set_mass_kg,
+        inertia_G_kgm2=inertia,
+    )
