@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from .bump import bump_arrays, check_formulation
-from .critical import DEFAULT_XTOL, MAX_BUMP_HEIGHT_M, critical_bump_height_arrays
+from .bump import impact_state
+from .critical import DEFAULT_XTOL, MAX_BUMP_HEIGHT_M, critical_bump_height_arrays, first_crossing
 from .errors import InputError
 from .rigid_unit import THESIS_STANDARD
 
@@ -135,3 +136,36 @@ def critical_bump_heights(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation: 
         chunk = {name: value[..., part] for name, value in flat.items()}
         out[part] = critical_bump_height_arrays(**chunk, thesis=thesis, max_height_m=max_height_m, xtol=xtol)
     return out
+
+
+def critical_thesis_variable(name: str, lo: float, hi: float, formulation: str = "exact", *,
+                             grid: int = 32, xtol: float = DEFAULT_XTOL, **fixed: float) -> float | None:
+    """The value of one tuneable variable at which the bump starts to roll the unit over.
+
+    Scans ``name`` from ``lo`` to ``hi`` (the others fixed at ``fixed`` or their standard
+    values, the bump at ``dz``) and returns the first value where the unit rolls over:
+    for example the highest centre of gravity (``rG_z``) that survives the bump, or the
+    largest lateral offset (``Gdisp_x``). The scan has ``grid`` steps; the crossing is then
+    narrowed to ``xtol`` in the variable's own units [m or kg].
+
+    Returns
+    -------
+    float or None
+        The crossing; ``lo`` if the unit already rolls over there; None if it survives
+        the whole range.
+    """
+    thesis = check_formulation(formulation)
+    if name not in THESIS_STANDARD:
+        raise InputError(name, f"unknown variable; expected one of {', '.join(THESIS_STANDARD)}")
+    if name in fixed:
+        raise InputError(name, "is the variable being solved for; do not fix it too")
+    lo, hi = float(lo), float(hi)
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        raise InputError("lo", "the range must be finite")
+
+    def margin(values):
+        arrays = thesis_arrays(**{name: values}, **fixed)
+        return impact_state(**arrays, thesis=thesis)["excess"]
+
+    value, found = first_crossing(margin, lo, hi, xtol=xtol, grid=grid)
+    return float(value) if bool(found) else None
