@@ -1,0 +1,107 @@
+from typing import Annotated, Literal
+
+from fastapi import APIRouter, Header, Query, Response, status
+
+from app.api.deps import ApproverActor, BookingActor, SessionDep, SettingsDep
+from app.schemas import AssessmentList, AssessmentOut, AssessmentRequest, DecisionIn, assessment_out
+from app.services import assessments
+
+router = APIRouter(prefix="/assessments", tags=["assessments"])
+
+
+@router.post(
+    "",
+    response_model=AssessmentOut,
+    status_code=status.HTTP_201_CREATED,
+    summary="Assess a trailer and cargo, and store the result as pending",
+    description=(
+        "Inline `cargo` is stored as a cargo record; or name a stored one with `cargo_id`. "
+        "With an `Idempotency-Key` header, repeating the same request returns the first "
+        "assessment (200, header `Idempotent-Replayed: true`) instead of storing another; "
+        "the same key with a different body is refused with 422 `idempotency_key_reused`. "
+        "Keys are per API key."
+    ),
+    responses={200: {"model": AssessmentOut, "description": "A replay of an earlier request with the same Idempotency-Key"}},
+)
+def create_assessment(
+    body: AssessmentRequest,
+    session: SessionDep,
+    settings: SettingsDep,
+    actor: BookingActor,
+    response: Response,
+    idempotency_key: Annotated[str | None, Header(max_length=255)] = None,
+) -> AssessmentOut:
+    request = {
+        "trailer_type_id": body.trailer_type_id,
+        "cargo": body.cargo,
+        "cargo_id": body.cargo_id,
+        "design_bump_height_m": settings.design_bump_height_m
+        if body.design_bump_height_m is None
+        else body.design_bump_height_m,
+        "safety_margin_deg": settings.safety_margin_deg if body.safety_margin_deg is None else body.safety_margin_deg,
+        "formulation": body.formulation,
+    }
+    if idempotency_key is None:
+        assessment = assessments.create_assessment(session, actor=actor, **request)
+    else:
+        outcome = assessments.create_assessment_once(
+            session, idempotency_key=idempotency_key, actor=actor, **request
+        )
+        assessment = outcome.assessment
+        if outcome.replayed:
+            response.status_code = status.HTTP_200_OK
+            response.headers["Idempotent-Replayed"] = "true"
+    response.headers["Location"] = f"/api/v1/assessments/{assessment.id}"
+    return assessment_out(assessment)
+
+
+@router.get("", response_model=AssessmentList, summary="Stored assessments, newest first")
+def list_assessments(
+    session: SessionDep,
+    actor: BookingActor,
+    category: Literal["safe", "critical", "unsafe"] | None = None,
+    status_: Annotated[Literal["pending", "approved", "rejected"] | None, Query(alias="status")] = None,
+    trailer_type_id: int | None = Query(None, description="Any version of this trailer type"),
+    booking_ref: str | None = Query(None, max_length=64),
+    limit: int = Query(50, ge=1, le=200),
+    offset: int = Query(0, ge=0),
+) -> AssessmentList:
+    items, total = assessments.list_assessments(
+        session,
+        category=category,
+        status=status_,
+        trailer_type_id=trailer_type_id,
+        booking_ref=booking_ref,
+        limit=limit,
+        offset=offset,
+    )
+    return AssessmentList(items=[assessment_out(a) for a in items], total=total, limit=limit, offset=offset)
+
+
+@router.get("/{assessment_id}", response_model=AssessmentOut, summary="One stored assessment")
+def get_assessment(assessment_id: int, session: SessionDep, actor: BookingActor) -> AssessmentOut:
+    return assessment_out(assessments.get_assessment(session, assessment_id))
+
+
+@router.post(
+    "/{assessment_id}/approve",
+    response_model=AssessmentOut,
+    summary="Approve a pending assessment (approver)",
+    description="A decided assessment never changes: approving or rejecting it again is a 409.",
+)
+def approve_assessment(
+    assessment_id: int, session: SessionDep, actor: ApproverActor, body: DecisionIn | None = None
+) -> AssessmentOut:
+    comment = body.comment if body else ""
+    return assessment_out(assessments.approve_assessment(session, assessment_id, actor=actor, comment=comment))
+
+
+@router.post(
+    "/{assessment_id}/reject",
+    response_model=AssessmentOut,
+    summary="Reject a pending assessment with a comment (approver)",
+)
+def reject_assessment(
+    assessment_id: int, body: DecisionIn, session: SessionDep, actor: ApproverActor
+) -> AssessmentOut:
+    return assessment_out(assessments.reject_assessment(session, assessment_id, actor=actor, comment=body.comment))

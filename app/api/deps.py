@@ -1,0 +1,54 @@
+"""What every route needs: the request's session, its settings, and who is calling."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Annotated
+
+from fastapi import Depends, Request
+from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
+from sqlalchemy.orm import Session
+
+from app.db import get_session
+from app.services.actors import Actor
+from app.services.auth import authenticate_api_key
+from app.settings import Settings
+
+# scope="function": the session commits before the answer is sent, so a client never sees
+# success for a change that failed to commit.
+SessionDep = Annotated[Session, Depends(get_session, scope="function")]
+
+_bearer = HTTPBearer(
+    auto_error=False,
+    bearerFormat="API key",
+    description="An API key created with `rollover api-key create NAME --role ROLE`.",
+)
+
+
+def get_app_settings(request: Request) -> Settings:
+    return request.app.state.settings
+
+
+SettingsDep = Annotated[Settings, Depends(get_app_settings)]
+
+
+def _current_actor(
+    session: SessionDep,
+    credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
+) -> Actor:
+    return authenticate_api_key(session, credentials.credentials if credentials else None)
+
+
+def require_role(minimum_role: str) -> Callable[..., Actor]:
+    """A dependency that returns the calling actor if their role is at least ``minimum_role``."""
+
+    def _actor_with_role(actor: Annotated[Actor, Depends(_current_actor)]) -> Actor:
+        actor.require_role(minimum_role, "This request")
+        return actor
+
+    return _actor_with_role
+
+
+BookingActor = Annotated[Actor, Depends(require_role("booking"))]
+ApproverActor = Annotated[Actor, Depends(require_role("approver"))]
+AdminActor = Annotated[Actor, Depends(require_role("admin"))]

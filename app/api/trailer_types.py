@@ -1,0 +1,47 @@
+from fastapi import APIRouter, Query, Response, status
+
+from app.api.deps import AdminActor, BookingActor, SessionDep
+from app.schemas import TrailerTypeIn, TrailerTypeOut, trailer_type_out
+from app.services import trailers
+
+router = APIRouter(prefix="/trailer-types", tags=["trailer types"])
+
+
+@router.get("", response_model=list[TrailerTypeOut], summary="The trailer catalogue")
+def list_trailer_types(
+    session: SessionDep,
+    actor: BookingActor,
+    include_superseded: bool = Query(False, description="Also list the earlier versions of each type"),
+) -> list[TrailerTypeOut]:
+    return [trailer_type_out(t) for t in trailers.list_trailer_types(session, include_superseded=include_superseded)]
+
+
+@router.get("/{trailer_type_id}", response_model=TrailerTypeOut, summary="One trailer type version")
+def get_trailer_type(trailer_type_id: int, session: SessionDep, actor: BookingActor) -> TrailerTypeOut:
+    return trailer_type_out(trailers.get_trailer_type(session, trailer_type_id))
+
+
+@router.post(
+    "", response_model=TrailerTypeOut, status_code=status.HTTP_201_CREATED, summary="Add a trailer type (admin)"
+)
+def create_trailer_type(
+    body: TrailerTypeIn, session: SessionDep, actor: AdminActor, response: Response
+) -> TrailerTypeOut:
+    trailer = trailers.create_trailer_type(session, values=body, actor=actor)
+    response.headers["Location"] = f"/api/v1/trailer-types/{trailer.id}"
+    return trailer_type_out(trailer)
+
+
+@router.put(
+    "/{trailer_type_id}",
+    response_model=TrailerTypeOut,
+    summary="Edit a trailer type (admin): stores a new version with a new id",
+    description="The edited version stays as it was, so assessments made with it keep "
+    "their figures. Only the current version can be edited.",
+)
+def update_trailer_type(
+    trailer_type_id: int, body: TrailerTypeIn, session: SessionDep, actor: AdminActor, response: Response
+) -> TrailerTypeOut:
+    trailer = trailers.update_trailer_type(session, trailer_type_id, values=body, actor=actor)
+    response.headers["Location"] = f"/api/v1/trailer-types/{trailer.id}"
+    return trailer_type_out(trailer)

@@ -1,0 +1,132 @@
+"""The ``rollover`` command: serve, migrate, and create API keys and users."""
+
+from __future__ import annotations
+
+import argparse
+import getpass
+import sys
+
+from app.services.errors import ServiceError
+from app.settings import get_settings
+
+
+def _session_factory():
+    from app.db import create_db_engine, create_session_factory
+
+    settings = get_settings()
+    engine = create_db_engine(settings.database_url, sqlite_busy_timeout_ms=settings.sqlite_busy_timeout_ms)
+    return engine, create_session_factory(engine)
+
+
+def _cli_actor():
+    from app.services.actors import Actor
+
+    return Actor.system(f"cli:{getpass.getuser()}")
+
+
+def cmd_serve(args: argparse.Namespace) -> int:
+    import uvicorn
+
+    from app.main import create_app
+    from app.migrate import upgrade_database
+
+    settings = get_settings()
+    # Migrating also seeds: the trailer catalogue is a data migration.
+    upgrade_database(settings.database_url)
+    uvicorn.run(create_app(settings), host=args.host, port=args.port, log_level=args.log_level)
+    return 0
+
+
+def cmd_db_upgrade(args: argparse.Namespace) -> int:
+    from app.migrate import upgrade_database
+
+    upgrade_database(get_settings().database_url, args.revision)
+    print(f"database at revision {args.revision}")
+    return 0
+
+
+def cmd_api_key_create(args: argparse.Namespace) -> int:
+    from app.services.auth import create_api_key
+
+    engine, session_factory = _session_factory()
+    try:
+        with session_factory.begin() as session:
+            created = create_api_key(session, name=args.name, role=args.role, actor=_cli_actor())
+            key = created.key
+    finally:
+        engine.dispose()
+    print(f"Created API key {args.name!r} with role {args.role}. It is shown only now; keep it safe:")
+    print(key)
+    return 0
+
+
+def _read_password(args: argparse.Namespace) -> str:
+    if args.password_stdin:
+        return sys.stdin.readline().rstrip("\r\n")
+    if args.password is not None:
+        return args.password
+    first = getpass.getpass("Password: ")
+    if getpass.getpass("Repeat the password: ") != first:
+        raise ServiceError("the passwords differ")
+    return first
+
+
+def cmd_user_create(args: argparse.Namespace) -> int:
+    from app.services.auth import create_user
+
+    password = _read_password(args)
+    engine, session_factory = _session_factory()
+    try:
+        with session_factory.begin() as session:
+            create_user(session, username=args.name, role=args.role, password=password, actor=_cli_actor())
+    finally:
+        engine.dispose()
+    print(f"Created user {args.name!r} with role {args.role}.")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="rollover", description="Rollover assessment service")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    serve = commands.add_parser("serve", help="migrate and seed the database, then serve HTTP")
+    serve.add_argument("--host", default="127.0.0.1")
+    serve.add_argument("--port", type=int, default=8000)
+    serve.add_argument("--log-level", default="info", choices=["critical", "error", "warning", "info", "debug"])
+    serve.set_defaults(handler=cmd_serve)
+
+    db = commands.add_parser("db", help="database maintenance").add_subparsers(dest="db_command", required=True)
+    upgrade = db.add_parser("upgrade", help="apply the migrations (and the seed data)")
+    upgrade.add_argument("revision", nargs="?", default="head")
+    upgrade.set_defaults(handler=cmd_db_upgrade)
+
+    api_key = commands.add_parser("api-key", help="API keys").add_subparsers(dest="api_key_command", required=True)
+    create_key = api_key.add_parser("create", help="create a key; it is printed once, on the last line")
+    create_key.add_argument("name")
+    create_key.add_argument("--role", required=True, choices=["booking", "approver", "admin"])
+    create_key.set_defaults(handler=cmd_api_key_create)
+
+    user = commands.add_parser("user", help="user accounts for the pages").add_subparsers(
+        dest="user_command", required=True
+    )
+    create_user = user.add_parser("create", help="create a user; prompts for the password")
+    create_user.add_argument("name")
+    create_user.add_argument("--role", required=True, choices=["planner", "approver", "admin"])
+    source = create_user.add_mutually_exclusive_group()
+    source.add_argument("--password-stdin", action="store_true", help="read the password from standard input")
+    source.add_argument("--password", help="the password (visible to other users of this machine)")
+    create_user.set_defaults(handler=cmd_user_create)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except ServiceError as error:
+        print(f"rollover: {error.message}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

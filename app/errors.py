@@ -1,0 +1,106 @@
+"""One JSON error shape for every error answer:
+
+    {"error": {"status": 422, "code": "validation_error", "message": "...",
+               "fields": [{"field": "cargo.mass_kg", "reason": "..."}]}}
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from sqlalchemy.exc import IntegrityError
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from app.services.errors import FieldProblem, ServiceError
+
+logger = logging.getLogger(__name__)
+
+_CODES = {
+    400: "bad_request",
+    401: "not_authenticated",
+    403: "permission_denied",
+    404: "not_found",
+    405: "method_not_allowed",
+    406: "not_acceptable",
+    409: "conflict",
+    413: "payload_too_large",
+    415: "unsupported_media_type",
+    422: "validation_error",
+    429: "too_many_requests",
+    500: "internal_error",
+    503: "service_unavailable",
+}
+
+
+def error_response(
+    status: int,
+    message: str,
+    *,
+    code: str | None = None,
+    fields: list[FieldProblem] | None = None,
+    headers: dict[str, str] | None = None,
+) -> JSONResponse:
+    body: dict[str, Any] = {
+        "status": status,
+        "code": code or _CODES.get(status, "error"),
+        "message": message,
+        "fields": [{"field": p.field, "reason": p.reason} for p in fields or []],
+    }
+    return JSONResponse({"error": body}, status_code=status, headers=headers)
+
+
+def _field_name(location: tuple[Any, ...] | list[Any]) -> str:
+    parts = [str(part) for part in location]
+    # "body" is where every JSON field is; saying it adds nothing. Query, path and header
+    # parameters keep their place so that "query.limit" is not mistaken for a body field.
+    if parts and parts[0] == "body":
+        parts = parts[1:]
+    return ".".join(parts) or "body"
+
+
+def _reason(error: dict[str, Any]) -> str:
+    if error.get("type") == "json_invalid":
+        return f"the body is not valid JSON ({error.get('ctx', {}).get('error', 'parse error')})"
+    if error.get("type") == "extra_forbidden":
+        return "is not a known field"
+    return error.get("msg", "is invalid")
+
+
+async def _request_validation_error(request: Request, exc: RequestValidationError) -> JSONResponse:
+    fields = [FieldProblem(_field_name(e.get("loc", ())), _reason(e)) for e in exc.errors()]
+    message = "; ".join(f"{p.field}: {p.reason}" for p in fields) or "invalid request"
+    return error_response(422, message, fields=fields)
+
+
+async def _service_error(request: Request, exc: ServiceError) -> JSONResponse:
+    headers = {"WWW-Authenticate": "Bearer"} if exc.status == 401 else None
+    return error_response(exc.status, exc.message, code=exc.code, fields=exc.fields, headers=headers)
+
+
+async def _http_exception(request: Request, exc: StarletteHTTPException) -> JSONResponse:
+    message = exc.detail if isinstance(exc.detail, str) else str(exc.detail)
+    return error_response(exc.status_code, message, headers=getattr(exc, "headers", None))
+
+
+async def _integrity_error(request: Request, exc: IntegrityError) -> JSONResponse:
+    # A uniqueness or reference rule caught a concurrent change the checks before it could
+    # not see; the transaction has been rolled back, so a retry is safe.
+    logger.warning("integrity error on %s %s: %s", request.method, request.url.path, exc.orig)
+    return error_response(409, "the change conflicts with another change made at the same time; retry")
+
+
+async def _unexpected_error(request: Request, exc: Exception) -> JSONResponse:
+    logger.exception("unexpected error on %s %s", request.method, request.url.path)
+    return error_response(500, "internal error")
+
+
+def install_error_handlers(app: FastAPI) -> None:
+    app.add_exception_handler(RequestValidationError, _request_validation_error)
+    app.add_exception_handler(ServiceError, _service_error)
+    app.add_exception_handler(StarletteHTTPException, _http_exception)
+    app.add_exception_handler(IntegrityError, _integrity_error)
+    app.add_exception_handler(Exception, _unexpected_error)

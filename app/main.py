@@ -1,0 +1,62 @@
+"""The FastAPI application: JSON API, error handling, and the HTML pages."""
+
+from __future__ import annotations
+
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI
+
+from app.api import api_router
+from app.api import health
+from app.db import create_db_engine, create_session_factory
+from app.errors import install_error_handlers
+from app.services.assessments import software_version
+from app.settings import Settings, get_settings
+
+DESCRIPTION = """
+Rollover assessment for ro-ro rolltrailers carrying high-and-heavy cargo: a trailer type
+and a cargo give a category (safe / critical / unsafe) with its margins, from the 3D
+analytic bump model.
+
+Authenticate with `Authorization: Bearer <API key>`. Errors have one shape:
+`{"error": {"status", "code", "message", "fields": [{"field", "reason"}]}}`.
+"""
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    settings = settings or get_settings()
+    engine = create_db_engine(settings.database_url, sqlite_busy_timeout_ms=settings.sqlite_busy_timeout_ms)
+
+    @asynccontextmanager
+    async def lifespan(_app: FastAPI):
+        yield
+        engine.dispose()
+
+    app = FastAPI(
+        title="Rollover assessment",
+        version=software_version(),
+        description=DESCRIPTION,
+        lifespan=lifespan,
+    )
+    app.state.settings = settings
+    app.state.engine = engine
+    app.state.session_factory = create_session_factory(engine)
+
+    install_error_handlers(app)
+    app.include_router(api_router)
+    app.include_router(health.router)
+
+    from app.pages import install as install_pages
+
+    install_pages(app)
+    return app
+
+
+def __getattr__(name: str):
+    # ``app`` is built on first use (``uvicorn app.main:app``), not on import, so that
+    # importing create_app reads no settings and opens no database.
+    if name == "app":
+        application = create_app()
+        globals()["app"] = application
+        return application
+    raise AttributeError(name)

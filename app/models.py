@@ -1,0 +1,226 @@
+"""The stored records. Tables change only through the Alembic migrations in migrations/."""
+
+from __future__ import annotations
+
+from datetime import datetime, timezone
+from typing import Any
+
+from sqlalchemy import (
+    JSON,
+    Boolean,
+    CheckConstraint,
+    DateTime,
+    Float,
+    ForeignKey,
+    Index,
+    Integer,
+    MetaData,
+    String,
+    Text,
+    TypeDecorator,
+    UniqueConstraint,
+    text,
+)
+from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
+
+NAMING_CONVENTION = {
+    "ix": "ix_%(column_0_label)s",
+    "uq": "uq_%(table_name)s_%(column_0_N_name)s",
+    "ck": "ck_%(table_name)s_%(constraint_name)s",
+    "fk": "fk_%(table_name)s_%(column_0_name)s_%(referred_table_name)s",
+    "pk": "pk_%(table_name)s",
+}
+
+ASSESSMENT_STATUSES = ("pending", "approved", "rejected")
+CATEGORIES = ("safe", "critical", "unsafe")
+API_KEY_ROLES = ("booking", "approver", "admin")
+USER_ROLES = ("planner", "approver", "admin")
+
+
+def utcnow() -> datetime:
+    return datetime.now(timezone.utc)
+
+
+class UTCDateTime(TypeDecorator[datetime]):
+    """A timestamp that is always timezone-aware UTC in Python.
+
+    SQLite keeps no time zone, so values come back naive; they were written as UTC.
+    """
+
+    impl = DateTime(timezone=True)
+    cache_ok = True
+
+    def process_bind_param(self, value: datetime | None, dialect) -> datetime | None:
+        if value is None:
+            return None
+        if value.tzinfo is None:
+            raise ValueError("timestamps must be timezone-aware")
+        return value.astimezone(timezone.utc)
+
+    def process_result_value(self, value: datetime | None, dialect) -> datetime | None:
+        if value is None:
+            return None
+        if value.tzinfo is None:
+            return value.replace(tzinfo=timezone.utc)
+        return value.astimezone(timezone.utc)
+
+
+def _in(column: str, values: tuple[str, ...]) -> str:
+    return f"{column} IN ({', '.join(repr(v) for v in values)})"
+
+
+class Base(DeclarativeBase):
+    metadata = MetaData(naming_convention=NAMING_CONVENTION)
+    type_annotation_map = {datetime: UTCDateTime, dict[str, Any]: JSON}
+
+
+class TrailerType(Base):
+    """One version of a trailer type. Editing a type adds a version; old rows stay as they
+    were, because assessments refer to the version they were made with."""
+
+    __tablename__ = "trailer_types"
+    __table_args__ = (
+        UniqueConstraint("type_key", "version"),
+        # At most one current version per type, and current names are unambiguous.
+        Index(
+            "uq_trailer_types_current_type_key",
+            "type_key",
+            unique=True,
+            sqlite_where=text("is_current"),
+            postgresql_where=text("is_current"),
+        ),
+        Index(
+            "uq_trailer_types_current_name",
+            "name",
+            unique=True,
+            sqlite_where=text("is_current"),
+            postgresql_where=text("is_current"),
+        ),
+        CheckConstraint("version >= 1", name="version_positive"),
+    )
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    type_key: Mapped[str] = mapped_column(String(80), index=True)
+    version: Mapped[int] = mapped_column(Integer)
+    is_current: Mapped[bool] = mapped_column(Boolean)
+    name: Mapped[str] = mapped_column(String(200))
+    pivot_track_m: Mapped[float] = mapped_column(Float)
+    pivot_height_m: Mapped[float] = mapped_column(Float)
+    pivot_from_rear_m: Mapped[float] = mapped_column(Float)
+    coupling_ahead_of_pivots_m: Mapped[float] = mapped_column(Float)
+    coupling_height_above_pivots_m: Mapped[float] = mapped_column(Float)
+    deck_height_m: Mapped[float] = mapped_column(Float)
+    platform_length_m: Mapped[float] = mapped_column(Float)
+    platform_width_m: Mapped[float] = mapped_column(Float)
+    tare_mass_kg: Mapped[float] = mapped_column(Float)
+    running_gear_set_mass_kg: Mapped[float] = mapped_column(Float)
+    swl_kg: Mapped[float] = mapped_column(Float)
+    axle_oscillation_limit_deg: Mapped[float] = mapped_column(Float)
+    tyre_stiffness_n_per_m: Mapped[float] = mapped_column(Float)
+    tyre_damping_ns_per_m: Mapped[float] = mapped_column(Float)
+    # Where the figures come from: a drawing reference, or that they are estimates.
+    data_source: Mapped[str] = mapped_column(Text)
+    created_by: Mapped[str] = mapped_column(String(200))
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class Cargo(Base):
+    __tablename__ = "cargo"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    description: Mapped[str] = mapped_column(Text, default="")
+    booking_ref: Mapped[str | None] = mapped_column(String(64), index=True)
+    mass_kg: Mapped[float] = mapped_column(Float)
+    length_m: Mapped[float] = mapped_column(Float)
+    width_m: Mapped[float] = mapped_column(Float)
+    height_m: Mapped[float] = mapped_column(Float)
+    cg_lateral_offset_m: Mapped[float] = mapped_column(Float)
+    cg_from_rear_m: Mapped[float] = mapped_column(Float)
+    cg_height_above_deck_m: Mapped[float] = mapped_column(Float)
+    # A measured inertia about the cargo's own CG; a uniform box is assumed when absent.
+    inertia_xx_kgm2: Mapped[float | None] = mapped_column(Float)
+    inertia_yy_kgm2: Mapped[float | None] = mapped_column(Float)
+    inertia_zz_kgm2: Mapped[float | None] = mapped_column(Float)
+    created_by: Mapped[str] = mapped_column(String(200))
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class Assessment(Base):
+    __tablename__ = "assessments"
+    __table_args__ = (
+        UniqueConstraint("idempotency_owner", "idempotency_key"),
+        CheckConstraint(_in("status", ASSESSMENT_STATUSES), name="status_known"),
+        CheckConstraint(_in("category", CATEGORIES), name="category_known"),
+        Index("ix_assessments_created_at_id", "created_at", "id"),
+    )
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    trailer_type_id: Mapped[int] = mapped_column(ForeignKey("trailer_types.id"), index=True)
+    cargo_id: Mapped[int] = mapped_column(ForeignKey("cargo.id"), index=True)
+    booking_ref: Mapped[str | None] = mapped_column(String(64), index=True)
+    category: Mapped[str] = mapped_column(String(16), index=True)
+    rule: Mapped[str] = mapped_column(String(64))
+    tilt_margin_deg: Mapped[float] = mapped_column(Float)
+    status: Mapped[str] = mapped_column(String(16), index=True, default="pending")
+    model: Mapped[str] = mapped_column(String(64))
+    formulation: Mapped[str] = mapped_column(String(16))
+    software_version: Mapped[str] = mapped_column(String(32))
+    safety_margin_deg: Mapped[float] = mapped_column(Float)
+    design_bump_height_m: Mapped[float] = mapped_column(Float)
+    # The trailer and cargo values exactly as they were assessed.
+    inputs: Mapped[dict[str, Any]] = mapped_column(JSON)
+    results: Mapped[dict[str, Any]] = mapped_column(JSON)
+    created_by: Mapped[str] = mapped_column(String(200))
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(default=utcnow)
+    decided_by: Mapped[str | None] = mapped_column(String(200))
+    decided_at: Mapped[datetime | None] = mapped_column()
+    decision_comment: Mapped[str | None] = mapped_column(Text)
+    # A retried POST with the same key from the same caller returns this row.
+    idempotency_owner: Mapped[str | None] = mapped_column(String(200))
+    idempotency_key: Mapped[str | None] = mapped_column(String(255))
+    request_fingerprint: Mapped[str | None] = mapped_column(String(64))
+
+    trailer_type: Mapped[TrailerType] = relationship(lazy="raise")
+    cargo: Mapped[Cargo] = relationship(lazy="raise")
+
+
+class ApiKey(Base):
+    __tablename__ = "api_keys"
+    __table_args__ = (CheckConstraint(_in("role", API_KEY_ROLES), name="role_known"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    name: Mapped[str] = mapped_column(String(100), unique=True)
+    role: Mapped[str] = mapped_column(String(16))
+    # The first characters of the key, stored in clear to find the row; the whole key is
+    # only kept as a hash.
+    prefix: Mapped[str] = mapped_column(String(32), unique=True)
+    key_hash: Mapped[str] = mapped_column(String(128))
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    revoked_at: Mapped[datetime | None] = mapped_column()
+
+
+class User(Base):
+    __tablename__ = "users"
+    __table_args__ = (CheckConstraint(_in("role", USER_ROLES), name="role_known"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    username: Mapped[str] = mapped_column(String(100), unique=True)
+    role: Mapped[str] = mapped_column(String(16))
+    password_hash: Mapped[str] = mapped_column(String(255))
+    active: Mapped[bool] = mapped_column(Boolean, default=True)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class AuditEvent(Base):
+    __tablename__ = "audit_events"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    action: Mapped[str] = mapped_column(String(64), index=True)
+    entity: Mapped[str] = mapped_column(String(64))
+    entity_id: Mapped[str] = mapped_column(String(64))
+    actor: Mapped[str] = mapped_column(String(200))
+    at: Mapped[datetime] = mapped_column(default=utcnow)
+    details: Mapped[dict[str, Any]] = mapped_column(JSON, default=dict)
+
+    __table_args__ = (Index("ix_audit_events_entity_entity_id", "entity", "entity_id"),)

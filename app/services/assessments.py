@@ -1,0 +1,498 @@
+"""Assessments: evaluate a trailer and cargo with the physics core, store, list, decide.
+
+An assessment keeps a snapshot of every input it was made with, and once approved or
+rejected it never changes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import rollover_core
+from rollover_core.assessment import assess
+from rollover_core.errors import InputError
+from sqlalchemy import func, select, update
+from sqlalchemy.exc import IntegrityError
+from sqlalchemy.orm import Session
+
+from app.models import Assessment, Cargo, TrailerType, utcnow
+from app.schemas import CargoIn
+from app.services import cargo as cargo_service
+from app.services import trailers as trailer_service
+from app.services.actors import Actor
+from app.services.audit import record_event
+from app.services.errors import Conflict, FieldProblem, IdempotencyKeyReused, InvalidInput, NotFound, PermissionDenied
+from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid
+
+Formulation = Literal["exact", "thesis"]
+CATEGORY_RANK = {"safe": 0, "critical": 1, "unsafe": 2}
+# The critical bump height is searched up to 1 m; a design bump beyond that is not a bump.
+MAX_DESIGN_BUMP_HEIGHT_M = 1.0
+
+
+def software_version() -> str:
+    return rollover_core.__version__
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """A physics answer that has not (necessarily) been stored."""
+
+    trailer: TrailerType
+    cargo: Cargo | None
+    inputs: dict[str, Any]
+    results: dict[str, Any]
+    software_version: str
+
+
+@dataclass(frozen=True)
+class _ResolvedCargo:
+    record: Cargo | None
+    values: CargoIn | None
+    core: Any
+
+    def snapshot(self) -> dict[str, Any]:
+        return cargo_service.snapshot(self.record, self.values)
+
+
+@dataclass(frozen=True)
+class IdempotentCreation:
+    assessment: Assessment
+    replayed: bool
+
+
+@dataclass(frozen=True)
+class TrailerOptions:
+    cargo: dict[str, Any]
+    design_bump_height_m: float
+    safety_margin_deg: float
+    formulation: str
+    software_version: str
+    options: list[dict[str, Any]] = field(default_factory=list)
+
+
+def _check_site_parameters(design_bump_height_m: float, safety_margin_deg: float, formulation: str) -> None:
+    problems = []
+    for name, value in (("design_bump_height_m", design_bump_height_m), ("safety_margin_deg", safety_margin_deg)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            problems.append((name, "must be a finite number"))
+    if not problems:
+        if not 0.0 < design_bump_height_m <= MAX_DESIGN_BUMP_HEIGHT_M:
+            problems.append(("design_bump_height_m", f"must be above 0 and at most {MAX_DESIGN_BUMP_HEIGHT_M:g} m"))
+        if not 0.0 <= safety_margin_deg < 90.0:
+            problems.append(("safety_margin_deg", "must be at least 0 and below 90 degrees"))
+    if formulation not in ("exact", "thesis"):
+        problems.append(("formulation", "must be 'exact' or 'thesis'"))
+    if problems:
+        raise InvalidInput([FieldProblem(name, reason) for name, reason in problems])
+
+
+def _resolve_cargo(
+    session: Session, cargo: Mapping[str, Any] | CargoIn | None, cargo_id: int | None
+) -> _ResolvedCargo:
+    if (cargo is None) == (cargo_id is None):
+        raise InvalidInput.one("cargo", "give either the cargo values or a cargo_id, not both or neither")
+    if cargo_id is not None:
+        record = cargo_service.get_cargo(session, cargo_id)
+        try:
+            core = cargo_service.to_core(record)
+        except InputError as error:
+            raise input_error_to_invalid(error) from None
+        return _ResolvedCargo(record=record, values=None, core=core)
+    values, core = cargo_service.validate_cargo(cargo, field_prefix="cargo")
+    return _ResolvedCargo(record=None, values=values, core=core)
+
+
+def _run_physics(
+    trailer: TrailerType, cargo: _ResolvedCargo, design_bump_height_m: float, safety_margin_deg: float, formulation: str
+):
+    try:
+        return assess(
+            trailer_service.to_core(trailer),
+            cargo.core,
+            design_bump_height_m=design_bump_height_m,
+            safety_margin_deg=safety_margin_deg,
+            formulation=formulation,
+        )
+    except InputError as error:
+        raise input_error_to_invalid(error) from None
+
+
+def _inputs_snapshot(
+    trailer: TrailerType, cargo: _ResolvedCargo, design_bump_height_m: float, safety_margin_deg: float, formulation: str
+) -> dict[str, Any]:
+    return {
+        "trailer_type": trailer_service.snapshot(trailer),
+        "cargo": cargo.snapshot(),
+        "design_bump_height_m": design_bump_height_m,
+        "safety_margin_deg": safety_margin_deg,
+        "formulation": formulation,
+    }
+
+
+def evaluate(
+    session: Session,
+    *,
+    trailer_type_id: int,
+    cargo: Mapping[str, Any] | CargoIn | None = None,
+    cargo_id: int | None = None,
+    design_bump_height_m: float,
+    safety_margin_deg: float,
+    formulation: Formulation = "exact",
+) -> Evaluation:
+    """Assess without storing anything: for what-ifs and live previews."""
+    _check_site_parameters(design_bump_height_m, safety_margin_deg, formulation)
+    trailer = trailer_service.get_current_trailer_type(session, trailer_type_id)
+    resolved = _resolve_cargo(session, cargo, cargo_id)
+    result = _run_physics(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation)
+    return Evaluation(
+        trailer=trailer,
+        cargo=resolved.record,
+        inputs=_inputs_snapshot(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation),
+        results=result.to_dict(),
+        software_version=software_version(),
+    )
+
+
+def create_assessment(
+    session: Session,
+    *,
+    trailer_type_id: int,
+    cargo: Mapping[str, Any] | CargoIn | None = None,
+    cargo_id: int | None = None,
+    design_bump_height_m: float,
+    safety_margin_deg: float,
+    formulation: Formulation = "exact",
+    actor: Actor,
+    _idempotency: tuple[str, str] | None = None,
+) -> Assessment:
+    """Evaluate and store a pending assessment; inline cargo is stored as a cargo record.
+
+    Everything is checked before anything is written, and the caller's transaction makes
+    the cargo, the assessment and its audit event one unit."""
+    actor.require_role("booking", "Creating an assessment")
+    _check_site_parameters(design_bump_height_m, safety_margin_deg, formulation)
+    trailer = trailer_service.get_current_trailer_type(session, trailer_type_id)
+    resolved = _resolve_cargo(session, cargo, cargo_id)
+    result = _run_physics(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation)
+
+    record = resolved.record
+    if record is None:
+        record = cargo_service.create_cargo(session, values=resolved.values, actor=actor, field_prefix="cargo")
+        resolved = _ResolvedCargo(record=record, values=None, core=resolved.core)
+    now = utcnow()
+    assessment = Assessment(
+        trailer_type_id=trailer.id,
+        cargo_id=record.id,
+        booking_ref=record.booking_ref,
+        category=result.category,
+        rule=result.rule,
+        tilt_margin_deg=float(result.tilt_margin_deg),
+        status="pending",
+        model=result.model,
+        formulation=result.formulation,
+        software_version=software_version(),
+        safety_margin_deg=float(safety_margin_deg),
+        design_bump_height_m=float(design_bump_height_m),
+        inputs=_inputs_snapshot(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation),
+        results=result.to_dict(),
+        created_by=actor.label,
+        created_at=now,
+        updated_at=now,
+        idempotency_owner=actor.label if _idempotency else None,
+        idempotency_key=_idempotency[0] if _idempotency else None,
+        request_fingerprint=_idempotency[1] if _idempotency else None,
+    )
+    session.add(assessment)
+    session.flush()
+    record_event(
+        session,
+        action="assessment.created",
+        entity="assessment",
+        entity_id=assessment.id,
+        actor=actor,
+        details={
+            "category": assessment.category,
+            "trailer_type_id": trailer.id,
+            "cargo_id": record.id,
+            "booking_ref": record.booking_ref,
+        },
+    )
+    return assessment
+
+
+def request_fingerprint(
+    *,
+    trailer_type_id: int,
+    cargo: Mapping[str, Any] | CargoIn | None,
+    cargo_id: int | None,
+    design_bump_height_m: float,
+    safety_margin_deg: float,
+    formulation: str,
+) -> str:
+    if isinstance(cargo, CargoIn):
+        cargo = cargo.model_dump()
+    canonical = json.dumps(
+        {
+            "trailer_type_id": trailer_type_id,
+            "cargo": dict(cargo) if cargo is not None else None,
+            "cargo_id": cargo_id,
+            "design_bump_height_m": design_bump_height_m,
+            "safety_margin_deg": safety_margin_deg,
+            "formulation": formulation,
+        },
+        sort_keys=True,
+        default=list,
+    )
+    return hashlib.sha256(canonical.encode()).hexdigest()
+
+
+def _stored_for_key(session: Session, actor: Actor, idempotency_key: str) -> Assessment | None:
+    return session.scalars(
+        select(Assessment).where(
+            Assessment.idempotency_owner == actor.label, Assessment.idempotency_key == idempotency_key
+        )
+    ).one_or_none()
+
+
+def create_assessment_once(
+    session: Session,
+    *,
+    idempotency_key: str,
+    trailer_type_id: int,
+    cargo: Mapping[str, Any] | CargoIn | None = None,
+    cargo_id: int | None = None,
+    design_bump_height_m: float,
+    safety_margin_deg: float,
+    formulation: Formulation = "exact",
+    actor: Actor,
+) -> IdempotentCreation:
+    """Like create_assessment, but a repeat of the same request with the same key by the
+    same caller returns the first assessment instead of a second one.
+
+    The same key with a different request is refused (IdempotencyKeyReused): it is a
+    client bug, and answering with the old assessment would hide it."""
+    if not idempotency_key or len(idempotency_key) > 255:
+        raise InvalidInput.one("Idempotency-Key", "must be 1 to 255 characters")
+    fingerprint = request_fingerprint(
+        trailer_type_id=trailer_type_id,
+        cargo=cargo,
+        cargo_id=cargo_id,
+        design_bump_height_m=design_bump_height_m,
+        safety_margin_deg=safety_margin_deg,
+        formulation=formulation,
+    )
+    stored = _stored_for_key(session, actor, idempotency_key)
+    if stored is not None:
+        if stored.request_fingerprint != fingerprint:
+            raise IdempotencyKeyReused(
+                "this Idempotency-Key was already used for a different request "
+                f"(assessment {stored.id}); use a new key for a new request"
+            )
+        return IdempotentCreation(assessment=stored, replayed=True)
+    try:
+        assessment = create_assessment(
+            session,
+            trailer_type_id=trailer_type_id,
+            cargo=cargo,
+            cargo_id=cargo_id,
+            design_bump_height_m=design_bump_height_m,
+            safety_margin_deg=safety_margin_deg,
+            formulation=formulation,
+            actor=actor,
+            _idempotency=(idempotency_key, fingerprint),
+        )
+    except IntegrityError as error:
+        # Another request with the same key committed between the look-up and the insert.
+        raise Conflict(
+            "a request with this Idempotency-Key was being processed at the same time; "
+            "retry to get its assessment"
+        ) from error
+    return IdempotentCreation(assessment=assessment, replayed=False)
+
+
+def get_assessment(session: Session, assessment_id: int) -> Assessment:
+    assessment = session.get(Assessment, assessment_id)
+    if assessment is None:
+        raise NotFound(f"assessment {assessment_id} does not exist")
+    return assessment
+
+
+def list_assessments(
+    session: Session,
+    *,
+    category: str | None = None,
+    status: str | None = None,
+    trailer_type_id: int | None = None,
+    booking_ref: str | None = None,
+    limit: int = 50,
+    offset: int = 0,
+) -> tuple[list[Assessment], int]:
+    """Newest first. ``trailer_type_id`` matches every version of that trailer type, so
+    assessments made before a catalogue edit are still found."""
+    conditions = []
+    if category is not None:
+        conditions.append(Assessment.category == category)
+    if status is not None:
+        conditions.append(Assessment.status == status)
+    if booking_ref is not None:
+        conditions.append(Assessment.booking_ref == booking_ref)
+    if trailer_type_id is not None:
+        type_key = session.scalar(select(TrailerType.type_key).where(TrailerType.id == trailer_type_id))
+        if type_key is None:
+            return [], 0
+        versions = select(TrailerType.id).where(TrailerType.type_key == type_key)
+        conditions.append(Assessment.trailer_type_id.in_(versions))
+    total = session.scalar(select(func.count()).select_from(Assessment).where(*conditions))
+    items = session.scalars(
+        select(Assessment)
+        .where(*conditions)
+        .order_by(Assessment.created_at.desc(), Assessment.id.desc())
+        .limit(limit)
+        .offset(offset)
+    ).all()
+    return list(items), int(total or 0)
+
+
+def _decide(
+    session: Session, assessment_id: int, *, actor: Actor, comment: str, decision: Literal["approved", "rejected"]
+) -> Assessment:
+    verb = "Approving" if decision == "approved" else "Rejecting"
+    actor.require_role("approver", f"{verb} an assessment")
+    comment = (comment or "").strip()
+    if decision == "rejected" and not comment:
+        raise InvalidInput.one("comment", "say why the assessment is rejected")
+    if len(comment) > 4000:
+        raise InvalidInput.one("comment", "must be at most 4000 characters")
+    assessment = get_assessment(session, assessment_id)
+    if assessment.status != "pending":
+        raise Conflict(
+            f"assessment {assessment_id} was already {assessment.status} by {assessment.decided_by}; "
+            "a decided assessment cannot change"
+        )
+    if decision == "approved" and actor.kind == "user" and assessment.created_by == actor.label:
+        raise PermissionDenied(
+            f"assessment {assessment_id} was created by {actor.label}; another approver must approve it"
+        )
+    now = utcnow()
+    # Conditional on still being pending, so two simultaneous decisions cannot both win.
+    outcome = session.execute(
+        update(Assessment)
+        .where(Assessment.id == assessment_id, Assessment.status == "pending")
+        .values(
+            status=decision,
+            decided_by=actor.label,
+            decided_at=now,
+            decision_comment=comment,
+            updated_at=now,
+        )
+        .execution_options(synchronize_session=False)
+    )
+    if outcome.rowcount != 1:
+        raise Conflict(f"assessment {assessment_id} was decided by someone else at the same time")
+    session.refresh(assessment)
+    record_event(
+        session,
+        action=f"assessment.{decision}",
+        entity="assessment",
+        entity_id=assessment_id,
+        actor=actor,
+        details={"comment": comment, "category": assessment.category},
+    )
+    return assessment
+
+
+def approve_assessment(session: Session, assessment_id: int, *, actor: Actor, comment: str = "") -> Assessment:
+    """Approve a pending assessment. Needs the approver role (admins have it too); a user
+    cannot approve an assessment they created."""
+    return _decide(session, assessment_id, actor=actor, comment=comment, decision="approved")
+
+
+def reject_assessment(session: Session, assessment_id: int, *, actor: Actor, comment: str) -> Assessment:
+    """Reject a pending assessment with a reason. Needs the approver role."""
+    return _decide(session, assessment_id, actor=actor, comment=comment, decision="rejected")
+
+
+def _option_for(trailer: TrailerType, cargo: _ResolvedCargo, design_bump_height_m, safety_margin_deg, formulation) -> dict[str, Any]:
+    base = {"trailer_type_id": trailer.id, "trailer_type_name": trailer.name}
+    try:
+        result = assess(
+            trailer_service.to_core(trailer),
+            cargo.core,
+            design_bump_height_m=design_bump_height_m,
+            safety_margin_deg=safety_margin_deg,
+            formulation=formulation,
+        )
+    except InputError as error:
+        if error.field.split(".", 1)[0] not in CARGO_FIGURE_FIELDS:
+            raise input_error_to_invalid(error) from None
+        # Not fitting this deck says something about this trailer, not about the request.
+        return {
+            **base,
+            "fits": False,
+            "category": None,
+            "rule": None,
+            "reason": f"does not fit: {error.reason}",
+            "field": f"cargo.{error.field}",
+            "tilt_margin_deg": None,
+            "bump_margin_m": None,
+            "critical_bump_height_m": None,
+            "phi2_deg": None,
+            "worse_side": None,
+            "static_rollover_threshold_g": None,
+        }
+    return {
+        **base,
+        "fits": True,
+        "category": result.category,
+        "rule": result.rule,
+        "reason": result.reason,
+        "field": None,
+        "tilt_margin_deg": float(result.tilt_margin_deg),
+        "bump_margin_m": None if result.bump_margin_m is None else float(result.bump_margin_m),
+        "critical_bump_height_m": None
+        if result.critical_bump_height_m is None
+        else float(result.critical_bump_height_m),
+        "phi2_deg": float(result.phi2_deg),
+        "worse_side": result.worse_side,
+        "static_rollover_threshold_g": float(result.statics.static_rollover_threshold_g),
+    }
+
+
+def _option_order(option: dict[str, Any]) -> tuple:
+    if not option["fits"]:
+        return (1, 0, 0.0, option["trailer_type_name"])
+    return (0, CATEGORY_RANK[option["category"]], -option["tilt_margin_deg"], option["trailer_type_name"])
+
+
+def trailer_options(
+    session: Session,
+    *,
+    cargo: Mapping[str, Any] | CargoIn | None = None,
+    cargo_id: int | None = None,
+    design_bump_height_m: float,
+    safety_margin_deg: float,
+    formulation: Formulation = "exact",
+) -> TrailerOptions:
+    """Assess one cargo on every current trailer type, best first: safe before critical
+    before unsafe, each by larger tilt margin; types the cargo does not fit come last."""
+    _check_site_parameters(design_bump_height_m, safety_margin_deg, formulation)
+    resolved = _resolve_cargo(session, cargo, cargo_id)
+    options = [
+        _option_for(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation)
+        for trailer in trailer_service.list_trailer_types(session)
+    ]
+    options.sort(key=_option_order)
+    return TrailerOptions(
+        cargo=resolved.snapshot(),
+        design_bump_height_m=design_bump_height_m,
+        safety_margin_deg=safety_margin_deg,
+        formulation=formulation,
+        software_version=software_version(),
+        options=options,
+    )

@@ -1,0 +1,127 @@
+"""API keys for machines and password accounts for people.
+
+An API key is random (``secrets.token_urlsafe``), shown once, and stored as a SHA-256
+hash: with 256 bits of entropy a fast hash is enough, and it keeps every request cheap.
+Its first characters are stored in clear to find the row. Passwords are low-entropy, so
+they are hashed with argon2 (pwdlib).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import hmac
+import secrets
+from dataclasses import dataclass
+
+from pwdlib import PasswordHash
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from app.models import API_KEY_ROLES, USER_ROLES, ApiKey, User
+from app.services.actors import Actor
+from app.services.audit import record_event
+from app.services.errors import Conflict, InvalidInput, NotAuthenticated
+
+API_KEY_MARKER = "rk_"
+API_KEY_PREFIX_LENGTH = 12
+MINIMUM_PASSWORD_LENGTH = 10
+
+_password_hash = PasswordHash.recommended()
+# Verified against when the user does not exist, so that the answer takes as long as for
+# a wrong password and does not reveal which usernames exist.
+_DUMMY_PASSWORD_HASH = _password_hash.hash("not-a-real-password")
+
+
+@dataclass(frozen=True)
+class NewApiKey:
+    record: ApiKey
+    key: str
+
+
+def _hash_api_key(key: str) -> str:
+    return hashlib.sha256(key.encode()).hexdigest()
+
+
+def actor_for_api_key(api_key: ApiKey) -> Actor:
+    return Actor(kind="api_key", name=api_key.name, role=api_key.role)
+
+
+def actor_for_user(user: User) -> Actor:
+    return Actor(kind="user", name=user.username, role=user.role)
+
+
+def _check_name(field: str, name: str) -> str:
+    name = (name or "").strip()
+    if not name or len(name) > 100:
+        raise InvalidInput.one(field, "must be 1 to 100 characters")
+    return name
+
+
+def create_api_key(session: Session, *, name: str, role: str, actor: Actor) -> NewApiKey:
+    name = _check_name("name", name)
+    if role not in API_KEY_ROLES:
+        raise InvalidInput.one("role", f"must be one of {', '.join(API_KEY_ROLES)}")
+    if session.scalar(select(ApiKey.id).where(ApiKey.name == name)) is not None:
+        raise Conflict(f"an API key named {name!r} already exists")
+    key = API_KEY_MARKER + secrets.token_urlsafe(32)
+    record = ApiKey(name=name, role=role, prefix=key[:API_KEY_PREFIX_LENGTH], key_hash=_hash_api_key(key))
+    session.add(record)
+    session.flush()
+    record_event(
+        session, action="api_key.created", entity="api_key", entity_id=record.id, actor=actor,
+        details={"name": name, "role": role},
+    )
+    return NewApiKey(record=record, key=key)
+
+
+def authenticate_api_key(session: Session, presented_key: str | None) -> Actor:
+    """The actor for a presented key; NotAuthenticated for a missing, unknown or revoked key."""
+    if not presented_key:
+        raise NotAuthenticated("send an API key as 'Authorization: Bearer <key>'")
+    record = session.scalars(
+        select(ApiKey).where(ApiKey.prefix == presented_key[:API_KEY_PREFIX_LENGTH])
+    ).one_or_none()
+    if (
+        record is None
+        or record.revoked_at is not None
+        or not hmac.compare_digest(record.key_hash, _hash_api_key(presented_key))
+    ):
+        raise NotAuthenticated("the API key is not valid")
+    return actor_for_api_key(record)
+
+
+def create_user(session: Session, *, username: str, role: str, password: str, actor: Actor) -> User:
+    username = _check_name("username", username)
+    if role not in USER_ROLES:
+        raise InvalidInput.one("role", f"must be one of {', '.join(USER_ROLES)}")
+    if len(password or "") < MINIMUM_PASSWORD_LENGTH:
+        raise InvalidInput.one("password", f"must be at least {MINIMUM_PASSWORD_LENGTH} characters")
+    if session.scalar(select(User.id).where(User.username == username)) is not None:
+        raise Conflict(f"a user named {username!r} already exists")
+    user = User(username=username, role=role, password_hash=_password_hash.hash(password), active=True)
+    session.add(user)
+    session.flush()
+    record_event(
+        session, action="user.created", entity="user", entity_id=user.id, actor=actor,
+        details={"username": username, "role": role},
+    )
+    return user
+
+
+def authenticate_user(session: Session, username: str, password: str) -> User | None:
+    """The active user with this username and password, or None."""
+    user = session.scalars(select(User).where(User.username == (username or "").strip())).one_or_none()
+    if user is None or not user.active:
+        _password_hash.verify(password or "", _DUMMY_PASSWORD_HASH)
+        return None
+    valid, updated_hash = _password_hash.verify_and_update(password or "", user.password_hash)
+    if not valid:
+        return None
+    if updated_hash is not None:
+        # The hashing parameters have been strengthened since this password was set.
+        user.password_hash = updated_hash
+    return user
+
+
+def get_user(session: Session, user_id: int) -> User | None:
+    return session.get(User, user_id)

@@ -1,0 +1,115 @@
+"""Cargo records: what is to be carried. A stored cargo is never edited, so every
+assessment that names it refers to the same figures."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from rollover_core.errors import InputError
+from rollover_core.unit import Cargo as CoreCargo
+from sqlalchemy import func, select
+from sqlalchemy.orm import Session
+
+from app.models import Cargo
+from app.schemas import CargoIn
+from app.services.actors import Actor
+from app.services.audit import record_event
+from app.services.errors import NotFound
+from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid, parse_values
+
+_SCALAR_FIGURES = tuple(field for field in CARGO_FIGURE_FIELDS if field != "inertia_kgm2")
+
+
+def validate_cargo(values: Mapping[str, Any] | CargoIn, *, field_prefix: str = "cargo") -> tuple[CargoIn, CoreCargo]:
+    """Check cargo values on their own (types, CG inside the box, ...); raise InvalidInput.
+
+    Whether the cargo fits a particular deck is checked when it is assessed."""
+    parsed = parse_values(CargoIn, values, prefix=field_prefix)
+    assert isinstance(parsed, CargoIn)
+    try:
+        core = CoreCargo(**{field: getattr(parsed, field) for field in CARGO_FIGURE_FIELDS})
+    except InputError as error:
+        raise input_error_to_invalid(error, cargo_prefix=field_prefix) from None
+    return parsed, core
+
+
+def to_core(cargo: Cargo) -> CoreCargo:
+    return CoreCargo(**{field: getattr(cargo, field) for field in _SCALAR_FIGURES}, inertia_kgm2=inertia_of(cargo))
+
+
+def inertia_of(cargo: Cargo) -> tuple[float, float, float] | None:
+    if cargo.inertia_xx_kgm2 is None:
+        return None
+    return (cargo.inertia_xx_kgm2, cargo.inertia_yy_kgm2, cargo.inertia_zz_kgm2)
+
+
+def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, Any]:
+    """The cargo values an assessment was made with: a stored record, or unstored values."""
+    if cargo is not None:
+        return {
+            "id": cargo.id,
+            "description": cargo.description,
+            "booking_ref": cargo.booking_ref,
+            **{field: getattr(cargo, field) for field in _SCALAR_FIGURES},
+            "inertia_kgm2": list(inertia_of(cargo)) if cargo.inertia_xx_kgm2 is not None else None,
+        }
+    assert values is not None
+    data = values.model_dump()
+    return {
+        "id": None,
+        "description": data["description"],
+        "booking_ref": data["booking_ref"],
+        **{field: data[field] for field in _SCALAR_FIGURES},
+        "inertia_kgm2": list(data["inertia_kgm2"]) if data["inertia_kgm2"] is not None else None,
+    }
+
+
+def create_cargo(
+    session: Session,
+    *,
+    values: Mapping[str, Any] | CargoIn,
+    actor: Actor,
+    field_prefix: str = "",
+) -> Cargo:
+    actor.require_role("booking", "Adding cargo")
+    parsed, _ = validate_cargo(values, field_prefix=field_prefix)
+    inertia = parsed.inertia_kgm2
+    cargo = Cargo(
+        description=parsed.description,
+        booking_ref=parsed.booking_ref,
+        **{field: getattr(parsed, field) for field in _SCALAR_FIGURES},
+        inertia_xx_kgm2=inertia[0] if inertia else None,
+        inertia_yy_kgm2=inertia[1] if inertia else None,
+        inertia_zz_kgm2=inertia[2] if inertia else None,
+        created_by=actor.label,
+    )
+    session.add(cargo)
+    session.flush()
+    record_event(
+        session,
+        action="cargo.created",
+        entity="cargo",
+        entity_id=cargo.id,
+        actor=actor,
+        details={"booking_ref": cargo.booking_ref},
+    )
+    return cargo
+
+
+def get_cargo(session: Session, cargo_id: int) -> Cargo:
+    cargo = session.get(Cargo, cargo_id)
+    if cargo is None:
+        raise NotFound(f"cargo {cargo_id} does not exist")
+    return cargo
+
+
+def list_cargo(
+    session: Session, *, booking_ref: str | None = None, limit: int = 50, offset: int = 0
+) -> tuple[list[Cargo], int]:
+    conditions = [] if booking_ref is None else [Cargo.booking_ref == booking_ref]
+    total = session.scalar(select(func.count()).select_from(Cargo).where(*conditions))
+    items = session.scalars(
+        select(Cargo).where(*conditions).order_by(Cargo.id.desc()).limit(limit).offset(offset)
+    ).all()
+    return list(items), int(total or 0)

@@ -1,0 +1,55 @@
+"""Turning stored records into the physics core's inputs, and core errors into field errors."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+from rollover_core.errors import InputError
+from rollover_core.unit import Cargo as CoreCargo
+from rollover_core.unit import TrailerType as CoreTrailerType
+
+from app.services.errors import FieldProblem, InvalidInput
+
+TRAILER_FIGURE_FIELDS: tuple[str, ...] = tuple(
+    f.name for f in dataclasses.fields(CoreTrailerType) if f.name != "name"
+)
+CARGO_FIGURE_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(CoreCargo))
+
+
+def _prefixed(prefix: str, field: str) -> str:
+    return f"{prefix}.{field}" if prefix else field
+
+
+def input_error_to_invalid(error: InputError, *, cargo_prefix: str = "cargo", trailer_prefix: str = "trailer_type") -> InvalidInput:
+    """Name the request field a core InputError is about (e.g. ``cargo.length_m``)."""
+    root = error.field.split(".", 1)[0]
+    if root in CARGO_FIGURE_FIELDS:
+        field = _prefixed(cargo_prefix, error.field)
+    elif root in TRAILER_FIGURE_FIELDS or root == "name":
+        field = _prefixed(trailer_prefix, error.field)
+    else:
+        field = error.field
+    return InvalidInput.one(field, error.reason)
+
+
+def validation_error_to_invalid(error: ValidationError, *, prefix: str = "") -> InvalidInput:
+    problems = []
+    for item in error.errors():
+        location = ".".join(str(part) for part in item["loc"])
+        problems.append(FieldProblem(_prefixed(prefix, location) if location else prefix or "body", item["msg"]))
+    return InvalidInput(problems)
+
+
+def parse_values(schema: type[BaseModel], values: Mapping[str, Any] | BaseModel, *, prefix: str = "") -> BaseModel:
+    """Validate plain values (an API body, a submitted form) against a schema."""
+    if isinstance(values, schema):
+        return values
+    if isinstance(values, BaseModel):
+        values = values.model_dump()
+    try:
+        return schema.model_validate(dict(values))
+    except ValidationError as error:
+        raise validation_error_to_invalid(error, prefix=prefix) from None

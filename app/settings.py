@@ -1,0 +1,38 @@
+"""Site configuration, read from ``ROLLOVER_*`` environment variables."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Literal
+
+from pydantic import Field, model_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+# Deliberately recognisable so that a deployment that forgot to set a key is refused.
+DEVELOPMENT_SECRET_KEY = "development-only-secret-key-change-me"
+
+
+class Settings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="ROLLOVER_", extra="ignore")
+
+    database_url: str = "sqlite:///./var/rollover.db"
+    secret_key: str = DEVELOPMENT_SECRET_KEY
+    environment: Literal["development", "test", "staging", "production"] = "development"
+    safety_margin_deg: float = Field(default=5.0, ge=0.0, lt=90.0, allow_inf_nan=False)
+    design_bump_height_m: float = Field(default=0.05, gt=0.0, le=1.0, allow_inf_nan=False)
+    session_cookie_secure: bool = False
+    sqlite_busy_timeout_ms: int = Field(default=5000, ge=0)
+
+    @model_validator(mode="after")
+    def _refuse_default_secret_outside_development(self) -> "Settings":
+        if self.environment != "development" and self.secret_key == DEVELOPMENT_SECRET_KEY:
+            raise ValueError(
+                "ROLLOVER_SECRET_KEY must be set to a private random value when "
+                f"ROLLOVER_ENVIRONMENT is {self.environment!r}"
+            )
+        return self
+
+
+@lru_cache
+def get_settings() -> Settings:
+    return Settings()
