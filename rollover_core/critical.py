@@ -26,7 +26,7 @@ MAX_BUMP_HEIGHT_M = 1.0
 
 
 def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid: int = 8, max_iter: int = 200):
-    """Smallest x in [lo, hi] where ``margin(x)`` changes sign, element-wise.
+    """Smallest x in [lo, hi] where ``margin(x)`` turns zero or positive, element-wise.
 
     Parameters
     ----------

@@ -175,7 +175,7 @@ def thesis_unit(**variables: float) -> RigidUnit:
         name = sorted(unknown)[0]
         raise InputError(name, f"unknown variable; expected one of {', '.join(THESIS_STANDARD)}")
     v = {**THESIS_STANDARD, **{k: _finite(k, val) for k, val in variables.items()}}
-    for name in ("load_w", "load_d", "load_h"):
+    for name in ("wheelbase_w", "load_m", "load_w", "load_d", "load_h"):
         _positive(name, v[name])
     _non_negative("sup_m", v["sup_m"])
     w = v["wheelbase_w"]

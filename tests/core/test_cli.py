@@ -1,0 +1,77 @@
+import csv
+import io
+import json
+import subprocess
+import sys
+
+import pytest
+
+from rollover_core.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_bump_json_has_the_documented_keys(capsys):
+    code, out, _ = run(capsys, "bump", "--json")
+    data = json.loads(out)
+    assert code == 0
+    assert set(data) == {"phi0_deg", "phi1_deg", "phi2_deg", "rollover", "critical_dz_m", "formulation"}
+    assert data["phi2_deg"] == pytest.approx(76.45, abs=0.005)
+    assert data["critical_dz_m"] == pytest.approx(0.1082, abs=5e-5)
+
+
+def test_bump_takes_variables_and_formulation(capsys):
+    code, out, _ = run(capsys, "bump", "--json", "--formulation", "thesis", "dz=0.2")
+    data = json.loads(out)
+    assert data["rollover"] is True and data["formulation"] == "thesis"
+
+
+def test_bump_text_output(capsys):
+    code, out, _ = run(capsys, "bump", "rG_z=1.0")
+    assert code == 0 and "phi2" in out and "critical dz" in out
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["bump", "height=2"], "unknown variable 'height'"),
+    (["bump", "rG_z=tall"], "not a number"),
+    (["bump", "rG_z"], "NAME=VALUE"),
+    (["bump", "load_m=-5"], "load_m"),
+    (["bump", "rG_z=nan"], "finite"),
+    (["bump", "--formulation", "guess"], "formulation"),
+    (["sweep", "height", "0", "1", "3"], "unknown variable"),
+    (["sweep", "dz", "0", "1", "1"], "at least 2"),
+    (["frobnicate"], "invalid choice"),
+])
+def test_bad_input_gets_one_line_and_status_2(capsys, argv, words):
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert out == ""
+    assert len(err.strip().splitlines()) == 1
+    assert words in err
+
+
+def test_sweep_prints_csv_and_draws_svg(capsys, tmp_path):
+    svg = tmp_path / "sweep.svg"
+    code, out, _ = run(capsys, "sweep", "dz", "0", "0.12", "7", "rG_z=1.5", "--svg", str(svg))
+    rows = list(csv.DictReader(io.StringIO(out)))
+    assert code == 0 and len(rows) == 7
+    assert list(rows[0]) == ["dz", "phi1_deg", "phi2_deg", "rollover"]
+    assert float(rows[0]["phi2_deg"]) == pytest.approx(71.385, abs=1e-3)
+    assert rows[-1]["rollover"] == "true"
+    assert svg.read_text().lstrip().startswith("<?xml") and "<svg" in svg.read_text()
+
+
+def test_critical_finds_the_highest_cg(capsys):
+    code, out, _ = run(capsys, "critical", "--json", "rG_z", "0.2", "5")
+    data = json.loads(out)
+    assert code == 0 and 2.0 < data["critical_value"] < 4.0
+
+
+def test_module_entry_point():
+    done = subprocess.run([sys.executable, "-m", "rollover_core", "bump", "--json"], capture_output=True, text=True,
+                          check=True)
+    assert json.loads(done.stdout)["formulation"] == "exact"

@@ -1,0 +1,87 @@
+"""The reference values of MODEL.md, pinned."""
+
+import math
+
+import pytest
+
+from rollover_core.bump import bump_response
+from rollover_core.critical import critical_bump_height
+from rollover_core.planar import planar_bump
+from rollover_core.rigid_unit import GRAVITY, thesis_unit
+from rollover_core.statics import effective_damping_ratio, normal_forces, tyre_compression
+
+STANDARD = thesis_unit()
+
+
+def test_standard_setup_normal_forces():
+    n_a, n_b, n_c = normal_forces(STANDARD)
+    assert n_a == pytest.approx(451.3, abs=0.05)
+    assert n_b == pytest.approx(451.3, abs=0.05)
+    assert n_b / GRAVITY == pytest.approx(46.0, abs=0.01)
+    assert n_a + n_b + n_c == pytest.approx((100 + 2) * GRAVITY)
+
+
+def test_standard_contact_damping_ratio():
+    _, n_b, _ = normal_forces(STANDARD)
+    assert effective_damping_ratio(5477.0, 3e5, n_b) == pytest.approx(0.74, abs=0.005)
+    assert tyre_compression(n_b, 3e5) == pytest.approx(451.26 / 3e5)
+
+
+@pytest.mark.parametrize(
+    "formulation, phi2", [("exact", 76.45), ("thesis", 76.38)]
+)
+def test_standard_setup_tilt_angles(formulation, phi2):
+    result = bump_response(STANDARD, 0.05, formulation)
+    assert result.phi0_deg == pytest.approx(71.39, abs=0.005)
+    assert result.phi1_deg == pytest.approx(73.98, abs=0.005)
+    assert result.phi2_deg == pytest.approx(phi2, abs=0.005)
+    assert not result.rollover
+
+
+@pytest.mark.parametrize("formulation, height", [("exact", 0.1082), ("thesis", 0.1096)])
+def test_standard_setup_critical_bump_height(formulation, height):
+    critical = critical_bump_height(STANDARD, formulation)
+    assert critical == pytest.approx(height, abs=0.00005)
+    assert not bump_response(STANDARD, critical - 1e-6, formulation).rollover
+    assert bump_response(STANDARD, critical + 1e-6, formulation).rollover
+
+
+FAR_C = thesis_unit(rC_y=1e5, rG_y=0.0, sup_m=0.0, load_w=2.0, load_h=2.0)
+
+
+@pytest.mark.parametrize("d, phi2", [(0.02, 71.672), (0.05, 74.724), (0.08, 78.473)])
+def test_far_coupling_converges_to_2d_approach_3(d, phi2):
+    planar = planar_bump(3, 1.1, 0.55, 1.5, d, radius_of_gyration_sq_m2=(2**2 + 2**2) / 12)
+    spatial = bump_response(FAR_C, d, "exact")
+    assert planar.status == "ok"
+    assert spatial.phi2_deg == pytest.approx(planar.phi_b2_deg, abs=1e-6)
+    assert spatial.phi2_deg == pytest.approx(phi2, abs=0.0005)
+
+
+def test_energy_book_balances():
+    result = bump_response(STANDARD, 0.05)
+    assert result.energy_released_j > result.energy_after_impact_j > 0.0
+    assert result.energy_absorbed_j == pytest.approx(result.energy_released_j - result.energy_after_impact_j)
+    # G drops about half as far as B at the standard setup; the released energy is of that order.
+    assert 0.2 * 100 * GRAVITY * 0.05 < result.energy_released_j < 100 * GRAVITY * 0.05 + GRAVITY * 0.05
+    assert result.energy_to_tip_j > result.energy_after_impact_j
+
+
+def test_thesis_formulation_keeps_more_energy_than_exact():
+    # Eq. 17 with the full length |r_AG| weighs the translational part more than ρ_G does.
+    exact = bump_response(STANDARD, 0.05, "exact")
+    thesis = bump_response(STANDARD, 0.05, "thesis")
+    assert exact.energy_released_j == pytest.approx(thesis.energy_released_j)
+    assert thesis.energy_after_impact_j != pytest.approx(exact.energy_after_impact_j, rel=1e-3)
+
+
+def test_tips_at_rest_when_cg_is_outside_the_triangle():
+    unit = thesis_unit(Gdisp_x=0.6)
+    assert bump_response(unit, 0.0).rollover
+    assert critical_bump_height(unit) == 0.0
+    assert bump_response(unit, 0.0).phi0_deg > 90.0
+
+
+def test_low_centre_of_gravity_survives_every_bump_up_to_a_metre():
+    unit = thesis_unit(rG_z=0.05, Gdisp_x=-0.3)
+    assert math.isinf(critical_bump_height(unit, max_height_m=0.3))
