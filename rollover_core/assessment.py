@@ -14,12 +14,12 @@ Category (DESIGN.md):
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
-from .bump import bump_arrays, check_bump_height, check_formulation
-from .critical import critical_bump_height_arrays
+from .bump import bump_arrays, check_bump_height, check_formulation, impact_state
+from .critical import critical_bump_height_arrays, first_crossing
 from .errors import InputError
 from .rigid_unit import RigidUnit
 from .statics import (
@@ -295,3 +295,40 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: 
         "phi2_left_deg": phi2[0].tolist(),
         "phi2_right_deg": phi2[1].tolist(),
     }
+
+
+CARGO_LIMIT_FIELDS = ("cg_height_above_deck_m", "cg_lateral_offset_m", "cg_from_rear_m", "mass_kg")
+
+
+def cargo_limit(trailer: TrailerType, cargo: Cargo, field: str, lo: float, hi: float,
+                design_bump_height_m: float = 0.05, formulation: str = "exact", *, grid: int = 16) -> float | None:
+    """The value of one cargo figure at which the design bump starts to roll the unit over.
+
+    For example the highest centre of gravity the trailer carries this cargo with
+    (``cg_height_above_deck_m``), or the largest lateral offset (``cg_lateral_offset_m``).
+    Both sides are evaluated; the worse one decides. The scan from ``lo`` to ``hi`` has
+    ``grid`` steps, and the crossing is narrowed to 1e-6 in the field's units [m or kg].
+    The cargo box keeps its size: a CG scanned above the cargo's height is refused.
+
+    Returns
+    -------
+    float or None
+        The first value that rolls over; None if none in [lo, hi] does.
+    """
+    if field not in CARGO_LIMIT_FIELDS:
+        raise InputError("field", f"must be one of {', '.join(CARGO_LIMIT_FIELDS)}")
+    thesis = check_formulation(formulation)
+    d = check_bump_height(design_bump_height_m, "design_bump_height_m")
+    for end in (lo, hi):
+        replace(cargo, **{field: float(end)})  # raises InputError naming the field
+
+    def margin(values):
+        flat = np.ravel(values)
+        out = np.empty(flat.shape)
+        for i, value in enumerate(flat):
+            both = _stacked(assemble_unit(trailer, replace(cargo, **{field: float(value)})))
+            out[i] = np.max(impact_state(**both, d=d, thesis=thesis)["excess"])
+        return out.reshape(np.shape(values))
+
+    value, found = first_crossing(margin, float(lo), float(hi), xtol=1e-6, grid=grid)
+    return float(value) if bool(found) else None

@@ -120,3 +120,25 @@ def test_tilt_curve_rises_to_rollover_at_the_critical_height():
     assert curve["phi2_right_deg"][3] == 90.0
     with pytest.raises(InputError):
         tilt_curve(HOUCON_40, CARGO, [-0.1])
+
+
+def test_cargo_limit_highest_cg_that_survives_the_design_bump():
+    from rollover_core.assessment import cargo_limit
+
+    tall = dataclasses.replace(CARGO, height_m=4.0)
+    highest = cargo_limit(HOUCON_40, tall, "cg_height_above_deck_m", 0.2, 4.0)
+    assert 1.0 < highest < 4.0
+    assert not assess(HOUCON_40, dataclasses.replace(tall, cg_height_above_deck_m=highest - 1e-4)).rollover
+    assert assess(HOUCON_40, dataclasses.replace(tall, cg_height_above_deck_m=highest + 1e-4)).rollover
+    assert cargo_limit(HOUCON_40, tall, "cg_height_above_deck_m", 0.2, 0.5) is None
+
+
+def test_cargo_limit_refuses_unknown_fields_and_invalid_ends():
+    from rollover_core.assessment import cargo_limit
+
+    with pytest.raises(InputError) as error:
+        cargo_limit(HOUCON_40, CARGO, "colour", 0.0, 1.0)
+    assert error.value.field == "field"
+    with pytest.raises(InputError) as error:
+        cargo_limit(HOUCON_40, CARGO, "cg_height_above_deck_m", 0.5, 9.0)
+    assert error.value.field == "cg_height_above_deck_m"

@@ -1,0 +1,80 @@
+"""Batch against scalar evaluation of the 3D bump model, in one run.
+
+Prints scenarios per second for the scalar path (one bump_response per scenario, the
+baseline) and the batch path, their ratio, and the time for critical bump heights of
+100,000 setups in batch against the scalar critical solver.
+
+    .venv/bin/python bench/bench_core.py [--scenarios 1000000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+from rollover_core.batch import bump_batch, critical_bump_heights, thesis_arrays  # noqa: E402
+from rollover_core.bump import bump_response  # noqa: E402
+from rollover_core.critical import critical_bump_height  # noqa: E402
+from rollover_core.rigid_unit import thesis_unit  # noqa: E402
+
+
+def random_setups(n: int, seed: int = 7) -> dict:
+    rng = np.random.default_rng(seed)
+    return {
+        "rG_z": rng.uniform(0.5, 3.0, n),
+        "rG_y": rng.uniform(0.0, 4.0, n),
+        "Gdisp_x": rng.uniform(-0.2, 0.2, n),
+        "load_w": rng.uniform(0.5, 6.0, n),
+        "dz": rng.uniform(0.0, 0.15, n),
+    }
+
+
+def best_of(repeats: int, work) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        work()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenarios", type=int, default=1_000_000)
+    parser.add_argument("--scalar-scenarios", type=int, default=2_000)
+    parser.add_argument("--critical-setups", type=int, default=100_000)
+    args = parser.parse_args()
+
+    setups = random_setups(args.scenarios)
+    scalar_units = [
+        (thesis_unit(**{k: float(v[i]) for k, v in setups.items() if k != "dz"}), float(setups["dz"][i]))
+        for i in range(args.scalar_scenarios)
+    ]
+    scalar_time = best_of(3, lambda: [bump_response(u, d) for u, d in scalar_units])
+    scalar_rate = args.scalar_scenarios / scalar_time
+
+    arrays = thesis_arrays(**setups)
+    batch_time = best_of(3, lambda: bump_batch(**arrays))
+    batch_rate = args.scenarios / batch_time
+
+    critical_arrays = {k: v[..., : args.critical_setups] for k, v in arrays.items() if k != "d"}
+    critical_batch_time = best_of(3, lambda: critical_bump_heights(**critical_arrays))
+    few = scalar_units[:200]
+    critical_scalar_time = best_of(3, lambda: [critical_bump_height(u) for u, _ in few]) / len(few)
+
+    print(f"scalar bump_response        {scalar_rate:14,.0f} scenarios/s  (baseline, {args.scalar_scenarios} scenarios)")
+    print(f"batch bump_batch            {batch_rate:14,.0f} scenarios/s  ({args.scenarios:,} scenarios)")
+    print(f"batch / scalar              {batch_rate / scalar_rate:14,.1f} x")
+    print(f"critical heights, batch     {critical_batch_time:14.3f} s for {args.critical_setups:,} setups")
+    print(f"critical heights, scalar    {critical_scalar_time * args.critical_setups:14.3f} s for {args.critical_setups:,}"
+          f" setups (extrapolated from {len(few)})")
+    print(f"critical batch / scalar     {critical_scalar_time * args.critical_setups / critical_batch_time:14,.1f} x")
+
+
+if __name__ == "__main__":
+    main()
