@@ -1,0 +1,385 @@
+"""Equations of motion of the multibody bump model (sec. 2.9, eq. 27–31).
+
+The rigid unit (platform + cargo m_G with I_G, running-gear point masses m_A and m_B)
+turns about the spherical joint at the coupling C, which is fixed in space. Its state is
+
+    y = (q0, q1, q2, q3, ω_x, ω_y, ω_z)
+
+with q the unit quaternion that rotates body vectors into the world frame and ω the
+angular velocity in body axes [rad/s]. Body axes are the model frame's axes at rest, so
+q = (1, 0, 0, 0) is the unit standing on level ground.
+
+The two functions here are written as plain scalar Python on purpose: the same source is
+compiled by numba for the fast integrator (:mod:`.rosenbrock`) and run as it is for the
+straightforward reference path (scipy ``solve_ivp``). They call no helpers, so that both
+versions are the same model, evaluated the same way.
+
+All numbers of the unit and the contact law travel in one flat float array ``params``;
+the ``P_*`` constants below are its layout (see :func:`pack_params`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+# Layout of the parameter vector (indices into ``params``).
+P_S_A = 0  # 0..2: A relative to C, body axes [m]
+P_S_B = 3  # 3..5: B relative to C [m]
+P_S_G = 6  # 6..8: G relative to C [m]
+P_J = 9  # 9..17: inertia about C, body axes, row-major [kg·m²]
+P_J_INV = 18  # 18..26: its inverse [1/(kg·m²)]
+P_M_A = 27  # running-gear mass at A [kg]
+P_M_B = 28  # running-gear mass at B [kg]
+P_M_G = 29  # platform + cargo mass [kg]
+P_GRAVITY = 30  # g [m/s²]
+P_K = 31  # tyre stiffness k [N/m]
+P_C = 32  # tyre damping c [N·s/m]
+P_FC = 33  # Coulomb level F_C, relative to breakaway [-]
+P_FV = 34  # viscous coefficient f, relative to breakaway [s/m]
+P_VTH = 35  # velocity threshold v_th [m/s]
+P_CV = 36  # transition coefficient c_v [s/m]
+P_CBRK = 37  # breakaway coefficient c_brk [-]
+P_R_C = 38  # 38..40: C in the world frame [m]
+N_PARAMS = 41
+
+N_STATE = 7
+
+# Layout of the auxiliary outputs written by :func:`rhs`.
+AUX_FZ_A = 0  # normal force at A [N]
+AUX_FZ_B = 1  # normal force at B [N]
+AUX_Z_A = 2  # height of pivot A [m]
+AUX_Z_B = 3  # height of pivot B [m]
+AUX_PEN_A = 4  # tyre compression at A, ground minus wheel, negative when airborne [m]
+AUX_PEN_B = 5
+AUX_FRICTION_A = 6  # friction force magnitude at A [N]
+AUX_FRICTION_B = 7
+N_AUX = 8
+
+
+def rhs(y, params, ground, dydt, aux):
+    """Time derivative of the state (Euler's equations about C with the contact law).
+
+    Parameters
+    ----------
+    y : ndarray, shape (7,)
+        State: quaternion (body → world) and body angular velocity [rad/s].
+    params : ndarray, shape (N_PARAMS,)
+        Unit and contact parameters, see :func:`pack_params`.
+    ground : ndarray, shape (4,)
+        Ground height under A and its rate, then under B: (z_A, ż_A, z_B, ż_B) [m, m/s],
+        already including the static tyre compressions.
+    dydt : ndarray, shape (7,)
+        Output: dy/dt.
+    aux : ndarray, shape (N_AUX,)
+        Output: normal forces, pivot heights, compressions and friction forces.
+
+    Notes
+    -----
+    Normal force (eq. 27): F_z = k δ + c δ̇ with the compression δ = z_ground − z_wheel and
+    δ̇ its rate (−ż_wheel on still ground), when δ ≥ 0 and k δ + c δ̇ > 0; otherwise 0, so
+    the damper never pulls the wheel down.
+
+    Friction (eq. 28–31): v_F is the wheel velocity with its rolling-direction (body y)
+    component removed, projected onto the horizontal ground plane. Its magnitude
+    c_brk F_z (F_C + (1 − F_C) e^(−c_v |v_F|) + f |v_F|) above v_th, linear in |v_F| below;
+    it acts opposite to v_F.
+    """
+    q0 = y[0]
+    q1 = y[1]
+    q2 = y[2]
+    q3 = y[3]
+    # The integrator lets |q| drift between renormalisations; the rotation must not.
+    inv_norm = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    a0 = q0 * inv_norm
+    a1 = q1 * inv_norm
+    a2 = q2 * inv_norm
+    a3 = q3 * inv_norm
+    r00 = 1.0 - 2.0 * (a2 * a2 + a3 * a3)
+    r01 = 2.0 * (a1 * a2 - a0 * a3)
+    r02 = 2.0 * (a1 * a3 + a0 * a2)
+    r10 = 2.0 * (a1 * a2 + a0 * a3)
+    r11 = 1.0 - 2.0 * (a1 * a1 + a3 * a3)
+    r12 = 2.0 * (a2 * a3 - a0 * a1)
+    r20 = 2.0 * (a1 * a3 - a0 * a2)
+    r21 = 2.0 * (a2 * a3 + a0 * a1)
+    r22 = 1.0 - 2.0 * (a1 * a1 + a2 * a2)
+
+    wx = y[4]
+    wy = y[5]
+    wz = y[6]
+    # Angular velocity in world axes.
+    Wx = r00 * wx + r01 * wy + r02 * wz
+    Wy = r10 * wx + r11 * wy + r12 * wz
+    Wz = r20 * wx + r21 * wy + r22 * wz
+
+    g = params[P_GRAVITY]
+    k = params[P_K]
+    c = params[P_C]
+    f_coulomb = params[P_FC]
+    f_viscous = params[P_FV]
+    v_th = params[P_VTH]
+    c_v = params[P_CV]
+    c_brk = params[P_CBRK]
+    z_C = params[P_R_C + 2]
+    # Rolling direction: the body y axis in world axes.
+    rdx = r01
+    rdy = r11
+    rdz = r21
+
+    # Torque about C in world axes: gravity on G first.
+    sx = params[P_S_G]
+    sy = params[P_S_G + 1]
+    sz = params[P_S_G + 2]
+    gx = r00 * sx + r01 * sy + r02 * sz
+    gy = r10 * sx + r11 * sy + r12 * sz
+    weight_G = -params[P_M_G] * g
+    tx = gy * weight_G
+    ty = -gx * weight_G
+    tz = 0.0
+
+    for wheel in range(2):
+        base = P_S_A if wheel == 0 else P_S_B
+        sx = params[base]
+        sy = params[base + 1]
+        sz = params[base + 2]
+        px = r00 * sx + r01 * sy + r02 * sz
+        py = r10 * sx + r11 * sy + r12 * sz
+        pz = r20 * sx + r21 * sy + r22 * sz
+        vx = Wy * pz - Wz * py
+        vy = Wz * px - Wx * pz
+        vz = Wx * py - Wy * px
+        z_wheel = z_C + pz
+        compression = ground[2 * wheel] - z_wheel
+        compression_rate = ground[2 * wheel + 1] - vz
+        fz = 0.0
+        if compression >= 0.0:
+            fz = k * compression + c * compression_rate
+            if fz < 0.0:
+                fz = 0.0
+        # Friction velocity v_F (eq. 30): drop the rolling component, then the vertical.
+        along = vx * rdx + vy * rdy + vz * rdz
+        fvx = vx - along * rdx
+        fvy = vy - along * rdy
+        speed = math.sqrt(fvx * fvx + fvy * fvy)
+        fx = 0.0
+        fy = 0.0
+        friction = 0.0
+        if fz > 0.0 and c_brk != 0.0:
+            if speed >= v_th:
+                friction = c_brk * fz * (
+                    f_coulomb + (1.0 - f_coulomb) * math.exp(-c_v * speed) + f_viscous * speed
+                )
+                fx = -friction * fvx / speed
+                fy = -friction * fvy / speed
+            else:
+                # Linear below v_th; written without 1/|v_F| so that v_F = 0 is regular.
+                slope = c_brk * fz * (
+                    f_coulomb + (1.0 - f_coulomb) * math.exp(-c_v * v_th) + f_viscous * v_th
+                ) / v_th
+                friction = slope * speed
+                fx = -slope * fvx
+                fy = -slope * fvy
+        mass = params[P_M_A] if wheel == 0 else params[P_M_B]
+        fz_total = fz - mass * g
+        tx += py * fz_total - pz * fy
+        ty += pz * fx - px * fz_total
+        tz += px * fy - py * fx
+        aux[AUX_FZ_A + wheel] = fz
+        aux[AUX_Z_A + wheel] = z_wheel
+        aux[AUX_PEN_A + wheel] = compression
+        aux[AUX_FRICTION_A + wheel] = friction
+
+    # Torque in body axes, then Euler's equations J ω̇ = τ − ω × J ω.
+    bx = r00 * tx + r10 * ty + r20 * tz
+    by = r01 * tx + r11 * ty + r21 * tz
+    bz = r02 * tx + r12 * ty + r22 * tz
+    J = P_J
+    hx = params[J] * wx + params[J + 1] * wy + params[J + 2] * wz
+    hy = params[J + 3] * wx + params[J + 4] * wy + params[J + 5] * wz
+    hz = params[J + 6] * wx + params[J + 7] * wy + params[J + 8] * wz
+    ex = bx - (wy * hz - wz * hy)
+    ey = by - (wz * hx - wx * hz)
+    ez = bz - (wx * hy - wy * hx)
+    Ji = P_J_INV
+    dydt[4] = params[Ji] * ex + params[Ji + 1] * ey + params[Ji + 2] * ez
+    dydt[5] = params[Ji + 3] * ex + params[Ji + 4] * ey + params[Ji + 5] * ez
+    dydt[6] = params[Ji + 6] * ex + params[Ji + 7] * ey + params[Ji + 8] * ez
+    # Quaternion kinematics q̇ = ½ q ⊗ (0, ω).
+    dydt[0] = 0.5 * (-q1 * wx - q2 * wy - q3 * wz)
+    dydt[1] = 0.5 * (q0 * wx + q2 * wz - q3 * wy)
+    dydt[2] = 0.5 * (q0 * wy + q3 * wx - q1 * wz)
+    dydt[3] = 0.5 * (q0 * wz + q1 * wy - q2 * wx)
+
+
+def observe(y, params, aux, out):
+    """Tilt angles and mechanical energy of a state (eq. 22–26).
+
+    Parameters
+    ----------
+    y : ndarray, shape (7,)
+        State.
+    params : ndarray, shape (N_PARAMS,)
+        See :func:`pack_params`.
+    aux : ndarray, shape (N_AUX,)
+        The auxiliary outputs of :func:`rhs` for the same state (compressions).
+    out : ndarray, shape (3,)
+        Output: ϕ_B, the signed tilt about the current axis B–C of the centre of gravity of
+        G and A [rad]; ϕ_A, the same about A–C with G and B [rad]; the total energy
+        ½ωᵀJω + g Σ m z + ½ k Σ δ₊² [J] (gravity from the pivot plane, springs compressed).
+
+    Notes
+    -----
+    The tilt is the one of :func:`rollover_core.bump.tilt_angle`: atan2 of the height of
+    the combined centre of gravity over the axis and its horizontal distance from the
+    axis' vertical plane, positive towards the inner pivot. It passes 90° when the centre
+    of gravity crosses over the axis, so ϕ > 90° is rollover, not a saturated angle.
+    """
+    q0 = y[0]
+    q1 = y[1]
+    q2 = y[2]
+    q3 = y[3]
+    inv_norm = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    a0 = q0 * inv_norm
+    a1 = q1 * inv_norm
+    a2 = q2 * inv_norm
+    a3 = q3 * inv_norm
+    r00 = 1.0 - 2.0 * (a2 * a2 + a3 * a3)
+    r01 = 2.0 * (a1 * a2 - a0 * a3)
+    r02 = 2.0 * (a1 * a3 + a0 * a2)
+    r10 = 2.0 * (a1 * a2 + a0 * a3)
+    r11 = 1.0 - 2.0 * (a1 * a1 + a3 * a3)
+    r12 = 2.0 * (a2 * a3 - a0 * a1)
+    r20 = 2.0 * (a1 * a3 - a0 * a2)
+    r21 = 2.0 * (a2 * a3 + a0 * a1)
+    r22 = 1.0 - 2.0 * (a1 * a1 + a2 * a2)
+
+    # World positions relative to C of A, B and G.
+    sx = params[P_S_A]
+    sy = params[P_S_A + 1]
+    sz = params[P_S_A + 2]
+    ax = r00 * sx + r01 * sy + r02 * sz
+    ay = r10 * sx + r11 * sy + r12 * sz
+    az = r20 * sx + r21 * sy + r22 * sz
+    sx = params[P_S_B]
+    sy = params[P_S_B + 1]
+    sz = params[P_S_B + 2]
+    bx = r00 * sx + r01 * sy + r02 * sz
+    by = r10 * sx + r11 * sy + r12 * sz
+    bz = r20 * sx + r21 * sy + r22 * sz
+    sx = params[P_S_G]
+    sy = params[P_S_G + 1]
+    sz = params[P_S_G + 2]
+    gx = r00 * sx + r01 * sy + r02 * sz
+    gy = r10 * sx + r11 * sy + r12 * sz
+    gz = r20 * sx + r21 * sy + r22 * sz
+    m_A = params[P_M_A]
+    m_B = params[P_M_B]
+    m_G = params[P_M_G]
+
+    for side in range(2):
+        # side 0: axis B–C, pivot B, inner A; side 1: axis A–C, pivot A, inner B.
+        if side == 0:
+            ox, oy, oz = bx, by, bz
+            ix, iy, iz = ax, ay, az
+            m_inner = m_A
+        else:
+            ox, oy, oz = ax, ay, az
+            ix, iy, iz = bx, by, bz
+            m_inner = m_B
+        # Axis from the pivot to C (C is the origin of these vectors).
+        ux = -ox
+        uy = -oy
+        uz = -oz
+        m_sum = m_G + m_inner
+        cx = (m_G * (gx - ox) + m_inner * (ix - ox)) / m_sum
+        cy = (m_G * (gy - oy) + m_inner * (iy - oy)) / m_sum
+        cz = (m_G * (gz - oz) + m_inner * (iz - oz)) / m_sum
+        horizontal = math.sqrt(ux * ux + uy * uy)
+        px = ux / horizontal
+        py = uy / horizontal
+        along = cx * px + cy * py
+        axis_height = along / horizontal * uz
+        offset = cy * px - cx * py
+        inner_side = 1.0 if (iy - oy) * px - (ix - ox) * py >= 0.0 else -1.0
+        out[side] = math.atan2(cz - axis_height, offset * inner_side)
+
+    wx = y[4]
+    wy = y[5]
+    wz = y[6]
+    J = P_J
+    hx = params[J] * wx + params[J + 1] * wy + params[J + 2] * wz
+    hy = params[J + 3] * wx + params[J + 4] * wy + params[J + 5] * wz
+    hz = params[J + 6] * wx + params[J + 7] * wy + params[J + 8] * wz
+    kinetic = 0.5 * (wx * hx + wy * hy + wz * hz)
+    z_C = params[P_R_C + 2]
+    potential = params[P_GRAVITY] * (m_A * (z_C + az) + m_B * (z_C + bz) + m_G * (z_C + gz))
+    spring = 0.0
+    for wheel in range(2):
+        compression = aux[AUX_PEN_A + wheel]
+        if compression > 0.0:
+            spring += 0.5 * params[P_K] * compression * compression
+    out[2] = kinetic + potential + spring
+
+
+def inertia_about(point, point_masses, inertia_G):
+    """Inertia tensor of the unit about ``point`` by the parallel-axis theorem [kg·m²].
+
+    Parameters
+    ----------
+    point : array_like, shape (3,)
+        The reference point (C) [m].
+    point_masses : iterable of (mass [kg], position (3,) [m])
+        Every mass of the unit, G's included.
+    inertia_G : array_like, shape (3, 3)
+        Inertia of platform + cargo about its own centre G [kg·m²].
+    """
+    point = np.asarray(point, dtype=float)
+    total = np.array(inertia_G, dtype=float)
+    for mass, position in point_masses:
+        s = np.asarray(position, dtype=float) - point
+        total += mass * (np.dot(s, s) * np.eye(3) - np.outer(s, s))
+    return total
+
+
+def pack_params(unit, contact, gravity):
+    """The flat parameter vector of :func:`rhs` for a unit and a contact law.
+
+    Parameters
+    ----------
+    unit : rollover_core.rigid_unit.RigidUnit
+        The unit in the model frame (A at the origin).
+    contact : rollover_core.simulation.ContactLaw
+        Stiffness, damping and friction constants (eq. 27–31).
+    gravity : float
+        g [m/s²].
+    """
+    r_A = np.zeros(3)
+    r_B = np.array(unit.r_B_m)
+    r_C = np.array(unit.r_C_m)
+    r_G = np.array(unit.r_G_m)
+    inertia_C = inertia_about(
+        r_C,
+        [(unit.mass_A_kg, r_A), (unit.mass_B_kg, r_B), (unit.mass_G_kg, r_G)],
+        unit.inertia_G_kgm2,
+    )
+    params = np.zeros(N_PARAMS)
+    params[P_S_A : P_S_A + 3] = r_A - r_C
+    params[P_S_B : P_S_B + 3] = r_B - r_C
+    params[P_S_G : P_S_G + 3] = r_G - r_C
+    params[P_J : P_J + 9] = inertia_C.ravel()
+    params[P_J_INV : P_J_INV + 9] = np.linalg.inv(inertia_C).ravel()
+    params[P_M_A] = unit.mass_A_kg
+    params[P_M_B] = unit.mass_B_kg
+    params[P_M_G] = unit.mass_G_kg
+    params[P_GRAVITY] = gravity
+    params[P_K] = contact.stiffness_n_per_m
+    params[P_C] = contact.damping_ns_per_m
+    params[P_FC] = contact.coulomb_level
+    params[P_FV] = contact.viscous_s_per_m
+    params[P_VTH] = contact.velocity_threshold_m_per_s
+    params[P_CV] = contact.transition_s_per_m
+    params[P_CBRK] = contact.breakaway_coefficient
+    params[P_R_C : P_R_C + 3] = r_C
+    return params

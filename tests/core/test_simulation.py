@@ -1,0 +1,312 @@
+"""The multibody bump model (sec. 2.9, eq. 27–31) against the analytic model and physics."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rollover_core.bump import bump_response, tilt_angle
+from rollover_core.errors import InputError
+from rollover_core.geometry import delta_theta, height_reserve, rotate
+from rollover_core.rigid_unit import GRAVITY, thesis_unit
+from rollover_core.simulation import (
+    ContactLaw,
+    GroundProfile,
+    SolverSettings,
+    initial_state,
+    simulate,
+    simulate_bump,
+)
+from rollover_core.simulation import dynamics
+from rollover_core.simulation.ground import ground_segments
+from rollover_core.statics import normal_forces
+
+STANDARD = thesis_unit()
+# Damping and friction off: the contact is a pure spring, the system conservative.
+CONSERVATIVE = ContactLaw(damping_ns_per_m=0.0, breakaway_coefficient=0.0)
+SOFT_LIGHT = ContactLaw.with_damping_ratio(STANDARD, 0.1, 15_000.0)
+
+
+def rigid_impact_phi2(unit, d):
+    """ϕ2 for perfectly rigid ground and a plastic impact that conserves angular momentum.
+
+    Rotation 0–1 about A–C as in eq. 14–16; at impact the impulses act at B and C, both on
+    the new axis B–C, so the angular momentum about B–C is kept: ω₁₂ = (û_BCᵀ J û_AC) ω₁ /
+    (û_BCᵀ J û_BC) with J the inertia about C. This is what the simulation must approach as
+    the tyres get stiff; it is written out independently of the simulation code.
+    """
+    r_B, r_C, r_G = (np.array(v) for v in (unit.r_B_m, unit.r_C_m, unit.r_G_m))
+    masses = [(unit.mass_A_kg, np.zeros(3)), (unit.mass_B_kg, r_B), (unit.mass_G_kg, r_G)]
+    inertia_C = np.array(unit.inertia_G_kgm2, dtype=float)
+    for mass, position in masses:
+        s = position - r_C
+        inertia_C += mass * (s @ s * np.eye(3) - np.outer(s, s))
+    u_AC = r_C / np.linalg.norm(r_C)
+    theta = delta_theta(u_AC, r_B, -d)
+    r_B1, r_G1 = rotate(r_B, u_AC, theta), rotate(r_G, u_AC, theta)
+    omega1_sq = 2 * GRAVITY * (unit.mass_G_kg * (r_G[2] - r_G1[2]) + unit.mass_B_kg * d) / (u_AC @ inertia_C @ u_AC)
+    turn = np.column_stack([rotate(e, u_AC, theta) for e in np.eye(3)])
+    inertia_1 = turn @ inertia_C @ turn.T
+    u_BC = (r_C - r_B1) / np.linalg.norm(r_C - r_B1)
+    energy = 0.5 * omega1_sq * (u_BC @ inertia_1 @ u_AC) ** 2 / (u_BC @ inertia_1 @ u_BC)
+    r_BAG1 = (r_G1 - r_B1) * unit.mass_G_kg - r_B1 * unit.mass_A_kg
+    lift = energy / GRAVITY
+    assert lift < height_reserve(u_BC, r_BAG1)
+    r_BAG2 = rotate(r_BAG1, u_BC, delta_theta(u_BC, r_BAG1, lift))
+    return math.degrees(tilt_angle(r_C - r_B1, r_BAG2 / (unit.mass_G_kg + unit.mass_A_kg), -r_B1))
+
+
+# --- against the analytic model ------------------------------------------------------
+
+@pytest.mark.parametrize("d", [0.02, 0.04, 0.06, 0.08, 0.09])
+def test_standard_contact_follows_the_analytic_model(d):
+    simulated = simulate_bump(STANDARD, d)
+    analytic = bump_response(STANDARD, d, "exact")
+    assert not simulated.rollover
+    assert simulated.phi2_deg == pytest.approx(analytic.phi2_deg, abs=0.5)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "at d = 0.10 the simulation is 0.58° below 'exact': 0.36° because eq. 17 (exact) keeps "
+    "more energy at impact than angular-momentum conservation allows (see the rigid-limit "
+    "test), 0.22° from the tyre compliance at k = 3e5"))
+def test_standard_contact_follows_the_analytic_model_at_ten_centimetres():
+    simulated = simulate_bump(STANDARD, 0.10)
+    assert simulated.phi2_deg == pytest.approx(bump_response(STANDARD, 0.10).phi2_deg, abs=0.5)
+
+
+@pytest.mark.parametrize("d", [0.02, 0.06, 0.10])
+def test_standard_contact_stays_below_the_exact_analytic_model(d):
+    # MODEL.md: the exact formulation is conservative against the simulation.
+    simulated = simulate_bump(STANDARD, d)
+    analytic = bump_response(STANDARD, d, "exact")
+    assert analytic.phi2_deg - 0.7 < simulated.phi2_deg < analytic.phi2_deg
+
+
+@pytest.mark.parametrize("d", [0.05, 0.10])
+def test_stiff_tyres_approach_the_rigid_impact_that_conserves_angular_momentum(d):
+    stiff = ContactLaw.with_damping_ratio(STANDARD, 0.74, 3.0e7)
+    simulated = simulate_bump(STANDARD, d, contact=stiff, run_length_s=1.5)
+    assert simulated.phi2_deg == pytest.approx(rigid_impact_phi2(STANDARD, d), abs=0.03)
+
+
+def test_soft_lightly_damped_tyres_tilt_more_near_ten_centimetres():
+    simulated = simulate_bump(STANDARD, 0.10, contact=SOFT_LIGHT)
+    analytic = bump_response(STANDARD, 0.10)
+    assert not simulated.rollover and not analytic.rollover
+    assert 2.0 <= simulated.phi2_deg - analytic.phi2_deg <= 6.0
+
+
+def test_soft_lightly_damped_tyres_roll_over_at_a_smaller_bump():
+    # The exact analytic model's critical height is 0.1082 m (MODEL.md).
+    assert not bump_response(STANDARD, 0.105).rollover
+    simulated = simulate_bump(STANDARD, 0.105, contact=SOFT_LIGHT)
+    assert simulated.rollover and simulated.rollover_side == "B"
+    assert simulated.phi2_deg == 90.0
+    assert simulated.phi_rad[-1] > math.pi / 2  # detected by the crossing, not saturation
+
+
+def test_large_bump_rolls_over_and_stops_at_the_crossing():
+    result = simulate_bump(STANDARD, 0.15)
+    assert result.rollover and result.rollover_side == "B"
+    assert result.time_s[-2] <= result.t_peak_s <= result.time_s[-1] < 2.0
+    assert result.phi_rad[-2] <= math.pi / 2 < result.phi_rad[-1]
+
+
+def test_run_past_rollover_keeps_the_signed_tilt_growing_beyond_ninety_degrees():
+    result = simulate_bump(STANDARD, 0.15, stop_at_rollover=False, run_length_s=1.5)
+    assert result.rollover
+    assert result.phi_rad.max() > math.radians(100.0)
+
+
+def test_the_tilt_at_rest_is_the_analytic_phi0():
+    result = simulate_bump(STANDARD, 0.0, run_length_s=0.1)
+    assert math.degrees(result.phi_rad[0]) == pytest.approx(bump_response(STANDARD, 0.0).phi0_deg, abs=1e-9)
+    assert result.phi2_deg == pytest.approx(71.39, abs=0.005)
+
+
+def test_observed_tilt_equals_the_analytic_tilt_for_any_orientation():
+    rng = np.random.default_rng(3)
+    unit = thesis_unit(Gdisp_x=0.1, rG_y=2.0, rC_z=0.3)
+    params = dynamics.pack_params(unit, ContactLaw(), GRAVITY)
+    r_C = np.array(unit.r_C_m)
+    for _ in range(20):
+        y = initial_state(rng.normal(scale=0.3, size=3))
+        q = y[:4]
+        turn = np.array([rotate(e, q[1:] / np.linalg.norm(q[1:]), 2 * math.atan2(np.linalg.norm(q[1:]), q[0]))
+                         for e in np.eye(3)]).T
+        A, B, G = (r_C + turn @ (np.array(p) - r_C) for p in ((0.0, 0.0, 0.0), unit.r_B_m, unit.r_G_m))
+        observed = np.empty(3)
+        aux = np.zeros(dynamics.N_AUX)
+        dynamics.observe(y, params, aux, observed)
+        m_G, m_A, m_B = unit.mass_G_kg, unit.mass_A_kg, unit.mass_B_kg
+        expected_B = tilt_angle(r_C - B, (m_G * (G - B) + m_A * (A - B)) / (m_G + m_A), A - B)
+        expected_A = tilt_angle(r_C - A, (m_G * (G - A) + m_B * (B - A)) / (m_G + m_B), B - A)
+        assert observed[0] == pytest.approx(float(expected_B), abs=1e-12)
+        assert observed[1] == pytest.approx(float(expected_A), abs=1e-12)
+
+
+def test_bump_under_A_is_the_mirror_of_the_bump_under_B():
+    unit = thesis_unit(Gdisp_x=0.08, rG_y=2.0)
+    under_A = simulate_bump(unit, 0.06, side="A")
+    mirrored = simulate_bump(unit.mirrored(), 0.06, side="B")
+    assert under_A.phi2_deg == pytest.approx(mirrored.phi2_deg, abs=1e-3)
+    assert under_A.t_peak_s == pytest.approx(mirrored.t_peak_s, abs=2e-3)
+    assert under_A.normal_force_A_n[0] == pytest.approx(mirrored.normal_force_B_n[0], rel=1e-12)
+
+
+# --- conservation and equilibrium ----------------------------------------------------
+
+def test_without_damping_friction_or_bump_the_unit_stays_at_rest():
+    result = simulate(STANDARD, contact=CONSERVATIVE, run_length_s=2.0)
+    rotation = 2.0 * np.arcsin(np.linalg.norm(result.state[:, 1:4], axis=1))
+    assert result.time_s[-1] == pytest.approx(2.0)
+    assert rotation.max() < 1e-6
+    assert np.abs(result.phi_rad - result.phi_rad[0]).max() < 1e-6
+
+
+@pytest.mark.parametrize("tilt_rad", [1e-3, 2e-2])  # B stays on the ground / bounces off it
+def test_without_damping_and_friction_energy_is_conserved(tilt_rad):
+    result = simulate(STANDARD, contact=CONSERVATIVE, run_length_s=2.0, initial_rotation_rad=(0.0, tilt_rad, 0.0))
+    at_rest = simulate(STANDARD, contact=CONSERVATIVE, run_length_s=0.01).energy_j[0]
+    energy = result.energy_j
+    motion = energy[0] - at_rest
+    assert motion > 0.0
+    # Relative to the total energy as asked, and far tighter: relative to the motion.
+    assert np.abs(energy - energy[0]).max() < 1e-4 * abs(energy[0])
+    assert np.abs(energy - energy[0]).max() < 1e-4 * motion
+    assert np.ptp(result.phi_rad) > 1e-4  # it does move
+
+
+def test_damping_removes_energy():
+    result = simulate(STANDARD, run_length_s=1.0, initial_rotation_rad=(0.0, 2e-2, 0.0))
+    assert np.all(np.diff(result.energy_j) <= 1e-9)
+    assert result.energy_j[-1] < result.energy_j[0] - 1.0
+
+
+@pytest.mark.parametrize("variables", [{}, {"Gdisp_x": 0.15, "rG_y": 3.0, "sup_m": 4.0}])
+def test_normal_forces_at_rest_equal_the_statics(variables):
+    unit = thesis_unit(**variables)
+    n_a, n_b, _ = normal_forces(unit)
+    # Disturbed, then left to settle: the forces return to eq. 39–41.
+    result = simulate(unit, run_length_s=3.0, initial_rotation_rad=(0.0, 5e-3, 0.0))
+    assert result.normal_force_A_n[0] != pytest.approx(n_a, rel=1e-2)
+    assert result.normal_force_A_n[-1] == pytest.approx(n_a, rel=1e-4)
+    assert result.normal_force_B_n[-1] == pytest.approx(n_b, rel=1e-4)
+    undisturbed = simulate(unit, run_length_s=0.5)
+    assert undisturbed.normal_force_A_n == pytest.approx(n_a, rel=1e-9)
+    assert undisturbed.normal_force_B_n == pytest.approx(n_b, rel=1e-9)
+
+
+# --- numerics ------------------------------------------------------------------------
+
+def test_result_converges_with_the_tolerance():
+    loose = simulate_bump(STANDARD, 0.08)
+    tight = simulate_bump(STANDARD, 0.08, solver=SolverSettings(rtol=1e-10, atol=1e-12, max_step_s=1e-3))
+    assert loose.phi2_deg == pytest.approx(tight.phi2_deg, abs=1e-3)
+    assert loose.t_peak_s == pytest.approx(tight.t_peak_s, abs=2e-3)
+
+
+def test_compiled_rosenbrock_agrees_with_plain_python_under_lsoda():
+    fast = simulate_bump(STANDARD, 0.06)
+    reference = simulate_bump(STANDARD, 0.06, method="lsoda")
+    assert fast.method == "rosenbrock" and reference.method == "lsoda"
+    assert fast.phi2_deg == pytest.approx(reference.phi2_deg, abs=2e-3)
+    assert np.interp(0.3, fast.time_s, fast.normal_force_A_n) == pytest.approx(
+        np.interp(0.3, reference.time_s, reference.normal_force_A_n), rel=1e-3)
+
+
+def test_lsoda_path_stops_at_rollover_too():
+    result = simulate_bump(STANDARD, 0.15, method="lsoda")
+    assert result.rollover and result.rollover_side == "B" and result.phi2_deg == 90.0
+
+
+# --- results -------------------------------------------------------------------------
+
+def test_time_series_and_summary():
+    result = simulate_bump(STANDARD, 0.05)
+    n = result.time_s.size
+    for series in (result.phi_rad, result.normal_force_A_n, result.normal_force_B_n,
+                   result.wheel_height_A_m, result.wheel_height_B_m, result.ground_height_B_m):
+        assert series.shape == (n,)
+    assert np.all(np.diff(result.time_s) > 0) and result.time_s[-1] == pytest.approx(2.0)
+    n_a, n_b, _ = normal_forces(STANDARD)
+    k = result.contact.stiffness_n_per_m
+    assert result.ground_height_B_m[-1] == pytest.approx(n_b / k - 0.05)
+    # B leaves the ground after the drop, lands, and ends loaded below the old level.
+    assert result.normal_force_B_n[1] == 0.0
+    # Settled: the wheel sits below the ground by its load over k (eq. 27 without motion).
+    assert result.wheel_height_B_m[-1] == pytest.approx(
+        result.ground_height_B_m[-1] - result.normal_force_B_n[-1] / k, abs=1e-5)
+    assert result.normal_force_A_n[-1] + result.normal_force_B_n[-1] == pytest.approx(n_a + n_b, rel=0.05)
+    peak = int(np.argmax(result.phi_rad))
+    assert result.t_peak_s == pytest.approx(result.time_s[peak], abs=3e-3)
+    assert result.phi2_deg >= math.degrees(result.phi_rad.max()) - 1e-9
+    summary = result.summary()
+    assert summary["k"] == 3e5 and summary["c"] == 5477.0
+    assert summary["zeta_eff"] == pytest.approx(0.74, abs=0.005)
+    assert summary["rollover"] is False
+
+
+# --- ground profiles -----------------------------------------------------------------
+
+def test_ground_profile_steps_ramps_and_functions():
+    bump = GroundProfile.step(-0.05)
+    assert bump(-1.0) == 0.0 and bump(0.0) == -0.05 and bump(3.0) == -0.05
+    twice = GroundProfile.steps([-0.05, -0.05], [0.0, 0.4])
+    assert twice(0.2) == -0.05 and twice(0.4) == -0.10
+    ramp = GroundProfile.ramp(0.04, start_s=0.1, duration_s=0.2)
+    assert ramp.segment_at(0.2) == pytest.approx((0.02, 0.2))
+    assert ramp.segment_at(0.5) == pytest.approx((0.04, 0.0))
+    sampled = GroundProfile.from_function(lambda t: 0.01 * t, 1.0, 0.25)
+    assert sampled(0.6) == pytest.approx(0.006)
+
+
+def test_ground_segments_merge_both_sides():
+    times, ground = ground_segments(GroundProfile.step(-0.05, 0.3), GroundProfile.ramp(0.02, 0.1, 0.4),
+                                    0.0, 1.0, 0.001, 0.002)
+    assert times.tolist() == [0.0, 0.1, 0.3, 0.5, 1.0]
+    assert ground[2].tolist() == pytest.approx([0.001 - 0.05, 0.0, 0.002 + 0.01, 0.05])
+
+
+def test_two_level_changes_and_an_edge_driven_up_need_no_core_change():
+    # Front and rear wheel pair over the same edge: the second drop starts from a tilt.
+    one = simulate_bump(STANDARD, 0.05)
+    two = simulate(STANDARD, ground_B=GroundProfile.steps([-0.05, -0.05], [0.0, 0.35]))
+    # The record starts just after the first drop.
+    assert two.ground_height_B_m[-1] == pytest.approx(two.ground_height_B_m[0] - 0.05)
+    assert two.phi2_deg > one.phi2_deg + 1.0
+    # An edge driven up under B over 50 ms: B is lifted and ends on the raised ground.
+    up = simulate(STANDARD, ground_B=GroundProfile.ramp(0.05, 0.0, 0.05), tilt_side="A")
+    assert up.wheel_height_B_m[-1] == pytest.approx(0.05, abs=2e-3)
+    assert up.phi2_deg > bump_response(STANDARD, 0.0).phi0_deg + 1.0
+    # A plain function of time works too.
+    func = simulate(STANDARD, ground_B=lambda t: -0.05 if t >= 0.0 else 0.0, run_length_s=1.0)
+    assert func.phi2_deg == pytest.approx(one.phi2_deg, abs=0.05)
+
+
+# --- validation ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("make, field", [
+    (lambda: ContactLaw(stiffness_n_per_m=0.0), "stiffness_n_per_m"),
+    (lambda: ContactLaw(damping_ns_per_m=-1.0), "damping_ns_per_m"),
+    (lambda: ContactLaw(coulomb_level=1.5), "coulomb_level"),
+    (lambda: ContactLaw(velocity_threshold_m_per_s=0.0), "velocity_threshold_m_per_s"),
+    (lambda: ContactLaw(breakaway_coefficient=float("nan")), "breakaway_coefficient"),
+    (lambda: ContactLaw.with_damping_ratio(STANDARD, -0.1), "zeta_eff"),
+    (lambda: ContactLaw.with_damping_ratio(STANDARD, 0.5, stiffness_n_per_m=-3.0), "k"),
+    (lambda: SolverSettings(rtol=0.0), "rtol"),
+    (lambda: simulate_bump(STANDARD, -0.01), "dz"),
+    (lambda: simulate_bump(STANDARD, 0.05, side="C"), "side"),
+    (lambda: simulate_bump(STANDARD, 0.05, run_length_s=0.0), "run_length_s"),
+    (lambda: simulate_bump(STANDARD, 0.05, method="euler"), "method"),
+    (lambda: simulate(STANDARD, ground_B="bumpy"), "ground_B"),
+    (lambda: simulate(STANDARD, initial_rotation_rad=(0.0, 1.0)), "initial_rotation_rad"),
+    (lambda: simulate(thesis_unit(rG_y=11.0)), "unit"),
+    (lambda: GroundProfile((0.0, 1.0, 0.5), (0.0, 0.1, 0.2)), "ground"),
+    (lambda: simulate_bump(STANDARD, 0.05, solver=SolverSettings(max_steps=10)), "max_steps"),
+])
+def test_invalid_input_names_the_parameter(make, field):
+    with pytest.raises(InputError) as caught:
+        make()
+    assert caught.value.field == field
