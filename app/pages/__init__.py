@@ -8,16 +8,21 @@ from __future__ import annotations
 
 from fastapi import FastAPI
 
+from app.pages.auth import LoginRequired, login_required_handler
 from app.pages.routes import router
 from app.web_security import add_browser_security
 
 
 def install(app: FastAPI) -> None:
     """Mount the pages and the middleware they rely on onto the service's app."""
-    from app.settings import get_settings
+    settings = getattr(app.state, "settings", None)
+    if settings is None:
+        from app.settings import get_settings
 
-    settings = get_settings()
+        settings = get_settings()
+        app.state.settings = settings
     app.include_router(router)
+    app.add_exception_handler(LoginRequired, login_required_handler)
     add_browser_security(
         app,
         secret_key=settings.secret_key,

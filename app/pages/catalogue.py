@@ -1,0 +1,132 @@
+"""The trailer catalogue for admins: list, add and edit trailer types.
+
+An edit never changes a stored type: the service stores the edited figures as the type's
+next version, and assessments keep the version they were made with.
+"""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, Depends, Request
+from fastapi.responses import RedirectResponse
+from sqlalchemy.orm import Session
+
+from app.db import get_session
+from app.models import User
+from app.pages import forms
+from app.pages.auth import actor_of, current_user
+from app.pages.rendering import render
+from app.services import trailers as trailer_service
+from app.services.errors import InvalidInput, NotFound, ServiceError
+
+router = APIRouter(include_in_schema=False)
+
+
+def _forbidden(request: Request, user: User):
+    return render(
+        request, "pages/error.html", status_code=403, user=user, heading="Admins only",
+        message="The trailer catalogue is kept by admins. Ask an admin to add or correct a trailer type.",
+    )
+
+
+def _form_page(request: Request, user: User, *, raw, errors, trailer=None, status_code=200):
+    return render(
+        request, "pages/trailer_form.html", status_code=status_code, user=user, section="catalogue",
+        trailer=trailer, raw=raw, errors=errors, form_error=errors.get("__all__"),
+        text_fields=forms.TRAILER_TEXT_FIELDS, number_fields=forms.TRAILER_NUMBER_FIELDS,
+        source_field=forms.TRAILER_SOURCE_FIELD,
+    )
+
+
+def _apply_problems(parsed: forms.ParsedForm, error: ServiceError) -> None:
+    if isinstance(error, InvalidInput) and error.fields:
+        for problem in error.fields:
+            reason = problem.reason[:1].upper() + problem.reason[1:]
+            parsed.errors.setdefault(forms.trailer_form_field_for(problem.field),
+                                     reason if reason.endswith(".") else reason + ".")
+    else:
+        parsed.errors["__all__"] = error.message[:1].upper() + error.message[1:]
+
+
+@router.get("/catalogue/trailer-types")
+def catalogue(request: Request, saved: str = "", history: int = 0, user: User = Depends(current_user),
+              db: Session = Depends(get_session, scope="function")):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    trailer_types = trailer_service.list_trailer_types(db, include_superseded=bool(history))
+    flash = None
+    if saved.isdigit():
+        try:
+            stored = trailer_service.get_trailer_type(db, int(saved))
+        except NotFound:
+            stored = None
+        if stored is not None:
+            flash = (f"Saved {stored.name} as version {stored.version}. Assessments made earlier "
+                     "keep the figures they were made with.")
+    return render(request, "pages/trailer_list.html", user=user, section="catalogue",
+                  trailer_types=trailer_types, flash=flash, history=bool(history))
+
+
+@router.get("/catalogue/trailer-types/new")
+def new_trailer_type(request: Request, user: User = Depends(current_user)):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    defaults = {spec.name: "" for spec in forms.TRAILER_FIELDS}
+    defaults.update(tyre_stiffness_n_per_m="10000000", tyre_damping_ns_per_m="150000")
+    return _form_page(request, user, raw=defaults, errors={})
+
+
+@router.post("/catalogue/trailer-types/new")
+async def create_trailer_type(request: Request, user: User = Depends(current_user),
+                              db: Session = Depends(get_session, scope="function")):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    parsed = forms.parse_trailer_form(await request.form())
+    if parsed.ok:
+        try:
+            trailer = trailer_service.create_trailer_type(db, values=parsed.values, actor=actor_of(user))
+        except ServiceError as error:
+            _apply_problems(parsed, error)
+        else:
+            return RedirectResponse(f"/catalogue/trailer-types?saved={trailer.id}", status_code=303)
+    return _form_page(request, user, raw=parsed.raw, errors=parsed.errors, status_code=422)
+
+
+@router.get("/catalogue/trailer-types/{trailer_type_id}/edit")
+def edit_trailer_type(request: Request, trailer_type_id: int, user: User = Depends(current_user),
+                      db: Session = Depends(get_session, scope="function")):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    try:
+        trailer = trailer_service.get_trailer_type(db, trailer_type_id)
+    except NotFound:
+        return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
+                      message=f"Trailer type {trailer_type_id} does not exist.",
+                      back_url="/catalogue/trailer-types")
+    return _form_page(request, user, raw=forms.trailer_form_values(trailer), errors={}, trailer=trailer)
+
+
+@router.post("/catalogue/trailer-types/{trailer_type_id}/edit")
+async def update_trailer_type(request: Request, trailer_type_id: int, user: User = Depends(current_user),
+                              db: Session = Depends(get_session, scope="function")):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    try:
+        trailer = trailer_service.get_trailer_type(db, trailer_type_id)
+    except NotFound:
+        return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
+                      message=f"Trailer type {trailer_type_id} does not exist.",
+                      back_url="/catalogue/trailer-types")
+    parsed = forms.parse_trailer_form(await request.form())
+    if parsed.ok:
+        try:
+            updated = trailer_service.update_trailer_type(
+                db, trailer_type_id, values=parsed.values, actor=actor_of(user)
+            )
+        except ServiceError as error:
+            db.rollback()
+            _apply_problems(parsed, error)
+            trailer = trailer_service.get_trailer_type(db, trailer_type_id)
+        else:
+            return RedirectResponse(f"/catalogue/trailer-types?saved={updated.id}", status_code=303)
+    return _form_page(request, user, raw=parsed.raw, errors=parsed.errors, trailer=trailer,
+                      status_code=422)

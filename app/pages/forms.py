@@ -1,0 +1,293 @@
+"""The pages' forms: each field's label, unit, help text and limits, and parsing of a post.
+
+The limits here are what a form can sensibly accept (no 5 km long cargo); whether the
+figures are physically possible is decided by the service layer and the physics core,
+whose messages are shown next to the field they name.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass(frozen=True)
+class NumberField:
+    name: str
+    label: str
+    unit: str
+    help: str
+    minimum: float
+    maximum: float
+    step: str = "any"
+    required: bool = True
+    # The service's field name and the factor from the form's unit to the service's unit.
+    target: str | None = None
+    factor: float = 1.0
+
+    @property
+    def service_name(self) -> str:
+        return self.target or self.name
+
+    def to_form(self, service_value: Any) -> str:
+        """A stored value shown in the form's unit, without float noise."""
+        if service_value is None:
+            return ""
+        value = float(service_value) / self.factor
+        return f"{value:.6g}" if abs(value) < 1e6 else f"{value:.0f}"
+
+
+@dataclass(frozen=True)
+class TextField:
+    name: str
+    label: str
+    help: str
+    max_length: int
+    required: bool = False
+    multiline: bool = False
+
+
+@dataclass
+class ParsedForm:
+    """Values in the service's units, the raw text to show again, and messages per field."""
+
+    values: dict[str, Any] = field(default_factory=dict)
+    raw: dict[str, str] = field(default_factory=dict)
+    errors: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return not self.errors
+
+
+def _parse_number(spec: NumberField, text: str, parsed: ParsedForm) -> None:
+    text = text.strip().replace(",", ".")
+    if not text:
+        if spec.required:
+            parsed.errors[spec.name] = "Enter a value."
+        else:
+            parsed.values[spec.service_name] = None
+        return
+    try:
+        value = float(text)
+    except ValueError:
+        parsed.errors[spec.name] = "Enter a number, e.g. 1.25."
+        return
+    if not math.isfinite(value):
+        parsed.errors[spec.name] = "Enter a finite number."
+        return
+    if value < spec.minimum or value > spec.maximum:
+        parsed.errors[spec.name] = (
+            f"Must be between {spec.minimum:g} and {spec.maximum:g}"
+            + (f" {spec.unit}" if spec.unit else "")
+            + "."
+        )
+        return
+    parsed.values[spec.service_name] = value * spec.factor
+
+
+def _parse_text(spec: TextField, text: str, parsed: ParsedForm) -> None:
+    text = text.strip()
+    if spec.required and not text:
+        parsed.errors[spec.name] = "Enter a value."
+        return
+    if len(text) > spec.max_length:
+        parsed.errors[spec.name] = f"At most {spec.max_length} characters."
+        return
+    parsed.values[spec.name] = text
+
+
+def parse(specs, form: Mapping[str, Any], parsed: ParsedForm | None = None) -> ParsedForm:
+    parsed = parsed or ParsedForm()
+    for spec in specs:
+        text = form.get(spec.name, "")
+        text = text if isinstance(text, str) else ""
+        parsed.raw[spec.name] = text
+        if isinstance(spec, NumberField):
+            _parse_number(spec, text, parsed)
+        else:
+            _parse_text(spec, text, parsed)
+    return parsed
+
+
+CARGO_TEXT_FIELDS = (
+    TextField("description", "Cargo description",
+              "What the cargo is, as on the booking (e.g. 'Generator set, 2 MW').", 2000,
+              required=True, multiline=True),
+    TextField("booking_ref", "Booking reference", "Optional; lets you find the assessment later.", 64),
+)
+
+CARGO_NUMBER_FIELDS = (
+    NumberField("mass_t", "Mass", "t", "Cargo mass without the trailer.", 0.01, 1000, step="0.1",
+                target="mass_kg", factor=1000.0),
+    NumberField("length_m", "Length", "m", "Along the trailer.", 0.05, 40, step="0.01"),
+    NumberField("width_m", "Width", "m", "Across the trailer.", 0.05, 8, step="0.01"),
+    NumberField("height_m", "Height", "m", "From the deck surface to the cargo's top.", 0.05, 10,
+                step="0.01"),
+    NumberField("cg_from_rear_m", "CG from rear end", "m",
+                "Centre of gravity measured forward from the trailer's rear end.", 0.0, 40,
+                step="0.01"),
+    NumberField("cg_lateral_offset_m", "CG lateral offset", "m",
+                "From the centreline, + to the right looking forward. Keep it at 0 where possible.",
+                -4, 4, step="0.01"),
+    NumberField("cg_height_above_deck_m", "CG height above deck", "m",
+                "Centre of gravity above the deck surface, from the cargo's documents.", 0.0, 10,
+                step="0.01"),
+)
+
+CARGO_INERTIA_FIELDS = (
+    NumberField("inertia_xx_kgm2", "Ixx (roll)", "kg·m²",
+                "About the lateral axis through the cargo's CG. Leave all three empty for a uniform box.",
+                0.0, 1e9, required=False),
+    NumberField("inertia_yy_kgm2", "Iyy (pitch)", "kg·m²",
+                "About the longitudinal axis through the cargo's CG.", 0.0, 1e9, required=False),
+    NumberField("inertia_zz_kgm2", "Izz (yaw)", "kg·m²",
+                "About the vertical axis through the cargo's CG.", 0.0, 1e9, required=False),
+)
+
+CONDITION_FIELDS = (
+    NumberField("design_bump_height_m", "Design bump height", "m",
+                "The edge or dip the unit must survive, e.g. a ramp lip. Site setting by default.",
+                0.001, 1.0, step="0.005"),
+    NumberField("safety_margin_deg", "Safety margin", "°",
+                "Tilt margin below which the result is 'critical'. Site setting by default.",
+                0.0, 45.0, step="0.5"),
+)
+
+ASSESSMENT_FIELD_NAMES = (
+    {spec.name for spec in CARGO_TEXT_FIELDS + CARGO_NUMBER_FIELDS + CARGO_INERTIA_FIELDS + CONDITION_FIELDS}
+    | {"trailer_type_id"}
+)
+
+# Service field names (as in InvalidInput problems) → the form field that shows the message.
+_SERVICE_TO_FORM = {
+    spec.service_name: spec.name
+    for spec in CARGO_NUMBER_FIELDS + CARGO_INERTIA_FIELDS + CONDITION_FIELDS
+}
+_SERVICE_TO_FORM.update({spec.name: spec.name for spec in CARGO_TEXT_FIELDS})
+_SERVICE_TO_FORM.update({
+    "inertia_kgm2": "inertia_xx_kgm2",
+    "inertia_kgm2.Ixx": "inertia_xx_kgm2",
+    "inertia_kgm2.Iyy": "inertia_yy_kgm2",
+    "inertia_kgm2.Izz": "inertia_zz_kgm2",
+    "trailer_type_id": "trailer_type_id",
+})
+
+
+def form_field_for(service_field: str, prefixes: tuple[str, ...] = ("cargo.",)) -> str:
+    """The form field a service error is about; the trailer choice for trailer problems."""
+    name = service_field
+    for prefix in prefixes:
+        if name.startswith(prefix):
+            name = name[len(prefix):]
+            break
+    if name in _SERVICE_TO_FORM:
+        return _SERVICE_TO_FORM[name]
+    root = name.split(".", 1)[0]
+    if root in _SERVICE_TO_FORM:
+        return _SERVICE_TO_FORM[root]
+    if service_field.startswith("trailer_type"):
+        return "trailer_type_id"
+    return "__all__"
+
+
+def parse_assessment_form(form: Mapping[str, Any]) -> ParsedForm:
+    """Trailer choice, cargo and conditions from a posted assessment form."""
+    parsed = ParsedForm()
+    trailer_text = form.get("trailer_type_id", "")
+    trailer_text = trailer_text.strip() if isinstance(trailer_text, str) else ""
+    parsed.raw["trailer_type_id"] = trailer_text
+    if not trailer_text.isdigit():
+        parsed.errors["trailer_type_id"] = "Choose a trailer type."
+    else:
+        parsed.values["trailer_type_id"] = int(trailer_text)
+    parse(CARGO_TEXT_FIELDS + CARGO_NUMBER_FIELDS + CARGO_INERTIA_FIELDS + CONDITION_FIELDS, form, parsed)
+    inertia = [parsed.values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS]
+    given = [value is not None for value in inertia]
+    if any(given) and not all(given) and not any(spec.name in parsed.errors for spec in CARGO_INERTIA_FIELDS):
+        for spec, present in zip(CARGO_INERTIA_FIELDS, given):
+            if not present:
+                parsed.errors[spec.name] = "Give all three inertias, or none for a uniform box."
+    return parsed
+
+
+def assessment_request(parsed: ParsedForm) -> dict[str, Any]:
+    """The service's assessment body (as the JSON API takes it) from a parsed form."""
+    values = parsed.values
+    cargo = {
+        "description": values.get("description", ""),
+        "booking_ref": values.get("booking_ref") or None,
+        **{spec.service_name: values[spec.service_name] for spec in CARGO_NUMBER_FIELDS},
+    }
+    inertia = [values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS]
+    cargo["inertia_kgm2"] = tuple(inertia) if all(v is not None for v in inertia) else None
+    return {
+        "trailer_type_id": values["trailer_type_id"],
+        "cargo": cargo,
+        "design_bump_height_m": values["design_bump_height_m"],
+        "safety_margin_deg": values["safety_margin_deg"],
+    }
+
+
+TRAILER_TEXT_FIELDS = (
+    TextField("name", "Type name", "As the manufacturer designates it.", 200, required=True),
+)
+
+TRAILER_NUMBER_FIELDS = (
+    NumberField("platform_length_m", "Platform length", "m", "Deck length, rear end to gooseneck.", 1, 40),
+    NumberField("platform_width_m", "Platform width", "m", "Deck width.", 0.5, 6),
+    NumberField("deck_height_m", "Deck height", "m", "Deck surface above ground.", 0.1, 3),
+    NumberField("pivot_track_m", "Pivot track w", "m",
+                "Lateral distance between the running-gear pivots A and B.", 0.1, 6),
+    NumberField("pivot_height_m", "Pivot height", "m",
+                "Running-gear pivot (oscillation axis) above ground.", 0.01, 2),
+    NumberField("pivot_from_rear_m", "Pivot line from rear end", "m",
+                "Distance of the pivot line from the trailer's rear end.", 0, 20),
+    NumberField("coupling_ahead_of_pivots_m", "Coupling ahead of pivots rC_y", "m",
+                "Gooseneck coupling C ahead of the pivot line.", 0.5, 40),
+    NumberField("coupling_height_above_pivots_m", "Coupling height rC_z", "m",
+                "Coupling height relative to the pivots (0 is conservative).", -3, 5),
+    NumberField("tare_t", "Tare mass", "t", "Empty trailer including the running gear.", 0.1, 100,
+                target="tare_mass_kg", factor=1000.0),
+    NumberField("running_gear_set_t", "Running-gear set mass (each)", "t",
+                "Mass of one of the two running-gear sets.", 0, 20,
+                target="running_gear_set_mass_kg", factor=1000.0),
+    NumberField("swl_t", "Safe working load", "t", "SWL from the trailer's plate.", 0.1, 1000,
+                target="swl_kg", factor=1000.0),
+    NumberField("axle_oscillation_limit_deg", "Axle oscillation limit", "°",
+                "Largest running-gear oscillation about its pivot.", 0.1, 90),
+    NumberField("tyre_stiffness_n_per_m", "Tyre stiffness per set", "N/m",
+                "Vertical stiffness of one running-gear set (for simulation).", 1e3, 1e10),
+    NumberField("tyre_damping_ns_per_m", "Tyre damping per set", "N·s/m",
+                "Damping of one running-gear set (for simulation).", 0, 1e9),
+)
+
+TRAILER_SOURCE_FIELD = TextField(
+    "data_source", "Data source",
+    "Where these figures come from: drawing number and revision, or 'representative estimate'.",
+    2000, required=True, multiline=True,
+)
+
+TRAILER_FIELDS = TRAILER_TEXT_FIELDS + TRAILER_NUMBER_FIELDS + (TRAILER_SOURCE_FIELD,)
+
+_TRAILER_SERVICE_TO_FORM = {spec.service_name: spec.name for spec in TRAILER_NUMBER_FIELDS}
+_TRAILER_SERVICE_TO_FORM.update({"name": "name", "data_source": "data_source"})
+
+
+def trailer_form_field_for(service_field: str) -> str:
+    name = service_field.split(".", 1)[-1] if service_field.startswith("trailer_type.") else service_field
+    return _TRAILER_SERVICE_TO_FORM.get(name.split(".", 1)[0], "__all__")
+
+
+def parse_trailer_form(form: Mapping[str, Any]) -> ParsedForm:
+    return parse(TRAILER_FIELDS, form)
+
+
+def trailer_form_values(trailer) -> dict[str, str]:
+    """A stored trailer type's figures as the edit form shows them."""
+    values = {"name": trailer.name, "data_source": trailer.data_source}
+    for spec in TRAILER_NUMBER_FIELDS:
+        values[spec.name] = spec.to_form(getattr(trailer, spec.service_name))
+    return values

@@ -1,0 +1,172 @@
+"""The loading-approval report: what it shows of a stored assessment, as HTML and as PDF.
+
+Everything printed comes from the assessment's own snapshot (inputs as they were, results
+as computed then, the software version then), so a later catalogue edit changes nothing.
+The pictures are drawn from that snapshot too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from typing import Any
+
+from rollover_core.unit import Cargo as CoreCargo
+from rollover_core.unit import TrailerType as CoreTrailerType
+
+from app.pictures import PRINT_SIZES, assessment_pictures, simulation_curve_function
+from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
+
+# The operators' own handling rules (DESIGN.md), printed on every approval.
+HANDLING_RULES = (
+    "Drive at walking pace (about 5 km/h).",
+    "Meet ramps, bumps and rails straight on.",
+    "Keep the cargo's transverse centre of gravity on the centreline.",
+)
+
+FORMULATION_NOTES = {
+    "exact": (
+        "Energy terms use the perpendicular distances of G and B from the tipping axis "
+        "(parallel-axis theorem)."
+    ),
+    "thesis": (
+        "Energy terms use the full lengths |r_AG| and |r_AB| as printed in the thesis, "
+        "to reproduce its published curves."
+    ),
+}
+
+MODEL_NOTES = {
+    "3d-analytic": (
+        "Three-dimensional analytic bump model (Huss, KTH 2013, sec. 2.8): the ground drops "
+        "by the design bump height under one running-gear set; the unit turns about the axis "
+        "through the other pivot and the coupling, hits the ground, and turns on about the "
+        "new axis until its kinetic energy is spent. ϕ2 is the tilt at that turning point; "
+        "90° means the centre of gravity is over the tipping axis and the unit rolls over. "
+        "Both sides are evaluated and the worse one decides."
+    ),
+}
+
+CATEGORY_RULES = (
+    "Unsafe: rollover at the design bump, unstable at rest, or cargo over the SWL.",
+    "Critical: tilt margin 90° − ϕ2 at the design bump below the safety margin.",
+    "Safe: otherwise.",
+)
+
+
+class Values(dict):
+    """A dict whose keys read as attributes, nested dicts included (for templates and pictures)."""
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            value = self[name]
+        except KeyError:
+            raise AttributeError(name) from None
+        return Values(value) if isinstance(value, dict) and not isinstance(value, Values) else value
+
+
+def actor_name(label: str | None) -> str:
+    """'user:alice' → 'alice'; 'api-key:booking' → 'booking (API key)'."""
+    if not label:
+        return "—"
+    kind, _, name = label.partition(":")
+    if kind == "user":
+        return name
+    if kind == "api-key":
+        return f"{name} (API key)"
+    return name or label
+
+
+def core_trailer(snapshot: dict[str, Any]) -> CoreTrailerType:
+    return CoreTrailerType(name=snapshot["name"], **{f: snapshot[f] for f in TRAILER_FIGURE_FIELDS})
+
+
+def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
+    values = {f: snapshot[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"}
+    inertia = snapshot.get("inertia_kgm2")
+    return CoreCargo(**values, inertia_kgm2=tuple(inertia) if inertia is not None else None)
+
+
+def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: bool = False) -> dict[str, Any]:
+    """The three pictures of an assessment from its inputs snapshot and stored results."""
+    simulate = simulation_curve_function() is not None
+    pictures: dict[str, Any] = dict(
+        assessment_pictures(
+            core_trailer(inputs["trailer_type"]),
+            core_cargo(inputs["cargo"]),
+            Values(results),
+            formulation=inputs.get("formulation", results.get("formulation", "exact")),
+            simulate=simulate,
+            sizes=PRINT_SIZES if for_print else None,
+        )
+    )
+    pictures["has_simulation"] = simulate
+    return pictures
+
+
+@dataclass(frozen=True)
+class AssessmentView:
+    """A stored assessment as the detail page and the report show it."""
+
+    record: Any
+    trailer: Values
+    cargo: Values
+    result: Values
+    pictures: dict[str, Any]
+    created_by_name: str
+    decided_by_name: str | None
+
+    @property
+    def decided(self) -> bool:
+        return self.record.status != "pending"
+
+
+def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
+    inputs = record.inputs
+    results = record.results
+    return AssessmentView(
+        record=record,
+        trailer=Values(inputs["trailer_type"]),
+        cargo=Values(inputs["cargo"]),
+        result=Values(results),
+        pictures=pictures_for(inputs, results, for_print=for_print),
+        created_by_name=actor_name(record.created_by),
+        decided_by_name=actor_name(record.decided_by) if record.decided_by else None,
+    )
+
+
+def report_context(record, *, for_pdf: bool) -> dict[str, Any]:
+    view = assessment_view(record, for_print=True)
+    return {
+        "view": view,
+        "record": record,
+        "trailer": view.trailer,
+        "cargo": view.cargo,
+        "result": view.result,
+        "pictures": view.pictures,
+        "handling_rules": HANDLING_RULES,
+        "category_rules": CATEGORY_RULES,
+        "model_note": MODEL_NOTES.get(record.model, record.model),
+        "formulation_note": FORMULATION_NOTES.get(record.formulation, record.formulation),
+        "printed_at": datetime.now(timezone.utc),
+        "for_pdf": for_pdf,
+    }
+
+
+def report_pdf(html: str) -> bytes:
+    """Render the report's HTML to an A4 PDF with WeasyPrint.
+
+    The HTML is self-contained (inline CSS and SVG), so no base URL is given and nothing
+    is fetched while rendering.
+    """
+    from weasyprint import HTML
+
+    return HTML(string=html, base_url=None, url_fetcher=_refuse_fetch).write_pdf()
+
+
+def _refuse_fetch(url: str, *args, **kwargs):
+    # The report embeds everything it shows; any URL in it would be unexpected input.
+    raise ValueError(f"the report fetches no external resources ({url!r})")
+
+
+def report_filename(record) -> str:
+    return f"loading-approval-{record.id}.pdf"
