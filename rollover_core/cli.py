@@ -1,7 +1,8 @@
-"""The engineer's command line: ``python -m rollover_core bump|sweep|critical``.
+"""The engineer's command line: ``python -m rollover_core bump|sweep|critical|simulate``.
 
 Variables are the thesis' tuneable ones (eq. 32–33) as NAME=VALUE in metres and
-kilograms; the standard setup fills in the rest.
+kilograms; the standard setup fills in the rest. ``simulate`` and ``sweep --simulate``
+also take the tyre contact as k=N/m and c=N·s/m, or k with zeta_eff (eq. 34–36).
 """
 
 from __future__ import annotations
@@ -19,6 +20,10 @@ from .bump import FORMULATIONS, bump_response
 from .critical import critical_bump_height
 from .errors import InputError
 from .rigid_unit import THESIS_STANDARD, thesis_unit
+
+CONTACT_NAMES = ("k", "c", "zeta_eff")
+"""Contact assignments of ``simulate`` and ``sweep --simulate``: stiffness [N/m], damping
+[N·s/m] or the effective damping ratio [-] (eq. 36)."""
 
 
 class UsageError(Exception):
@@ -124,15 +129,109 @@ def run_sweep(args) -> int:
         raise UsageError(f"unknown variable {args.variable!r}; expected one of {', '.join(THESIS_STANDARD)}")
     if args.n < 2:
         raise UsageError("N must be at least 2")
-    fixed = _variables(args.assignments)
+    assignments, contact = split_contact(args.assignments)
+    if contact and not args.simulate:
+        raise UsageError(f"{', '.join(contact)}: contact values need --simulate")
+    fixed = _variables(assignments)
     values = np.linspace(args.start, args.stop, args.n)
     table = sweep_table(args.variable, values, fixed, args.formulation)
+    extra_curves = ()
+    if args.simulate:
+        simulated, law = simulation_sweep(args.variable, values, fixed, contact, args.side, args.run_length)
+        table["phi2_sim_deg"] = simulated["phi2_deg"]
+        table["rollover_sim"] = simulated["rollover"]
+        extra_curves = ((rf"$\phi_2$ (simulation, {law})", simulated["phi2_deg"],
+                         {"color": "#2ca02c", "marker": "o", "markersize": 3}),)
     writer = csv.writer(sys.stdout, lineterminator="\n")
     writer.writerow(list(table))
     for row in zip(*table.values()):
         writer.writerow([f"{v:.6g}" if not isinstance(v, (bool, np.bool_)) else str(bool(v)).lower() for v in row])
     if args.svg:
-        plot_sweep(table, args.variable, fixed, args.formulation, args.svg)
+        plot_sweep(table, args.variable, fixed, args.formulation, args.svg, extra_curves)
+    return 0
+
+
+def split_contact(items: list[str]) -> tuple[list[str], dict[str, float]]:
+    """Separate the contact assignments (k, c, zeta_eff) from the thesis variables."""
+    rest, contact = [], {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        if sep and name in CONTACT_NAMES:
+            try:
+                value = float(text)
+            except ValueError:
+                raise UsageError(f"{name}: {text!r} is not a number") from None
+            if not math.isfinite(value):
+                raise UsageError(f"{name}: must be a finite number")
+            contact[name] = value
+        else:
+            rest.append(item)
+    if "c" in contact and "zeta_eff" in contact:
+        raise UsageError("give c or zeta_eff, not both")
+    return rest, contact
+
+
+def contact_law(unit, contact: dict, side: str = "B"):
+    """The ContactLaw of k/c/zeta_eff assignments; the thesis' eq. 34 for what is missing.
+
+    zeta_eff sets c for this unit by eq. 36 (with the static normal force on ``side``).
+    """
+    from .simulation import ContactLaw
+
+    stiffness = contact.get("k", ContactLaw().stiffness_n_per_m)
+    if "zeta_eff" in contact:
+        return ContactLaw.with_damping_ratio(unit, contact["zeta_eff"], stiffness, side=side)
+    try:
+        return ContactLaw(stiffness_n_per_m=stiffness, damping_ns_per_m=contact.get("c", ContactLaw().damping_ns_per_m))
+    except InputError as error:
+        # Report the command line's names, not the library's.
+        field = {"stiffness_n_per_m": "k", "damping_ns_per_m": "c"}.get(error.field, error.field)
+        raise InputError(field, error.reason) from None
+
+
+def _simulate_summary(variables: dict, contact: dict, side: str, run_length_s: float) -> dict:
+    from .simulation import simulate_bump
+
+    unit = thesis_unit(**variables)
+    law = contact_law(unit, contact, side)
+    result = simulate_bump(unit, variables["dz"], contact=law, side=side, run_length_s=run_length_s)
+    summary = result.summary()
+    return {key: summary[key] for key in ("phi2_deg", "t_peak_s", "rollover", "k", "c", "zeta_eff")}
+
+
+def simulation_sweep(variable: str, values: np.ndarray, fixed: dict, contact: dict, side: str,
+                     run_length_s: float) -> tuple[dict, str]:
+    """ϕ2 of the multibody simulation at every value of the swept variable.
+
+    Returns the columns and a short description of the contact law for the legend.
+    """
+    phi2, rollover, laws = [], [], set()
+    for value in values:
+        summary = _simulate_summary({**fixed, variable: float(value)}, contact, side, run_length_s)
+        phi2.append(summary["phi2_deg"])
+        rollover.append(summary["rollover"])
+        laws.add((summary["k"], round(summary["c"], 1), round(summary["zeta_eff"], 2)))
+    if len(laws) == 1:
+        k, c, zeta = laws.pop()
+        label = f"k = {k:g}, c = {c:g}, ζ_eff = {zeta:.2f}"
+    else:
+        label = f"k = {contact.get('k', 3e5):g}, ζ_eff = {contact['zeta_eff']:g}" if "zeta_eff" in contact \
+            else f"k = {contact.get('k', 3e5):g}, c = {contact.get('c', 5477):g}"
+    return {"phi2_deg": np.array(phi2), "rollover": np.array(rollover)}, label
+
+
+def run_simulate(args) -> int:
+    assignments, contact = split_contact(args.assignments)
+    summary = _simulate_summary(_variables(assignments), contact, args.side, args.run_length)
+    if args.json:
+        print(json.dumps(summary))
+        return 0
+    print(f"phi2           {summary['phi2_deg']:.3f} deg (largest over {args.run_length:g} s)")
+    print(f"t_peak         {summary['t_peak_s']:.3f} s")
+    print(f"rollover       {'yes' if summary['rollover'] else 'no'}")
+    print(f"k              {summary['k']:g} N/m")
+    print(f"c              {summary['c']:.1f} N·s/m")
+    print(f"zeta_eff       {summary['zeta_eff']:.3f}")
     return 0
 
 
@@ -170,6 +269,10 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("n", type=int, metavar="N")
     sweep.add_argument("assignments", nargs="*", metavar="NAME=VALUE")
     sweep.add_argument("--svg", metavar="FILE", help="also draw the curves to FILE")
+    sweep.add_argument("--simulate", action="store_true",
+                       help="add the multibody simulation's ϕ2 (columns phi2_sim_deg, rollover_sim); "
+                            "takes k=, c=, zeta_eff= among the assignments")
+    simulation_options(sweep)
     sweep.set_defaults(run=run_sweep)
 
     critical = commands.add_parser("critical", help="value of VAR between LO and HI at which the bump rolls it over")
@@ -179,7 +282,31 @@ def build_parser() -> argparse.ArgumentParser:
     critical.add_argument("hi", type=float, metavar="HI")
     critical.add_argument("assignments", nargs="*", metavar="NAME=VALUE")
     critical.set_defaults(run=run_critical)
+
+    simulate = commands.add_parser(
+        "simulate", help="largest ϕ, its time and rollover from the multibody simulation of the bump")
+    simulate.add_argument("--json", action="store_true", help="print JSON")
+    simulation_options(simulate)
+    simulate.add_argument("assignments", nargs="*", metavar="NAME=VALUE",
+                          help="thesis variables, and k=N/m, c=N·s/m or zeta_eff=")
+    simulate.set_defaults(run=run_simulate)
     return parser
+
+
+def _positive_seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError("must be a positive number of seconds")
+    return value
+
+
+def simulation_options(sub) -> None:
+    sub.add_argument("--side", choices=("A", "B"), default="B", help="the set whose ground drops by dz")
+    sub.add_argument("--run-length", type=_positive_seconds, default=2.0, metavar="S",
+                     help="simulated time [s] (default 2)")
 
 
 def main(argv: list[str] | None = None) -> int:

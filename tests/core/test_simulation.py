@@ -310,3 +310,74 @@ def test_invalid_input_names_the_parameter(make, field):
     with pytest.raises(InputError) as caught:
         make()
     assert caught.value.field == field
+
+
+# --- command line --------------------------------------------------------------------
+
+def run_cli(capsys, *argv):
+    from rollover_core.cli import main
+
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_simulate_json_has_the_documented_keys(capsys):
+    import json
+
+    code, out, _ = run_cli(capsys, "simulate", "--json")
+    data = json.loads(out)
+    assert code == 0
+    assert set(data) == {"phi2_deg", "t_peak_s", "rollover", "k", "c", "zeta_eff"}
+    assert data["phi2_deg"] == pytest.approx(simulate_bump(STANDARD, 0.05).phi2_deg, abs=1e-9)
+    assert data["k"] == 3e5 and data["c"] == 5477.0 and data["zeta_eff"] == pytest.approx(0.737, abs=1e-3)
+    assert data["rollover"] is False and 0.3 < data["t_peak_s"] < 0.7
+
+
+def test_simulate_takes_variables_and_the_contact(capsys):
+    import json
+
+    code, out, _ = run_cli(capsys, "simulate", "--json", "dz=0.1", "k=15000", "zeta_eff=0.1")
+    data = json.loads(out)
+    assert code == 0 and data["k"] == 15000 and data["c"] == pytest.approx(166.1, abs=0.05)
+    assert data["zeta_eff"] == pytest.approx(0.1)
+    assert data["phi2_deg"] == pytest.approx(simulate_bump(STANDARD, 0.1, contact=SOFT_LIGHT).phi2_deg, abs=1e-9)
+    code, out, _ = run_cli(capsys, "simulate", "--json", "--side", "A", "Gdisp_x=0.05", "c=3000", "dz=0.2")
+    data = json.loads(out)
+    assert data["rollover"] is True and data["c"] == 3000.0 and data["phi2_deg"] == 90.0
+
+
+def test_simulate_text_output(capsys):
+    code, out, _ = run_cli(capsys, "simulate", "rG_z=1.0", "--run-length", "1.0")
+    assert code == 0 and "phi2" in out and "t_peak" in out and "zeta_eff" in out
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["simulate", "c=10", "zeta_eff=0.5"], "not both"),
+    (["simulate", "k=-5"], "k:"),
+    (["simulate", "c=-5"], "c:"),
+    (["simulate", "zeta_eff=soft"], "not a number"),
+    (["simulate", "height=3"], "unknown variable"),
+    (["simulate", "--run-length", "0"], "run-length"),
+    (["simulate", "--side", "C"], "invalid choice"),
+    (["sweep", "dz", "0", "0.1", "3", "k=1e5"], "need --simulate"),
+])
+def test_simulate_bad_input_gets_one_line_and_status_2(capsys, argv, words):
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and words in err
+
+
+def test_sweep_with_simulation_adds_the_column_and_the_curve(capsys, tmp_path):
+    import csv
+    import io
+
+    svg = tmp_path / "sweep.svg"
+    code, out, _ = run_cli(capsys, "sweep", "dz", "0.02", "0.12", "3", "--simulate", "--svg", str(svg))
+    rows = list(csv.DictReader(io.StringIO(out)))
+    assert code == 0 and len(rows) == 3
+    assert list(rows[0]) == ["dz", "phi1_deg", "phi2_deg", "rollover", "phi2_sim_deg", "rollover_sim"]
+    assert float(rows[0]["phi2_sim_deg"]) == pytest.approx(simulate_bump(STANDARD, 0.02).phi2_deg, abs=1e-4)
+    assert rows[-1]["rollover_sim"] == "true" and rows[0]["rollover_sim"] == "false"
+    text = svg.read_text()
+    assert "simulation" in text and text.count("<path") > 4
