@@ -9,7 +9,7 @@ benchmark baseline.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -189,7 +189,6 @@ class SimulationResult:
     method: str
     steps_accepted: int
     steps_rejected: int
-    extra: dict = field(default_factory=dict, repr=False)
 
     def summary(self) -> dict:
         """The headline numbers: ϕ2 [deg], its time [s], rollover, k, c, ζ_eff."""
@@ -289,6 +288,12 @@ def simulate(
         Tolerances and step limits.
     method : {"rosenbrock", "lsoda"}
         The compiled Rosenbrock integrator, or plain Python under scipy's LSODA.
+
+    Raises
+    ------
+    InputError
+        For invalid input, naming the parameter; also when the run needs more than
+        ``solver.max_steps`` steps or the tolerance cannot be met.
     """
     if not isinstance(unit, RigidUnit):
         raise InputError("unit", "must be a RigidUnit")
