@@ -37,7 +37,10 @@ def create_db_engine(database_url: str, *, sqlite_busy_timeout_ms: int = 5000) -
 
     @event.listens_for(engine, "do_connect")
     def _create_database_directory(_dialect, _connection_record, _cargs, _cparams) -> None:
-        _ensure_sqlite_directory(database_url)
+        try:
+            _ensure_sqlite_directory(database_url)
+        except OSError:
+            pass  # connecting then fails with the driver's own, clearer error
 
     @event.listens_for(engine, "connect")
     def _configure_sqlite_connection(dbapi_connection, _connection_record) -> None:

@@ -19,9 +19,13 @@ from sqlalchemy import (
     Text,
     TypeDecorator,
     UniqueConstraint,
+    event,
+    inspect,
     text,
 )
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
+
+from app.services.errors import Conflict
 
 NAMING_CONVENTION = {
     "ix": "ix_%(column_0_label)s",
@@ -183,6 +187,16 @@ class Assessment(Base):
 
     trailer_type: Mapped[TrailerType] = relationship(lazy="raise")
     cargo: Mapped[Cargo] = relationship(lazy="raise")
+
+
+@event.listens_for(Assessment, "before_update")
+def _decided_assessments_are_read_only(_mapper, _connection, target: Assessment) -> None:
+    # The service decides with one conditional UPDATE; any later change through the ORM,
+    # from whatever code path, is refused here.
+    status_history = inspect(target).attrs.status.history
+    status_before = status_history.deleted[0] if status_history.deleted else target.status
+    if status_before != "pending":
+        raise Conflict(f"assessment {target.id} is {status_before} and cannot change")
 
 
 class ApiKey(Base):

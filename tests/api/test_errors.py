@@ -1,0 +1,36 @@
+from .helpers import assert_error, assessment_body
+
+
+def test_malformed_json_is_422_in_the_error_shape(client, booking):
+    response = client.post(
+        "/api/v1/assessments", content="{not json", headers={**booking, "Content-Type": "application/json"}
+    )
+    error = assert_error(response, 422, "validation_error")
+    assert "JSON" in error["fields"][0]["reason"]
+
+
+def test_a_body_that_is_not_an_object_is_422(client, booking):
+    assert_error(client.post("/api/v1/assessments", json=[1, 2], headers=booking), 422, "validation_error")
+
+
+def test_several_problems_are_all_named(client, booking):
+    body = assessment_body(mass_kg="x", length_m=None)
+    error = assert_error(client.post("/api/v1/assessments", json=body, headers=booking), 422)
+    named = {item["field"] for item in error["fields"]}
+    assert {"cargo.mass_kg", "cargo.length_m"} <= named
+
+
+def test_an_unknown_field_is_named(client, booking):
+    body = {**assessment_body(), "safety_margin": 5}
+    error = assert_error(client.post("/api/v1/assessments", json=body, headers=booking), 422, field="safety_margin")
+    assert error["fields"][0]["reason"] == "is not a known field"
+
+
+def test_every_error_status_uses_the_shape(client, booking, approver):
+    created = client.post("/api/v1/assessments", json=assessment_body(), headers=booking).json()
+    client.post(f"/api/v1/assessments/{created['id']}/approve", json={}, headers=approver)
+    assert_error(client.get("/api/v1/assessments"), 401, "not_authenticated")
+    assert_error(client.post(f"/api/v1/assessments/{created['id']}/approve", headers=booking), 403, "permission_denied")
+    assert_error(client.get("/api/v1/assessments/77777", headers=booking), 404, "not_found")
+    assert_error(client.post(f"/api/v1/assessments/{created['id']}/approve", headers=approver), 409, "conflict")
+    assert_error(client.post("/api/v1/assessments", json={}, headers=booking), 422, "validation_error")

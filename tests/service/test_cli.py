@@ -1,0 +1,152 @@
+import os
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import httpx
+import pytest
+from sqlalchemy import create_engine, text
+
+from app.cli import main
+from app.settings import get_settings
+
+ROLLOVER = str(Path(sys.executable).parent / "rollover")
+
+
+@pytest.fixture
+def cli_database(sqlite_database_url, monkeypatch):
+    monkeypatch.setenv("ROLLOVER_DATABASE_URL", sqlite_database_url)
+    get_settings.cache_clear()
+    yield sqlite_database_url
+    get_settings.cache_clear()
+
+
+def _environment(database_url: str) -> dict[str, str]:
+    return {**os.environ, "ROLLOVER_DATABASE_URL": database_url, "ROLLOVER_ENVIRONMENT": "development"}
+
+
+def test_api_key_create_prints_the_key_alone_on_the_last_line(cli_database, capsys):
+    assert main(["api-key", "create", "booking-system", "--role", "booking"]) == 0
+    key = capsys.readouterr().out.rstrip("\n").splitlines()[-1]
+    assert key.startswith("rk_") and " " not in key
+
+    from app.db import create_db_engine, create_session_factory
+    from app.services.auth import authenticate_api_key
+
+    engine = create_db_engine(cli_database)
+    try:
+        with create_session_factory(engine)() as session:
+            actor = authenticate_api_key(session, key)
+        assert (actor.name, actor.role) == ("booking-system", "booking")
+    finally:
+        engine.dispose()
+
+
+def test_cli_refuses_a_duplicate_key_name_and_an_unknown_role(cli_database, capsys):
+    assert main(["api-key", "create", "twice", "--role", "admin"]) == 0
+    assert main(["api-key", "create", "twice", "--role", "admin"]) == 2
+    assert "already exists" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["api-key", "create", "x", "--role", "root"])
+
+
+def test_user_create_reads_the_password_from_stdin(sqlite_database_url):
+    result = subprocess.run(
+        [ROLLOVER, "user", "create", "anna", "--role", "approver", "--password-stdin"],
+        input="a long enough password\n",
+        capture_output=True,
+        text=True,
+        env=_environment(sqlite_database_url),
+        timeout=60,
+    )
+    assert result.returncode == 0, result.stderr
+    assert "anna" in result.stdout
+    engine = create_engine(sqlite_database_url)
+    try:
+        with engine.connect() as connection:
+            row = connection.execute(text("SELECT role, password_hash FROM users WHERE username='anna'")).one()
+    finally:
+        engine.dispose()
+    assert row.role == "approver" and row.password_hash.startswith("$argon2")
+
+
+def test_user_create_with_a_password_option_and_a_short_password(cli_database, capsys):
+    assert main(["user", "create", "bo", "--role", "planner", "--password", "short"]) == 2
+    assert "password" in capsys.readouterr().err
+    assert main(["user", "create", "bo", "--role", "planner", "--password", "long enough password"]) == 0
+
+
+def test_db_upgrade_migrates_and_seeds_an_empty_database(tmp_path):
+    url = f"sqlite:///{tmp_path / 'fresh.db'}"
+    result = subprocess.run(
+        [ROLLOVER, "db", "upgrade"], capture_output=True, text=True, env=_environment(url), timeout=60
+    )
+    assert result.returncode == 0, result.stderr
+    engine = create_engine(url)
+    try:
+        with engine.connect() as connection:
+            assert connection.execute(text("SELECT count(*) FROM trailer_types")).scalar() == 5
+    finally:
+        engine.dispose()
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def test_rollover_serve_migrates_seeds_and_answers_over_http(tmp_path):
+    url = f"sqlite:///{tmp_path / 'served' / 'rollover.db'}"
+    environment = _environment(url)
+    port = _free_port()
+    server = subprocess.Popen(
+        [ROLLOVER, "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning"],
+        env=environment,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    base = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            assert server.poll() is None, server.stdout.read()
+            try:
+                health = httpx.get(f"{base}/healthz", timeout=2)
+                break
+            except httpx.TransportError:
+                assert time.monotonic() < deadline, "the server did not start within 60 s"
+                time.sleep(0.2)
+        assert health.status_code == 200 and health.json()["database"] == "ok"
+
+        created = subprocess.run(
+            [ROLLOVER, "api-key", "create", "booking-system", "--role", "booking"],
+            capture_output=True, text=True, env=environment, timeout=60,
+        )
+        assert created.returncode == 0, created.stderr
+        headers = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
+        with httpx.Client(base_url=base, headers=headers, timeout=10) as client:
+            trailers = client.get("/api/v1/trailer-types").json()
+            assert len(trailers) == 5
+            body = {
+                "trailer_type_id": trailers[0]["id"],
+                "cargo": {
+                    "booking_ref": "BK-SERVE", "mass_kg": 30000, "length_m": 5, "width_m": 2.4, "height_m": 2.5,
+                    "cg_lateral_offset_m": 0, "cg_from_rear_m": 4, "cg_height_above_deck_m": 1.2,
+                },
+            }
+            response = client.post("/api/v1/assessments", json=body)
+            assert response.status_code == 201, response.text
+            assert response.json()["category"] in ("safe", "critical", "unsafe")
+            assert client.get(f"/api/v1/assessments/{response.json()['id']}").status_code == 200
+            assert client.get("/api/v1/assessments", headers={"Authorization": "Bearer nope"}).status_code == 401
+    finally:
+        server.terminate()
+        try:
+            server.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            server.kill()
+            server.wait()

@@ -1,0 +1,104 @@
+from datetime import datetime, timezone
+
+import pytest
+from alembic.autogenerate import compare_metadata
+from alembic.migration import MigrationContext
+from sqlalchemy import create_engine, inspect, text
+from sqlalchemy.exc import IntegrityError
+
+from app.db import create_db_engine
+from app.migrate import downgrade_database, upgrade_database
+from app.models import Base, TrailerType
+
+TABLES = {"trailer_types", "cargo", "assessments", "api_keys", "users", "audit_events"}
+
+
+def test_sqlite_connections_use_wal_foreign_keys_and_a_busy_timeout(sqlite_database_url):
+    engine = create_db_engine(sqlite_database_url, sqlite_busy_timeout_ms=4321)
+    try:
+        with engine.connect() as connection:
+            assert connection.exec_driver_sql("PRAGMA journal_mode").scalar() == "wal"
+            assert connection.exec_driver_sql("PRAGMA foreign_keys").scalar() == 1
+            assert connection.exec_driver_sql("PRAGMA busy_timeout").scalar() == 4321
+    finally:
+        engine.dispose()
+
+
+def test_foreign_keys_are_enforced_on_both_backends(database_url):
+    engine = create_db_engine(database_url)
+    try:
+        with pytest.raises(IntegrityError):
+            with engine.begin() as connection:
+                connection.execute(
+                    text(
+                        "INSERT INTO assessments (trailer_type_id, cargo_id, category, rule, tilt_margin_deg, "
+                        "status, model, formulation, software_version, safety_margin_deg, design_bump_height_m, "
+                        "inputs, results, created_by, created_at, updated_at) VALUES (999, 999, 'safe', 'r', 1, "
+                        "'pending', 'm', 'exact', 'v', 5, 0.05, '{}', '{}', 'x', :at, :at)"
+                    ),
+                    {"at": datetime.now(timezone.utc)},
+                )
+    finally:
+        engine.dispose()
+
+
+def test_a_new_sqlite_directory_is_created_on_first_use(tmp_path):
+    url = f"sqlite:///{tmp_path / 'var' / 'nested' / 'rollover.db'}"
+    upgrade_database(url)
+    assert (tmp_path / "var" / "nested" / "rollover.db").is_file()
+
+
+@pytest.mark.parametrize("empty_database_url", ["sqlite", "postgresql"], indirect=True)
+def test_migrations_upgrade_downgrade_and_upgrade_again(empty_database_url):
+    engine = create_engine(empty_database_url)
+    try:
+        upgrade_database(empty_database_url)
+        assert TABLES <= set(inspect(engine).get_table_names())
+        with engine.connect() as connection:
+            assert connection.execute(text("SELECT count(*) FROM trailer_types")).scalar() == 5
+
+        downgrade_database(empty_database_url, "0001")
+        with engine.connect() as connection:
+            assert connection.execute(text("SELECT count(*) FROM trailer_types")).scalar() == 0
+
+        downgrade_database(empty_database_url, "base")
+        engine.dispose()
+        assert not TABLES & set(inspect(engine).get_table_names())
+
+        upgrade_database(empty_database_url)
+        with engine.connect() as connection:
+            assert connection.execute(text("SELECT count(*) FROM trailer_types")).scalar() == 5
+    finally:
+        engine.dispose()
+
+
+def test_the_migrations_build_exactly_the_models_tables(database_url):
+    engine = create_engine(database_url)
+    try:
+        with engine.connect() as connection:
+            context = MigrationContext.configure(connection, opts={"compare_type": True})
+            differences = compare_metadata(context, Base.metadata)
+    finally:
+        engine.dispose()
+    assert differences == []
+
+
+def test_only_one_current_version_per_trailer_type(app):
+    with pytest.raises(IntegrityError):
+        with app.state.session_factory.begin() as session:
+            seeded = session.get(TrailerType, 1)
+            session.add(
+                TrailerType(
+                    type_key=seeded.type_key,
+                    version=2,
+                    is_current=True,
+                    name="another name",
+                    **{c: getattr(seeded, c) for c in (
+                        "pivot_track_m", "pivot_height_m", "pivot_from_rear_m", "coupling_ahead_of_pivots_m",
+                        "coupling_height_above_pivots_m", "deck_height_m", "platform_length_m", "platform_width_m",
+                        "tare_mass_kg", "running_gear_set_mass_kg", "swl_kg", "axle_oscillation_limit_deg",
+                        "tyre_stiffness_n_per_m", "tyre_damping_ns_per_m", "data_source",
+                    )},
+                    created_by="test",
+                )
+            )
