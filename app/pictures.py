@@ -73,6 +73,7 @@ class _Svg:
         self.parts.append(markup)
 
     def line(self, p, q, stroke=INK, width=1.5, dash=None, **extra) -> None:
+        # ``class_`` and other extras pass through add(), which escapes them.
         self.add(
             "line",
             x1=_fmt(p[0]), y1=_fmt(p[1]), x2=_fmt(q[0]), y2=_fmt(q[1]),
@@ -86,10 +87,10 @@ class _Svg:
             stroke_linejoin="round",
         )
 
-    def polyline(self, points, stroke, width=2.0, dash=None) -> None:
+    def polyline(self, points, stroke, width=2.0, dash=None, role=None) -> None:
         self.add(
             "polyline", points=_points(points), fill="none", stroke=stroke,
-            stroke_width=width, stroke_dasharray=dash, stroke_linejoin="round",
+            stroke_width=width, stroke_dasharray=dash, stroke_linejoin="round", class_=role,
         )
 
     def circle(self, centre, radius, fill, stroke=INK, width=1.5, dash=None) -> None:
@@ -106,16 +107,19 @@ class _Svg:
             + f">{escape(words)}</text>"
         )
 
-    def cg_symbol(self, centre, radius=7.0) -> None:
-        """The usual centre-of-gravity mark: a circle with two filled quarters."""
+    def cg_symbol(self, centre, radius=7.0, role="cg") -> None:
+        """The usual centre-of-gravity mark: a circle with two filled quarters.
+
+        The group's class names what it marks, so the drawing can be checked by machine."""
         x, y = centre
         r = radius
+        self.raw(f'<g class="{escape(role, quote=True)}">')
         self.circle(centre, r, fill="#ffffff", stroke=INK, width=1.5)
         self.raw(
             f'<path d="M{_fmt(x)},{_fmt(y)} L{_fmt(x + r)},{_fmt(y)} '
             f'A{_fmt(r)},{_fmt(r)} 0 0,0 {_fmt(x)},{_fmt(y - r)} Z '
             f'M{_fmt(x)},{_fmt(y)} L{_fmt(x - r)},{_fmt(y)} '
-            f'A{_fmt(r)},{_fmt(r)} 0 0,0 {_fmt(x)},{_fmt(y + r)} Z" fill="{INK}"/>'
+            f'A{_fmt(r)},{_fmt(r)} 0 0,0 {_fmt(x)},{_fmt(y + r)} Z" fill="{INK}"/></g>'
         )
 
     def render(self) -> str:
@@ -222,7 +226,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     v_values = [p[1] for p in all_points + tilted_points] + [ground - bump - 0.25]
     v_top = max(v_values) + 0.35
     bounds = (min(u_values) - 0.5, max(u_values) + 0.5, min(v_values), v_top)
-    frame = _fit(bounds, width, height - 30, 16)
+    frame = _fit(bounds, width, height - 44, 16)
 
     svg = _Svg(
         width, height,
@@ -259,18 +263,23 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     for px in (0.0, w):
         svg.circle(frame(*pose((px, 0.0))), wheel_radius * frame.scale, fill=WHEEL,
                    stroke=INK, width=1.5)
-        svg.circle(frame(*pose((px, 0.0))), 4, fill="#ffffff", stroke=INK, width=1.5)
     svg.polygon([frame(*pose(p)) for p in deck], fill=DECK_FILL, stroke=DECK, width=1.5)
+    for label, px in (("A", 0.0), ("B", w)):
+        centre = frame(*pose((px, 0.0)))
+        svg.add("circle", cx=_fmt(centre[0]), cy=_fmt(centre[1]), r="4", fill="#ffffff",
+                stroke=INK, stroke_width="1.5", class_=f"pivot pivot-{label}")
     svg.polygon([frame(*pose(p)) for p in cargo_box], fill=CARGO_FILL, stroke=CARGO_EDGE,
                 width=1.5, opacity=0.9)
 
     # The 90° line through the tipping axis, and the line from it to G.
     top = frame(tilted_pivot[0], v_top - 0.1)
-    svg.line(frame(*tilted_pivot), top, stroke=AXIS, width=1.5, dash="7 4")
+    svg.line(frame(*tilted_pivot), top, stroke=AXIS, width=1.5, dash="7 4", class_="ninety-degree-line")
     svg.text((top[0] + (-6 if bump_on_right else 6), top[1] + 12), "90° line: rollover",
              size=11, anchor="end" if bump_on_right else "start", fill=AXIS)
     svg.line(frame(*tilted_pivot), frame(*tilted_g), stroke=INK, width=1, dash="2 3")
-    svg.cg_symbol(frame(*tilted_g))
+    svg.add("circle", cx=_fmt(frame(*g)[0]), cy=_fmt(frame(*g)[1]), r="3", fill=GHOST,
+            class_="cg-at-rest")
+    svg.cg_symbol(frame(*tilted_g), role="cg-tilted")
     svg.text((frame(*tilted_g)[0] + 10, frame(*tilted_g)[1] - 8), "G", size=13, weight="bold")
 
     # Pivot labels on the tilted pose.
@@ -279,13 +288,9 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
         svg.text((centre[0], centre[1] + wheel_radius * frame.scale + 14), label, size=13,
                  anchor="middle", weight="bold")
 
-    svg.text(
-        (12, height - 10),
-        f"ϕ0 = {result.phi0_deg:.1f}° at rest   ϕ2 = {result.phi2_deg:.1f}° after a "
-        f"{bump * 1000:.0f} mm bump under {'B (right)' if bump_on_right else 'A (left)'}"
-        f"   tilt margin {result.tilt_margin_deg:.1f}°",
-        size=12,
-    )
+    svg.text((12, height - 24), f"ϕ0 {result.phi0_deg:.1f}° at rest · ϕ2 {result.phi2_deg:.1f}° after "
+             f"a {bump * 1000:.0f} mm bump under {'B' if bump_on_right else 'A'}", size=12)
+    svg.text((12, height - 8), f"tilt margin 90° − ϕ2 = {result.tilt_margin_deg:.1f}°", size=12)
     svg.text((width - 12, 18), "dashed: at rest", size=11, anchor="end", fill=MUTED)
     return svg.render()
 
@@ -340,12 +345,13 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
     worse_right = result.worse_side == "right"
     for pivot_x, label, is_worse in ((0.0, "A–C", not worse_right), (w, "B–C", worse_right)):
         svg.line(at(pivot_x, 0.0), at(*c), stroke=AXIS if is_worse else INK,
-                 width=2.5 if is_worse else 1.5, dash=None if is_worse else "6 4")
+                 width=2.5 if is_worse else 1.5, dash=None if is_worse else "6 4",
+                 class_="tipping-line" + (" worse" if is_worse else ""))
     for label, point, offset in (("A", (0.0, 0.0), -8), ("B", (w, 0.0), 16), ("C", c, -8)):
         svg.circle(at(*point), 4.5, fill="#ffffff", stroke=INK, width=1.5)
         svg.text((at(*point)[0] - (0 if label == "C" else 10), at(*point)[1] + offset), label,
                  size=13, anchor="end" if label != "C" else "middle", weight="bold")
-    svg.cg_symbol(at(*g), radius=6)
+    svg.cg_symbol(at(*g), radius=6, role="cg-projection")
     svg.text((at(*g)[0] + 9, at(*g)[1] - 8), "G", size=13, weight="bold")
     svg.text((width - 12, 16), "front →", size=11, anchor="end", fill=MUTED)
     svg.text((12, 16), "left (A)", size=11, fill=MUTED)
@@ -357,7 +363,7 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
     side = "B–C (right)" if worse_right else "A–C (left)"
     svg.text(
         (width - 12, height - 10),
-        f"red: tipping line {side}, the worse side   dashed: the other tipping line",
+        f"red: tipping line {side}, the worse side · dashed: the other one",
         size=11, anchor="end",
     )
     return svg.render()
@@ -472,25 +478,28 @@ def tilt_curve_svg(
     )
 
     svg.polyline([at(d, p) for d, p in zip(heights, other)], stroke=OTHER_SIDE, width=1.6,
-                 dash="6 4")
-    svg.polyline([at(d, p) for d, p in zip(heights, worse)], stroke=CURVE, width=2.4)
+                 dash="6 4", role="curve-other-side")
+    svg.polyline([at(d, p) for d, p in zip(heights, worse)], stroke=CURVE, width=2.4,
+                 role="curve-worse-side")
     if simulation_curve is not None:
         svg.polyline(
             [at(d, p) for d, p in zip(simulation_curve["bump_height_m"], simulation_curve["phi2_deg"])],
-            stroke=SIMULATION, width=2.0, dash="2 3",
+            stroke=SIMULATION, width=2.0, dash="2 3", role="curve-simulation",
         )
 
     design = result.design_bump_height_m
     svg.line(at(design, phi_min), at(design, phi_max), stroke=INK, width=1.2, dash="4 3")
     design_point = at(design, result.phi2_deg)
-    svg.circle(design_point, 5, fill=CURVE, stroke="#ffffff", width=1.5)
+    svg.add("circle", cx=_fmt(design_point[0]), cy=_fmt(design_point[1]), r="5", fill=CURVE,
+            stroke="#ffffff", stroke_width="1.5", class_="design-point")
     svg.text((design_point[0] + 8, design_point[1] + 16),
-             f"design bump {design:.3f} m: ϕ2 {result.phi2_deg:.1f}°", size=11)
+             f"design bump {design:.3f} m: "
+             + ("rolls over" if result.rollover else f"ϕ2 {result.phi2_deg:.1f}°"), size=11)
     critical = result.critical_bump_height_m
     if critical is not None and critical <= d_max:
         point = at(critical, 90.0)
         svg.add("rect", x=_fmt(point[0] - 5), y=_fmt(point[1] - 5), width="10", height="10",
-                fill=AXIS, stroke="#ffffff", stroke_width="1.5",
+                fill=AXIS, stroke="#ffffff", stroke_width="1.5", class_="critical-point",
                 transform=f"rotate(45 {_fmt(point[0])} {_fmt(point[1])})")
         svg.text((point[0] - 8, point[1] - 8), f"critical {critical:.3f} m", size=11,
                  anchor="end", fill=AXIS, weight="bold")
@@ -509,27 +518,42 @@ def tilt_curve_svg(
     return svg.render()
 
 
-# The multibody simulation is being added to rollover_core. When it offers ϕ2 against bump
-# height, this hook draws it next to the analytic curve; until then it answers None.
+# The multibody simulation's curve of ϕ2 against bump height is drawn next to the analytic
+# one once rollover_core.simulation offers it, as
+#     tilt_curve(trailer, cargo, bump_heights_m, side="left"|"right")
+#         -> {"bump_height_m": [...], "phi2_deg": [...]}
+# (the analytic tilt_curve's counterpart for one side). The simulation currently offers
+# only single runs (simulate_bump); until the curve exists this hook answers None.
 SimulationCurve = Callable[..., dict]
 
 
 def simulation_curve_function() -> SimulationCurve | None:
-    """The core's function for the simulated ϕ2 against bump height, if it has one."""
+    """The core's function for the simulated ϕ2 against bump height, or None."""
     try:
         from rollover_core import simulation
     except ImportError:
         return None
-    return getattr(simulation, "simulated_tilt_curve", None)
+    for name in ("tilt_curve", "simulated_tilt_curve"):
+        function = getattr(simulation, name, None)
+        if callable(function):
+            return function
+    return None
+
+
+SCREEN_SIZES = {"rear_view": (560, 360), "plan_view": (720, 260), "tilt_curve": (720, 330)}
+# Smaller canvases for print: the same text sizes then read larger on a narrow A4 column.
+PRINT_SIZES = {"rear_view": (430, 330), "plan_view": (560, 240), "tilt_curve": (640, 290)}
 
 
 def assessment_pictures(trailer, cargo, result, formulation: str = "exact",
-                        simulate: bool = False) -> dict[str, str]:
+                        simulate: bool = False, sizes: dict | None = None) -> dict[str, str]:
     """All three pictures of one assessment, keyed rear_view, plan_view, tilt_curve.
 
     ``trailer`` and ``cargo`` are rollover_core's TrailerType and Cargo; ``result`` is the
-    Assessment that ``assess`` returned for them.
+    Assessment that ``assess`` returned for them (or its stored dict as attributes).
+    ``sizes`` maps each picture to its canvas (width, height) in pixels.
     """
+    sizes = {**SCREEN_SIZES, **(sizes or {})}
     from rollover_core.unit import assemble_unit
 
     unit = assemble_unit(trailer, cargo)
@@ -541,9 +565,9 @@ def assessment_pictures(trailer, cargo, result, formulation: str = "exact",
         if simulate_curve is not None:
             simulated = simulate_curve(trailer, cargo, heights, side=result.worse_side)
     return {
-        "rear_view": rear_view_svg(trailer, cargo, unit, result),
-        "plan_view": plan_view_svg(trailer, cargo, unit, result),
-        "tilt_curve": tilt_curve_svg(curve, result, simulation_curve=simulated),
+        "rear_view": rear_view_svg(trailer, cargo, unit, result, *sizes["rear_view"]),
+        "plan_view": plan_view_svg(trailer, cargo, unit, result, *sizes["plan_view"]),
+        "tilt_curve": tilt_curve_svg(curve, result, simulated, *sizes["tilt_curve"]),
     }
 
 
@@ -551,6 +575,8 @@ __all__: Sequence[str] = (
     "assessment_pictures",
     "curve_bump_heights",
     "plan_view_svg",
+    "PRINT_SIZES",
+    "SCREEN_SIZES",
     "rear_view_svg",
     "simulation_curve_function",
     "tilt_curve_svg",

@@ -1,0 +1,256 @@
+"""The new-assessment form: fields, checking, live preview, validation and saving."""
+
+from __future__ import annotations
+
+import re
+
+from sqlalchemy import func, select
+
+from app.models import Assessment, AuditEvent, Cargo
+
+from .conftest import make_page_settings
+from .helpers import HOUCON_40FT, PageClient, by_id, elements, field_error, form
+
+SCRIPT = "<script>alert('x')</script>"
+
+
+def _stored(db) -> int:
+    db.expire_all()
+    return db.scalar(select(func.count()).select_from(Assessment))
+
+
+def _category(html: str) -> str | None:
+    match = re.search(r'class="banner (\w+)" role="status" data-category="(\w+)"', html)
+    return match.group(2) if match else None
+
+
+def test_every_form_control_has_a_label(planner_client):
+    html = planner_client.get("/assessments/new").text
+    page = elements(html)
+    labelled = {e.attrs["for"] for e in page if e.tag == "label" and "for" in e.attrs}
+    controls = [
+        e for e in page
+        if e.tag in ("input", "select", "textarea") and e.attrs.get("type") != "hidden"
+    ]
+    assert len(controls) >= 15
+    missing = [e.attrs.get("name") for e in controls if e.attrs.get("id") not in labelled]
+    assert missing == []
+
+
+def test_cargo_fields_show_units_help_and_limits(planner_client):
+    html = planner_client.get("/assessments/new").text
+    mass = by_id(html, "mass_t")
+    assert mass.attrs["type"] == "number"
+    assert float(mass.attrs["min"]) > 0 and float(mass.attrs["max"]) >= 200
+    assert "Mass <span class=\"unit\">[t]</span>" in html
+    assert by_id(html, "cg_lateral_offset_m-help").text.startswith("From the centreline")
+    assert float(by_id(html, "cg_lateral_offset_m").attrs["min"]) < 0
+
+
+def test_conditions_default_to_the_site_settings(sqlite_database_url, users):
+    from app.main import create_app
+
+    site_app = create_app(make_page_settings(sqlite_database_url, design_bump_height_m=0.08, safety_margin_deg=7.5))
+    client = PageClient(site_app)
+    client.login("pia")
+    html = client.get("/assessments/new").text
+    assert by_id(html, "design_bump_height_m").attrs["value"] == "0.08"
+    assert by_id(html, "safety_margin_deg").attrs["value"] == "7.5"
+
+
+def test_choosing_a_trailer_shows_its_figures_and_source(planner_client):
+    html = planner_client.get(f"/assessments/new?trailer_type_id={HOUCON_40FT}").text
+    panel = html[html.index('id="trailer-figures"'):html.index("<legend>Cargo</legend>")]
+    assert "Houcon RR-GC-40ft/120t" in panel
+    assert "120.0\u00a0t" in panel  # SWL
+    assert "11.00\u00a0m" in panel  # coupling ahead of the pivots
+    assert "Data source:" in panel and "representative" in panel
+
+
+def test_check_shows_the_result_on_the_same_page_and_stores_nothing(planner_client, db):
+    response = planner_client.post_form("/assessments/new", {**form(), "action": "check"})
+    assert response.status_code == 200
+    html = response.text
+    assert _category(html) == "safe"
+    banner = html[html.index('class="banner safe"'):]
+    assert ">Safe<" in banner[:200]
+    assert "leaving" in banner and "before it tips" in banner
+    for words in ("Tilt margin 90° − ϕ2", "Critical bump height", "Worse side", "Bump margin"):
+        assert words in html
+    assert html.count("<svg") == 3
+    assert _stored(db) == 0
+    # The form keeps what was typed.
+    assert by_id(html, "mass_t").attrs["value"] == "40"
+
+
+def test_an_unsafe_result_names_its_rule(planner_client):
+    html = planner_client.post_form("/assessments/new", {**form(mass_t="130"), "action": "check"}).text
+    assert _category(html) == "unsafe"
+    assert "more than the trailer&#39;s safe working load" in html
+    assert "Do not load this unit as planned." in html
+
+
+def test_a_critical_result_is_written_out(planner_client):
+    html = planner_client.post_form(
+        "/assessments/new", {**form(cg_height_above_deck_m="2.0", height_m="3.2"), "action": "check"}
+    ).text
+    assert _category(html) == "critical", re.findall(r"data-category=\"\w+\"", html)
+    assert ">Critical<" in html
+    assert "less than the required" in html
+
+
+def test_a_malformed_number_is_reported_next_to_its_field(planner_client, db):
+    response = planner_client.post_form("/assessments/new", {**form(mass_t="forty"), "action": "save"})
+    assert response.status_code == 422
+    assert field_error(response.text, "mass_t") == "Enter a number, e.g. 1.25."
+    assert field_error(response.text, "length_m") == ""
+    assert by_id(response.text, "mass_t").attrs.get("aria-invalid") == "true"
+    assert _stored(db) == 0
+
+
+def test_a_value_outside_the_forms_limits_is_reported(planner_client):
+    response = planner_client.post_form("/assessments/new", {**form(width_m="-1"), "action": "check"})
+    assert response.status_code == 422
+    assert field_error(response.text, "width_m").startswith("Must be between 0.05 and 8 m")
+    assert _category(response.text) is None
+
+
+def test_a_centre_of_gravity_above_the_cargo_is_reported_by_the_physics(planner_client, db):
+    response = planner_client.post_form(
+        "/assessments/new", {**form(height_m="2", cg_height_above_deck_m="2.5"), "action": "save"}
+    )
+    assert response.status_code == 422
+    assert "inside the cargo" in field_error(response.text, "cg_height_above_deck_m")
+    assert _stored(db) == 0
+
+
+def test_cargo_longer_than_the_deck_is_reported_next_to_the_length(planner_client, db):
+    response = planner_client.post_form(
+        "/assessments/new", {**form(length_m="14", cg_from_rear_m="7"), "action": "save"}
+    )
+    assert response.status_code == 422
+    assert "longer than the deck" in field_error(response.text, "length_m")
+    assert _stored(db) == 0
+    db.expire_all()
+    assert db.scalar(select(func.count()).select_from(Cargo)) == 0
+
+
+def test_missing_trailer_and_values_are_listed(planner_client):
+    response = planner_client.post_form("/assessments/new", {"action": "check"})
+    assert response.status_code == 422
+    assert field_error(response.text, "trailer_type_id") == "Choose a trailer type."
+    assert field_error(response.text, "mass_t") == "Enter a value."
+    assert "nothing has been stored" in response.text
+
+
+def test_only_all_three_inertias_or_none(planner_client):
+    response = planner_client.post_form("/assessments/new", {**form(inertia_xx_kgm2="1000"), "action": "check"})
+    assert response.status_code == 422
+    assert "all three" in field_error(response.text, "inertia_yy_kgm2")
+    complete = planner_client.post_form(
+        "/assessments/new",
+        {**form(inertia_xx_kgm2="150000", inertia_yy_kgm2="80000", inertia_zz_kgm2="150000"), "action": "check"},
+    )
+    assert complete.status_code == 200
+    assert _category(complete.text) is not None
+
+
+def test_an_impossible_inertia_is_reported_by_the_physics(planner_client):
+    response = planner_client.post_form(
+        "/assessments/new",
+        {**form(inertia_xx_kgm2="1", inertia_yy_kgm2="1", inertia_zz_kgm2="100"), "action": "check"},
+    )
+    assert response.status_code == 422
+    assert "No rigid body has these inertias" in field_error(response.text, "inertia_xx_kgm2")
+
+
+def test_save_stores_a_pending_assessment_and_shows_it(planner_client, db):
+    response = planner_client.post_form("/assessments/new", {**form(), "action": "save"})
+    assert response.status_code == 303
+    location = response.headers["location"]
+    assessment_id = int(re.fullmatch(r"/assessments/(\d+)\?saved=1", location).group(1))
+    db.expire_all()
+    stored = db.get(Assessment, assessment_id)
+    assert stored.status == "pending"
+    assert stored.created_by == "user:pia"
+    assert stored.inputs["cargo"]["mass_kg"] == 40000.0
+    assert stored.booking_ref == "BK-2001"
+    assert stored.category == "safe"
+    events = db.scalars(
+        select(AuditEvent).where(AuditEvent.entity == "assessment", AuditEvent.entity_id == str(assessment_id))
+    ).all()
+    assert [event.action for event in events] == ["assessment.created"]
+    detail = planner_client.get(location)
+    assert "Saved. The assessment is pending" in detail.text
+
+
+def test_saving_twice_stores_two_assessments(planner_client, db):
+    planner_client.post_form("/assessments/new", {**form(), "action": "save"})
+    planner_client.post_form("/assessments/new", {**form(), "action": "save"})
+    assert _stored(db) == 2
+
+
+def test_preview_answers_with_the_result_and_the_trailer_panel(planner_client, db):
+    response = planner_client.http.post(
+        "/pages-api/preview", data=form(), headers={"X-CSRFToken": planner_client.token()}
+    )
+    assert response.status_code == 200
+    assert response.headers["cache-control"] == "no-store"
+    body = response.json()
+    assert body["category"] == "safe" and body["category_word"] == "Safe"
+    assert body["errors"] == {}
+    assert body["result_html"].count("<svg") == 3
+    assert 'data-category="safe"' in body["result_html"]
+    assert "Houcon RR-GC-40ft/120t" in body["trailer_html"]
+    assert _stored(db) == 0
+
+
+def test_preview_follows_the_input(planner_client):
+    headers = {"X-CSRFToken": planner_client.token()}
+    safe = planner_client.http.post("/pages-api/preview", data=form(), headers=headers).json()
+    unsafe = planner_client.http.post("/pages-api/preview", data=form(mass_t="130"), headers=headers).json()
+    assert (safe["category"], unsafe["category"]) == ("safe", "unsafe")
+
+
+def test_preview_reports_field_problems(planner_client):
+    response = planner_client.http.post(
+        "/pages-api/preview", data=form(mass_t="", height_m="2", cg_height_above_deck_m="3"),
+        headers={"X-CSRFToken": planner_client.token()},
+    )
+    body = response.json()
+    assert body["category"] is None
+    assert body["errors"]["mass_t"] == "Enter a value."
+    assert "Correct the fields" in body["result_html"]
+
+
+def test_preview_for_a_logged_out_browser_says_so(anonymous):
+    anonymous.get("/login")
+    response = anonymous.http.post("/pages-api/preview", data=form(), headers={"X-CSRFToken": anonymous.token()})
+    assert response.status_code == 401
+    assert "Log in again" in response.json()["detail"]
+
+
+def test_the_form_page_carries_the_preview_script_but_works_without_it(planner_client):
+    html = planner_client.get("/assessments/new").text
+    assert "/pages-api/preview" in html
+    page = elements(html)
+    form_element = next(e for e in page if e.tag == "form" and e.attrs.get("id") == "assessment-form")
+    assert form_element.attrs["method"] == "post" and form_element.attrs["action"] == "/assessments/new"
+    buttons = [e for e in page if e.tag == "button" and e.attrs.get("name") == "action"]
+    assert {b.attrs["value"] for b in buttons} == {"check", "save"}
+
+
+def test_markup_in_the_description_is_shown_as_text(planner_client):
+    response = planner_client.post_form("/assessments/new", {**form(description=SCRIPT), "action": "check"})
+    assert SCRIPT not in response.text
+    assert "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;" in response.text
+
+
+def test_a_superseded_trailer_version_cannot_be_chosen(planner_client, admin_client):
+    from .test_catalogue import trailer_form
+
+    admin_client.get(f"/catalogue/trailer-types/{HOUCON_40FT}/edit")
+    admin_client.post_form(f"/catalogue/trailer-types/{HOUCON_40FT}/edit", trailer_form(swl_t="110"))
+    response = planner_client.post_form("/assessments/new", {**form(), "action": "save"})
+    assert response.status_code == 422
+    assert "not in the current catalogue" in field_error(response.text, "trailer_type_id")
