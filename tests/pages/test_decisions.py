@@ -1,0 +1,161 @@
+"""The detail page and the approver's decision: role rules, audit events, read-only once decided."""
+
+from __future__ import annotations
+
+from sqlalchemy import select
+
+from app.models import Assessment, AuditEvent
+
+from .helpers import by_id, elements, saved_assessment_id
+
+SCRIPT = "<script>alert('x')</script>"
+
+
+def _assessment(db, assessment_id: int) -> Assessment:
+    db.expire_all()
+    return db.get(Assessment, assessment_id)
+
+
+def _decision_events(db, assessment_id: int) -> list[AuditEvent]:
+    db.expire_all()
+    return list(
+        db.scalars(
+            select(AuditEvent)
+            .where(AuditEvent.entity == "assessment", AuditEvent.entity_id == str(assessment_id),
+                   AuditEvent.action.in_(["assessment.approved", "assessment.rejected"]))
+        )
+    )
+
+
+def _buttons(html: str) -> set[str]:
+    return {e.text.strip() for e in elements(html) if e.tag == "button"}
+
+
+def test_detail_page_shows_inputs_result_pictures_and_history(planner_client):
+    assessment_id = saved_assessment_id(planner_client)
+    html = planner_client.get(f"/assessments/{assessment_id}").text
+    assert f"Assessment #{assessment_id}" in html
+    assert "Pending approval" in html
+    assert 'data-category="safe"' in html
+    assert html.count("<svg") == 3
+    assert "Diesel generator set" in html and "BK-2001" in html
+    assert "Houcon RR-GC-40ft/120t" in html and "Data source:" in html
+    assert f'href="/assessments/{assessment_id}/report"' in html
+    assert f'href="/assessments/{assessment_id}/report.pdf"' in html
+    assert "Created" in html and "pia" in html
+
+
+def test_planners_see_no_decision_buttons_and_cannot_decide(planner_client, login_as, db):
+    assessment_id = saved_assessment_id(planner_client)
+    other_planner = login_as("paul")
+    html = other_planner.get(f"/assessments/{assessment_id}").text
+    assert "Planners cannot approve or reject" in html
+    assert not {"Approve", "Reject"} & _buttons(html)
+    for action in ("approve", "reject"):
+        response = other_planner.post_form(f"/assessments/{assessment_id}/{action}", {"comment": "fine by me"})
+        assert response.status_code == 403
+        assert "needs the approver role" in response.text
+    assert _assessment(db, assessment_id).status == "pending"
+    assert _decision_events(db, assessment_id) == []
+
+
+def test_an_approver_cannot_approve_their_own_assessment(approver_client, db):
+    assessment_id = saved_assessment_id(approver_client)
+    html = approver_client.get(f"/assessments/{assessment_id}").text
+    assert "another approver must approve it" in html
+    assert "Approve" not in _buttons(html)
+    response = approver_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": "mine"})
+    assert response.status_code == 403
+    assert "another approver must approve it" in response.text
+    assert _assessment(db, assessment_id).status == "pending"
+    assert _decision_events(db, assessment_id) == []
+
+
+def test_another_approver_approves_with_a_comment(planner_client, approver_client, db):
+    assessment_id = saved_assessment_id(planner_client)
+    page = approver_client.get(f"/assessments/{assessment_id}").text
+    assert {"Approve", "Reject"} <= _buttons(page)
+    assert by_id(page, "comment") is not None
+    response = approver_client.post_form(
+        f"/assessments/{assessment_id}/approve", {"comment": "Lashing as per plan L-7."}
+    )
+    assert response.status_code == 303
+    assert response.headers["location"] == f"/assessments/{assessment_id}?decided=approved"
+    stored = _assessment(db, assessment_id)
+    assert (stored.status, stored.decided_by, stored.decision_comment) == ("approved", "user:anna", "Lashing as per plan L-7.")
+    assert stored.decided_at is not None
+    [event] = _decision_events(db, assessment_id)
+    assert (event.action, event.actor, event.details["comment"]) == ("assessment.approved", "user:anna", "Lashing as per plan L-7.")
+    html = approver_client.get(response.headers["location"]).text
+    assert "Assessment approved. It can no longer be changed." in html
+    assert "Lashing as per plan L-7." in html
+
+
+def test_an_approver_may_reject_their_own_assessment(approver_client, db):
+    assessment_id = saved_assessment_id(approver_client)
+    response = approver_client.post_form(f"/assessments/{assessment_id}/reject", {"comment": "Wrong CG height"})
+    assert response.status_code == 303
+    assert _assessment(db, assessment_id).status == "rejected"
+
+
+def test_admins_approve_too(planner_client, admin_client, db):
+    assessment_id = saved_assessment_id(planner_client)
+    admin_client.get(f"/assessments/{assessment_id}")
+    response = admin_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": ""})
+    assert response.status_code == 303
+    assert _assessment(db, assessment_id).decided_by == "user:adam"
+
+
+def test_rejecting_needs_a_reason(planner_client, approver_client, db):
+    assessment_id = saved_assessment_id(planner_client)
+    approver_client.get(f"/assessments/{assessment_id}")
+    response = approver_client.post_form(f"/assessments/{assessment_id}/reject", {"comment": "  "})
+    assert response.status_code == 422
+    assert "Say why the assessment is rejected" in response.text
+    assert _assessment(db, assessment_id).status == "pending"
+
+
+def test_a_decided_assessment_is_read_only(planner_client, approver_client, second_approver_client, db):
+    assessment_id = saved_assessment_id(planner_client)
+    approver_client.get(f"/assessments/{assessment_id}")
+    approver_client.post_form(f"/assessments/{assessment_id}/reject", {"comment": "CG height not documented"})
+    html = second_approver_client.get(f"/assessments/{assessment_id}").text
+    assert "A decided assessment is read-only" in html
+    assert not {"Approve", "Reject"} & _buttons(html)
+    assert 'action="/assessments/' + str(assessment_id) not in html
+    for action in ("approve", "reject"):
+        response = second_approver_client.post_form(f"/assessments/{assessment_id}/{action}", {"comment": "override"})
+        assert response.status_code == 409
+        assert "cannot change" in response.text
+    stored = _assessment(db, assessment_id)
+    assert (stored.status, stored.decided_by) == ("rejected", "user:anna")
+    assert len(_decision_events(db, assessment_id)) == 1
+
+
+def test_history_lists_each_event(planner_client, approver_client):
+    assessment_id = saved_assessment_id(planner_client)
+    approver_client.get(f"/assessments/{assessment_id}")
+    approver_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": "ok"})
+    html = planner_client.get(f"/assessments/{assessment_id}").text
+    history = html[html.index('id="history-heading"'):]
+    assert "Created" in history and "Approved: ok" in history
+    assert "anna" in history and "pia" in history
+
+
+def test_unknown_assessment_is_a_404_page(planner_client):
+    for path in ("/assessments/999", "/assessments/999/report", "/assessments/999/report.pdf"):
+        response = planner_client.get(path)
+        assert response.status_code == 404
+        assert "Assessment 999 does not exist." in response.text
+    planner_client.get("/assessments")
+    assert planner_client.post_form("/assessments/999/approve", {"comment": ""}).status_code == 404
+
+
+def test_markup_in_description_and_comment_is_shown_as_text(planner_client, approver_client):
+    assessment_id = saved_assessment_id(planner_client, description=SCRIPT, booking_ref="<b>BK</b>")
+    approver_client.get(f"/assessments/{assessment_id}")
+    approver_client.post_form(f"/assessments/{assessment_id}/reject", {"comment": SCRIPT})
+    for path in (f"/assessments/{assessment_id}", "/assessments", f"/assessments/{assessment_id}/report"):
+        html = planner_client.get(path).text
+        assert SCRIPT not in html and "<b>BK</b>" not in html, path
+        assert "&lt;script&gt;" in html, path

@@ -1,0 +1,216 @@
+"""The inline SVG pictures: well-formed, escaped, and drawn from the model's numbers."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import xml.etree.ElementTree as ET
+
+import pytest
+from rollover_core.assessment import assess, tilt_curve
+from rollover_core.unit import Cargo, TrailerType, assemble_unit
+
+from app import pictures
+
+SVG = "{http://www.w3.org/2000/svg}"
+
+HOUCON_40FT = TrailerType(
+    name="Houcon RR-GC-40ft/120t", pivot_track_m=1.1, pivot_height_m=0.35, pivot_from_rear_m=1.5,
+    coupling_ahead_of_pivots_m=11.0, coupling_height_above_pivots_m=0.0, deck_height_m=0.8,
+    platform_length_m=12.2, platform_width_m=2.6, tare_mass_kg=9000.0, running_gear_set_mass_kg=1000.0,
+    swl_kg=120000.0, axle_oscillation_limit_deg=11.0,
+)
+
+
+def cargo(**changes) -> Cargo:
+    values = dict(mass_kg=40000.0, length_m=6.0, width_m=2.4, height_m=3.2, cg_lateral_offset_m=0.0,
+                  cg_from_rear_m=4.0, cg_height_above_deck_m=1.2)
+    values.update(changes)
+    return Cargo(**values)
+
+
+CASES = {
+    "safe": cargo(),
+    "critical": cargo(cg_height_above_deck_m=2.0),
+    "unsafe_rollover": cargo(cg_height_above_deck_m=2.0, cg_lateral_offset_m=0.1),
+    "left_worse": cargo(cg_lateral_offset_m=-0.1),
+    "over_swl": cargo(mass_kg=130000.0),
+}
+
+
+def _parse(svg: str) -> ET.Element:
+    root = ET.fromstring(svg)
+    assert root.tag == f"{SVG}svg"
+    assert root.find(f"{SVG}title").text
+    assert root.find(f"{SVG}desc").text
+    return root
+
+
+def _with_class(root: ET.Element, name: str) -> list[ET.Element]:
+    return [e for e in root.iter() if name in (e.get("class") or "").split()]
+
+
+def _circle_centre(root: ET.Element, name: str) -> tuple[float, float]:
+    [group] = _with_class(root, name)
+    circle = group if group.tag == f"{SVG}circle" else group.find(f"{SVG}circle")
+    return float(circle.get("cx")), float(circle.get("cy"))
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_all_pictures_are_well_formed_svg_for_every_kind_of_result(name):
+    result = assess(HOUCON_40FT, CASES[name])
+    drawn = pictures.assessment_pictures(HOUCON_40FT, CASES[name], result)
+    assert set(drawn) == {"rear_view", "plan_view", "tilt_curve"}
+    for svg in drawn.values():
+        root = _parse(svg)
+        assert "nan" not in svg.lower().replace("cnan", "")
+        # Self-contained: no external references of any kind.
+        assert "href" not in svg and "url(" not in svg and "<script" not in svg
+
+
+def test_the_cases_cover_each_category():
+    categories = {name: assess(HOUCON_40FT, c).category for name, c in CASES.items()}
+    assert categories["safe"] == "safe"
+    assert categories["critical"] == "critical"
+    assert categories["unsafe_rollover"] == "unsafe"
+    assert assess(HOUCON_40FT, CASES["unsafe_rollover"]).rollover
+    assert assess(HOUCON_40FT, CASES["left_worse"]).worse_side == "left"
+
+
+@pytest.mark.parametrize("name, side", [("unsafe_rollover", "right"), ("left_worse", "left"), ("critical", None)])
+def test_rear_view_turns_the_unit_about_the_bump_side_pivot_by_phi2_minus_phi0(name, side):
+    load = CASES[name]
+    result = assess(HOUCON_40FT, load)
+    side = side or result.worse_side
+    assert result.worse_side == side
+    root = _parse(pictures.rear_view_svg(HOUCON_40FT, load, assemble_unit(HOUCON_40FT, load), result))
+    pivot_label = "pivot-B" if side == "right" else "pivot-A"
+    pivot = _circle_centre(root, pivot_label)
+    other = _circle_centre(root, "pivot-A" if side == "right" else "pivot-B")
+    tilted_g = _circle_centre(root, "cg-tilted")
+    rest_g = _circle_centre(root, "cg-at-rest")
+    # The pose is also lowered by the bump, so compare directions from the pivot rather
+    # than positions: G turned by ϕ2 − ϕ0 towards the bump side (picture y points down).
+    def direction(point, origin):
+        return math.degrees(math.atan2(origin[1] - point[1], point[0] - origin[0]))
+
+    scale_rest_pivot = (pivot[0], pivot[1] - result.design_bump_height_m * _scale(root, pivot, other, HOUCON_40FT))
+    turned = direction(tilted_g, pivot) - direction(rest_g, scale_rest_pivot)
+    expected = -(result.phi2_deg - result.phi0_deg) if side == "right" else result.phi2_deg - result.phi0_deg
+    assert turned == pytest.approx(expected, abs=0.3)
+    # The bump-side wheel is lower: the ground dropped under it.
+    assert pivot[1] > other[1]
+    assert _with_class(root, "ninety-degree-line")
+
+
+def _scale(root, pivot, other, trailer) -> float:
+    """Pixels per metre, from the drawn pivot track."""
+    return math.dist(pivot, other) / trailer.pivot_track_m
+
+
+def test_rollover_puts_g_on_the_ninety_degree_line_in_the_picture():
+    load = CASES["unsafe_rollover"]
+    result = assess(HOUCON_40FT, load)
+    root = _parse(pictures.rear_view_svg(HOUCON_40FT, load, assemble_unit(HOUCON_40FT, load), result))
+    [line] = _with_class(root, "ninety-degree-line")
+    g = _circle_centre(root, "cg-tilted")
+    pivot = _circle_centre(root, "pivot-B")
+    assert float(line.get("x1")) == pytest.approx(float(line.get("x2")))
+    assert float(line.get("x1")) == pytest.approx(pivot[0])
+    # ϕ2 = 90° in the model; the 2-D picture puts G within a few pixels of the line.
+    assert abs(g[0] - pivot[0]) < 0.08 * abs(g[1] - pivot[1])
+
+
+def test_plan_view_marks_the_worse_tipping_line_and_the_cg_projection():
+    for name, worse in (("unsafe_rollover", "right"), ("left_worse", "left")):
+        load = CASES[name]
+        result = assess(HOUCON_40FT, load)
+        unit = assemble_unit(HOUCON_40FT, load)
+        root = _parse(pictures.plan_view_svg(HOUCON_40FT, load, unit, result))
+        lines = _with_class(root, "tipping-line")
+        assert len(lines) == 2
+        [worse_line] = _with_class(root, "worse")
+        # A is drawn at the top (smaller y) because the front points right.
+        start_y = float(worse_line.get("y1"))
+        other_y = next(float(line.get("y1")) for line in lines if line is not worse_line)
+        assert (start_y > other_y) == (worse == "right")
+        g = _circle_centre(root, "cg-projection")
+        end = (float(worse_line.get("x2")), float(worse_line.get("y2")))
+        assert g[0] < end[0]  # G lies behind the coupling
+        assert worse_line.get("stroke") == pictures.AXIS
+
+
+def test_tilt_curve_runs_past_the_critical_height_and_marks_it():
+    load = CASES["unsafe_rollover"]
+    result = assess(HOUCON_40FT, load)
+    heights = pictures.curve_bump_heights(result)
+    assert heights[0] == 0.0
+    assert heights[-1] > result.critical_bump_height_m
+    curve = tilt_curve(HOUCON_40FT, load, heights)
+    root = _parse(pictures.tilt_curve_svg(curve, result))
+    assert _with_class(root, "critical-point")
+    assert _with_class(root, "design-point")
+    worse = _with_class(root, "curve-worse-side")[0]
+    assert len(worse.get("points").split()) == len(heights)
+    assert not _with_class(root, "curve-simulation")
+    text = " ".join(t.text or "" for t in root.iter(f"{SVG}text"))
+    assert f"critical {result.critical_bump_height_m:.3f} m" in text
+    assert "rolls over" in text
+
+
+def test_tilt_curve_without_a_critical_height_has_no_critical_mark():
+    # A wide pivot track and a low, light load: no bump up to 1 m tips it.
+    wide = dataclasses.replace(HOUCON_40FT, pivot_track_m=2.4)
+    load = cargo(mass_kg=2000.0, height_m=0.5, cg_height_above_deck_m=0.2)
+    result = assess(wide, load)
+    assert result.critical_bump_height_m is None
+    heights = pictures.curve_bump_heights(result)
+    assert heights[-1] >= 4 * result.design_bump_height_m
+    root = _parse(pictures.tilt_curve_svg(tilt_curve(wide, load, heights), result))
+    assert not _with_class(root, "critical-point")
+    assert "does not roll over" in root.find(f"{SVG}desc").text
+
+
+def test_a_simulation_curve_is_drawn_when_given():
+    load = CASES["critical"]
+    result = assess(HOUCON_40FT, load)
+    heights = pictures.curve_bump_heights(result)
+    curve = tilt_curve(HOUCON_40FT, load, heights)
+    simulated = {"bump_height_m": heights, "phi2_deg": [p + 1.0 for p in curve["phi2_right_deg"]]}
+    root = _parse(pictures.tilt_curve_svg(curve, result, simulation_curve=simulated))
+    assert _with_class(root, "curve-simulation")
+    assert "multibody simulation" in " ".join(t.text or "" for t in root.iter(f"{SVG}text"))
+
+
+def test_the_simulation_hook_finds_a_curve_function_in_the_core(monkeypatch):
+    from rollover_core import simulation
+
+    assert pictures.simulation_curve_function() is getattr(simulation, "tilt_curve", None)
+
+    def fake_curve(trailer, cargo, heights, side):
+        return {"bump_height_m": list(heights), "phi2_deg": [70.0 + 100 * d for d in heights]}
+
+    monkeypatch.setattr(simulation, "tilt_curve", fake_curve, raising=False)
+    assert pictures.simulation_curve_function() is fake_curve
+    load = CASES["critical"]
+    drawn = pictures.assessment_pictures(HOUCON_40FT, load, assess(HOUCON_40FT, load), simulate=True)
+    assert 'class="curve-simulation"' in drawn["tilt_curve"]
+
+
+def test_text_in_pictures_is_escaped():
+    svg = pictures._Svg(100, 50, title="<b>title</b>", description="a & b")
+    svg.text((1, 2), "<script>alert(1)</script>")
+    svg.add("rect", x="1", y="2", width="3", height="4", fill='red" onload="alert(1)')
+    rendered = svg.render()
+    root = ET.fromstring(rendered)
+    assert "<script>" not in rendered
+    assert root.find(f"{SVG}title").text == "<b>title</b>"
+    assert [t.text for t in root.iter(f"{SVG}text")] == ["<script>alert(1)</script>"]
+    rect = root.find(f"{SVG}rect")
+    assert rect.get("fill") == 'red" onload="alert(1)'
+    assert rect.get("onload") is None
+
+
+def test_non_finite_coordinates_are_refused():
+    with pytest.raises(ValueError):
+        pictures._fmt(float("nan"))

@@ -1,0 +1,117 @@
+"""The loading-approval report: its A4 HTML and the WeasyPrint PDF."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pypdfium2
+import pytest
+from PIL import Image
+
+from .helpers import saved_assessment_id
+
+ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
+SCRIPT = "<script>alert('x')</script>"
+
+
+@pytest.fixture
+def approved_id(planner_client, approver_client) -> int:
+    assessment_id = saved_assessment_id(planner_client)
+    approver_client.get(f"/assessments/{assessment_id}")
+    response = approver_client.post_form(
+        f"/assessments/{assessment_id}/approve", {"comment": "Lashing as per plan L-7."}
+    )
+    assert response.status_code == 303
+    return assessment_id
+
+
+def test_report_has_every_part_of_the_approval(planner_client, approved_id):
+    response = planner_client.get(f"/assessments/{approved_id}/report")
+    assert response.status_code == 200
+    html = response.text
+    for text in (
+        f"Assessment #{approved_id}", "Status: <strong>Approved</strong>", "Category: <strong>Safe</strong>",
+        "Houcon RR-GC-40ft/120t", "catalogue version 1", "representative",  # trailer and its source
+        "Diesel generator set", "BK-2001", "entered by pia",  # cargo and its source
+        "Design bump height", "Required safety margin",
+        "Tilt margin 90° − ϕ2", "Critical bump", "Static rollover threshold",
+        "Method notes", "3d-analytic", "Formulation “exact”", "Software version 0.1.0",
+        "Drive at walking pace (about 5 km/h).", "Meet ramps, bumps and rails straight on.",
+        "Keep the cargo&#39;s transverse centre of gravity on the centreline.",
+        "Prepared by", "Approved by anna", "Lashing as per plan L-7.", "date and signature",
+    ):
+        assert text in html, text
+    assert html.count("<svg") == 3
+
+
+def test_report_prints_on_a4(planner_client, approved_id):
+    html = planner_client.get(f"/assessments/{approved_id}/report").text
+    assert "size: A4" in html
+    assert "@media print" in html
+    assert 'href="/assessments/%d/report.pdf"' % approved_id in html
+
+
+def test_a_pending_report_says_it_is_no_approval_yet(planner_client):
+    assessment_id = saved_assessment_id(planner_client)
+    html = planner_client.get(f"/assessments/{assessment_id}/report").text
+    assert "PENDING — not yet approved" in html
+    assert "Status: <strong>Pending approval</strong>" in html
+
+
+def test_report_keeps_the_decision_names_and_times(planner_client, approved_id, db):
+    from app.models import Assessment
+    from app.pages.rendering import timestamp
+
+    stored = db.get(Assessment, approved_id)
+    html = planner_client.get(f"/assessments/{approved_id}/report").text
+    assert timestamp(stored.created_at) in html
+    assert timestamp(stored.decided_at) in html
+
+
+def test_report_escapes_markup(planner_client):
+    assessment_id = saved_assessment_id(planner_client, description=SCRIPT)
+    html = planner_client.get(f"/assessments/{assessment_id}/report").text
+    assert SCRIPT not in html
+    assert "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;" in html
+
+
+def _pdf(client, assessment_id: int) -> bytes:
+    response = client.get(f"/assessments/{assessment_id}/report.pdf")
+    assert response.status_code == 200
+    assert response.headers["content-type"] == "application/pdf"
+    assert response.headers["content-disposition"] == f'attachment; filename="loading-approval-{assessment_id}.pdf"'
+    assert response.content.startswith(b"%PDF-")
+    return response.content
+
+
+def test_pdf_first_page_is_a_printed_a4_page_not_a_blank_one(planner_client, approved_id):
+    document = pypdfium2.PdfDocument(_pdf(planner_client, approved_id))
+    assert 1 <= len(document) <= 3
+    page = document[0]
+    width_pt, height_pt = page.get_size()
+    assert (round(width_pt), round(height_pt)) == (595, 842)  # A4 in points
+    image = page.render(scale=1.5).to_pil().convert("L")
+    ARTIFACTS.mkdir(exist_ok=True)
+    image.save(ARTIFACTS / "report-page-1.png")
+    pixels = image.getdata()
+    ink = sum(1 for value in pixels if value < 200) / len(pixels)
+    assert ink > 0.04, f"only {ink:.1%} of the first page is printed"
+    text = page.get_textpage().get_text_range()
+    assert f"Assessment #{approved_id}" in text
+    assert "SAFE" in text.upper() and "Approved by anna" in text
+
+
+def test_pdf_carries_the_pictures_and_the_method_notes(planner_client, approved_id):
+    document = pypdfium2.PdfDocument(_pdf(planner_client, approved_id))
+    text = "".join(document[i].get_textpage().get_text_range() for i in range(len(document)))
+    assert "Method notes" in text
+    assert "Drive at walking pace" in text
+    assert "critical 0." in text  # the curve's critical-point label, drawn as SVG text
+    last = document[len(document) - 1].render(scale=1).to_pil().convert("L")
+    assert Image.Image.getextrema(last)[0] < 100
+
+
+def test_pdf_escapes_markup(planner_client):
+    assessment_id = saved_assessment_id(planner_client, description=SCRIPT)
+    text = pypdfium2.PdfDocument(_pdf(planner_client, assessment_id))[0].get_textpage().get_text_range()
+    assert "<script>alert('x')</script>" in text  # printed as the words that were typed
