@@ -8,6 +8,7 @@ psycopg 3 (``postgresql+psycopg://...``).
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -35,6 +36,8 @@ def create_db_engine(database_url: str, *, sqlite_busy_timeout_ms: int = 5000) -
     # a thread other than the one that opened it (never by two at once).
     engine = create_engine(database_url, connect_args={"check_same_thread": False})
 
+    _serialise_writes_in_this_process(engine, timeout_s=sqlite_busy_timeout_ms / 1000)
+
     @event.listens_for(engine, "do_connect")
     def _create_database_directory(_dialect, _connection_record, _cargs, _cparams) -> None:
         try:
@@ -56,6 +59,37 @@ def create_db_engine(database_url: str, *, sqlite_busy_timeout_ms: int = 5000) -
             cursor.close()
 
     return engine
+
+
+_WRITE_STATEMENTS = ("INSERT", "UPDATE", "DELETE", "REPLACE")
+_HOLDS_WRITE_LOCK = "rollover_holds_write_lock"
+
+
+def _serialise_writes_in_this_process(engine: Engine, timeout_s: float) -> None:
+    """Let one write transaction at a time into SQLite from this process, first come first served.
+
+    SQLite allows one writer; a second one waits in its busy handler, which polls with
+    sleeps of up to 100 ms, so under concurrent requests the database often sits idle while
+    writers sleep. Waiting on a lock in the process hands over at once. The lock is taken
+    by a connection's first write and released when the connection goes back to the pool,
+    which is after its commit or rollback. If it cannot be had within the busy timeout, the
+    writer goes ahead and SQLite's own locking decides, as it would without this lock; the
+    busy timeout also still covers writers in other processes.
+    """
+    write_lock = threading.Lock()
+
+    @event.listens_for(engine, "before_cursor_execute")
+    def _take_write_lock(connection, _cursor, statement, _parameters, _context, _executemany) -> None:
+        record_info = connection.connection.info
+        if record_info.get(_HOLDS_WRITE_LOCK) is None and statement.lstrip()[:7].upper().startswith(
+            _WRITE_STATEMENTS
+        ):
+            record_info[_HOLDS_WRITE_LOCK] = write_lock.acquire(timeout=timeout_s)
+
+    @event.listens_for(engine, "checkin")
+    def _release_write_lock(_dbapi_connection, connection_record) -> None:
+        if connection_record.info.pop(_HOLDS_WRITE_LOCK, False):
+            write_lock.release()
 
 
 def create_session_factory(engine: Engine) -> sessionmaker[Session]:

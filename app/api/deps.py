@@ -25,7 +25,9 @@ _bearer = HTTPBearer(
 )
 
 
-def get_app_settings(request: Request) -> Settings:
+# Dependencies that do no I/O are async so that FastAPI runs them on the event loop
+# instead of handing each one to the thread pool.
+async def get_app_settings(request: Request) -> Settings:
     return request.app.state.settings
 
 
@@ -42,7 +44,7 @@ def _current_actor(
 def require_role(minimum_role: str) -> Callable[..., Actor]:
     """A dependency that returns the calling actor if their role is at least ``minimum_role``."""
 
-    def _actor_with_role(actor: Annotated[Actor, Depends(_current_actor)]) -> Actor:
+    async def _actor_with_role(actor: Annotated[Actor, Depends(_current_actor)]) -> Actor:
         actor.require_role(minimum_role, "This request")
         return actor
 

@@ -182,8 +182,11 @@ def create_assessment(
     result = _run_physics(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation)
 
     record = resolved.record
-    if record is None:
-        record = cargo_service.create_cargo(session, values=resolved.values, actor=actor, field_prefix="cargo")
+    new_cargo = record is None
+    if new_cargo:
+        record = cargo_service.new_cargo_record(resolved.values, actor)
+        session.add(record)
+        session.flush()
         resolved = _ResolvedCargo(record=record, values=None, core=resolved.core)
     now = utcnow()
     assessment = Assessment(
@@ -210,6 +213,9 @@ def create_assessment(
     )
     session.add(assessment)
     session.flush()
+    # Both audit events go in with the commit, in one statement.
+    if new_cargo:
+        cargo_service.record_cargo_created(session, record, actor)
     record_event(
         session,
         action="assessment.created",

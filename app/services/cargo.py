@@ -65,6 +65,31 @@ def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, An
     }
 
 
+def new_cargo_record(values: CargoIn, actor: Actor) -> Cargo:
+    """A cargo row for already validated values, not yet added to a session."""
+    inertia = values.inertia_kgm2
+    return Cargo(
+        description=values.description,
+        booking_ref=values.booking_ref,
+        **{field: getattr(values, field) for field in _SCALAR_FIGURES},
+        inertia_xx_kgm2=inertia[0] if inertia else None,
+        inertia_yy_kgm2=inertia[1] if inertia else None,
+        inertia_zz_kgm2=inertia[2] if inertia else None,
+        created_by=actor.label,
+    )
+
+
+def record_cargo_created(session: Session, cargo: Cargo, actor: Actor) -> None:
+    record_event(
+        session,
+        action="cargo.created",
+        entity="cargo",
+        entity_id=cargo.id,
+        actor=actor,
+        details={"booking_ref": cargo.booking_ref},
+    )
+
+
 def create_cargo(
     session: Session,
     *,
@@ -74,26 +99,10 @@ def create_cargo(
 ) -> Cargo:
     actor.require_role("booking", "Adding cargo")
     parsed, _ = validate_cargo(values, field_prefix=field_prefix)
-    inertia = parsed.inertia_kgm2
-    cargo = Cargo(
-        description=parsed.description,
-        booking_ref=parsed.booking_ref,
-        **{field: getattr(parsed, field) for field in _SCALAR_FIGURES},
-        inertia_xx_kgm2=inertia[0] if inertia else None,
-        inertia_yy_kgm2=inertia[1] if inertia else None,
-        inertia_zz_kgm2=inertia[2] if inertia else None,
-        created_by=actor.label,
-    )
+    cargo = new_cargo_record(parsed, actor)
     session.add(cargo)
     session.flush()
-    record_event(
-        session,
-        action="cargo.created",
-        entity="cargo",
-        entity_id=cargo.id,
-        actor=actor,
-        details={"booking_ref": cargo.booking_ref},
-    )
+    record_cargo_created(session, cargo, actor)
     return cargo
 
 

@@ -1,0 +1,222 @@
+"""Throughput and latency of the real server: POST /api/v1/assessments against GET /healthz.
+
+Starts ``rollover serve`` on a free loopback port with a temporary SQLite database, creates
+an API key with the CLI, then runs, with 8 concurrent clients, a health-check phase, the
+assessment phase (2000 POSTs, each with slightly different cargo) and a second health-check
+phase. It prints requests/s, p50 and p99 latency, error counts, and how many health checks
+one assessment costs (by throughput and by median latency). The target is at most 3.
+
+    .venv/bin/python bench/bench_service.py [--requests 2000] [--clients 8]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import random
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import httpx
+
+ROLLOVER = str(Path(sys.executable).parent / "rollover")
+TARGET_RATIO = 3.0
+
+
+@dataclass
+class PhaseResult:
+    name: str
+    latencies_s: list[float] = field(default_factory=list)
+    errors: int = 0
+    wall_s: float = 0.0
+
+    @property
+    def requests_per_s(self) -> float:
+        return (len(self.latencies_s) + self.errors) / self.wall_s
+
+    def percentile_ms(self, p: float) -> float:
+        ordered = sorted(self.latencies_s)
+        index = min(len(ordered) - 1, max(0, round(p / 100 * len(ordered)) - 1))
+        return ordered[index] * 1000
+
+    def line(self) -> str:
+        return (
+            f"{self.name:<28} {len(self.latencies_s) + self.errors:>6} req  {self.requests_per_s:>8.1f} req/s  "
+            f"p50 {self.percentile_ms(50):>7.2f} ms  p99 {self.percentile_ms(99):>7.2f} ms  "
+            f"errors {self.errors}"
+        )
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def _wait_for(base_url: str, server: subprocess.Popen, timeout_s: float = 60.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if server.poll() is not None:
+            raise SystemExit(f"the server exited with {server.returncode}")
+        try:
+            if httpx.get(f"{base_url}/healthz", timeout=2).status_code == 200:
+                return
+        except httpx.TransportError:
+            time.sleep(0.2)
+    raise SystemExit("the server did not become healthy")
+
+
+def _assessment_body(rng: random.Random, trailer_type_id: int) -> dict:
+    return {
+        "trailer_type_id": trailer_type_id,
+        "cargo": {
+            "description": "benchmark generator",
+            "booking_ref": f"BENCH-{rng.randrange(1000):03d}",
+            "mass_kg": rng.uniform(20000.0, 60000.0),
+            "length_m": 6.0,
+            "width_m": 2.4,
+            "height_m": 3.0,
+            "cg_lateral_offset_m": rng.uniform(-0.05, 0.05),
+            "cg_from_rear_m": rng.uniform(4.5, 5.5),
+            "cg_height_above_deck_m": rng.uniform(1.0, 1.6),
+        },
+    }
+
+
+def _run_phase(name: str, base_url: str, headers: dict, clients: int, total: int, make_request) -> PhaseResult:
+    result = PhaseResult(name)
+    lock = threading.Lock()
+    counter = iter(range(total))
+
+    def worker(seed: int) -> None:
+        rng = random.Random(seed)
+        latencies, errors = [], 0
+        with httpx.Client(base_url=base_url, headers=headers, timeout=30) as client:
+            while True:
+                with lock:
+                    if next(counter, None) is None:
+                        break
+                started = time.perf_counter()
+                try:
+                    response = make_request(client, rng)
+                    ok = response.status_code in (200, 201)
+                except httpx.HTTPError:
+                    ok = False
+                elapsed = time.perf_counter() - started
+                if ok:
+                    latencies.append(elapsed)
+                else:
+                    errors += 1
+        with lock:
+            result.latencies_s.extend(latencies)
+            result.errors += errors
+
+    threads = [threading.Thread(target=worker, args=(seed,)) for seed in range(clients)]
+    started = time.perf_counter()
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    result.wall_s = time.perf_counter() - started
+    return result
+
+
+def _physics_cost_ms(calls: int = 300) -> float:
+    """The physics alone, as the service calls it (trailer type 2 of the seed, a generator)."""
+    from rollover_core.assessment import assess
+    from rollover_core.unit import Cargo, TrailerType
+
+    trailer = TrailerType(
+        name="Houcon RR-GC-40ft/120t", pivot_track_m=1.1, pivot_height_m=0.35, pivot_from_rear_m=1.5,
+        coupling_ahead_of_pivots_m=11.0, coupling_height_above_pivots_m=0.0, deck_height_m=0.8,
+        platform_length_m=12.2, platform_width_m=2.6, tare_mass_kg=9000.0, running_gear_set_mass_kg=1000.0,
+        swl_kg=120000.0, axle_oscillation_limit_deg=11.0,
+    )
+    cargo = Cargo(mass_kg=50000.0, length_m=6.0, width_m=2.4, height_m=3.0, cg_lateral_offset_m=0.0,
+                  cg_from_rear_m=5.0, cg_height_above_deck_m=1.4)
+    for _ in range(20):
+        assess(trailer, cargo).to_dict()
+    started = time.perf_counter()
+    for _ in range(calls):
+        assess(trailer, cargo).to_dict()
+    return (time.perf_counter() - started) / calls * 1000
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--requests", type=int, default=2000, help="POST /api/v1/assessments requests")
+    parser.add_argument("--health-requests", type=int, default=2000, help="GET /healthz requests per phase")
+    parser.add_argument("--clients", type=int, default=8)
+    args = parser.parse_args()
+
+    with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
+        environment = {
+            **os.environ,
+            "ROLLOVER_DATABASE_URL": f"sqlite:///{Path(directory) / 'bench.db'}",
+            "ROLLOVER_ENVIRONMENT": "development",
+        }
+        port = _free_port()
+        base_url = f"http://127.0.0.1:{port}"
+        server = subprocess.Popen(
+            [ROLLOVER, "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning"],
+            env=environment,
+        )
+        try:
+            _wait_for(base_url, server)
+            created = subprocess.run(
+                [ROLLOVER, "api-key", "create", "bench", "--role", "booking"],
+                env=environment, capture_output=True, text=True, check=True,
+            )
+            headers = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
+            trailer_ids = [t["id"] for t in httpx.get(f"{base_url}/api/v1/trailer-types", headers=headers).json()]
+
+            def health(client, rng):
+                return client.get("/healthz")
+
+            def assessment(client, rng):
+                return client.post("/api/v1/assessments", json=_assessment_body(rng, rng.choice(trailer_ids)))
+
+            # Warm-up: imports, connection pool, first physics calls.
+            _run_phase("warm-up", base_url, headers, args.clients, 200, health)
+            _run_phase("warm-up", base_url, headers, args.clients, 100, assessment)
+
+            health_before = _run_phase("GET /healthz (before)", base_url, headers, args.clients, args.health_requests, health)
+            assessments = _run_phase("POST /api/v1/assessments", base_url, headers, args.clients, args.requests, assessment)
+            health_after = _run_phase("GET /healthz (after)", base_url, headers, args.clients, args.health_requests, health)
+        finally:
+            server.terminate()
+            server.wait(timeout=30)
+
+    baseline = PhaseResult(
+        "GET /healthz (both)",
+        health_before.latencies_s + health_after.latencies_s,
+        health_before.errors + health_after.errors,
+        health_before.wall_s + health_after.wall_s,
+    )
+    print(f"{args.clients} concurrent clients, server: rollover serve on SQLite (one uvicorn worker)")
+    for phase in (health_before, assessments, health_after, baseline):
+        print(phase.line())
+    throughput_ratio = baseline.requests_per_s / assessments.requests_per_s
+    latency_ratio = assessments.percentile_ms(50) / baseline.percentile_ms(50)
+    mean_ratio = statistics.fmean(assessments.latencies_s) / statistics.fmean(baseline.latencies_s)
+    print(f"cost of an assessment in health checks: {throughput_ratio:.2f} by throughput, "
+          f"{latency_ratio:.2f} by p50 latency, {mean_ratio:.2f} by mean latency (target <= {TARGET_RATIO:g})")
+    physics_ms = _physics_cost_ms()
+    assessment_ms = 1000 / assessments.requests_per_s
+    print(f"physics: rollover_core assess() costs {physics_ms:.2f} ms per call in-process; an assessment "
+          f"costs the server {assessment_ms:.2f} ms and a health check {1000 / baseline.requests_per_s:.2f} ms")
+    errors = assessments.errors + baseline.errors
+    verdict = "met" if throughput_ratio <= TARGET_RATIO and errors == 0 else "NOT met"
+    print(f"target {verdict}: ratio {throughput_ratio:.2f}, errors {errors}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
