@@ -102,3 +102,60 @@ def test_only_one_current_version_per_trailer_type(app):
                     created_by="test",
                 )
             )
+
+
+def _cargo_row(actor_label: str):
+    from app.models import Cargo
+
+    return Cargo(
+        description="", booking_ref=None, mass_kg=1.0, length_m=1.0, width_m=1.0, height_m=1.0,
+        cg_lateral_offset_m=0.0, cg_from_rear_m=1.0, cg_height_above_deck_m=0.5, created_by=actor_label,
+    )
+
+
+def test_sqlite_writers_in_one_process_take_turns(sqlite_database_url):
+    import threading
+
+    from app.db import create_session_factory
+    from app.models import Cargo
+
+    engine = create_db_engine(sqlite_database_url, sqlite_busy_timeout_ms=10_000)
+    sessions = create_session_factory(engine)
+    first = sessions()
+    first.add(_cargo_row("first"))
+    first.flush()  # holds the write lock until its connection goes back to the pool
+
+    second_done = threading.Event()
+
+    def second_writer():
+        with sessions.begin() as session:
+            session.add(_cargo_row("second"))
+        second_done.set()
+
+    thread = threading.Thread(target=second_writer)
+    thread.start()
+    assert not second_done.wait(0.3), "the second writer must wait for the first"
+    first.rollback()
+    first.close()
+    assert second_done.wait(5), "the second writer must go ahead once the first has rolled back"
+    thread.join()
+
+    errors = []
+
+    def many_writes(name):
+        try:
+            for _ in range(10):
+                with sessions.begin() as session:
+                    session.add(_cargo_row(name))
+        except Exception as error:  # collected and asserted below
+            errors.append(error)
+
+    threads = [threading.Thread(target=many_writes, args=(f"writer-{i}",)) for i in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == []
+    with sessions() as session:
+        assert session.query(Cargo).count() == 81
+    engine.dispose()

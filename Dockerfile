@@ -1,0 +1,43 @@
+# The rollover assessment service. Build: docker build -t rollover .
+# Run:   docker run -p 8000:8000 -e ROLLOVER_SECRET_KEY=... -v rollover-data:/srv/rollover/var rollover
+# The container migrates and seeds its database on start (rollover serve).
+FROM python:3.11-slim
+
+ENV PYTHONDONTWRITEBYTECODE=1 \
+    PYTHONUNBUFFERED=1 \
+    PIP_NO_CACHE_DIR=1 \
+    PIP_DISABLE_PIP_VERSION_CHECK=1
+
+# Pango, HarfBuzz and fonts for the PDF reports (WeasyPrint).
+RUN apt-get update \
+    && apt-get install -y --no-install-recommends \
+        libpango-1.0-0 libpangoft2-1.0-0 libharfbuzz0b fonts-dejavu-core \
+    && rm -rf /var/lib/apt/lists/*
+
+RUN useradd --create-home --uid 10001 --shell /usr/sbin/nologin rollover
+
+WORKDIR /srv/rollover
+COPY pyproject.toml README.md alembic.ini ./
+COPY rollover_core ./rollover_core
+COPY app ./app
+COPY migrations ./migrations
+COPY templates ./templates
+RUN pip install . \
+    && mkdir -p var \
+    && chown rollover:rollover var
+
+# The application reads its templates and migrations beside its packages, so the source
+# tree in the working directory is the one imported (the install provides the
+# dependencies and the rollover command).
+ENV PYTHONPATH=/srv/rollover \
+    ROLLOVER_ENVIRONMENT=production \
+    ROLLOVER_DATABASE_URL=sqlite:////srv/rollover/var/rollover.db
+
+USER rollover
+VOLUME ["/srv/rollover/var"]
+EXPOSE 8000
+
+HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \
+    CMD ["python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=4).status == 200 else 1)"]
+
+CMD ["rollover", "serve", "--host", "0.0.0.0", "--port", "8000"]

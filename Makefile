@@ -1,0 +1,29 @@
+# make run   - create .venv if needed, install, migrate and seed, serve at http://127.0.0.1:8000
+# make test  - create .venv if needed, install, run the whole test suite
+# make bench - throughput of POST /api/v1/assessments against GET /healthz
+
+PYTHON_FOR_VENV ?= python3
+VENV := .venv
+PYTHON := $(VENV)/bin/python
+# Reinstall only when the package definition changes; the source is installed editable.
+INSTALLED := $(VENV)/.installed
+
+.PHONY: install run test bench
+
+$(PYTHON):
+	$(PYTHON_FOR_VENV) -m venv $(VENV)
+
+$(INSTALLED): pyproject.toml | $(PYTHON)
+	$(PYTHON) -m pip install --quiet -e '.[test]'
+	touch $(INSTALLED)
+
+install: $(INSTALLED)
+
+run: $(INSTALLED)
+	$(VENV)/bin/rollover serve --host 127.0.0.1 --port 8000
+
+test: $(INSTALLED)
+	$(PYTHON) -m pytest
+
+bench: $(INSTALLED)
+	$(PYTHON) bench/bench_service.py
