@@ -95,11 +95,19 @@ def _result_context(evaluation) -> dict[str, Any]:
     return {"result": Values(evaluation.results), "pictures": pictures}
 
 
-def _field_labels(errors: dict[str, str]) -> list[str]:
+MISSING_MESSAGES = {"Enter a value.", "Choose a trailer type."}
+
+
+def _field_labels(errors: dict[str, str]) -> dict[str, list[str]]:
+    """Labels of the fields still empty and of those to correct, for the result panel."""
     labels = {spec.name: spec.label for spec in forms.CARGO_TEXT_FIELDS + forms.CARGO_NUMBER_FIELDS
               + forms.CARGO_INERTIA_FIELDS + forms.CONDITION_FIELDS}
     labels["trailer_type_id"] = "Trailer type"
-    return [labels[name] for name in errors if name in labels]
+    named = [(name, message) for name, message in errors.items() if name in labels]
+    return {
+        "missing_labels": [labels[name] for name, message in named if message in MISSING_MESSAGES],
+        "invalid_labels": [labels[name] for name, message in named if message not in MISSING_MESSAGES],
+    }
 
 
 def _form_page(request: Request, db: Session, user: User, parsed: forms.ParsedForm, evaluation,
@@ -109,7 +117,7 @@ def _form_page(request: Request, db: Session, user: User, parsed: forms.ParsedFo
         trailer_types=trailer_service.list_trailer_types(db),
         selected_trailer=_selected_trailer(db, parsed) if parsed.raw.get("trailer_type_id") else None,
         raw=parsed.raw, errors=parsed.errors, form_error=parsed.errors.get("__all__"),
-        invalid_labels=_field_labels(parsed.errors),
+        **_field_labels(parsed.errors),
         inertia_open=any(parsed.raw.get(spec.name) for spec in forms.CARGO_INERTIA_FIELDS),
         **_result_context(evaluation), **_form_specs(), **_site_defaults(request),
     )
@@ -156,7 +164,7 @@ async def preview(request: Request, user: User = Depends(current_user),
     evaluation = _evaluate(db, parsed)
     context = page_context(
         request, user, raw=parsed.raw, errors=parsed.errors, selected_trailer=selected,
-        invalid_labels=_field_labels(parsed.errors), **_result_context(evaluation),
+        **_field_labels(parsed.errors), **_result_context(evaluation),
     )
     result_html = environment.get_template("pages/_result.html").render(context)
     trailer_html = environment.get_template("pages/_trailer_panel.html").render(context)

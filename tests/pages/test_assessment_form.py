@@ -140,7 +140,8 @@ def test_missing_trailer_and_values_are_listed(planner_client):
     assert response.status_code == 422
     assert field_error(response.text, "trailer_type_id") == "Choose a trailer type."
     assert field_error(response.text, "mass_t") == "Enter a value."
-    assert "nothing has been stored" in response.text
+    assert "Still to fill in: Trailer type, Cargo description, Mass, Length" in response.text
+    assert "Nothing has been stored." in response.text
 
 
 def test_only_all_three_inertias_or_none(planner_client):
@@ -213,14 +214,17 @@ def test_preview_follows_the_input(planner_client):
 
 
 def test_preview_reports_field_problems(planner_client):
-    response = planner_client.http.post(
-        "/pages-api/preview", data=form(mass_t="", height_m="2", cg_height_above_deck_m="3"),
-        headers={"X-CSRFToken": planner_client.token()},
-    )
-    body = response.json()
-    assert body["category"] is None
-    assert body["errors"]["mass_t"] == "Enter a value."
-    assert "Correct the fields" in body["result_html"]
+    headers = {"X-CSRFToken": planner_client.token()}
+    empty = planner_client.http.post("/pages-api/preview", data=form(mass_t=""), headers=headers).json()
+    assert empty["category"] is None
+    assert empty["errors"] == {"mass_t": "Enter a value."}
+    assert "Still to fill in: Mass." in empty["result_html"]
+    impossible = planner_client.http.post(
+        "/pages-api/preview", data=form(height_m="2", cg_height_above_deck_m="3"), headers=headers
+    ).json()
+    assert impossible["category"] is None
+    assert "inside the cargo" in impossible["errors"]["cg_height_above_deck_m"]
+    assert "Correct the fields marked in red: CG height above deck." in impossible["result_html"]
 
 
 def test_preview_for_a_logged_out_browser_says_so(anonymous):
