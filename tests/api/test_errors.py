@@ -34,3 +34,17 @@ def test_every_error_status_uses_the_shape(client, booking, approver):
     assert_error(client.get("/api/v1/assessments/77777", headers=booking), 404, "not_found")
     assert_error(client.post(f"/api/v1/assessments/{created['id']}/approve", headers=approver), 409, "conflict")
     assert_error(client.post("/api/v1/assessments", json={}, headers=booking), 422, "validation_error")
+
+
+def test_an_unexpected_failure_is_a_500_in_the_same_shape(app, booking, monkeypatch):
+    from fastapi.testclient import TestClient
+
+    from app.services import trailers
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("unexpected")
+
+    monkeypatch.setattr(trailers, "list_trailer_types", broken)
+    with TestClient(app, raise_server_exceptions=False) as client:
+        error = assert_error(client.get("/api/v1/trailer-types", headers=booking), 500, "internal_error")
+    assert "unexpected" not in error["message"]  # internals stay in the log

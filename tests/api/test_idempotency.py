@@ -67,3 +67,19 @@ def test_a_replay_still_answers_after_the_assessment_was_approved(client, bookin
 def test_an_overlong_key_is_422(client, booking):
     headers = {**booking, "Idempotency-Key": "k" * 256}
     assert_error(client.post("/api/v1/assessments", json=assessment_body(), headers=headers), 422, field="header.idempotency-key")
+
+
+def test_a_simultaneous_request_with_the_same_key_is_a_conflict_not_a_duplicate(client, booking, db_session, monkeypatch):
+    from app.services import assessments
+
+    headers = {**booking, "Idempotency-Key": "raced"}
+    first = client.post("/api/v1/assessments", json=assessment_body(), headers=headers).json()
+    # As if the other request had not committed yet when this one looked the key up.
+    monkeypatch.setattr(assessments, "_stored_for_key", lambda *args: None)
+    error = assert_error(client.post("/api/v1/assessments", json=assessment_body(), headers=headers), 409, "conflict")
+    assert "retry" in error["message"]
+    assert _count(db_session, Assessment) == 1
+    assert _count(db_session, Cargo) == 1
+    monkeypatch.undo()
+    retry = client.post("/api/v1/assessments", json=assessment_body(), headers=headers)
+    assert retry.status_code == 200 and retry.json()["id"] == first["id"]

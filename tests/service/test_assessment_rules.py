@@ -81,3 +81,19 @@ def test_a_pending_assessment_can_still_be_written(session):
     session.commit()
     assessment.decision_comment = "draft note"
     session.flush()
+
+
+def test_the_audit_trail_of_an_assessment(session):
+    from app.services.audit import list_events
+
+    assessment = _create(session, PLANNER)
+    approve_assessment(session, assessment.id, actor=APPROVER, comment="ok")
+    session.flush()
+    events, total = list_events(session, entity="assessment", entity_id=assessment.id)
+    assert total == 2
+    assert [(e.action, e.actor) for e in events] == [
+        ("assessment.created", "user:pat"),
+        ("assessment.approved", "user:alex"),
+    ]
+    cargo_events, _ = list_events(session, action="cargo.created")
+    assert [e.entity_id for e in cargo_events] == [str(assessment.cargo_id)]
