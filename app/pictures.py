@@ -183,6 +183,31 @@ def _cargo_box_longitudinal(trailer, cargo) -> tuple[float, float]:
     return centre - cargo.length_m / 2.0, centre + cargo.length_m / 2.0
 
 
+def _margin_arc(svg: _Svg, pivot, g, margin_deg: float) -> None:
+    """The arc between the line pivot→G and the 90° line, labelled with the tilt margin."""
+    if margin_deg < 0.5:
+        return
+    distance = math.dist(pivot, g)
+    radius = 0.45 * distance
+    # Picture y points down; angles here are the usual counter-clockwise ones.
+    towards_g = math.atan2(pivot[1] - g[1], g[0] - pivot[0])
+    vertical = math.pi / 2
+    start, end = sorted((towards_g, vertical))
+
+    def point(angle, r=radius):
+        return (pivot[0] + r * math.cos(angle), pivot[1] - r * math.sin(angle))
+
+    first, last = point(start), point(end)
+    svg.raw(
+        f'<path class="margin-arc" d="M{_fmt(first[0])},{_fmt(first[1])} A{_fmt(radius)},{_fmt(radius)} '
+        f'0 0,0 {_fmt(last[0])},{_fmt(last[1])}" fill="none" stroke="{AXIS}" stroke-width="1.5"/>'
+    )
+    middle = (start + end) / 2
+    label = point(middle, radius + 8)
+    svg.text(label, f"{margin_deg:.1f}°", size=11, fill=AXIS,
+             anchor="end" if math.cos(middle) < 0 else "start")
+
+
 def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 360) -> str:
     """Rear view (looking forward): pivots A and B, deck, cargo box, G, the pose at ϕ2.
 
@@ -277,6 +302,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     svg.text((top[0] + (-6 if bump_on_right else 6), top[1] + 12), "90° line: rollover",
              size=11, anchor="end" if bump_on_right else "start", fill=AXIS)
     svg.line(frame(*tilted_pivot), frame(*tilted_g), stroke=INK, width=1, dash="2 3")
+    _margin_arc(svg, frame(*tilted_pivot), frame(*tilted_g), result.tilt_margin_deg)
     svg.add("circle", cx=_fmt(frame(*g)[0]), cy=_fmt(frame(*g)[1]), r="3", fill=GHOST,
             class_="cg-at-rest")
     svg.cg_symbol(frame(*tilted_g), role="cg-tilted")

@@ -90,9 +90,10 @@ def test_pdf_first_page_is_a_printed_a4_page_not_a_blank_one(planner_client, app
     page = document[0]
     width_pt, height_pt = page.get_size()
     assert (round(width_pt), round(height_pt)) == (595, 842)  # A4 in points
-    image = page.render(scale=1.5).to_pil().convert("L")
+    rendered = page.render(scale=1.5).to_pil()
     ARTIFACTS.mkdir(exist_ok=True)
-    image.save(ARTIFACTS / "report-page-1.png")
+    rendered.save(ARTIFACTS / "report-page-1.png")
+    image = rendered.convert("L")
     pixels = image.getdata()
     ink = sum(1 for value in pixels if value < 200) / len(pixels)
     assert ink > 0.04, f"only {ink:.1%} of the first page is printed"
