@@ -45,7 +45,8 @@
       trailerPanel.innerHTML = data.trailer_html;
       if (data.result_html !== null) { result.innerHTML = data.result_html; }
       showErrors(data.errors || {});
-      state.textContent = data.category ? "Preview: " + data.category_word : "";
+      // One short announcement instead of re-reading the whole result panel.
+      state.textContent = data.category ? "Preview updated: " + data.category_word : "Preview: fields to complete";
     }).catch(function () {
       if (mine === sequence) { state.textContent = "Preview unavailable; press Check."; }
     });
