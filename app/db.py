@@ -9,12 +9,14 @@ psycopg 3 (``postgresql+psycopg://...``).
 from __future__ import annotations
 
 import threading
-from collections.abc import Iterator
+from collections.abc import AsyncIterator
 from pathlib import Path
 
+import anyio
 from sqlalchemy import Engine, create_engine, event
 from sqlalchemy.engine import make_url
 from sqlalchemy.orm import Session, sessionmaker
+from starlette.concurrency import run_in_threadpool
 from starlette.requests import HTTPConnection
 
 
@@ -97,20 +99,35 @@ def create_session_factory(engine: Engine) -> sessionmaker[Session]:
     return sessionmaker(bind=engine, expire_on_commit=False)
 
 
-def get_session(connection: HTTPConnection) -> Iterator[Session]:
+def _end_session(session: Session, *, commit: bool) -> None:
+    try:
+        if commit:
+            session.commit()
+        else:
+            session.rollback()
+    finally:
+        session.close()
+
+
+async def get_session(connection: HTTPConnection) -> AsyncIterator[Session]:
     """One session per request, committed once at the end and rolled back on any error.
 
     Declare it with ``Depends(get_session, scope="function")`` so that the commit happens
     before the response is sent: a failing commit then becomes an error response rather
     than a success the client cannot trust.
+
+    Opening a session does no I/O, so it happens on the event loop; the commit (or
+    rollback) and close go to the thread pool in one step. Both save a hand-over to the
+    thread pool on every request.
     """
     session_factory: sessionmaker[Session] = connection.app.state.session_factory
     session = session_factory()
     try:
         yield session
-        session.commit()
     except BaseException:
-        session.rollback()
+        # Shielded: a client that disconnects must not leave a transaction open.
+        with anyio.CancelScope(shield=True):
+            await run_in_threadpool(_end_session, session, commit=False)
         raise
-    finally:
-        session.close()
+    with anyio.CancelScope(shield=True):
+        await run_in_threadpool(_end_session, session, commit=True)

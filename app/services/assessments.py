@@ -213,9 +213,7 @@ def create_assessment(
     )
     session.add(assessment)
     session.flush()
-    # Both audit events go in with the commit, in one statement.
-    if new_cargo:
-        cargo_service.record_cargo_created(session, record, actor)
+    # One event covers both records: it names the cargo, and says whether it was new.
     record_event(
         session,
         action="assessment.created",
@@ -226,6 +224,7 @@ def create_assessment(
             "category": assessment.category,
             "trailer_type_id": trailer.id,
             "cargo_id": record.id,
+            "cargo_created": new_cargo,
             "booking_ref": record.booking_ref,
         },
     )

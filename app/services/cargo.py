@@ -79,17 +79,6 @@ def new_cargo_record(values: CargoIn, actor: Actor) -> Cargo:
     )
 
 
-def record_cargo_created(session: Session, cargo: Cargo, actor: Actor) -> None:
-    record_event(
-        session,
-        action="cargo.created",
-        entity="cargo",
-        entity_id=cargo.id,
-        actor=actor,
-        details={"booking_ref": cargo.booking_ref},
-    )
-
-
 def create_cargo(
     session: Session,
     *,
@@ -102,7 +91,14 @@ def create_cargo(
     cargo = new_cargo_record(parsed, actor)
     session.add(cargo)
     session.flush()
-    record_cargo_created(session, cargo, actor)
+    record_event(
+        session,
+        action="cargo.created",
+        entity="cargo",
+        entity_id=cargo.id,
+        actor=actor,
+        details={"booking_ref": cargo.booking_ref},
+    )
     return cargo
 
 

@@ -95,5 +95,5 @@ def test_the_audit_trail_of_an_assessment(session):
         ("assessment.created", "user:pat"),
         ("assessment.approved", "user:alex"),
     ]
-    cargo_events, _ = list_events(session, action="cargo.created")
-    assert [e.entity_id for e in cargo_events] == [str(assessment.cargo_id)]
+    assert events[0].details["cargo_id"] == assessment.cargo_id
+    assert events[0].details["cargo_created"] is True
