@@ -8,7 +8,6 @@ from urllib.parse import urlencode
 
 from fastapi import APIRouter, Depends, Request
 from fastapi.responses import JSONResponse, RedirectResponse, Response
-from rollover_core.errors import InputError
 from sqlalchemy.orm import Session
 
 from app.db import get_session
@@ -88,11 +87,7 @@ def _evaluate(db: Session, parsed: forms.ParsedForm):
 def _result_context(evaluation) -> dict[str, Any]:
     if evaluation is None:
         return {"result": None, "pictures": None}
-    try:
-        pictures = pictures_for(evaluation.inputs, evaluation.results)
-    except InputError:
-        pictures = None
-    return {"result": Values(evaluation.results), "pictures": pictures}
+    return {"result": Values(evaluation.results), "pictures": pictures_for(evaluation.inputs, evaluation.results)}
 
 
 MISSING_MESSAGES = {"Enter a value.", "Choose a trailer type."}
@@ -144,8 +139,10 @@ async def submit_assessment(request: Request, user: User = Depends(current_user)
                 db, **forms.assessment_request(parsed), actor=actor_of(user)
             )
         except InvalidInput as error:
+            db.rollback()
             _apply_service_problems(parsed, error)
         except ServiceError as error:
+            db.rollback()
             parsed.errors["__all__"] = error.message
         else:
             return RedirectResponse(f"/assessments/{assessment.id}?saved=1", status_code=303)
@@ -187,9 +184,9 @@ def _filter_value(value: str, allowed: tuple[str, ...]) -> str | None:
 
 @router.get("/assessments")
 def list_assessments(request: Request, category: str = "", status: str = "", trailer_type_id: str = "",
-                     booking_ref: str = "", page: int = 1, user: User = Depends(current_user),
+                     booking_ref: str = "", page: str = "1", user: User = Depends(current_user),
                      db: Session = Depends(get_session, scope="function")):
-    page = max(page, 1)
+    page = max(int(page), 1) if page.isdigit() else 1
     booking_ref = booking_ref.strip()[:64]
     filters = {
         "category": _filter_value(category, CATEGORIES),

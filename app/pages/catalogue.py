@@ -85,6 +85,7 @@ async def create_trailer_type(request: Request, user: User = Depends(current_use
         try:
             trailer = trailer_service.create_trailer_type(db, values=parsed.values, actor=actor_of(user))
         except ServiceError as error:
+            db.rollback()
             _apply_problems(parsed, error)
         else:
             return RedirectResponse(f"/catalogue/trailer-types?saved={trailer.id}", status_code=303)

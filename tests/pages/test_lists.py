@@ -86,3 +86,9 @@ def test_the_list_pages(planner_client):
     second = planner_client.get(next_link.replace("&amp;", "&")).text
     assert len(_listed_ids(second)) == 1
     assert "← Newer" in second
+
+
+def test_a_malformed_page_number_shows_the_first_page(planner_client, three_assessments):
+    response = planner_client.get("/assessments?page=last")
+    assert response.status_code == 200
+    assert len(_listed_ids(response.text)) == 3

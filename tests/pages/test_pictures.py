@@ -63,7 +63,12 @@ def test_all_pictures_are_well_formed_svg_for_every_kind_of_result(name):
     assert set(drawn) == {"rear_view", "plan_view", "tilt_curve"}
     for svg in drawn.values():
         root = _parse(svg)
-        assert "nan" not in svg.lower().replace("cnan", "")
+        for element in root.iter():
+            for attribute in ("x", "y", "x1", "y1", "x2", "y2", "cx", "cy", "r", "width", "height"):
+                if element.get(attribute) is not None:
+                    assert math.isfinite(float(element.get(attribute))), (element.tag, attribute)
+            for pair in (element.get("points") or "").split():
+                assert all(math.isfinite(float(v)) for v in pair.split(","))
         # Self-contained: no external references of any kind.
         assert "href" not in svg and "url(" not in svg and "<script" not in svg
 
