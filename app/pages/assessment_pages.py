@@ -84,10 +84,26 @@ def _evaluate(db: Session, parsed: forms.ParsedForm):
     return None
 
 
-def _result_context(evaluation) -> dict[str, Any]:
+def _trailer_options(db: Session, parsed: forms.ParsedForm, evaluation) -> list[dict[str, Any]]:
+    """The same cargo on every current trailer type, best first: "which trailer should carry this?"."""
     if evaluation is None:
-        return {"result": None, "pictures": None}
-    return {"result": Values(evaluation.results), "pictures": pictures_for(evaluation.inputs, evaluation.results)}
+        return []
+    body = forms.assessment_request(parsed)
+    return assessment_service.trailer_options(
+        db, cargo=body["cargo"], design_bump_height_m=body["design_bump_height_m"],
+        safety_margin_deg=body["safety_margin_deg"],
+    ).options
+
+
+def _result_context(db: Session, parsed: forms.ParsedForm, evaluation) -> dict[str, Any]:
+    if evaluation is None:
+        return {"result": None, "pictures": None, "options": [], "chosen_trailer_id": None}
+    return {
+        "result": Values(evaluation.results),
+        "pictures": pictures_for(evaluation.inputs, evaluation.results),
+        "options": _trailer_options(db, parsed, evaluation),
+        "chosen_trailer_id": evaluation.trailer.id,
+    }
 
 
 MISSING_MESSAGES = {"Enter a value.", "Choose a trailer type."}
@@ -114,7 +130,7 @@ def _form_page(request: Request, db: Session, user: User, parsed: forms.ParsedFo
         raw=parsed.raw, errors=parsed.errors, form_error=parsed.errors.get("__all__"),
         **_field_labels(parsed.errors),
         inertia_open=any(parsed.raw.get(spec.name) for spec in forms.CARGO_INERTIA_FIELDS),
-        **_result_context(evaluation), **_form_specs(), **_site_defaults(request),
+        **_result_context(db, parsed, evaluation), **_form_specs(), **_site_defaults(request),
     )
 
 
@@ -161,7 +177,7 @@ async def preview(request: Request, user: User = Depends(current_user),
     evaluation = _evaluate(db, parsed)
     context = page_context(
         request, user, raw=parsed.raw, errors=parsed.errors, selected_trailer=selected,
-        **_field_labels(parsed.errors), **_result_context(evaluation),
+        **_field_labels(parsed.errors), **_result_context(db, parsed, evaluation),
     )
     result_html = environment.get_template("pages/_result.html").render(context)
     trailer_html = environment.get_template("pages/_trailer_panel.html").render(context)

@@ -258,3 +258,23 @@ def test_a_superseded_trailer_version_cannot_be_chosen(planner_client, admin_cli
     response = planner_client.post_form("/assessments/new", {**form(), "action": "save"})
     assert response.status_code == 422
     assert "not in the current catalogue" in field_error(response.text, "trailer_type_id")
+
+
+def test_the_result_compares_the_cargo_on_every_trailer_type(planner_client):
+    html = planner_client.post_form("/assessments/new", {**form(), "action": "check"}).text
+    table = html[html.index('id="options-heading"'):]
+    table = table[:table.index("</table>")]
+    rows = re.findall(r"<tr>\s*<td>(.*?)</td>", table, flags=re.S)
+    assert len(rows) == 5
+    assert sum("(chosen)" in row for row in rows) == 1
+    assert any("Houcon RR-GC-40ft/120t" in row and "(chosen)" in row for row in rows)
+    assert "Best first" in html
+
+
+def test_a_deck_the_cargo_does_not_fit_is_named_in_the_comparison(planner_client):
+    # 10 m long fits the 40 ft deck (12.2 m) but not the 30 ft one (9.1 m).
+    html = planner_client.post_form(
+        "/assessments/new", {**form(length_m="10", cg_from_rear_m="6"), "action": "check"}
+    ).text
+    table = html[html.index('id="options-heading"'):]
+    assert "Does not fit: the cargo is longer than the deck" in table
