@@ -60,6 +60,20 @@ def cmd_api_key_create(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_api_key_revoke(args: argparse.Namespace) -> int:
+    from app.services.auth import revoke_api_key
+
+    engine, session_factory = _session_factory()
+    try:
+        with session_factory.begin() as session:
+            revoke_api_key(session, name=args.name, actor=_cli_actor())
+    finally:
+        engine.dispose()
+    seconds = get_settings().api_key_cache_seconds
+    print(f"Revoked API key {args.name!r}; running servers refuse it within {seconds:g} s.")
+    return 0
+
+
 def _read_password(args: argparse.Namespace) -> str:
     if args.password_stdin:
         return sys.stdin.readline().rstrip("\r\n")
@@ -105,6 +119,9 @@ def build_parser() -> argparse.ArgumentParser:
     create_key.add_argument("name")
     create_key.add_argument("--role", required=True, choices=["booking", "approver", "admin"])
     create_key.set_defaults(handler=cmd_api_key_create)
+    revoke_key = api_key.add_parser("revoke", help="revoke a key by name")
+    revoke_key.add_argument("name")
+    revoke_key.set_defaults(handler=cmd_api_key_revoke)
 
     user = commands.add_parser("user", help="user accounts for the pages").add_subparsers(
         dest="user_command", required=True

@@ -11,6 +11,7 @@ from app.api import health
 from app.db import create_db_engine, create_session_factory
 from app.errors import install_error_handlers
 from app.services.assessments import software_version
+from app.services.auth import VerifiedKeyCache
 from app.settings import Settings, get_settings
 
 DESCRIPTION = """
@@ -41,6 +42,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.engine = engine
     app.state.session_factory = create_session_factory(engine)
+    app.state.verified_api_keys = VerifiedKeyCache(ttl_s=settings.api_key_cache_seconds)
 
     install_error_handlers(app)
     app.include_router(api_router)

@@ -22,6 +22,9 @@ class Settings(BaseSettings):
     design_bump_height_m: float = Field(default=0.05, gt=0.0, le=1.0, allow_inf_nan=False)
     session_cookie_secure: bool = False
     sqlite_busy_timeout_ms: int = Field(default=5000, ge=0)
+    # How long a running server trusts an API key it has verified; a revoked key stops
+    # working within this time. 0 checks the database on every request.
+    api_key_cache_seconds: float = Field(default=30.0, ge=0.0, allow_inf_nan=False)
 
     @model_validator(mode="after")
     def _refuse_default_secret_outside_development(self) -> "Settings":

@@ -203,3 +203,9 @@ def admin(api_keys):
 def settings_for():
     """Settings for a given database URL, with test defaults and any overrides."""
     return make_settings
+
+
+@pytest.fixture
+def new_api_key():
+    """Create an API key on an app's database: ``new_api_key(app, name, role)`` -> headers."""
+    return create_api_key_headers

@@ -8,10 +8,11 @@ from typing import Annotated
 from fastapi import Depends, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from sqlalchemy.orm import Session
+from starlette.concurrency import run_in_threadpool
 
 from app.db import get_session
 from app.services.actors import Actor
-from app.services.auth import authenticate_api_key
+from app.services.auth import VerifiedKeyCache, authenticate_api_key
 from app.settings import Settings
 
 # scope="function": the session commits before the answer is sent, so a client never sees
@@ -34,11 +35,18 @@ async def get_app_settings(request: Request) -> Settings:
 SettingsDep = Annotated[Settings, Depends(get_app_settings)]
 
 
-def _current_actor(
+async def _current_actor(
+    request: Request,
     session: SessionDep,
     credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
 ) -> Actor:
-    return authenticate_api_key(session, credentials.credentials if credentials else None)
+    presented_key = credentials.credentials if credentials else None
+    cache: VerifiedKeyCache = request.app.state.verified_api_keys
+    actor = cache.get(presented_key) if presented_key else None
+    if actor is None:
+        actor = await run_in_threadpool(authenticate_api_key, session, presented_key)
+        cache.put(presented_key, actor)
+    return actor
 
 
 def require_role(minimum_role: str) -> Callable[..., Actor]:

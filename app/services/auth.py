@@ -11,16 +11,20 @@ from __future__ import annotations
 import hashlib
 import hmac
 import secrets
+import threading
+import time
+from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from pwdlib import PasswordHash
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from app.models import API_KEY_ROLES, USER_ROLES, ApiKey, User
+from app.models import API_KEY_ROLES, USER_ROLES, ApiKey, User, utcnow
 from app.services.actors import Actor
 from app.services.audit import record_event
-from app.services.errors import Conflict, InvalidInput, NotAuthenticated
+from app.services.errors import Conflict, InvalidInput, NotAuthenticated, NotFound
 
 API_KEY_MARKER = "rk_"
 API_KEY_PREFIX_LENGTH = 12
@@ -88,6 +92,58 @@ def authenticate_api_key(session: Session, presented_key: str | None) -> Actor:
     ):
         raise NotAuthenticated("the API key is not valid")
     return actor_for_api_key(record)
+
+
+def revoke_api_key(session: Session, *, name: str, actor: Actor) -> ApiKey:
+    record = session.scalars(select(ApiKey).where(ApiKey.name == name)).one_or_none()
+    if record is None:
+        raise NotFound(f"there is no API key named {name!r}")
+    if record.revoked_at is None:
+        record.revoked_at = utcnow()
+        record_event(
+            session, action="api_key.revoked", entity="api_key", entity_id=record.id, actor=actor,
+            details={"name": name},
+        )
+    return record
+
+
+class VerifiedKeyCache:
+    """API keys verified in the last ``ttl_s`` seconds, so that a busy client is not looked
+    up in the database on every request.
+
+    Entries are keyed by the key's SHA-256, never by the key. A key revoked in the database
+    therefore keeps working for at most ``ttl_s`` seconds in a running server; ``ttl_s=0``
+    turns the cache off.
+    """
+
+    def __init__(self, ttl_s: float, *, max_entries: int = 1024, clock: Callable[[], float] = time.monotonic):
+        self._ttl_s = ttl_s
+        self._max_entries = max_entries
+        self._clock = clock
+        self._entries: OrderedDict[str, tuple[Actor, float]] = OrderedDict()
+        self._lock = threading.Lock()
+
+    def get(self, presented_key: str) -> Actor | None:
+        if self._ttl_s <= 0:
+            return None
+        digest = _hash_api_key(presented_key)
+        with self._lock:
+            entry = self._entries.get(digest)
+            if entry is None:
+                return None
+            actor, expires_at = entry
+            if self._clock() >= expires_at:
+                del self._entries[digest]
+                return None
+            return actor
+
+    def put(self, presented_key: str, actor: Actor) -> None:
+        if self._ttl_s <= 0:
+            return
+        with self._lock:
+            self._entries[_hash_api_key(presented_key)] = (actor, self._clock() + self._ttl_s)
+            while len(self._entries) > self._max_entries:
+                self._entries.popitem(last=False)
 
 
 def create_user(session: Session, *, username: str, role: str, password: str, actor: Actor) -> User:

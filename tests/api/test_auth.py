@@ -84,3 +84,34 @@ def test_decisions_need_the_approver_role(client, api_keys):
     )
     assert approved.status_code == 200
     assert approved.json()["decided_by"] == "api-key:catalogue-admin"
+
+
+def _revoke(app, name):
+    from app.services.actors import Actor
+    from app.services.auth import revoke_api_key
+
+    with app.state.session_factory.begin() as session:
+        revoke_api_key(session, name=name, actor=Actor.system("tests"))
+
+
+def test_a_verified_key_is_trusted_for_the_cache_time_only(client, app, booking):
+    assert client.get("/api/v1/trailer-types", headers=booking).status_code == 200
+    _revoke(app, "booking-system")
+    # Still trusted by this running server (cache of 30 s by default) ...
+    assert client.get("/api/v1/trailer-types", headers=booking).status_code == 200
+    # ... and refused as soon as the cached verification has expired.
+    app.state.verified_api_keys._entries.clear()
+    assert_error(client.get("/api/v1/trailer-types", headers=booking), 401)
+
+
+def test_without_the_cache_a_revoked_key_is_refused_at_once(database_url, settings_for, new_api_key):
+    from fastapi.testclient import TestClient
+
+    from app.main import create_app
+
+    uncached = create_app(settings_for(database_url, api_key_cache_seconds=0))
+    headers = new_api_key(uncached, "short-lived", "booking")
+    with TestClient(uncached) as client:
+        assert client.get("/api/v1/trailer-types", headers=headers).status_code == 200
+        _revoke(uncached, "short-lived")
+        assert_error(client.get("/api/v1/trailer-types", headers=headers), 401)

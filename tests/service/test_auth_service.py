@@ -72,3 +72,43 @@ def test_user_rules(session):
         create_user(session, username="cy", role="booking", password="long enough pw", actor=CLI)
     assert role.value.fields[0].field == "role"
     assert session.scalars(select(User.username)).all() == ["bo"]
+
+
+def test_the_verified_key_cache_forgets_after_its_time():
+    from app.services.auth import VerifiedKeyCache
+
+    now = [100.0]
+    cache = VerifiedKeyCache(ttl_s=30.0, max_entries=2, clock=lambda: now[0])
+    actor = Actor(kind="api_key", name="booking", role="booking")
+    assert cache.get("rk_one") is None
+    cache.put("rk_one", actor)
+    assert cache.get("rk_one") == actor
+    assert all("rk_one" not in digest for digest in cache._entries)
+    now[0] += 29.9
+    assert cache.get("rk_one") == actor
+    now[0] += 0.2
+    assert cache.get("rk_one") is None
+
+    cache.put("rk_a", actor)
+    cache.put("rk_b", actor)
+    cache.put("rk_c", actor)  # the oldest entry makes room
+    assert cache.get("rk_a") is None and cache.get("rk_c") == actor
+
+    off = VerifiedKeyCache(ttl_s=0)
+    off.put("rk_one", actor)
+    assert off.get("rk_one") is None
+
+
+def test_revoking_a_key(session):
+    from app.services.auth import revoke_api_key
+    from app.services.errors import NotFound
+
+    created = create_api_key(session, name="old-system", role="booking", actor=CLI)
+    revoked = revoke_api_key(session, name="old-system", actor=CLI)
+    assert revoked.revoked_at is not None
+    with pytest.raises(NotAuthenticated):
+        authenticate_api_key(session, created.key)
+    with pytest.raises(NotFound):
+        revoke_api_key(session, name="never-existed", actor=CLI)
+    actions = session.scalars(select(AuditEvent.action).where(AuditEvent.entity == "api_key")).all()
+    assert actions == ["api_key.created", "api_key.revoked"]

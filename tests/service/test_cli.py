@@ -52,6 +52,21 @@ def test_cli_refuses_a_duplicate_key_name_and_an_unknown_role(cli_database, caps
         main(["api-key", "create", "x", "--role", "root"])
 
 
+def test_api_key_revoke(cli_database, capsys):
+    assert main(["api-key", "create", "retired", "--role", "booking"]) == 0
+    assert main(["api-key", "revoke", "retired"]) == 0
+    assert "Revoked API key 'retired'" in capsys.readouterr().out
+    engine = create_engine(cli_database)
+    try:
+        with engine.connect() as connection:
+            revoked_at = connection.execute(text("SELECT revoked_at FROM api_keys WHERE name='retired'")).scalar()
+    finally:
+        engine.dispose()
+    assert revoked_at is not None
+    assert main(["api-key", "revoke", "no-such-key"]) == 2
+    assert "no API key named" in capsys.readouterr().err
+
+
 def test_user_create_reads_the_password_from_stdin(sqlite_database_url):
     result = subprocess.run(
         [ROLLOVER, "user", "create", "anna", "--role", "approver", "--password-stdin"],
