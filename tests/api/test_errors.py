@@ -48,3 +48,23 @@ def test_an_unexpected_failure_is_a_500_in_the_same_shape(app, booking, monkeypa
     with TestClient(app, raise_server_exceptions=False) as client:
         error = assert_error(client.get("/api/v1/trailer-types", headers=booking), 500, "internal_error")
     assert "unexpected" not in error["message"]  # internals stay in the log
+
+
+def test_a_failing_commit_is_an_error_answer_not_a_success(app, booking, db_session):
+    from fastapi.testclient import TestClient
+    from sqlalchemy import func, select
+    from sqlalchemy.orm import Session
+
+    from app.models import Cargo
+
+    from .helpers import cargo
+
+    class CommitFails(Session):
+        def commit(self):
+            raise RuntimeError("the disk is full")
+
+    app.state.session_factory.configure(class_=CommitFails)
+    with TestClient(app, raise_server_exceptions=False) as client:
+        response = client.post("/api/v1/cargo", json=cargo(), headers=booking)
+    assert_error(response, 500, "internal_error")
+    assert db_session.scalar(select(func.count()).select_from(Cargo)) == 0
