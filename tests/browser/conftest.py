@@ -1,6 +1,6 @@
 """Browser tests: the real server in a subprocess, driven by Playwright through Debian's Chromium.
 
-Without /usr/bin/chromium the tests are skipped, except when CI=true: there a missing
+Without /usr/bin/chromium (or ROLLOVER_TEST_CHROMIUM) the tests are skipped, except when CI=true: there a missing
 browser is a failure. Screenshots go to test-artifacts/.
 """
 
@@ -16,7 +16,8 @@ from pathlib import Path
 import httpx
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
+# Debian's Chromium; ROLLOVER_TEST_CHROMIUM points elsewhere (or nowhere, to check the skip).
+CHROMIUM = Path(os.environ.get("ROLLOVER_TEST_CHROMIUM", "/usr/bin/chromium"))
 CHROMIUM_ARGS = [
     "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
     "--disable-component-update", "--no-first-run",
