@@ -1,5 +1,6 @@
 from fastapi import APIRouter, Response
 from sqlalchemy import text
+from sqlalchemy.orm import Session
 from sqlalchemy.exc import SQLAlchemyError
 
 from app.api.deps import SessionDep
@@ -9,7 +10,7 @@ from app.services.assessments import software_version
 router = APIRouter(tags=["health"])
 
 
-def check_health(session, response: Response) -> HealthOut:
+def check_health(session: Session, response: Response) -> HealthOut:
     try:
         session.execute(text("SELECT 1"))
         database = "ok"
