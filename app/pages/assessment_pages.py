@@ -97,9 +97,11 @@ def _trailer_options(db: Session, parsed: forms.ParsedForm, evaluation) -> list[
 
 def _result_context(db: Session, parsed: forms.ParsedForm, evaluation) -> dict[str, Any]:
     if evaluation is None:
-        return {"result": None, "pictures": None, "options": [], "chosen_trailer_id": None}
+        return {"result": None, "pictures": None, "options": [], "chosen_trailer_id": None,
+                "cargo_mass_kg": None}
     return {
         "result": Values(evaluation.results),
+        "cargo_mass_kg": evaluation.inputs["cargo"]["mass_kg"],
         "pictures": pictures_for(evaluation.inputs, evaluation.results),
         "options": _trailer_options(db, parsed, evaluation),
         "chosen_trailer_id": evaluation.trailer.id,

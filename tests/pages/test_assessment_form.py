@@ -88,6 +88,7 @@ def test_an_unsafe_result_names_its_rule(planner_client):
     assert _category(html) == "unsafe"
     assert "more than the trailer&#39;s safe working load" in html
     assert "Do not load this unit as planned." in html
+    assert "<dt>Cargo mass / SWL</dt><dd>130.0\u00a0t / 120.0\u00a0t</dd>" in html
 
 
 def test_a_critical_result_is_written_out(planner_client):
