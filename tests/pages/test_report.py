@@ -116,3 +116,13 @@ def test_pdf_escapes_markup(planner_client):
     assessment_id = saved_assessment_id(planner_client, description=SCRIPT)
     text = pypdfium2.PdfDocument(_pdf(planner_client, assessment_id))[0].get_textpage().get_text_range()
     assert "<script>alert('x')</script>" in text  # printed as the words that were typed
+
+
+def test_a_rejected_report_says_the_unit_must_not_be_loaded(planner_client, approver_client):
+    assessment_id = saved_assessment_id(planner_client)
+    approver_client.get(f"/assessments/{assessment_id}")
+    approver_client.post_form(f"/assessments/{assessment_id}/reject", {"comment": "CG height not documented"})
+    html = planner_client.get(f"/assessments/{assessment_id}/report").text
+    assert "REJECTED — this unit must not be loaded as assessed." in html
+    assert "Rejected by anna" in html and "CG height not documented" in html
+    assert _pdf(planner_client, assessment_id).startswith(b"%PDF-")
