@@ -159,3 +159,26 @@ def test_markup_in_description_and_comment_is_shown_as_text(planner_client, appr
         html = planner_client.get(path).text
         assert SCRIPT not in html and "<b>BK</b>" not in html, path
         assert "&lt;script&gt;" in html, path
+
+
+def test_an_assessment_from_the_booking_system_is_shown_and_approved_on_the_pages(page_app, approver_client, db):
+    from app.services.actors import Actor
+    from app.services.assessments import create_assessment
+    from app.services.auth import create_api_key
+
+    with page_app.state.session_factory.begin() as session:
+        key = create_api_key(session, name="booking-system", role="booking", actor=Actor.system("tests"))
+        actor = Actor(kind="api_key", name=key.record.name, role="booking")
+        stored = create_assessment(
+            session, trailer_type_id=2, design_bump_height_m=0.05, safety_margin_deg=5.0, actor=actor,
+            cargo={"description": "Boat on cradle", "booking_ref": "BK-API-1", "mass_kg": 30000.0,
+                   "length_m": 8.0, "width_m": 2.4, "height_m": 3.5, "cg_lateral_offset_m": 0.0,
+                   "cg_from_rear_m": 5.0, "cg_height_above_deck_m": 1.4},
+        )
+        assessment_id = stored.id
+    html = approver_client.get(f"/assessments/{assessment_id}").text
+    assert "booking-system (API key)" in html
+    response = approver_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": "ok"})
+    assert response.status_code == 303
+    report = approver_client.get(f"/assessments/{assessment_id}/report").text
+    assert "booking-system (API key)" in report and "Approved by anna" in report
