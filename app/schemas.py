@@ -8,7 +8,10 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 # JSON allows NaN and Infinity through Python's parser; no physical input is either.
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+# Strict: a JSON number only, so that true or "60 t" is refused instead of read as 1.0 or
+# parsed from text.
+FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+RecordId = Annotated[int, Field(strict=True, ge=1)]
 
 
 class _Input(BaseModel):
@@ -128,11 +131,11 @@ class TrailerTypeOut(BaseModel):
 
 
 class AssessmentRequest(_Input):
-    trailer_type_id: int
+    trailer_type_id: RecordId
     cargo: CargoIn | None = Field(
         default=None, description="The cargo inline; it is stored as a cargo record"
     )
-    cargo_id: int | None = Field(default=None, description="A stored cargo record instead")
+    cargo_id: RecordId | None = Field(default=None, description="A stored cargo record instead")
     design_bump_height_m: FiniteFloat | None = Field(
         default=None, description="Design bump (edge) height [m]; the site setting if absent"
     )
@@ -144,7 +147,7 @@ class AssessmentRequest(_Input):
 
 class TrailerOptionsRequest(_Input):
     cargo: CargoIn | None = None
-    cargo_id: int | None = None
+    cargo_id: RecordId | None = None
     design_bump_height_m: FiniteFloat | None = None
     safety_margin_deg: FiniteFloat | None = None
     formulation: Literal["exact", "thesis"] = "exact"

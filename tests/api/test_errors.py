@@ -68,3 +68,16 @@ def test_a_failing_commit_is_an_error_answer_not_a_success(app, booking, db_sess
         response = client.post("/api/v1/cargo", json=cargo(), headers=booking)
     assert_error(response, 500, "internal_error")
     assert db_session.scalar(select(func.count()).select_from(Cargo)) == 0
+
+
+def test_numbers_must_be_json_numbers(client, booking):
+    for value in (True, "60000", "60 t"):
+        body = assessment_body(mass_kg=value)
+        assert_error(client.post("/api/v1/assessments", json=body, headers=booking), 422, field="cargo.mass_kg")
+    assert client.post("/api/v1/assessments", json=assessment_body(mass_kg=60000), headers=booking).status_code == 201
+
+
+def test_ids_must_be_whole_json_numbers(client, booking):
+    for value in (True, "2", 2.5, 0):
+        body = {**assessment_body(), "trailer_type_id": value}
+        assert_error(client.post("/api/v1/evaluate", json=body, headers=booking), 422, field="trailer_type_id")
