@@ -12,9 +12,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from html import escape
-from typing import Callable, Iterable, Sequence
+from typing import Iterable, Sequence
 
 from rollover_core.assessment import tilt_curve
+from rollover_core.simulation import tilt_curve as simulated_tilt_curve
 
 # Colours are paired with words and line styles everywhere, so nothing depends on colour.
 INK = "#1f2933"
@@ -544,26 +545,9 @@ def tilt_curve_svg(
     return svg.render()
 
 
-# The multibody simulation's curve of ϕ2 against bump height is drawn next to the analytic
-# one once rollover_core.simulation offers it, as
-#     tilt_curve(trailer, cargo, bump_heights_m, side="left"|"right")
-#         -> {"bump_height_m": [...], "phi2_deg": [...]}
-# (the analytic tilt_curve's counterpart for one side). The simulation currently offers
-# only single runs (simulate_bump); until the curve exists this hook answers None.
-SimulationCurve = Callable[..., dict]
-
-
-def simulation_curve_function() -> SimulationCurve | None:
-    """The core's function for the simulated ϕ2 against bump height, or None."""
-    try:
-        from rollover_core import simulation
-    except ImportError:
-        return None
-    for name in ("tilt_curve", "simulated_tilt_curve"):
-        function = getattr(simulation, name, None)
-        if callable(function):
-            return function
-    return None
+# Every simulated point is a run of a few milliseconds, so the simulation gets a coarser
+# grid than the analytic curve.
+SIMULATION_SAMPLES = 16
 
 
 SCREEN_SIZES = {"rear_view": (560, 360), "plan_view": (720, 260), "tilt_curve": (720, 330)}
@@ -587,9 +571,8 @@ def assessment_pictures(trailer, cargo, result, formulation: str = "exact",
     curve = tilt_curve(trailer, cargo, heights, formulation=formulation)
     simulated = None
     if simulate:
-        simulate_curve = simulation_curve_function()
-        if simulate_curve is not None:
-            simulated = simulate_curve(trailer, cargo, heights, side=result.worse_side)
+        coarse = curve_bump_heights(result, samples=SIMULATION_SAMPLES)
+        simulated = simulated_tilt_curve(trailer, cargo, coarse, side=result.worse_side)
     return {
         "rear_view": rear_view_svg(trailer, cargo, unit, result, *sizes["rear_view"]),
         "plan_view": plan_view_svg(trailer, cargo, unit, result, *sizes["plan_view"]),
@@ -604,6 +587,5 @@ __all__: Sequence[str] = (
     "PRINT_SIZES",
     "SCREEN_SIZES",
     "rear_view_svg",
-    "simulation_curve_function",
     "tilt_curve_svg",
 )

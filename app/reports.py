@@ -14,7 +14,7 @@ from typing import Any
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
 
-from app.pictures import PRINT_SIZES, assessment_pictures, simulation_curve_function
+from app.pictures import PRINT_SIZES, assessment_pictures
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
 
 # The operators' own handling rules (DESIGN.md), printed on every approval.
@@ -88,18 +88,17 @@ def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
 
 def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: bool = False) -> dict[str, Any]:
     """The three pictures of an assessment from its inputs snapshot and stored results."""
-    simulate = simulation_curve_function() is not None
     pictures: dict[str, Any] = dict(
         assessment_pictures(
             core_trailer(inputs["trailer_type"]),
             core_cargo(inputs["cargo"]),
             Values(results),
             formulation=inputs.get("formulation", results.get("formulation", "exact")),
-            simulate=simulate,
+            simulate=True,
             sizes=PRINT_SIZES if for_print else None,
         )
     )
-    pictures["has_simulation"] = simulate
+    pictures["has_simulation"] = True
     return pictures
 
 

@@ -11,6 +11,7 @@ at t = 0 (:func:`simulate_bump`).
 >>> result.phi2_deg, result.t_peak_s, result.rollover      # doctest: +SKIP
 """
 
+from .curve import tilt_curve, trailer_contact
 from .ground import GroundProfile
 from .run import (
     METHODS,
@@ -33,4 +34,6 @@ __all__ = [
     "initial_state",
     "simulate",
     "simulate_bump",
+    "tilt_curve",
+    "trailer_contact",
 ]

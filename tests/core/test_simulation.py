@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from rollover_core.assessment import tilt_curve as analytic_curve
 from rollover_core.bump import bump_response, tilt_angle
 from rollover_core.errors import InputError
 from rollover_core.geometry import delta_theta, height_reserve, rotate
@@ -17,8 +18,11 @@ from rollover_core.simulation import (
     simulate,
     simulate_bump,
 )
-from rollover_core.simulation import dynamics
+from rollover_core.simulation import dynamics, tilt_curve
 from rollover_core.simulation.ground import ground_segments
+
+from .test_assessment import CARGO
+from .test_unit import HOUCON_40
 from rollover_core.statics import normal_forces
 
 STANDARD = thesis_unit()
@@ -381,3 +385,24 @@ def test_sweep_with_simulation_adds_the_column_and_the_curve(capsys, tmp_path):
     assert rows[-1]["rollover_sim"] == "true" and rows[0]["rollover_sim"] == "false"
     text = svg.read_text()
     assert "simulation" in text and text.count("<path") > 4
+
+
+def test_trailer_tilt_curve_follows_the_analytic_curve_on_stiff_tyres():
+    heights = [0.0, 0.04, 0.08, 0.2]
+    simulated = tilt_curve(HOUCON_40, CARGO, heights, side="left")
+    analytic = analytic_curve(HOUCON_40, CARGO, heights)
+    assert simulated["bump_height_m"] == heights
+    assert simulated["rollover"] == [False, False, False, True]
+    assert simulated["phi2_deg"][3] == 90.0
+    for sim, ana in zip(simulated["phi2_deg"][:3], analytic["phi2_left_deg"][:3]):
+        assert abs(sim - ana) < 1.0
+    assert simulated["phi2_deg"][0] < simulated["phi2_deg"][1] < simulated["phi2_deg"][2]
+
+
+def test_trailer_tilt_curve_validates_its_inputs():
+    with pytest.raises(InputError) as error:
+        tilt_curve(HOUCON_40, CARGO, [0.05], side="up")
+    assert error.value.field == "side"
+    with pytest.raises(InputError) as error:
+        tilt_curve(HOUCON_40, CARGO, [-0.05])
+    assert error.value.field == "bump_heights_m"

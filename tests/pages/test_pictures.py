@@ -187,19 +187,13 @@ def test_a_simulation_curve_is_drawn_when_given():
     assert "multibody simulation" in " ".join(t.text or "" for t in root.iter(f"{SVG}text"))
 
 
-def test_the_simulation_hook_finds_a_curve_function_in_the_core(monkeypatch):
-    from rollover_core import simulation
-
-    assert pictures.simulation_curve_function() is getattr(simulation, "tilt_curve", None)
-
-    def fake_curve(trailer, cargo, heights, side):
-        return {"bump_height_m": list(heights), "phi2_deg": [70.0 + 100 * d for d in heights]}
-
-    monkeypatch.setattr(simulation, "tilt_curve", fake_curve, raising=False)
-    assert pictures.simulation_curve_function() is fake_curve
+def test_assessment_pictures_draw_the_simulation_on_the_worse_side():
     load = CASES["critical"]
-    drawn = pictures.assessment_pictures(HOUCON_40FT, load, assess(HOUCON_40FT, load), simulate=True)
+    result = assess(HOUCON_40FT, load)
+    drawn = pictures.assessment_pictures(HOUCON_40FT, load, result, simulate=True)
     assert 'class="curve-simulation"' in drawn["tilt_curve"]
+    plain = pictures.assessment_pictures(HOUCON_40FT, load, result, simulate=False)
+    assert 'class="curve-simulation"' not in plain["tilt_curve"]
 
 
 def test_text_in_pictures_is_escaped():
