@@ -11,7 +11,9 @@ from pydantic import BaseModel, ConfigDict, Field
 # Strict: a JSON number only, so that true or "60 t" is refused instead of read as 1.0 or
 # parsed from text.
 FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
-RecordId = Annotated[int, Field(strict=True, ge=1)]
+# Ids are 64-bit integers in every database; a larger number cannot name a record.
+MAX_RECORD_ID = 2**63 - 1
+RecordId = Annotated[int, Field(strict=True, ge=1, le=MAX_RECORD_ID)]
 
 
 class _Input(BaseModel):

@@ -2,8 +2,8 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Header, Query, Response, status
 
-from app.api.deps import ApproverActor, BookingActor, SessionDep, SettingsDep
-from app.schemas import AssessmentList, AssessmentOut, AssessmentRequest, DecisionIn, assessment_out
+from app.api.deps import PathId, ApproverActor, BookingActor, SessionDep, SettingsDep
+from app.schemas import MAX_RECORD_ID, AssessmentList, AssessmentOut, AssessmentRequest, DecisionIn, assessment_out
 from app.services import assessments
 
 router = APIRouter(prefix="/assessments", tags=["assessments"])
@@ -61,10 +61,10 @@ def list_assessments(
     actor: BookingActor,
     category: Literal["safe", "critical", "unsafe"] | None = None,
     status_: Annotated[Literal["pending", "approved", "rejected"] | None, Query(alias="status")] = None,
-    trailer_type_id: int | None = Query(None, description="Any version of this trailer type"),
+    trailer_type_id: int | None = Query(None, ge=1, le=MAX_RECORD_ID, description="Any version of this trailer type"),
     booking_ref: str | None = Query(None, max_length=64),
     limit: int = Query(50, ge=1, le=200),
-    offset: int = Query(0, ge=0),
+    offset: int = Query(0, ge=0, le=MAX_RECORD_ID),
 ) -> AssessmentList:
     items, total = assessments.list_assessments(
         session,
@@ -79,7 +79,7 @@ def list_assessments(
 
 
 @router.get("/{assessment_id}", response_model=AssessmentOut, summary="One stored assessment")
-def get_assessment(assessment_id: int, session: SessionDep, actor: BookingActor) -> AssessmentOut:
+def get_assessment(assessment_id: PathId, session: SessionDep, actor: BookingActor) -> AssessmentOut:
     return assessment_out(assessments.get_assessment(session, assessment_id))
 
 
@@ -90,7 +90,7 @@ def get_assessment(assessment_id: int, session: SessionDep, actor: BookingActor)
     description="A decided assessment never changes: approving or rejecting it again is a 409.",
 )
 def approve_assessment(
-    assessment_id: int, session: SessionDep, actor: ApproverActor, body: DecisionIn | None = None
+    assessment_id: PathId, session: SessionDep, actor: ApproverActor, body: DecisionIn | None = None
 ) -> AssessmentOut:
     comment = body.comment if body else ""
     return assessment_out(assessments.approve_assessment(session, assessment_id, actor=actor, comment=comment))
@@ -102,6 +102,6 @@ def approve_assessment(
     summary="Reject a pending assessment with a comment (approver)",
 )
 def reject_assessment(
-    assessment_id: int, body: DecisionIn, session: SessionDep, actor: ApproverActor
+    assessment_id: PathId, body: DecisionIn, session: SessionDep, actor: ApproverActor
 ) -> AssessmentOut:
     return assessment_out(assessments.reject_assessment(session, assessment_id, actor=actor, comment=body.comment))

@@ -1,7 +1,7 @@
 from fastapi import APIRouter, Query, Response, status
 
-from app.api.deps import BookingActor, SessionDep
-from app.schemas import CargoIn, CargoList, CargoOut, cargo_out
+from app.api.deps import PathId, BookingActor, SessionDep
+from app.schemas import MAX_RECORD_ID, CargoIn, CargoList, CargoOut, cargo_out
 from app.services import cargo as cargo_service
 
 router = APIRouter(prefix="/cargo", tags=["cargo"])
@@ -20,12 +20,12 @@ def list_cargo(
     actor: BookingActor,
     booking_ref: str | None = Query(None, max_length=64),
     limit: int = Query(50, ge=1, le=200),
-    offset: int = Query(0, ge=0),
+    offset: int = Query(0, ge=0, le=MAX_RECORD_ID),
 ) -> CargoList:
     items, total = cargo_service.list_cargo(session, booking_ref=booking_ref, limit=limit, offset=offset)
     return CargoList(items=[cargo_out(c) for c in items], total=total, limit=limit, offset=offset)
 
 
 @router.get("/{cargo_id}", response_model=CargoOut, summary="One cargo record")
-def get_cargo(cargo_id: int, session: SessionDep, actor: BookingActor) -> CargoOut:
+def get_cargo(cargo_id: PathId, session: SessionDep, actor: BookingActor) -> CargoOut:
     return cargo_out(cargo_service.get_cargo(session, cargo_id))

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Annotated
 
-from fastapi import Depends, Request
+from fastapi import Depends, Path, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from sqlalchemy.orm import Session
 from starlette.concurrency import run_in_threadpool
@@ -13,6 +13,7 @@ from starlette.concurrency import run_in_threadpool
 from app.db import get_session
 from app.services.actors import Actor
 from app.services.auth import VerifiedKeyCache, authenticate_api_key
+from app.schemas import MAX_RECORD_ID
 from app.settings import Settings
 
 # scope="function": the session commits before the answer is sent, so a client never sees
@@ -62,3 +63,7 @@ def require_role(minimum_role: str) -> Callable[..., Actor]:
 BookingActor = Annotated[Actor, Depends(require_role("booking"))]
 ApproverActor = Annotated[Actor, Depends(require_role("approver"))]
 AdminActor = Annotated[Actor, Depends(require_role("admin"))]
+
+
+# A record id in a URL: a positive 64-bit integer (anything else is a 422, not a database error).
+PathId = Annotated[int, Path(ge=1, le=MAX_RECORD_ID)]

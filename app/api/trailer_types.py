@@ -1,6 +1,6 @@
 from fastapi import APIRouter, Query, Response, status
 
-from app.api.deps import AdminActor, BookingActor, SessionDep
+from app.api.deps import PathId, AdminActor, BookingActor, SessionDep
 from app.schemas import TrailerTypeIn, TrailerTypeOut, trailer_type_out
 from app.services import trailers
 
@@ -17,7 +17,7 @@ def list_trailer_types(
 
 
 @router.get("/{trailer_type_id}", response_model=TrailerTypeOut, summary="One trailer type version")
-def get_trailer_type(trailer_type_id: int, session: SessionDep, actor: BookingActor) -> TrailerTypeOut:
+def get_trailer_type(trailer_type_id: PathId, session: SessionDep, actor: BookingActor) -> TrailerTypeOut:
     return trailer_type_out(trailers.get_trailer_type(session, trailer_type_id))
 
 
@@ -40,7 +40,7 @@ def create_trailer_type(
     "their figures. Only the current version can be edited.",
 )
 def update_trailer_type(
-    trailer_type_id: int, body: TrailerTypeIn, session: SessionDep, actor: AdminActor, response: Response
+    trailer_type_id: PathId, body: TrailerTypeIn, session: SessionDep, actor: AdminActor, response: Response
 ) -> TrailerTypeOut:
     trailer = trailers.update_trailer_type(session, trailer_type_id, values=body, actor=actor)
     response.headers["Location"] = f"/api/v1/trailer-types/{trailer.id}"

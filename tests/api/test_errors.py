@@ -81,3 +81,13 @@ def test_ids_must_be_whole_json_numbers(client, booking):
     for value in (True, "2", 2.5, 0):
         body = {**assessment_body(), "trailer_type_id": value}
         assert_error(client.post("/api/v1/evaluate", json=body, headers=booking), 422, field="trailer_type_id")
+
+
+def test_ids_and_offsets_beyond_64_bits_are_422_not_a_database_error(client, booking):
+    huge = 2**63
+    assert_error(client.get(f"/api/v1/assessments/{huge}", headers=booking), 422, field="path.assessment_id")
+    assert_error(client.get(f"/api/v1/cargo/{huge}", headers=booking), 422, field="path.cargo_id")
+    assert_error(client.get(f"/api/v1/assessments?offset={huge}", headers=booking), 422, field="query.offset")
+    assert_error(client.get(f"/api/v1/assessments?trailer_type_id={huge}", headers=booking), 422, field="query.trailer_type_id")
+    body = {**assessment_body(), "trailer_type_id": huge}
+    assert_error(client.post("/api/v1/evaluate", json=body, headers=booking), 422, field="trailer_type_id")
