@@ -21,11 +21,27 @@ from .rigid_unit import RigidUnit
 DEFAULT_XTOL = 1e-9
 BUMP_GRID = 4
 """Steps of the scan that brackets a critical bump height (0.25 m each over 0–1 m)."""
+FEW_SETUPS = 64
+"""Up to this many setups at once the search probes several heights per call."""
+FEW_SETUPS_GRID = 64
+"""Steps of the bracketing scan for a few setups (15.6 mm each over 0–1 m)."""
 MAX_BUMP_HEIGHT_M = 1.0
 """Bump heights searched for rollover: 0 to 1 m. Port bumps and edges are centimetres."""
 
 
-def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid: int = 8, max_iter: int = 200):
+def _first_positive(points, values):
+    """Along axis 0 of sorted samples: the last negative one and the first positive one."""
+    upper = np.argmax(values >= 0.0, axis=0)[None]
+    lower = np.maximum(upper - 1, 0)
+
+    def pick(array, index):
+        return np.take_along_axis(array, index, axis=0)[0]
+
+    return pick(points, lower), pick(values, lower), pick(points, upper), pick(values, upper)
+
+
+def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid: int = 8, probes: int = 1,
+                   max_iter: int = 200):
     """Smallest x in [lo, hi] where ``margin(x)`` turns zero or positive, element-wise.
 
     Parameters
@@ -41,36 +57,40 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
     grid : int
         Number of equal steps scanned for the first sign change; a crossing narrower
         than a step can be missed, so choose it for the margin at hand.
+    probes : int
+        Samples per narrowing step: the false-position point alone (1), or with it
+        ``probes − 1`` points spread geometrically on both sides. For a few elements a call
+        of ``margin`` costs the same whatever its size, and more probes need fewer calls;
+        for large batches one probe does the least work.
 
     Returns
     -------
     (x, found) : (numpy.ndarray, numpy.ndarray of bool)
-        The crossing (NaN where ``found`` is False). Where the margin's sign at ``lo``
-        already differs from zero's side, i.e. margin(lo) ≥ 0, x = lo.
+        The crossing (NaN where ``found`` is False). Where margin(lo) ≥ 0, x = lo.
     """
     if not (xtol > 0.0 and np.isfinite(xtol)):
         raise InputError("xtol", "must be a finite number greater than zero")
     if grid < 1:
         raise InputError("grid", "must be at least 1")
+    if probes < 1:
+        raise InputError("probes", "must be at least 1")
     lo = np.asarray(lo, dtype=float)
     hi = np.asarray(hi, dtype=float)
     if np.any(~(hi > lo)):
         raise InputError("hi", "must be greater than lo")
-    steps = np.linspace(0.0, 1.0, grid + 1).reshape((grid + 1,) + (1,) * max(lo.ndim, hi.ndim))
+    trailing = (1,) * max(lo.ndim, hi.ndim)
+    steps = np.linspace(0.0, 1.0, grid + 1).reshape((grid + 1,) + trailing)
     points = lo + (hi - lo) * steps
     values = np.asarray(margin(points), dtype=float)
-    positive = values >= 0.0
-    found = positive.any(axis=0)
-    first = np.argmax(positive, axis=0)
-    at_lo = positive[0]
-    upper_index = np.where(found, first, grid)
-    lower_index = np.maximum(upper_index - 1, 0)
-    a = np.take_along_axis(points, lower_index[None], axis=0)[0]
-    b = np.take_along_axis(points, upper_index[None], axis=0)[0]
-    fa = np.take_along_axis(values, lower_index[None], axis=0)[0]
-    fb = np.take_along_axis(values, upper_index[None], axis=0)[0]
+    found = (values >= 0.0).any(axis=0)
+    at_lo = values[0] >= 0.0
+    a, fa, b, fb = _first_positive(points, values)
+    half = (probes - 1) // 2
+    spread = np.concatenate((-np.logspace(-1, -half, half), [0.0], np.logspace(-half, -1, half)))
+    spread = spread.reshape((-1,) + trailing)
     active = found & ~at_lo
-    last_moved = np.zeros(a.shape, dtype=np.int8)  # +1: b moved last, −1: a moved last
+    a_kept = np.zeros(a.shape, dtype=bool)
+    b_kept = np.zeros(a.shape, dtype=bool)
     for _ in range(max_iter):
         active &= (b - a) > xtol
         if not active.any():
@@ -79,21 +99,23 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
         with np.errstate(invalid="ignore", divide="ignore"):
             secant = b - fb * (b - a) / (fb - fa)
         x = np.where(finite & (secant > a) & (secant < b), secant, 0.5 * (a + b))
-        fx = np.asarray(margin(np.where(active, x, a)[None]), dtype=float)[0]
-        rolls = fx >= 0.0
-        move_b = active & rolls
-        move_a = active & ~rolls
-        # Illinois: when the same end moves twice running, halve the margin kept at the
-        # other end, so that false position cannot stall on one side.
-        fa = np.where(move_b & (last_moved == 1), fa * 0.5, fa)
-        fb = np.where(move_a & (last_moved == -1), fb * 0.5, fb)
-        b = np.where(move_b, x, b)
-        fb = np.where(move_b, fx, fb)
-        a = np.where(move_a, x, a)
-        fa = np.where(move_a, fx, fa)
-        a = np.where(active & (fx == 0.0), x, a)
-        last_moved = np.where(move_b, 1, np.where(move_a, -1, last_moved)).astype(np.int8)
-        active &= fx != 0.0
+        probe = np.clip(x + spread * (b - a), a, b)
+        values = np.asarray(margin(np.where(active, probe, a)), dtype=float)
+        new_a, new_fa, new_b, new_fb = _first_positive(np.concatenate((a[None], probe, b[None])),
+                                                       np.concatenate((fa[None], values, fb[None])))
+        # Illinois: an end that stays twice running has its margin halved, so that false
+        # position cannot stall on one side.
+        stays_a = active & (new_a == a)
+        stays_b = active & (new_b == b)
+        new_fa = np.where(stays_a & a_kept, new_fa * 0.5, new_fa)
+        new_fb = np.where(stays_b & b_kept, new_fb * 0.5, new_fb)
+        a_kept, b_kept = stays_a, stays_b
+        exact = active & (new_fb == 0.0)
+        a = np.where(active, np.where(exact, new_b, new_a), a)
+        fa = np.where(active, new_fa, fa)
+        b = np.where(active, new_b, b)
+        fb = np.where(active, new_fb, fb)
+        active &= ~exact
     result = np.where(at_lo, lo, np.where(found, 0.5 * (a + b), np.nan))
     return result, found
 
@@ -121,8 +143,10 @@ def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=
         return impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=thesis)["excess"]
 
     # The margin rises steadily with the drop, so a coarse scan suffices to bracket it.
+    # For a few setups a call costs its overhead, whatever its size: probe more per call.
+    few = int(np.prod(shape)) <= FEW_SETUPS
     heights, found = first_crossing(margin, np.zeros(shape), np.full(shape, float(max_height_m)), xtol=xtol,
-                                    grid=BUMP_GRID)
+                                    grid=FEW_SETUPS_GRID if few else BUMP_GRID, probes=9 if few else 1)
     return np.where(found, heights, np.inf)
 
 

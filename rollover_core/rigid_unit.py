@@ -84,9 +84,10 @@ class RigidUnit:
             raise InputError("inertia_G_kgm2", "must be a 3×3 tensor")
         if not np.all(np.isfinite(inertia)):
             raise InputError("inertia_G_kgm2", "must be finite")
-        if not np.allclose(inertia, inertia.T, rtol=1e-9, atol=1e-9 * (1 + abs(inertia).max())):
+        tolerance = 1e-9 * (1.0 + np.abs(inertia).max())
+        if np.abs(inertia - inertia.T).max() > tolerance:
             raise InputError("inertia_G_kgm2", "must be symmetric")
-        if np.linalg.eigvalsh(inertia).min() < -1e-9 * (1 + abs(inertia).max()):
+        if np.linalg.eigvalsh(inertia)[0] < -tolerance:
             raise InputError("inertia_G_kgm2", "must be positive semi-definite")
         object.__setattr__(self, "inertia_G_kgm2", tuple(map(tuple, inertia.tolist())))
         if self.r_C_m[1] <= 0.0:

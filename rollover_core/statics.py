@@ -95,24 +95,25 @@ def _combined_cg(unit: RigidUnit) -> np.ndarray:
     return masses @ points / masses.sum()
 
 
-def _tilt_about_right_axis(unit: RigidUnit) -> float:
-    """Side slope about the y axis, right side down, at which the CG stands over B–C [rad]."""
-    r_B = np.array(unit.r_B_m)
-    axis = np.array(unit.r_C_m) - r_B
-    axis /= np.linalg.norm(axis)
-    moment_arm = np.cross(_combined_cg(unit) - r_B, axis)
-    # Gravity in the tilted body frame is (sin β, 0, −cos β); the CG is over the axis
-    # where it lies in the plane of the axis and gravity.
-    return float(math.atan2(-moment_arm[2], -moment_arm[0]))
-
-
 def static_tilt_angles(unit: RigidUnit) -> tuple[float, float]:
     """Static tilt angles: the side slopes at which the unit tips (left, right) [rad].
 
     Left tips about A–C, right about B–C. The combined centre of gravity of platform,
     cargo and running gear is used. A negative angle means it tips on level ground.
+
+    On a slope β about the longitudinal axis, gravity in the body frame is
+    (± sin β, 0, −cos β); the unit tips where the centre of gravity lies in the plane of
+    the tipping axis and gravity, i.e. where gravity has no moment about the axis.
     """
-    return _tilt_about_right_axis(unit.mirrored()), _tilt_about_right_axis(unit)
+    cg = _combined_cg(unit)
+    coupling = np.array(unit.r_C_m)
+    angles = []
+    for pivot, downhill in ((np.zeros(3), -1.0), (np.array(unit.r_B_m), 1.0)):
+        axis = coupling - pivot
+        moment_arm = np.cross(cg - pivot, axis / np.linalg.norm(axis))
+        # Mirroring x turns the left case into the right one: flip the x component.
+        angles.append(float(math.atan2(-moment_arm[2] * downhill, -moment_arm[0])))
+    return angles[0], angles[1]
 
 
 def static_rollover_threshold_g(unit: RigidUnit) -> float:

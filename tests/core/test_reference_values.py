@@ -85,3 +85,17 @@ def test_tips_at_rest_when_cg_is_outside_the_triangle():
 def test_low_centre_of_gravity_survives_every_bump_up_to_a_metre():
     unit = thesis_unit(rG_z=0.05, Gdisp_x=-0.3)
     assert math.isinf(critical_bump_height(unit, max_height_m=0.3))
+
+
+def test_static_tilt_angles_mirror_and_shrink_towards_the_offset():
+    from rollover_core.statics import static_rollover_threshold_g, static_tilt_angles
+
+    unit = thesis_unit(Gdisp_x=0.2, sup_m=3.0)
+    left, right = static_tilt_angles(unit)
+    mirrored_left, mirrored_right = static_tilt_angles(unit.mirrored())
+    assert left == pytest.approx(mirrored_right, abs=1e-12)
+    assert right == pytest.approx(mirrored_left, abs=1e-12)
+    assert right < static_tilt_angles(thesis_unit(sup_m=3.0))[1] < left
+    assert static_rollover_threshold_g(unit) == pytest.approx(math.tan(right))
+    # Standard setup: the CG 0.495 m from B–C at 1.5 m height gives about 0.34 g.
+    assert static_rollover_threshold_g(STANDARD) == pytest.approx(0.337, abs=0.001)
