@@ -18,8 +18,8 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
-from .bump import bump_arrays, check_bump_height, check_formulation, impact_state
-from .critical import critical_bump_height_arrays, first_crossing
+from .bump import bump_arrays, check_bump_height, check_formulation, impact_state, unit_arrays
+from .critical import critical_bump_height, first_crossing_scalar
 from .errors import InputError
 from .rigid_unit import RigidUnit
 from .statics import (
@@ -124,28 +124,28 @@ def side_results(unit: RigidUnit, bump_height_m: float, formulation: str = "exac
     Returns
     -------
     dict
-        ``{"left": SideResult, "right": SideResult}``.
+        ``{"left": SideResult, "right": SideResult}``: left drops the ground under A (the
+        mirrored unit's B), right under B.
     """
     thesis = check_formulation(formulation)
     d = check_bump_height(bump_height_m, "design_bump_height_m")
-    both = _stacked(unit)
-    out = bump_arrays(**both, d=d, thesis=thesis)
-    critical = critical_bump_height_arrays(**both, thesis=thesis)
-    return {
-        side: SideResult(
+    results = {}
+    for side, oriented in zip(SIDES, (unit.mirrored(), unit)):
+        out = bump_arrays(**unit_arrays(oriented), d=d, thesis=thesis)
+        critical = critical_bump_height(oriented, formulation)
+        results[side] = SideResult(
             side=side,
-            phi0_deg=float(np.degrees(out["phi0"][i])),
-            phi1_deg=float(np.degrees(out["phi1"][i])),
-            phi2_deg=float(np.degrees(out["phi2"][i])),
-            rollover=bool(out["rollover"][i]),
-            critical_bump_height_m=float(critical[i]) if math.isfinite(critical[i]) else None,
-            energy_released_j=float(out["energy_released_j"][i]),
-            energy_after_impact_j=float(out["energy_after_impact_j"][i]),
-            energy_absorbed_j=float(out["energy_absorbed_j"][i]),
-            energy_to_tip_j=float(out["energy_to_tip_j"][i]),
+            phi0_deg=math.degrees(out["phi0"]),
+            phi1_deg=math.degrees(out["phi1"]),
+            phi2_deg=math.degrees(out["phi2"]),
+            rollover=bool(out["rollover"]),
+            critical_bump_height_m=critical if math.isfinite(critical) else None,
+            energy_released_j=out["energy_released_j"],
+            energy_after_impact_j=out["energy_after_impact_j"],
+            energy_absorbed_j=out["energy_absorbed_j"],
+            energy_to_tip_j=out["energy_to_tip_j"],
         )
-        for i, side in enumerate(SIDES)
-    }
+    return results
 
 
 def unit_statics(unit: RigidUnit, stiffness_n_per_m: float, damping_ns_per_m: float) -> Statics:
@@ -322,13 +322,8 @@ def cargo_limit(trailer: TrailerType, cargo: Cargo, field: str, lo: float, hi: f
     for end in (lo, hi):
         replace(cargo, **{field: float(end)})  # raises InputError naming the field
 
-    def margin(values):
-        flat = np.ravel(values)
-        out = np.empty(flat.shape)
-        for i, value in enumerate(flat):
-            both = _stacked(assemble_unit(trailer, replace(cargo, **{field: float(value)})))
-            out[i] = np.max(impact_state(**both, d=d, thesis=thesis)["excess"])
-        return out.reshape(np.shape(values))
+    def margin(value):
+        shifted = assemble_unit(trailer, replace(cargo, **{field: value}))
+        return max(impact_state(**unit_arrays(u), d=d, thesis=thesis)["excess"] for u in (shifted, shifted.mirrored()))
 
-    value, found = first_crossing(margin, float(lo), float(hi), xtol=1e-6, grid=grid)
-    return float(value) if bool(found) else None
+    return first_crossing_scalar(margin, float(lo), float(hi), xtol=1e-6, grid=grid)

@@ -5,24 +5,33 @@ lands; the impact keeps only the motion that the axis B–C allows (eq. 17); rot
 turns it about B–C until the kinetic energy is spent. ϕ2, the tilt at that turning point,
 is the result; if the energy suffices to lift the centre of gravity over B–C, it rolls over.
 
-One kernel, :func:`bump_arrays`, serves a single unit and a batch of units: vectors have
-their components on axis 0, so shape (3,) is one unit and (3, N) is N of them.
+One kernel, :func:`bump_arrays`, serves a single unit and a batch of units. It works on
+vector components: plain floats for one unit (fast in pure Python), numpy arrays for a
+batch (vectors with x, y, z on axis 0, shape (3, N)); see :mod:`rollover_core.geometry`.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
 from .errors import InputError
-from .geometry import cross, delta_theta, dot, height_reserve, norm, rotate
+from .geometry import (
+    ARRAY,
+    SCALAR,
+    delta_theta_components,
+    height_reserve_components,
+    rotate_components,
+)
 from .rigid_unit import GRAVITY, RigidUnit
 
 FORMULATIONS = ("exact", "thesis")
 """``exact`` uses perpendicular distances to the axis in eq. 15–17 (parallel-axis
 theorem); ``thesis`` uses the full lengths |r_AG|, |r_AB| as printed in the thesis."""
 
+HALF_PI = math.pi / 2.0
 
 
 def check_formulation(formulation: str) -> bool:
@@ -30,6 +39,17 @@ def check_formulation(formulation: str) -> bool:
     if formulation not in FORMULATIONS:
         raise InputError("formulation", f"must be one of {', '.join(FORMULATIONS)}")
     return formulation == "thesis"
+
+
+def _tilt(ax, ay, az, gx, gy, gz, inner_x, inner_y, xp):
+    """Signed tilt of eq. 22–26 in components; see :func:`tilt_angle`."""
+    horizontal = xp.sqrt(ax * ax + ay * ay)
+    px, py = ax / horizontal, ay / horizontal
+    axis_height = (gx * px + gy * py) / horizontal * az
+    # Horizontal normal ẑ × p; its sign is fixed by the side the inner point lies on.
+    offset = gy * px - gx * py
+    inner_side = xp.where(inner_y * px - inner_x * py >= 0.0, 1.0, -1.0)
+    return xp.atan2(gz - axis_height, offset * inner_side)
 
 
 def tilt_angle(r_axis, r_cg, r_inner):
@@ -51,132 +71,147 @@ def tilt_angle(r_axis, r_cg, r_inner):
         plane): ϕ = arccos(|b − (b·p)p| / |a − c|) of eq. 26 while G is on the stable side,
         90° when G stands over the axis, above 90° once it has passed it.
     """
-    horizontal = np.sqrt(r_axis[0] ** 2 + r_axis[1] ** 2)
-    px, py = r_axis[0] / horizontal, r_axis[1] / horizontal
-    along = r_cg[0] * px + r_cg[1] * py
-    axis_height = along / horizontal * r_axis[2]
-    # Horizontal normal ẑ × p; its sign is fixed by the side the inner point lies on.
-    offset = r_cg[1] * px - r_cg[0] * py
-    inner_side = np.where(r_inner[1] * px - r_inner[0] * py >= 0.0, 1.0, -1.0)
-    return np.arctan2(r_cg[2] - axis_height, offset * inner_side)
+    r_axis, r_cg, r_inner = (np.asarray(v, dtype=float) for v in (r_axis, r_cg, r_inner))
+    return _tilt(*r_axis, *r_cg, r_inner[0], r_inner[1], ARRAY)
+
+
+def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d):
+    """The inputs as floats for one unit, or as float arrays for a batch, and their math."""
+    one_unit = (
+        all(np.ndim(v) == 0 for v in (m_G, m_A, m_B, d))
+        and all(np.shape(v) == (3,) for v in (r_B, r_C, r_G))
+        and np.shape(inertia_G) == (3, 3)
+    )
+    if one_unit:
+        vectors = [tuple(float(c) for c in v) for v in (r_B, r_C, r_G)]
+        inertia = tuple(tuple(float(c) for c in row) for row in inertia_G)
+        scalars = [float(v) for v in (m_G, m_A, m_B, d)]
+        return vectors, inertia, scalars, SCALAR
+    vectors = [np.asarray(v, dtype=float) for v in (r_B, r_C, r_G)]
+    inertia = np.asarray(inertia_G, dtype=float)
+    scalars = [np.asarray(v, dtype=float) for v in (m_G, m_A, m_B, d)]
+    return vectors, inertia, scalars, ARRAY
 
 
 def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
     """Rotation 0–1 and the impact (eq. 13–19): the state from which rotation 1–2 starts.
 
-    Arguments as :func:`bump_arrays`. Returns a dict with ``phi0``, ``phi1`` [rad], the
-    axis ``u_BC1`` and vector ``r_B_C1`` [m], ``r_B_AG1`` [kg·m], ``r_B_A1`` [m],
+    Arguments as :func:`bump_arrays`. Returns a dict with ``phi0``, ``phi1`` [rad],
     ``lift`` (energy after impact over g) [kg·m], ``reserve`` (the rise of the
     mass-weighted centre of gravity that brings it over B–C) [kg·m], ``excess`` =
-    lift − reserve (+inf where the unit tips already in rotation 0–1) [kg·m],
-    ``m_BAG`` [kg], and the energies ``energy_released_j``, ``energy_after_impact_j`` [J].
+    lift − reserve (+inf where the unit tips already in rotation 0–1) [kg·m], the energies
+    ``energy_released_j``, ``energy_after_impact_j`` [J], and under ``start_12`` the
+    components rotation 1–2 needs.
     """
-    r_A_B = np.asarray(r_B, dtype=float)
-    r_C = np.asarray(r_C, dtype=float)
-    r_A_G = np.asarray(r_G, dtype=float)
-    inertia = np.asarray(inertia_G, dtype=float)
-    d = np.asarray(d, dtype=float)
-    m_G = np.asarray(m_G, dtype=float)
-    m_A = np.asarray(m_A, dtype=float)
-    m_B = np.asarray(m_B, dtype=float)
+    (vectors, inertia, (m_G, m_A, m_B, d), xp) = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return _impact(*vectors, inertia, m_G, m_A, m_B, d, thesis, xp)
 
-    # State 0: tilt about B–C at rest.
+
+def _impact(r_B, r_C, r_G, inertia, m_G, m_A, m_B, d, thesis, xp):
+    bx, by, bz = r_B
+    cx, cy, cz = r_C
+    gx, gy, gz = r_G
     m_BAG = m_G + m_A
-    r_B_C0 = r_C - r_A_B
-    r_B_AG0 = (r_A_G - r_A_B) * m_G + (-r_A_B) * m_A
-    phi0 = tilt_angle(r_B_C0, r_B_AG0 / m_BAG, -r_A_B)
+
+    # State 0: tilt about B–C at rest, of the centre of gravity of G and A.
+    phi0 = _tilt(cx - bx, cy - by, cz - bz, ((gx - bx) * m_G - bx * m_A) / m_BAG,
+                 ((gy - by) * m_G - by * m_A) / m_BAG, ((gz - bz) * m_G - bz * m_A) / m_BAG, -bx, -by, xp)
 
     # Rotation 0–1 about A–C (eq. 14): B drops by d.
-    u_AC = r_C / norm(r_C)
-    theta01 = delta_theta(u_AC, r_A_B, -d)
-    r_A_B1 = rotate(r_A_B, u_AC, theta01)
-    r_A_G1 = rotate(r_A_G, u_AC, theta01)
+    length_AC = xp.sqrt(cx * cx + cy * cy + cz * cz)
+    ux, uy, uz = cx / length_AC, cy / length_AC, cz / length_AC
+    theta01 = delta_theta_components(ux, uy, uz, bx, by, bz, -d, xp)
+    b1x, b1y, b1z = rotate_components(bx, by, bz, ux, uy, uz, theta01, xp)
+    g1x, g1y, g1z = rotate_components(gx, gy, gz, ux, uy, uz, theta01, xp)
 
     # Energy (eq. 15–16): ω1² = 2 g A_0.
-    inertia_AC = (
-        u_AC[0] * (inertia[0, 0] * u_AC[0] + inertia[0, 1] * u_AC[1] + inertia[0, 2] * u_AC[2])
-        + u_AC[1] * (inertia[1, 0] * u_AC[0] + inertia[1, 1] * u_AC[1] + inertia[1, 2] * u_AC[2])
-        + u_AC[2] * (inertia[2, 0] * u_AC[0] + inertia[2, 1] * u_AC[1] + inertia[2, 2] * u_AC[2])
-    )
-    if thesis:
-        lever_G_sq = dot(r_A_G, r_A_G)
-        lever_B_sq = dot(r_A_B, r_A_B)
-    else:
-        lever_G_sq = dot(r_A_G, r_A_G) - dot(u_AC, r_A_G) ** 2
-        lever_B_sq = dot(r_A_B, r_A_B) - dot(u_AC, r_A_B) ** 2
-    released_over_g = m_G * (r_A_G[2] - r_A_G1[2]) + m_B * d
+    inertia_AC = (ux * (inertia[0][0] * ux + inertia[0][1] * uy + inertia[0][2] * uz)
+                  + uy * (inertia[1][0] * ux + inertia[1][1] * uy + inertia[1][2] * uz)
+                  + uz * (inertia[2][0] * ux + inertia[2][1] * uy + inertia[2][2] * uz))
+    lever_G_sq = gx * gx + gy * gy + gz * gz
+    lever_B_sq = bx * bx + by * by + bz * bz
+    if not thesis:
+        lever_G_sq = lever_G_sq - (ux * gx + uy * gy + uz * gz) ** 2
+        lever_B_sq = lever_B_sq - (ux * bx + uy * by + uz * bz) ** 2
+    released_over_g = m_G * (gz - g1z) + m_B * d
     half_omega1_sq = GRAVITY * released_over_g / (inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq)
 
     # Impact (eq. 17): keep the motion compatible with the new axis B–C.
-    r_B_C1 = r_C - r_A_B1
-    u_BC1 = r_B_C1 / norm(r_B_C1)
-    r_B_G1 = r_A_G1 - r_A_B1
-    n_ACG1 = cross(u_AC, r_A_G1)
-    n_BCG1 = cross(u_BC1, r_B_G1)
-    cos_normals = dot(n_ACG1, n_BCG1) / (norm(n_ACG1) * norm(n_BCG1))
-    energy_after = half_omega1_sq * (inertia_AC * dot(u_AC, u_BC1) ** 2 + m_G * lever_G_sq * cos_normals**2)
+    bc1x, bc1y, bc1z = cx - b1x, cy - b1y, cz - b1z
+    length_BC1 = xp.sqrt(bc1x * bc1x + bc1y * bc1y + bc1z * bc1z)
+    vx, vy, vz = bc1x / length_BC1, bc1y / length_BC1, bc1z / length_BC1
+    bgx, bgy, bgz = g1x - b1x, g1y - b1y, g1z - b1z
+    n1x, n1y, n1z = uy * g1z - uz * g1y, uz * g1x - ux * g1z, ux * g1y - uy * g1x
+    n2x, n2y, n2z = vy * bgz - vz * bgy, vz * bgx - vx * bgz, vx * bgy - vy * bgx
+    cos_normals = (n1x * n2x + n1y * n2y + n1z * n2z) / xp.sqrt(
+        (n1x * n1x + n1y * n1y + n1z * n1z) * (n2x * n2x + n2y * n2y + n2z * n2z))
+    cos_axes = ux * vx + uy * vy + uz * vz
+    energy_after = half_omega1_sq * (inertia_AC * cos_axes**2 + m_G * lever_G_sq * cos_normals**2)
 
     # Start of rotation 1–2 (eq. 18–19): the mass-weighted vector of G and A about B–C.
-    r_B_AG1 = r_B_G1 * m_G + (-r_A_B1) * m_A
-    phi1 = tilt_angle(r_B_C1, r_B_AG1 / m_BAG, -r_A_B1)
+    wx, wy, wz = bgx * m_G - b1x * m_A, bgy * m_G - b1y * m_A, bgz * m_G - b1z * m_A
+    phi1 = _tilt(bc1x, bc1y, bc1z, wx / m_BAG, wy / m_BAG, wz / m_BAG, -b1x, -b1y, xp)
     lift = energy_after / GRAVITY
-    reserve = height_reserve(u_BC1, r_B_AG1)
-    tips_in_01 = np.isnan(theta01) | (phi1 >= np.pi / 2) | (phi0 >= np.pi / 2)
+    reserve = height_reserve_components(vx, vy, vz, wx, wy, wz, xp)
+    if xp is SCALAR:
+        tips_in_01 = math.isnan(theta01) or phi1 >= HALF_PI or phi0 >= HALF_PI
+    else:
+        tips_in_01 = np.isnan(theta01) | (phi1 >= HALF_PI) | (phi0 >= HALF_PI)
     return {
         "phi0": phi0,
         "phi1": phi1,
-        "u_BC1": u_BC1,
-        "r_B_C1": r_B_C1,
-        "r_B_AG1": r_B_AG1,
-        "r_B_A1": -r_A_B1,
         "lift": lift,
         "reserve": reserve,
-        "excess": np.where(tips_in_01, np.inf, lift - reserve),
-        "m_BAG": m_BAG,
+        "excess": xp.where(tips_in_01, xp.inf, lift - reserve),
         "energy_released_j": GRAVITY * released_over_g,
         "energy_after_impact_j": energy_after,
+        "start_12": (xp, m_BAG, (vx, vy, vz), (wx, wy, wz), (bc1x, bc1y, bc1z), (-b1x, -b1y)),
     }
 
 
 def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
-    """ϕ0, ϕ1, ϕ2 and the energy book of the bump under B (eq. 13–26), shape-generic.
+    """ϕ0, ϕ1, ϕ2 and the energy book of the bump under B (eq. 13–26).
 
     Parameters
     ----------
-    r_B, r_C, r_G : array_like, shape (3, ...)
+    r_B, r_C, r_G : array_like, shape (3,) or (3, ...)
         Pivot B, coupling C and centre of gravity G in the model frame, A at the origin [m].
-    m_G, m_A, m_B : array_like, shape (...)
+    m_G, m_A, m_B : float or array_like, shape (...)
         Mass of platform + cargo and of the running-gear sets at A and B [kg].
-    inertia_G : array_like, shape (3, 3, ...)
+    inertia_G : array_like, shape (3, 3) or (3, 3, ...)
         Inertia tensor of platform + cargo about G [kg·m²].
-    d : array_like, shape (...)
+    d : float or array_like, shape (...)
         Bump height: how far the ground under B drops [m].
     thesis : bool
         Use the thesis' printed full lengths in eq. 15–17 instead of perpendicular distances.
 
     Returns
     -------
-    dict of numpy.ndarray
-        ``phi0``, ``phi1``, ``phi2`` [rad] (ϕ2 is π/2 where it rolls over), ``rollover``
-        [bool], ``excess`` [kg·m] (energy after impact minus the energy needed to lift the
-        centre of gravity over B–C, divided by g: zero or more means rollover; +inf where
-        the unit already tips in rotation 0–1), and the energy book [J]:
-        ``energy_released_j`` (potential energy released in 0–1, equal to the kinetic
-        energy at impact), ``energy_after_impact_j`` (eq. 17), ``energy_absorbed_j``,
-        ``energy_to_tip_j`` (what lifting G over B–C after impact takes).
+    dict
+        Floats for one unit, arrays for a batch: ``phi0``, ``phi1``, ``phi2`` [rad] (ϕ2 is
+        π/2 where it rolls over), ``rollover`` [bool], ``excess`` [kg·m] (energy after
+        impact minus the energy needed to lift the centre of gravity over B–C, divided by
+        g: zero or more means rollover; +inf where the unit already tips in rotation
+        0–1), and the energy book [J]: ``energy_released_j`` (potential energy released
+        in 0–1, equal to the kinetic energy at impact), ``energy_after_impact_j``
+        (eq. 17), ``energy_absorbed_j``, ``energy_to_tip_j`` (what lifting G over B–C
+        after impact takes).
     """
     state = impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=thesis)
+    xp, m_BAG, (vx, vy, vz), (wx, wy, wz), axis, (inner_x, inner_y) = state["start_12"]
     rollover = state["excess"] >= 0.0
     # Rotation 1–2 (eq. 20–21) to the turning point, then its tilt (eq. 22–26).
-    theta12 = delta_theta(state["u_BC1"], state["r_B_AG1"], np.where(rollover, 0.0, state["lift"]))
-    r_B_AG2 = rotate(state["r_B_AG1"], state["u_BC1"], theta12)
-    phi2 = tilt_angle(state["r_B_C1"], r_B_AG2 / state["m_BAG"], state["r_B_A1"])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        theta12 = delta_theta_components(vx, vy, vz, wx, wy, wz, xp.where(rollover, 0.0, state["lift"]), xp)
+        w2 = rotate_components(wx, wy, wz, vx, vy, vz, theta12, xp)
+        phi2 = _tilt(*axis, w2[0] / m_BAG, w2[1] / m_BAG, w2[2] / m_BAG, inner_x, inner_y, xp)
     released = state["energy_released_j"]
     after = state["energy_after_impact_j"]
     return {
         "phi0": state["phi0"],
         "phi1": state["phi1"],
-        "phi2": np.where(rollover, np.pi / 2, phi2),
+        "phi2": xp.where(rollover, HALF_PI, phi2),
         "rollover": rollover,
         "excess": state["excess"],
         "energy_released_j": released,
@@ -187,15 +222,15 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
 
 
 def unit_arrays(unit: RigidUnit) -> dict:
-    """The keyword arguments of :func:`bump_arrays` for one :class:`RigidUnit`."""
+    """The keyword arguments of :func:`bump_arrays` for one :class:`RigidUnit` (floats)."""
     return {
-        "r_B": np.array(unit.r_B_m),
-        "r_C": np.array(unit.r_C_m),
-        "r_G": np.array(unit.r_G_m),
+        "r_B": unit.r_B_m,
+        "r_C": unit.r_C_m,
+        "r_G": unit.r_G_m,
         "m_G": unit.mass_G_kg,
         "m_A": unit.mass_A_kg,
         "m_B": unit.mass_B_kg,
-        "inertia_G": np.array(unit.inertia_G_kgm2),
+        "inertia_G": unit.inertia_G_kgm2,
     }
 
 
@@ -243,9 +278,9 @@ def bump_response(unit: RigidUnit, bump_height_m: float, formulation: str = "exa
     d = check_bump_height(bump_height_m)
     out = bump_arrays(**unit_arrays(unit), d=d, thesis=thesis)
     return BumpResult(
-        phi0_deg=float(np.degrees(out["phi0"])),
-        phi1_deg=float(np.degrees(out["phi1"])),
-        phi2_deg=float(np.degrees(out["phi2"])),
+        phi0_deg=math.degrees(out["phi0"]),
+        phi1_deg=math.degrees(out["phi1"]),
+        phi2_deg=math.degrees(out["phi2"]),
         rollover=bool(out["rollover"]),
         bump_height_m=d,
         formulation=formulation,

@@ -10,9 +10,12 @@ value returned is the bracket's midpoint, so it is within ``xtol/2`` of the cros
 
 from __future__ import annotations
 
+import math
+import sys
 from typing import Callable
 
 import numpy as np
+from scipy.optimize import brentq
 
 from .bump import check_formulation, impact_state, unit_arrays
 from .errors import InputError
@@ -21,10 +24,6 @@ from .rigid_unit import RigidUnit
 DEFAULT_XTOL = 1e-9
 BUMP_GRID = 4
 """Steps of the scan that brackets a critical bump height (0.25 m each over 0–1 m)."""
-FEW_SETUPS = 64
-"""Up to this many setups at once the search probes several heights per call."""
-FEW_SETUPS_GRID = 64
-"""Steps of the bracketing scan for a few setups (15.6 mm each over 0–1 m)."""
 MAX_BUMP_HEIGHT_M = 1.0
 """Bump heights searched for rollover: 0 to 1 m. Port bumps and edges are centimetres."""
 
@@ -40,8 +39,7 @@ def _first_positive(points, values):
     return pick(points, lower), pick(values, lower), pick(points, upper), pick(values, upper)
 
 
-def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid: int = 8, probes: int = 1,
-                   max_iter: int = 200):
+def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid: int = 8, max_iter: int = 200):
     """Smallest x in [lo, hi] where ``margin(x)`` turns zero or positive, element-wise.
 
     Parameters
@@ -57,11 +55,6 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
     grid : int
         Number of equal steps scanned for the first sign change; a crossing narrower
         than a step can be missed, so choose it for the margin at hand.
-    probes : int
-        Samples per narrowing step: the false-position point alone (1), or with it
-        ``probes − 1`` points spread geometrically on both sides. For a few elements a call
-        of ``margin`` costs the same whatever its size, and more probes need fewer calls;
-        for large batches one probe does the least work.
 
     Returns
     -------
@@ -72,8 +65,6 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
         raise InputError("xtol", "must be a finite number greater than zero")
     if grid < 1:
         raise InputError("grid", "must be at least 1")
-    if probes < 1:
-        raise InputError("probes", "must be at least 1")
     lo = np.asarray(lo, dtype=float)
     hi = np.asarray(hi, dtype=float)
     if np.any(~(hi > lo)):
@@ -85,9 +76,6 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
     found = (values >= 0.0).any(axis=0)
     at_lo = values[0] >= 0.0
     a, fa, b, fb = _first_positive(points, values)
-    half = (probes - 1) // 2
-    spread = np.concatenate((-np.logspace(-1, -half, half), [0.0], np.logspace(-half, -1, half)))
-    spread = spread.reshape((-1,) + trailing)
     active = found & ~at_lo
     a_kept = np.zeros(a.shape, dtype=bool)
     b_kept = np.zeros(a.shape, dtype=bool)
@@ -99,8 +87,8 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
         with np.errstate(invalid="ignore", divide="ignore"):
             secant = b - fb * (b - a) / (fb - fa)
         x = np.where(finite & (secant > a) & (secant < b), secant, 0.5 * (a + b))
-        probe = np.clip(x + spread * (b - a), a, b)
-        values = np.asarray(margin(np.where(active, probe, a)), dtype=float)
+        probe = np.where(active, x, a)[None]
+        values = np.asarray(margin(probe), dtype=float)
         new_a, new_fa, new_b, new_fb = _first_positive(np.concatenate((a[None], probe, b[None])),
                                                        np.concatenate((fa[None], values, fb[None])))
         # Illinois: an end that stays twice running has its margin halved, so that false
@@ -143,11 +131,39 @@ def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=
         return impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=thesis)["excess"]
 
     # The margin rises steadily with the drop, so a coarse scan suffices to bracket it.
-    # For a few setups a call costs its overhead, whatever its size: probe more per call.
-    few = int(np.prod(shape)) <= FEW_SETUPS
     heights, found = first_crossing(margin, np.zeros(shape), np.full(shape, float(max_height_m)), xtol=xtol,
-                                    grid=FEW_SETUPS_GRID if few else BUMP_GRID, probes=9 if few else 1)
+                                    grid=BUMP_GRID)
     return np.where(found, heights, np.inf)
+
+
+def first_crossing_scalar(margin: Callable[[float], float], lo: float, hi: float, *,
+                          xtol: float = DEFAULT_XTOL, grid: int = 8) -> float | None:
+    """:func:`first_crossing` for one element and a margin on plain floats.
+
+    Scans ``grid`` equal steps from ``lo`` and stops at the first margin ≥ 0, then
+    narrows that step with Brent's method (scipy's ``brentq``) to ``xtol``. Returns
+    ``lo`` if margin(lo) ≥ 0, None if no step crosses.
+    """
+    if not (xtol > 0.0 and math.isfinite(xtol)):
+        raise InputError("xtol", "must be a finite number greater than zero")
+    if grid < 1:
+        raise InputError("grid", "must be at least 1")
+    if not hi > lo:
+        raise InputError("hi", "must be greater than lo")
+
+    def finite_margin(x):
+        # Brent's method needs finite values; the sign is all that an infinite margin says.
+        return min(margin(x), sys.float_info.max)
+
+    previous = None
+    for step in range(grid + 1):
+        x = lo + (hi - lo) * step / grid
+        if margin(x) >= 0.0:
+            if previous is None:
+                return lo
+            return brentq(finite_margin, previous, x, xtol=xtol)
+        previous = x
+    return None
 
 
 def critical_bump_height(unit: RigidUnit, formulation: str = "exact", *,
@@ -155,8 +171,10 @@ def critical_bump_height(unit: RigidUnit, formulation: str = "exact", *,
     """Critical bump height of one unit: the drop under B at which ϕ2 reaches 90° [m].
 
     Returns 0.0 for a unit that is unstable at rest and ``math.inf`` for one that
-    survives every drop up to ``max_height_m`` [m]. Accurate to ``xtol``/2 [m].
+    survives every drop up to ``max_height_m`` [m]. Accurate to ``xtol`` [m].
     """
     thesis = check_formulation(formulation)
-    return float(critical_bump_height_arrays(**unit_arrays(unit), thesis=thesis,
-                                             max_height_m=max_height_m, xtol=xtol))
+    arrays = unit_arrays(unit)
+    height = first_crossing_scalar(lambda d: impact_state(**arrays, d=d, thesis=thesis)["excess"],
+                                   0.0, float(max_height_m), xtol=xtol, grid=BUMP_GRID)
+    return math.inf if height is None else float(height)

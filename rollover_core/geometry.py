@@ -1,13 +1,77 @@
 """Vector geometry of the 3D model: Rodrigues' rotation (eq. 10) and Δθ (eq. 11–12).
 
-Vectors carry their x, y, z components on the *first* axis, so one function serves a
-single vector (shape ``(3,)``) and a batch of N vectors (shape ``(3, N)``) alike; the
-component arrays of a batch are then contiguous, which keeps the vectorised model fast.
+The model's kernel works on vector *components*, so the same code runs on plain floats
+(one unit, fast in pure Python) and on numpy arrays (a batch of N units, vectorised);
+:data:`SCALAR` and :data:`ARRAY` supply the functions for each. The vector-form
+functions below wrap the component ones for vectors with x, y, z on the first axis:
+shape (3,) for one vector, (3, N) for N of them.
 """
 
 from __future__ import annotations
 
+import math
+from types import SimpleNamespace
+
 import numpy as np
+
+
+def _acos_or_nan_scalar(x):
+    return math.acos(x) if -1.0 <= x <= 1.0 else math.nan
+
+
+def _acos_or_nan_array(x):
+    with np.errstate(invalid="ignore"):
+        return np.arccos(np.where(np.abs(x) <= 1.0, x, np.nan))
+
+
+SCALAR = SimpleNamespace(
+    sqrt=math.sqrt, sin=math.sin, cos=math.cos, atan2=math.atan2, isnan=math.isnan, inf=math.inf,
+    acos_or_nan=_acos_or_nan_scalar, where=lambda condition, a, b: a if condition else b,
+)
+"""Functions for the kernel on Python floats."""
+
+ARRAY = SimpleNamespace(
+    sqrt=np.sqrt, sin=np.sin, cos=np.cos, atan2=np.arctan2, isnan=np.isnan, inf=np.inf,
+    acos_or_nan=_acos_or_nan_array, where=np.where,
+)
+"""Functions for the kernel on numpy arrays (element-wise)."""
+
+
+def math_for(*values):
+    """:data:`SCALAR` when every value is a plain number, else :data:`ARRAY`."""
+    return SCALAR if all(isinstance(v, (float, int)) for v in values) else ARRAY
+
+
+def rotate_components(rx, ry, rz, ux, uy, uz, angle, xp):
+    """R_u(θ) r (eq. 10) in components: r cos θ + (û × r) sin θ + û (û·r)(1 − cos θ)."""
+    c, s = xp.cos(angle), xp.sin(angle)
+    along = (ux * rx + uy * ry + uz * rz) * (1.0 - c)
+    return (
+        rx * c + (uy * rz - uz * ry) * s + ux * along,
+        ry * c + (uz * rx - ux * rz) * s + uy * along,
+        rz * c + (ux * ry - uy * rx) * s + uz * along,
+    )
+
+
+def _height_terms(ux, uy, uz, rx, ry, rz):
+    """a, b of [R_u(θ) r]_z = a cos θ + b sin θ + c (eq. 11)."""
+    a = rz - uz * (ux * rx + uy * ry + uz * rz)
+    b = ux * ry - uy * rx
+    return a, b
+
+
+def delta_theta_components(ux, uy, uz, rx, ry, rz, dz, xp):
+    """Δθ(u, r, Δz) of eq. 12 in components; NaN where the height cannot be reached."""
+    a, b = _height_terms(ux, uy, uz, rx, ry, rz)
+    phi = xp.atan2(b, a)
+    reach = xp.acos_or_nan((a + dz) / xp.sqrt(a * a + b * b))
+    return phi - xp.where(phi >= 0.0, 1.0, -1.0) * reach
+
+
+def height_reserve_components(ux, uy, uz, rx, ry, rz, xp):
+    """√(a² + b²) − a: the rise of r's z component left before its highest point about û."""
+    a, b = _height_terms(ux, uy, uz, rx, ry, rz)
+    return xp.sqrt(a * a + b * b) - a
 
 
 def dot(a, b):
@@ -69,8 +133,7 @@ def rotate(r, axis, angle_rad):
     angle_rad : array_like, shape (...)
         Rotation angle θ [rad].
     """
-    c, s = np.cos(angle_rad), np.sin(angle_rad)
-    return r * c + cross(axis, r) * s + axis * (dot(axis, r) * (1.0 - c))
+    return np.stack(rotate_components(*r, *axis, np.asarray(angle_rad, dtype=float), ARRAY))
 
 
 def delta_theta(axis, r, dz):
@@ -97,15 +160,10 @@ def delta_theta(axis, r, dz):
         θ [rad]; NaN where no rotation about û reaches the height,
         i.e. |a + Δz| > √(a² + b²).
     """
-    c = axis[2] * dot(axis, r)
-    a = r[2] - c
-    b = axis[0] * r[1] - axis[1] * r[0]
-    radius = np.sqrt(a * a + b * b)
-    phi = np.arctan2(b, a)
+    axis = np.asarray(axis, dtype=float)
+    r = np.asarray(r, dtype=float)
     with np.errstate(invalid="ignore", divide="ignore"):
-        cos_target = (a + dz) / radius
-        reach = np.arccos(np.where(np.abs(cos_target) <= 1.0, cos_target, np.nan))
-    return phi - np.where(phi >= 0.0, 1.0, -1.0) * reach
+        return delta_theta_components(*axis, *r, np.asarray(dz, dtype=float), ARRAY)
 
 
 def height_reserve(axis, r):
@@ -114,7 +172,4 @@ def height_reserve(axis, r):
     √(a² + b²) − a with a, b as in :func:`delta_theta`: the rise that brings ``r`` to its
     highest point about û, where it stands vertically over the axis.
     """
-    c = axis[2] * dot(axis, r)
-    a = r[2] - c
-    b = axis[0] * r[1] - axis[1] * r[0]
-    return np.sqrt(a * a + b * b) - a
+    return height_reserve_components(*np.asarray(axis, dtype=float), *np.asarray(r, dtype=float), ARRAY)
