@@ -77,20 +77,24 @@ def tilt_angle(r_axis, r_cg, r_inner):
 
 def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d):
     """The inputs as floats for one unit, or as float arrays for a batch, and their math."""
+    scalars = (m_G, m_A, m_B, d)
+    if all(isinstance(v, (float, int)) for v in scalars) and all(
+        isinstance(v, tuple) for v in (r_B, r_C, r_G, inertia_G)
+    ):
+        # Tuples of floats, as :func:`unit_arrays` gives them: one unit, nothing to convert.
+        return (r_B, r_C, r_G), inertia_G, [float(v) for v in scalars], SCALAR
     one_unit = (
-        all(np.ndim(v) == 0 for v in (m_G, m_A, m_B, d))
+        all(np.ndim(v) == 0 for v in scalars)
         and all(np.shape(v) == (3,) for v in (r_B, r_C, r_G))
         and np.shape(inertia_G) == (3, 3)
     )
     if one_unit:
         vectors = [tuple(float(c) for c in v) for v in (r_B, r_C, r_G)]
         inertia = tuple(tuple(float(c) for c in row) for row in inertia_G)
-        scalars = [float(v) for v in (m_G, m_A, m_B, d)]
-        return vectors, inertia, scalars, SCALAR
+        return vectors, inertia, [float(v) for v in scalars], SCALAR
     vectors = [np.asarray(v, dtype=float) for v in (r_B, r_C, r_G)]
     inertia = np.asarray(inertia_G, dtype=float)
-    scalars = [np.asarray(v, dtype=float) for v in (m_G, m_A, m_B, d)]
-    return vectors, inertia, scalars, ARRAY
+    return vectors, inertia, [np.asarray(v, dtype=float) for v in scalars], ARRAY
 
 
 def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
@@ -104,6 +108,8 @@ def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
     components rotation 1–2 needs.
     """
     (vectors, inertia, (m_G, m_A, m_B, d), xp) = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d)
+    if xp is SCALAR:
+        return _impact(*vectors, inertia, m_G, m_A, m_B, d, thesis, xp)
     with np.errstate(invalid="ignore", divide="ignore"):
         return _impact(*vectors, inertia, m_G, m_A, m_B, d, thesis, xp)
 

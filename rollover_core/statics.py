@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 
 from .errors import InputError
 from .rigid_unit import GRAVITY, RigidUnit
@@ -15,21 +14,19 @@ def normal_forces(unit: RigidUnit) -> tuple[float, float, float]:
 
     N'_A, N'_B and N_C carry the weight of platform + cargo by force and moment balance
     (about C, eq. 37–38); the running-gear sets add their own weight at A and B
-    (N_A = N'_A + m_A g, N_B = N'_B + m_B g, eq. 39–40).
+    (N_A = N'_A + m_A g, N_B = N'_B + m_B g, eq. 39–40). With A at the origin and B on
+    the x axis, the moments about the x axis through A give N_C at once.
 
     Returns
     -------
     (N_A, N_B, N_C) : tuple of float [N]
     """
-    (x_B, y_B, _), (x_C, y_C, _), (x_G, y_G, _) = unit.r_B_m, unit.r_C_m, unit.r_G_m
-    balance = np.array([[1.0, 1.0, 1.0], [0.0, y_B, y_C], [0.0, x_B, x_C]])
-    load = unit.mass_G_kg * GRAVITY * np.array([1.0, y_G, x_G])
-    n_a, n_b, n_c = np.linalg.solve(balance, load)
-    return (
-        float(n_a + unit.mass_A_kg * GRAVITY),
-        float(n_b + unit.mass_B_kg * GRAVITY),
-        float(n_c),
-    )
+    (x_C, y_C, _), (x_G, y_G, _) = unit.r_C_m, unit.r_G_m
+    weight = unit.mass_G_kg * GRAVITY
+    n_c = weight * y_G / y_C
+    n_b = (weight * x_G - n_c * x_C) / unit.pivot_track_m
+    n_a = weight - n_b - n_c
+    return n_a + unit.mass_A_kg * GRAVITY, n_b + unit.mass_B_kg * GRAVITY, n_c
 
 
 def tyre_compression(normal_force_n: float, stiffness_n_per_m: float) -> float:
@@ -77,22 +74,13 @@ def damping_for_ratio(zeta_eff: float, stiffness_n_per_m: float, normal_force_b_
 
 def stable_at_rest(unit: RigidUnit) -> bool:
     """Whether G projects inside triangle ABC on level ground (sec. 2.4)."""
-    a = np.zeros(2)
-    b = np.array(unit.r_B_m[:2])
-    c = np.array(unit.r_C_m[:2])
-    g = np.array(unit.r_G_m[:2])
-
-    def side(p, q, r):
-        return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
-
-    signs = np.array([side(a, b, g), side(b, c, g), side(c, a, g)])
-    return bool(np.all(signs > 0.0) or np.all(signs < 0.0))
-
-
-def _combined_cg(unit: RigidUnit) -> np.ndarray:
-    masses = np.array([unit.mass_G_kg, unit.mass_A_kg, unit.mass_B_kg])
-    points = np.array([unit.r_G_m, (0.0, 0.0, 0.0), unit.r_B_m])
-    return masses @ points / masses.sum()
+    corners = ((0.0, 0.0), unit.r_B_m[:2], unit.r_C_m[:2])
+    g_x, g_y = unit.r_G_m[:2]
+    sides = [
+        (q_x - p_x) * (g_y - p_y) - (q_y - p_y) * (g_x - p_x)
+        for (p_x, p_y), (q_x, q_y) in zip(corners, corners[1:] + corners[:1])
+    ]
+    return all(side > 0.0 for side in sides) or all(side < 0.0 for side in sides)
 
 
 def static_tilt_angles(unit: RigidUnit) -> tuple[float, float]:
@@ -105,14 +93,19 @@ def static_tilt_angles(unit: RigidUnit) -> tuple[float, float]:
     (± sin β, 0, −cos β); the unit tips where the centre of gravity lies in the plane of
     the tipping axis and gravity, i.e. where gravity has no moment about the axis.
     """
-    cg = _combined_cg(unit)
-    coupling = np.array(unit.r_C_m)
+    masses = (unit.mass_G_kg, unit.mass_A_kg, unit.mass_B_kg)
+    points = (unit.r_G_m, (0.0, 0.0, 0.0), unit.r_B_m)
+    total = sum(masses)
+    cg = [sum(m * p[i] for m, p in zip(masses, points)) / total for i in range(3)]
     angles = []
-    for pivot, downhill in ((np.zeros(3), -1.0), (np.array(unit.r_B_m), 1.0)):
-        axis = coupling - pivot
-        moment_arm = np.cross(cg - pivot, axis / np.linalg.norm(axis))
+    for pivot, downhill in (((0.0, 0.0, 0.0), -1.0), (unit.r_B_m, 1.0)):
+        axis = [c - p for c, p in zip(unit.r_C_m, pivot)]
+        arm = [c - p for c, p in zip(cg, pivot)]
+        # x and z of (cg − pivot) × axis; the axis' length does not change the angle.
+        moment_x = arm[1] * axis[2] - arm[2] * axis[1]
+        moment_z = arm[0] * axis[1] - arm[1] * axis[0]
         # Mirroring x turns the left case into the right one: flip the x component.
-        angles.append(float(math.atan2(-moment_arm[2] * downhill, -moment_arm[0])))
+        angles.append(math.atan2(-moment_z * downhill, -moment_x))
     return angles[0], angles[1]
 
 
