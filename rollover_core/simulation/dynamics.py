@@ -11,8 +11,9 @@ q = (1, 0, 0, 0) is the unit standing on level ground.
 
 The two functions here are written as plain scalar Python on purpose: the same source is
 compiled by numba for the fast integrator (:mod:`.rosenbrock`) and run as it is for the
-straightforward reference path (scipy ``solve_ivp``). They call no helpers, so that both
-versions are the same model, evaluated the same way.
+straightforward reference path (scipy ``solve_ivp``). The one helper they share,
+:func:`rotation_matrix`, is ``register_jitable``: compiled into them under numba, plain
+Python otherwise, so both versions are the same model, evaluated the same way.
 
 All numbers of the unit and the contact law travel in one flat float array ``params``;
 the ``P_*`` constants below are its layout (see :func:`pack_params`).
@@ -23,6 +24,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba.extending import register_jitable
 
 # Layout of the parameter vector (indices into ``params``).
 P_S_A = 0  # 0..2: A relative to C, body axes [m]
@@ -58,6 +60,30 @@ AUX_FRICTION_B = 7
 N_AUX = 8
 
 
+@register_jitable
+def rotation_matrix(y):
+    """Body → world rotation matrix of the state's quaternion, row by row (9 floats).
+
+    The integrator lets |q| drift between renormalisations; the rotation must not, so q
+    is normalised here.
+    """
+    q0 = y[0]
+    q1 = y[1]
+    q2 = y[2]
+    q3 = y[3]
+    inv_norm = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    a0 = q0 * inv_norm
+    a1 = q1 * inv_norm
+    a2 = q2 * inv_norm
+    a3 = q3 * inv_norm
+    return (
+        1.0 - 2.0 * (a2 * a2 + a3 * a3), 2.0 * (a1 * a2 - a0 * a3), 2.0 * (a1 * a3 + a0 * a2),
+        2.0 * (a1 * a2 + a0 * a3), 1.0 - 2.0 * (a1 * a1 + a3 * a3), 2.0 * (a2 * a3 - a0 * a1),
+        2.0 * (a1 * a3 - a0 * a2), 2.0 * (a2 * a3 + a0 * a1), 1.0 - 2.0 * (a1 * a1 + a2 * a2),
+    )
+
+
+
 def rhs(y, params, ground, dydt, aux):
     """Time derivative of the state (Euler's equations about C with the contact law).
 
@@ -90,21 +116,7 @@ def rhs(y, params, ground, dydt, aux):
     q1 = y[1]
     q2 = y[2]
     q3 = y[3]
-    # The integrator lets |q| drift between renormalisations; the rotation must not.
-    inv_norm = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    a0 = q0 * inv_norm
-    a1 = q1 * inv_norm
-    a2 = q2 * inv_norm
-    a3 = q3 * inv_norm
-    r00 = 1.0 - 2.0 * (a2 * a2 + a3 * a3)
-    r01 = 2.0 * (a1 * a2 - a0 * a3)
-    r02 = 2.0 * (a1 * a3 + a0 * a2)
-    r10 = 2.0 * (a1 * a2 + a0 * a3)
-    r11 = 1.0 - 2.0 * (a1 * a1 + a3 * a3)
-    r12 = 2.0 * (a2 * a3 - a0 * a1)
-    r20 = 2.0 * (a1 * a3 - a0 * a2)
-    r21 = 2.0 * (a2 * a3 + a0 * a1)
-    r22 = 1.0 - 2.0 * (a1 * a1 + a2 * a2)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_matrix(y)
 
     wx = y[4]
     wy = y[5]
@@ -236,24 +248,7 @@ def observe(y, params, aux, out):
     axis' vertical plane, positive towards the inner pivot. It passes 90° when the centre
     of gravity crosses over the axis, so ϕ > 90° is rollover, not a saturated angle.
     """
-    q0 = y[0]
-    q1 = y[1]
-    q2 = y[2]
-    q3 = y[3]
-    inv_norm = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    a0 = q0 * inv_norm
-    a1 = q1 * inv_norm
-    a2 = q2 * inv_norm
-    a3 = q3 * inv_norm
-    r00 = 1.0 - 2.0 * (a2 * a2 + a3 * a3)
-    r01 = 2.0 * (a1 * a2 - a0 * a3)
-    r02 = 2.0 * (a1 * a3 + a0 * a2)
-    r10 = 2.0 * (a1 * a2 + a0 * a3)
-    r11 = 1.0 - 2.0 * (a1 * a1 + a3 * a3)
-    r12 = 2.0 * (a2 * a3 - a0 * a1)
-    r20 = 2.0 * (a1 * a3 - a0 * a2)
-    r21 = 2.0 * (a2 * a3 + a0 * a1)
-    r22 = 1.0 - 2.0 * (a1 * a1 + a2 * a2)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_matrix(y)
 
     # World positions relative to C of A, B and G.
     sx = params[P_S_A]
