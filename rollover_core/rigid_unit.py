@@ -7,36 +7,26 @@ of gravity of platform + cargo as one rigid body.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, checked_number
 
 GRAVITY = 9.81
 """Gravitational acceleration g [m/s²], as in the thesis."""
 
 
 def _finite(name: str, value: float) -> float:
-    value = float(value)
-    if not math.isfinite(value):
-        raise InputError(name, "must be a finite number")
-    return value
+    return checked_number(name, value)
 
 
 def _positive(name: str, value: float) -> float:
-    value = _finite(name, value)
-    if value <= 0.0:
-        raise InputError(name, "must be greater than zero")
-    return value
+    return checked_number(name, value, minimum=0.0)
 
 
 def _non_negative(name: str, value: float) -> float:
-    value = _finite(name, value)
-    if value < 0.0:
-        raise InputError(name, "must not be negative")
-    return value
+    return checked_number(name, value, minimum=0.0, strictly=False)
 
 
 @dataclass(frozen=True)

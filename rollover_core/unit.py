@@ -9,27 +9,12 @@ has its origin at pivot A (left), x to the right, y forward, z up from pivot hei
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, checked_number
 from .rigid_unit import RigidUnit, box_inertia
-
-
-def _require(name: str, value, *, minimum=None, strictly=True, maximum=None) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(name, "must be a number")
-    if not math.isfinite(value):
-        raise InputError(name, "must be a finite number")
-    if minimum is not None:
-        if strictly and value <= minimum:
-            raise InputError(name, f"must be greater than {minimum:g}")
-        if not strictly and value < minimum:
-            raise InputError(name, f"must be at least {minimum:g}")
-    if maximum is not None and value > maximum:
-        raise InputError(name, f"must be at most {maximum:g}")
 
 
 @dataclass(frozen=True)
@@ -99,11 +84,11 @@ class TrailerType:
             "swl_kg",
             "tyre_stiffness_n_per_m",
         ):
-            _require(field_name, getattr(self, field_name), minimum=0.0)
-        _require("coupling_height_above_pivots_m", self.coupling_height_above_pivots_m)
-        _require("running_gear_set_mass_kg", self.running_gear_set_mass_kg, minimum=0.0, strictly=False)
-        _require("tyre_damping_ns_per_m", self.tyre_damping_ns_per_m, minimum=0.0, strictly=False)
-        _require("axle_oscillation_limit_deg", self.axle_oscillation_limit_deg, minimum=0.0, maximum=90.0)
+            checked_number(field_name, getattr(self, field_name), minimum=0.0)
+        checked_number("coupling_height_above_pivots_m", self.coupling_height_above_pivots_m)
+        checked_number("running_gear_set_mass_kg", self.running_gear_set_mass_kg, minimum=0.0, strictly=False)
+        checked_number("tyre_damping_ns_per_m", self.tyre_damping_ns_per_m, minimum=0.0, strictly=False)
+        checked_number("axle_oscillation_limit_deg", self.axle_oscillation_limit_deg, minimum=0.0, maximum=90.0)
         if self.deck_height_m <= self.pivot_height_m:
             raise InputError("deck_height_m", "must be above the pivot height")
         if self.pivot_track_m > self.platform_width_m:
@@ -152,8 +137,8 @@ class Cargo:
 
     def __post_init__(self):
         for field_name in ("mass_kg", "length_m", "width_m", "height_m", "cg_from_rear_m", "cg_height_above_deck_m"):
-            _require(field_name, getattr(self, field_name), minimum=0.0)
-        _require("cg_lateral_offset_m", self.cg_lateral_offset_m)
+            checked_number(field_name, getattr(self, field_name), minimum=0.0)
+        checked_number("cg_lateral_offset_m", self.cg_lateral_offset_m)
         if self.cg_height_above_deck_m > self.height_m:
             raise InputError(
                 "cg_height_above_deck_m", "the centre of gravity must lie inside the cargo, not above its top"
@@ -163,7 +148,7 @@ class Cargo:
             if len(inertia) != 3:
                 raise InputError("inertia_kgm2", "must give three values (Ixx, Iyy, Izz)")
             for axis, value in zip(("Ixx", "Iyy", "Izz"), inertia):
-                _require(f"inertia_kgm2.{axis}", value, minimum=0.0)
+                checked_number(f"inertia_kgm2.{axis}", value, minimum=0.0)
             i_xx, i_yy, i_zz = inertia
             if i_xx + i_yy < i_zz or i_yy + i_zz < i_xx or i_zz + i_xx < i_yy:
                 raise InputError(

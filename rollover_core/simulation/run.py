@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..errors import InputError
+from ..errors import InputError, checked_number
 from ..rigid_unit import GRAVITY, RigidUnit
 from ..statics import damping_for_ratio, effective_damping_ratio, normal_forces
 from . import dynamics, rosenbrock
@@ -25,20 +25,7 @@ METHODS = ("rosenbrock", "lsoda")
 
 
 def _number(name, value, minimum=None, strictly=False, maximum=None):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise InputError(name, "must be a number") from None
-    if not math.isfinite(value):
-        raise InputError(name, "must be a finite number")
-    if minimum is not None:
-        if strictly and value <= minimum:
-            raise InputError(name, f"must be greater than {minimum:g}")
-        if not strictly and value < minimum:
-            raise InputError(name, f"must not be less than {minimum:g}")
-    if maximum is not None and value > maximum:
-        raise InputError(name, f"must not be greater than {maximum:g}")
-    return value
+    return checked_number(name, value, minimum=minimum, strictly=strictly, maximum=maximum)
 
 
 @dataclass(frozen=True)
