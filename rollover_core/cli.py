@@ -35,6 +35,17 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
+def parse_value(name: str, text: str) -> float:
+    """The VALUE of one NAME=VALUE, a finite float."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise UsageError(f"{name}: {text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise UsageError(f"{name}: must be a finite number")
+    return value
+
+
 def parse_assignments(items: list[str]) -> dict[str, float]:
     """NAME=VALUE pairs of thesis variables, as floats."""
     values = {}
@@ -44,13 +55,7 @@ def parse_assignments(items: list[str]) -> dict[str, float]:
             raise UsageError(f"expected NAME=VALUE, got {item!r}")
         if name not in THESIS_STANDARD:
             raise UsageError(f"unknown variable {name!r}; expected one of {', '.join(THESIS_STANDARD)}")
-        try:
-            value = float(text)
-        except ValueError:
-            raise UsageError(f"{name}: {text!r} is not a number") from None
-        if not math.isfinite(value):
-            raise UsageError(f"{name}: must be a finite number")
-        values[name] = value
+        values[name] = parse_value(name, text)
     return values
 
 
@@ -157,13 +162,7 @@ def split_contact(items: list[str]) -> tuple[list[str], dict[str, float]]:
     for item in items:
         name, sep, text = item.partition("=")
         if sep and name in CONTACT_NAMES:
-            try:
-                value = float(text)
-            except ValueError:
-                raise UsageError(f"{name}: {text!r} is not a number") from None
-            if not math.isfinite(value):
-                raise UsageError(f"{name}: must be a finite number")
-            contact[name] = value
+            contact[name] = parse_value(name, text)
         else:
             rest.append(item)
     if "c" in contact and "zeta_eff" in contact:
