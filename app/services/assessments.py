@@ -135,6 +135,22 @@ def _inputs_snapshot(
     }
 
 
+def _assess_request(
+    session: Session,
+    trailer_type_id: int,
+    cargo: Mapping[str, Any] | CargoIn | None,
+    cargo_id: int | None,
+    design_bump_height_m: float,
+    safety_margin_deg: float,
+    formulation: str,
+):
+    """Check the request, load its trailer type and cargo, and run the physics."""
+    _check_site_parameters(design_bump_height_m, safety_margin_deg, formulation)
+    trailer = trailer_service.get_current_trailer_type(session, trailer_type_id)
+    resolved = _resolve_cargo(session, cargo, cargo_id)
+    return trailer, resolved, _run_physics(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation)
+
+
 def evaluate(
     session: Session,
     *,
@@ -146,10 +162,9 @@ def evaluate(
     formulation: Formulation = "exact",
 ) -> Evaluation:
     """Assess without storing anything: for what-ifs and live previews."""
-    _check_site_parameters(design_bump_height_m, safety_margin_deg, formulation)
-    trailer = trailer_service.get_current_trailer_type(session, trailer_type_id)
-    resolved = _resolve_cargo(session, cargo, cargo_id)
-    result = _run_physics(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation)
+    trailer, resolved, result = _assess_request(
+        session, trailer_type_id, cargo, cargo_id, design_bump_height_m, safety_margin_deg, formulation
+    )
     return Evaluation(
         trailer=trailer,
         cargo=resolved.record,
@@ -176,10 +191,9 @@ def create_assessment(
     Everything is checked before anything is written, and the caller's transaction makes
     the cargo, the assessment and its audit event one unit."""
     actor.require_role("booking", "Creating an assessment")
-    _check_site_parameters(design_bump_height_m, safety_margin_deg, formulation)
-    trailer = trailer_service.get_current_trailer_type(session, trailer_type_id)
-    resolved = _resolve_cargo(session, cargo, cargo_id)
-    result = _run_physics(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation)
+    trailer, resolved, result = _assess_request(
+        session, trailer_type_id, cargo, cargo_id, design_bump_height_m, safety_margin_deg, formulation
+    )
 
     record = resolved.record
     new_cargo = record is None
