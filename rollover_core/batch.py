@@ -68,12 +68,16 @@ def thesis_arrays(**variables) -> dict:
     }
 
 
+# Axes that hold vector or tensor components, before the scenario axes.
+_COMPONENT_AXES = {"r_B": 1, "r_C": 1, "r_G": 1, "inertia_G": 2}
+
+
 def _flat(arrays: dict, n: int) -> dict:
     """Every input broadcast to n scenarios on its last axis."""
     out = {}
     for name, value in arrays.items():
         value = np.asarray(value, dtype=float)
-        lead = {"r_B": 1, "r_C": 1, "r_G": 1, "inertia_G": 2}.get(name, 0)
+        lead = _COMPONENT_AXES.get(name, 0)
         out[name] = np.broadcast_to(value.reshape(value.shape[:lead] + (-1,)) if value.ndim > lead else value[..., None],
                                     value.shape[:lead] + (n,))
     return out
@@ -82,8 +86,7 @@ def _flat(arrays: dict, n: int) -> dict:
 def _count(arrays: dict) -> int:
     sizes = set()
     for name, value in arrays.items():
-        lead = {"r_B": 1, "r_C": 1, "r_G": 1, "inertia_G": 2}.get(name, 0)
-        shape = np.shape(value)[lead:]
+        shape = np.shape(value)[_COMPONENT_AXES.get(name, 0):]
         sizes.add(int(np.prod(shape)) if shape else 1)
     sizes.discard(1)
     if len(sizes) > 1:
