@@ -18,9 +18,9 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
-from .bump import bump_arrays, check_bump_height, check_formulation, impact_state, unit_arrays
-from .critical import critical_bump_height, first_crossing_scalar
-from .errors import InputError
+from .bump import bump_arrays, check_bump_height, check_bump_heights, check_formulation, impact_state, unit_arrays
+from .critical import MAX_BUMP_HEIGHT_M, critical_bump_height, first_crossing_scalar
+from .errors import InputError, checked_number
 from .rigid_unit import RigidUnit
 from .statics import (
     effective_damping_ratio,
@@ -204,9 +204,9 @@ def categorise(*, cargo_mass_kg: float, swl_kg: float, stable: bool, worse: Side
 
 
 def check_safety_margin(safety_margin_deg: float) -> float:
-    value = float(safety_margin_deg)
-    if not math.isfinite(value) or not 0.0 <= value < 90.0:
-        raise InputError("safety_margin_deg", "must be at least 0° and less than 90°")
+    value = checked_number("safety_margin_deg", safety_margin_deg, minimum=0.0, strictly=False)
+    if value >= 90.0:
+        raise InputError("safety_margin_deg", "must be less than 90°")
     return value
 
 
@@ -232,11 +232,9 @@ def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.0
         For invalid settings or cargo that does not fit the trailer's deck.
     """
     safety_margin_deg = check_safety_margin(safety_margin_deg)
-    if float(design_bump_height_m) > 1.0:
-        raise InputError("design_bump_height_m", "must be at most 1 m")
+    d = check_bump_height(design_bump_height_m, "design_bump_height_m", maximum=MAX_BUMP_HEIGHT_M)
     unit = assemble_unit(trailer, cargo)
-    sides = side_results(unit, design_bump_height_m, formulation)
-    d = float(design_bump_height_m)
+    sides = side_results(unit, d, formulation)
     # On a tie the thesis' own case, the drop under B, is reported.
     worse = max((sides["right"], sides["left"]), key=lambda s: (s.rollover, s.phi2_deg))
     heights = [s.critical_bump_height_m for s in sides.values() if s.critical_bump_height_m is not None]
@@ -284,9 +282,7 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: 
         (90.0 where the unit rolls over).
     """
     thesis = check_formulation(formulation)
-    heights = np.asarray(bump_heights_m, dtype=float).ravel()
-    if heights.size == 0 or not np.all(np.isfinite(heights)) or np.any(heights < 0.0):
-        raise InputError("bump_heights_m", "must be finite drops of at least 0 m")
+    heights = check_bump_heights(bump_heights_m)
     both = _stacked(assemble_unit(trailer, cargo))
     both = {name: value[..., None] for name, value in both.items()}
     phi2 = np.degrees(bump_arrays(**both, d=heights[None, :], thesis=thesis)["phi2"])

@@ -17,7 +17,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, checked_number
 from .geometry import (
     ARRAY,
     SCALAR,
@@ -259,13 +259,17 @@ class BumpResult:
         return asdict(self)
 
 
-def check_bump_height(d: float, name: str = "dz") -> float:
-    d = float(d)
-    if not np.isfinite(d):
-        raise InputError(name, "must be a finite number")
-    if d < 0.0:
-        raise InputError(name, "must not be negative (the ground drops by d)")
-    return d
+def check_bump_height(d: float, name: str = "dz", maximum: float | None = None) -> float:
+    """A drop of the ground d [m]: finite, at least 0, and at most ``maximum`` if given."""
+    return checked_number(name, d, minimum=0.0, strictly=False, maximum=maximum)
+
+
+def check_bump_heights(bump_heights_m) -> np.ndarray:
+    """Drops of the ground [m] as a flat array, each finite and at least 0."""
+    heights = np.asarray(bump_heights_m, dtype=float).ravel()
+    if heights.size == 0 or not np.all(np.isfinite(heights)) or np.any(heights < 0.0):
+        raise InputError("bump_heights_m", "must be finite drops of at least 0 m")
+    return heights
 
 
 def bump_response(unit: RigidUnit, bump_height_m: float, formulation: str = "exact") -> BumpResult:

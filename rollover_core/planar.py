@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import InputError
+from .errors import InputError, checked_number
 
 APPROACHES = (1, 2, 3)
 
@@ -33,8 +33,7 @@ class PlanarResult:
 
 def _check(w, x_g, z_g, d):
     for name, value in (("wheelbase_w", w), ("x_G", x_g), ("z_G", z_g), ("dz", d)):
-        if not math.isfinite(value):
-            raise InputError(name, "must be a finite number")
+        checked_number(name, value)
     if w <= 0.0:
         raise InputError("wheelbase_w", "must be greater than zero")
     if z_g <= 0.0:
@@ -67,8 +66,7 @@ def planar_bump(approach: int, wheelbase_w: float, x_G: float, z_G: float, dz: f
     if approach not in APPROACHES:
         raise InputError("approach", "must be 1, 2 or 3")
     _check(wheelbase_w, x_G, z_G, dz)
-    if not (math.isfinite(radius_of_gyration_sq_m2) and radius_of_gyration_sq_m2 >= 0.0):
-        raise InputError("radius_of_gyration_sq_m2", "must be a finite number, zero or more")
+    checked_number("radius_of_gyration_sq_m2", radius_of_gyration_sq_m2, minimum=0.0, strictly=False)
     r_a = math.hypot(x_G, z_G)
     r_b = math.hypot(wheelbase_w - x_G, z_G)
     phi_a0 = math.atan2(z_G, x_G)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 
-from .errors import InputError
+from .errors import InputError, checked_number
 from .rigid_unit import GRAVITY, RigidUnit
 
 
@@ -39,9 +39,7 @@ def tyre_compression(normal_force_n: float, stiffness_n_per_m: float) -> float:
     stiffness_n_per_m : float
         Vertical tyre stiffness of the set, k [N/m].
     """
-    if not (math.isfinite(stiffness_n_per_m) and stiffness_n_per_m > 0.0):
-        raise InputError("stiffness_n_per_m", "must be a finite number greater than zero")
-    return normal_force_n / stiffness_n_per_m
+    return normal_force_n / checked_number("stiffness_n_per_m", stiffness_n_per_m, minimum=0.0)
 
 
 def effective_damping_ratio(damping_ns_per_m: float, stiffness_n_per_m: float, normal_force_b_n: float) -> float:
@@ -56,19 +54,16 @@ def effective_damping_ratio(damping_ns_per_m: float, stiffness_n_per_m: float, n
     normal_force_b_n : float
         Static normal force N_B on the set that drops [N]; N_B/g is the mass it carries.
     """
-    if not (math.isfinite(damping_ns_per_m) and damping_ns_per_m >= 0.0):
-        raise InputError("damping_ns_per_m", "must be a finite number, zero or more")
-    if not (math.isfinite(stiffness_n_per_m) and stiffness_n_per_m > 0.0):
-        raise InputError("stiffness_n_per_m", "must be a finite number greater than zero")
-    if not (math.isfinite(normal_force_b_n) and normal_force_b_n > 0.0):
+    checked_number("damping_ns_per_m", damping_ns_per_m, minimum=0.0, strictly=False)
+    checked_number("stiffness_n_per_m", stiffness_n_per_m, minimum=0.0)
+    if not checked_number("normal_force_b_n", normal_force_b_n) > 0.0:
         raise InputError("normal_force_b_n", "must be greater than zero (the set must carry load)")
     return damping_ns_per_m / (2.0 * math.sqrt(stiffness_n_per_m * normal_force_b_n / GRAVITY))
 
 
 def damping_for_ratio(zeta_eff: float, stiffness_n_per_m: float, normal_force_b_n: float) -> float:
     """Tyre damping c that gives the effective damping ratio ζ_eff (eq. 36 solved for c) [N·s/m]."""
-    if not (math.isfinite(zeta_eff) and zeta_eff >= 0.0):
-        raise InputError("zeta_eff", "must be a finite number, zero or more")
+    checked_number("zeta_eff", zeta_eff, minimum=0.0, strictly=False)
     return zeta_eff * 2.0 * math.sqrt(stiffness_n_per_m * normal_force_b_n / GRAVITY)
 
 

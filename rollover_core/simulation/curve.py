@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-import numpy as np
 
+from ..bump import check_bump_heights
 from ..errors import InputError
 from ..unit import Cargo, TrailerType, assemble_unit
 from .run import ContactLaw, simulate_bump
@@ -41,9 +41,7 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, side: str = "
     """
     if side not in PIVOT_OF_SIDE:
         raise InputError("side", "must be 'left' or 'right'")
-    heights = np.asarray(bump_heights_m, dtype=float).ravel()
-    if heights.size == 0 or not np.all(np.isfinite(heights)) or np.any(heights < 0.0):
-        raise InputError("bump_heights_m", "must be finite drops of at least 0 m")
+    heights = check_bump_heights(bump_heights_m)
     unit = assemble_unit(trailer, cargo)
     contact = trailer_contact(trailer)
     runs = [simulate_bump(unit, float(d), contact=contact, side=PIVOT_OF_SIDE[side], **options) for d in heights]
