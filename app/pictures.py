@@ -561,7 +561,8 @@ def assessment_pictures(trailer, cargo, result, formulation: str = "exact",
 
     ``trailer`` and ``cargo`` are rollover_core's TrailerType and Cargo; ``result`` is the
     Assessment that ``assess`` returned for them (or its stored dict as attributes).
-    ``sizes`` maps each picture to its canvas (width, height) in pixels.
+    ``simulate`` adds the multibody simulation's curve, a few milliseconds per point, so
+    it is for the saved assessment rather than the live form. ``sizes`` maps each picture to its canvas (width, height) in pixels.
     """
     sizes = {**SCREEN_SIZES, **(sizes or {})}
     from rollover_core.unit import assemble_unit

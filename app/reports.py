@@ -86,19 +86,21 @@ def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
     return CoreCargo(**values, inertia_kgm2=tuple(inertia) if inertia is not None else None)
 
 
-def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: bool = False) -> dict[str, Any]:
-    """The three pictures of an assessment from its inputs snapshot and stored results."""
+def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: bool = False,
+                 simulate: bool = False) -> dict[str, Any]:
+    """The three pictures of an assessment from its inputs snapshot and stored results,
+    and ``has_simulation``: whether the tilt curve carries the simulation's."""
     pictures: dict[str, Any] = dict(
         assessment_pictures(
             core_trailer(inputs["trailer_type"]),
             core_cargo(inputs["cargo"]),
             Values(results),
             formulation=inputs.get("formulation", results.get("formulation", "exact")),
-            simulate=True,
+            simulate=simulate,
             sizes=PRINT_SIZES if for_print else None,
         )
     )
-    pictures["has_simulation"] = True
+    pictures["has_simulation"] = simulate
     return pictures
 
 
@@ -127,7 +129,7 @@ def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
         trailer=Values(inputs["trailer_type"]),
         cargo=Values(inputs["cargo"]),
         result=Values(results),
-        pictures=pictures_for(inputs, results, for_print=for_print),
+        pictures=pictures_for(inputs, results, for_print=for_print, simulate=True),
         created_by_name=actor_name(record.created_by),
         decided_by_name=actor_name(record.decided_by) if record.decided_by else None,
     )

@@ -78,6 +78,8 @@ def test_check_shows_the_result_on_the_same_page_and_stores_nothing(planner_clie
     for words in ("Tilt margin 90° − ϕ2", "Critical bump height", "Worse side", "Bump margin"):
         assert words in html
     assert html.count("<svg") == 3
+    # The form answers at typing speed: the simulation's curve waits for the saved assessment.
+    assert 'class="curve-simulation"' not in html
     assert _stored(db) == 0
     # The form keeps what was typed.
     assert by_id(html, "mass_t").attrs["value"] == "40"

@@ -38,6 +38,7 @@ def test_detail_page_shows_inputs_result_pictures_and_history(planner_client):
     assert "Pending approval" in html
     assert 'data-category="safe"' in html
     assert html.count("<svg") == 3
+    assert 'class="curve-simulation"' in html
     assert "Diesel generator set" in html and "BK-2001" in html
     assert "Houcon RR-GC-40ft/120t" in html and "Data source:" in html
     assert f'href="/assessments/{assessment_id}/report"' in html
