@@ -9,6 +9,7 @@ from urllib.parse import urlencode
 from fastapi import APIRouter, Depends, Request
 from fastapi.responses import JSONResponse, RedirectResponse, Response
 from sqlalchemy.orm import Session
+from starlette.datastructures import FormData
 
 from app.db import get_session
 from app.models import ASSESSMENT_STATUSES, CATEGORIES, User
@@ -146,9 +147,9 @@ def new_assessment(request: Request, trailer_type_id: str = "", user: User = Dep
 
 
 @router.post("/assessments/new")
-async def submit_assessment(request: Request, user: User = Depends(current_user),
-                            db: Session = Depends(get_session, scope="function")):
-    form = await request.form()
+def submit_assessment(request: Request, user: User = Depends(current_user),
+                      db: Session = Depends(get_session, scope="function"),
+                      form: FormData = Depends(forms.submitted_form)):
     parsed = forms.parse_assessment_form(form)
     _selected_trailer(db, parsed)
     if form.get("action") == "save" and parsed.ok:
@@ -170,10 +171,10 @@ async def submit_assessment(request: Request, user: User = Depends(current_user)
 
 
 @router.post("/pages-api/preview")
-async def preview(request: Request, user: User = Depends(current_user),
-                  db: Session = Depends(get_session, scope="function")):
+def preview(request: Request, user: User = Depends(current_user),
+            db: Session = Depends(get_session, scope="function"),
+            form: FormData = Depends(forms.submitted_form)):
     """The live preview: the result panel and the trailer panel as HTML, and field messages."""
-    form = await request.form()
     parsed = forms.parse_assessment_form(form)
     selected = _selected_trailer(db, parsed)
     evaluation = _evaluate(db, parsed)
@@ -274,8 +275,7 @@ def assessment_detail(request: Request, assessment_id: int, saved: int = 0, deci
     return _detail_page(request, db, user, record, flash=flash)
 
 
-async def _decide(request: Request, assessment_id: int, user: User, db: Session, decision: str):
-    form = await request.form()
+def _decide(request: Request, assessment_id: int, user: User, db: Session, form: FormData, decision: str):
     comment = str(form.get("comment", ""))
     try:
         record = assessment_service.get_assessment(db, assessment_id)
@@ -295,15 +295,17 @@ async def _decide(request: Request, assessment_id: int, user: User, db: Session,
 
 
 @router.post("/assessments/{assessment_id}/approve")
-async def approve(request: Request, assessment_id: int, user: User = Depends(current_user),
-                  db: Session = Depends(get_session, scope="function")):
-    return await _decide(request, assessment_id, user, db, "approved")
+def approve(request: Request, assessment_id: int, user: User = Depends(current_user),
+            db: Session = Depends(get_session, scope="function"),
+            form: FormData = Depends(forms.submitted_form)):
+    return _decide(request, assessment_id, user, db, form, "approved")
 
 
 @router.post("/assessments/{assessment_id}/reject")
-async def reject(request: Request, assessment_id: int, user: User = Depends(current_user),
-                 db: Session = Depends(get_session, scope="function")):
-    return await _decide(request, assessment_id, user, db, "rejected")
+def reject(request: Request, assessment_id: int, user: User = Depends(current_user),
+           db: Session = Depends(get_session, scope="function"),
+           form: FormData = Depends(forms.submitted_form)):
+    return _decide(request, assessment_id, user, db, form, "rejected")
 
 
 @router.get("/assessments/{assessment_id}/report")

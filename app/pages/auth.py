@@ -11,9 +11,11 @@ from urllib.parse import quote, urlsplit
 from fastapi import APIRouter, Depends, Request
 from fastapi.responses import JSONResponse, RedirectResponse
 from sqlalchemy.orm import Session
+from starlette.datastructures import FormData
 
 from app.db import get_session
 from app.models import User
+from app.pages.forms import submitted_form
 from app.pages.rendering import render
 from app.services import auth as auth_service
 from app.services.actors import Actor
@@ -78,8 +80,8 @@ def login_page(request: Request, next: str = "/", db: Session = Depends(get_sess
 
 
 @router.post("/login")
-async def login(request: Request, db: Session = Depends(get_session, scope="function")):
-    form = await request.form()
+def login(request: Request, db: Session = Depends(get_session, scope="function"),
+          form: FormData = Depends(submitted_form)):
     username = str(form.get("username", ""))[:200]
     password = str(form.get("password", ""))[:1000]
     next_url = safe_next_url(str(form.get("next", "/")))

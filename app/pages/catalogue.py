@@ -9,6 +9,7 @@ from __future__ import annotations
 from fastapi import APIRouter, Depends, Request
 from fastapi.responses import RedirectResponse
 from sqlalchemy.orm import Session
+from starlette.datastructures import FormData
 
 from app.db import get_session
 from app.models import User
@@ -76,11 +77,12 @@ def new_trailer_type(request: Request, user: User = Depends(current_user)):
 
 
 @router.post("/catalogue/trailer-types/new")
-async def create_trailer_type(request: Request, user: User = Depends(current_user),
-                              db: Session = Depends(get_session, scope="function")):
+def create_trailer_type(request: Request, user: User = Depends(current_user),
+                        db: Session = Depends(get_session, scope="function"),
+                        form: FormData = Depends(forms.submitted_form)):
     if user.role != "admin":
         return _forbidden(request, user)
-    parsed = forms.parse_trailer_form(await request.form())
+    parsed = forms.parse_trailer_form(form)
     if parsed.ok:
         try:
             trailer = trailer_service.create_trailer_type(db, values=parsed.values, actor=actor_of(user))
@@ -107,8 +109,9 @@ def edit_trailer_type(request: Request, trailer_type_id: int, user: User = Depen
 
 
 @router.post("/catalogue/trailer-types/{trailer_type_id}/edit")
-async def update_trailer_type(request: Request, trailer_type_id: int, user: User = Depends(current_user),
-                              db: Session = Depends(get_session, scope="function")):
+def update_trailer_type(request: Request, trailer_type_id: int, user: User = Depends(current_user),
+                        db: Session = Depends(get_session, scope="function"),
+                        form: FormData = Depends(forms.submitted_form)):
     if user.role != "admin":
         return _forbidden(request, user)
     try:
@@ -117,7 +120,7 @@ async def update_trailer_type(request: Request, trailer_type_id: int, user: User
         return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
                       message=f"Trailer type {trailer_type_id} does not exist.",
                       back_url="/catalogue/trailer-types")
-    parsed = forms.parse_trailer_form(await request.form())
+    parsed = forms.parse_trailer_form(form)
     if parsed.ok:
         try:
             updated = trailer_service.update_trailer_type(

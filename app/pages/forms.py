@@ -12,6 +12,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from fastapi import Request
+from starlette.datastructures import FormData
+
 
 @dataclass(frozen=True)
 class NumberField:
@@ -291,3 +294,10 @@ def trailer_form_values(trailer) -> dict[str, str]:
     for spec in TRAILER_NUMBER_FIELDS:
         values[spec.name] = spec.to_form(getattr(trailer, spec.service_name))
     return values
+
+
+async def submitted_form(request: Request) -> FormData:
+    """The submitted form, read on the event loop, so that the route using it can be a
+    plain function: FastAPI runs those in its thread pool, where the database calls, the
+    password check and the physics then block no other request."""
+    return await request.form()
