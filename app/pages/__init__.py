@@ -15,12 +15,7 @@ from app.web_security import add_browser_security
 
 def install(app: FastAPI) -> None:
     """Mount the pages and the middleware they rely on onto the service's app."""
-    settings = getattr(app.state, "settings", None)
-    if settings is None:
-        from app.settings import get_settings
-
-        settings = get_settings()
-        app.state.settings = settings
+    settings = app.state.settings  # set by create_app before it installs the pages
     app.include_router(router)
     app.add_exception_handler(LoginRequired, login_required_handler)
     add_browser_security(
