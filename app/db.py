@@ -8,14 +8,15 @@ psycopg 3 (``postgresql+psycopg://...``).
 
 from __future__ import annotations
 
+import functools
 import threading
 from collections.abc import AsyncIterator
 from pathlib import Path
 
 import anyio
-from sqlalchemy import Engine, create_engine, event
+from sqlalchemy import Engine, create_engine, event, insert, inspect
 from sqlalchemy.engine import make_url
-from sqlalchemy.orm import Session, sessionmaker
+from sqlalchemy.orm import Session, make_transient_to_detached, sessionmaker
 from starlette.concurrency import run_in_threadpool
 from starlette.requests import HTTPConnection
 
@@ -97,6 +98,37 @@ def _serialise_writes_in_this_process(engine: Engine, timeout_s: float) -> None:
 def create_session_factory(engine: Engine) -> sessionmaker[Session]:
     # Objects stay readable after commit so a route can build its answer from them.
     return sessionmaker(bind=engine, expire_on_commit=False)
+
+
+@functools.lru_cache(maxsize=64)
+def _insert_returning(table, returned_columns):
+    # Built once per shape: constructing the statement costs as much as executing it.
+    return insert(table).returning(*returned_columns)
+
+
+def insert_record(session: Session, record) -> None:
+    """Store one new ORM record with a single ``INSERT ... RETURNING``, and attach it.
+
+    Columns the record leaves unset get their defaults in the statement, and come back
+    with the new id. This does what ``session.add(record); session.flush()`` does for a new
+    row at half the cost, because it skips the unit of work, which dominates the database
+    time of ``POST /assessments``. The record ends up persistent in the session, as after a
+    flush; relationships are not followed, so related rows must already be stored.
+    """
+    mapper = inspect(record).mapper
+    table = mapper.local_table
+    values, unset = {}, []
+    for attribute in mapper.column_attrs:
+        column = attribute.columns[0]
+        if attribute.key in record.__dict__:
+            values[column.key] = record.__dict__[attribute.key]
+        else:
+            unset.append((attribute.key, column))
+    returned = session.execute(_insert_returning(table, tuple(column for _, column in unset)), values).one()
+    for (key, _), value in zip(unset, returned):
+        setattr(record, key, value)
+    make_transient_to_detached(record)
+    session.add(record)
 
 
 def _end_session(session: Session, *, commit: bool) -> None:

@@ -20,6 +20,7 @@ from sqlalchemy import func, select, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
+from app.db import insert_record
 from app.models import Assessment, Cargo, TrailerType, utcnow
 from app.schemas import CargoIn
 from app.services import cargo as cargo_service
@@ -199,8 +200,7 @@ def create_assessment(
     new_cargo = record is None
     if new_cargo:
         record = cargo_service.new_cargo_record(resolved.values, actor)
-        session.add(record)
-        session.flush()
+        insert_record(session, record)
         resolved = _ResolvedCargo(record=record, values=None, core=resolved.core)
     now = utcnow()
     assessment = Assessment(
@@ -225,8 +225,7 @@ def create_assessment(
         idempotency_key=_idempotency[0] if _idempotency else None,
         request_fingerprint=_idempotency[1] if _idempotency else None,
     )
-    session.add(assessment)
-    session.flush()
+    insert_record(session, assessment)
     # One event covers both records: it names the cargo, and says whether it was new.
     record_event(
         session,

@@ -7,6 +7,7 @@ from typing import Any
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
+from app.db import insert_record
 from app.models import AuditEvent
 from app.services.actors import Actor
 
@@ -27,7 +28,7 @@ def record_event(
         actor=actor.label,
         details=details or {},
     )
-    session.add(event)
+    insert_record(session, event)
     return event
 
 

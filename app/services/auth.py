@@ -21,6 +21,7 @@ from pwdlib import PasswordHash
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from app.db import insert_record
 from app.models import API_KEY_ROLES, USER_ROLES, ApiKey, User, utcnow
 from app.services.actors import Actor
 from app.services.audit import record_event
@@ -69,8 +70,7 @@ def create_api_key(session: Session, *, name: str, role: str, actor: Actor) -> N
         raise Conflict(f"an API key named {name!r} already exists")
     key = API_KEY_MARKER + secrets.token_urlsafe(32)
     record = ApiKey(name=name, role=role, prefix=key[:API_KEY_PREFIX_LENGTH], key_hash=_hash_api_key(key))
-    session.add(record)
-    session.flush()
+    insert_record(session, record)
     record_event(
         session, action="api_key.created", entity="api_key", entity_id=record.id, actor=actor,
         details={"name": name, "role": role},
@@ -155,8 +155,7 @@ def create_user(session: Session, *, username: str, role: str, password: str, ac
     if session.scalar(select(User.id).where(User.username == username)) is not None:
         raise Conflict(f"a user named {username!r} already exists")
     user = User(username=username, role=role, password_hash=_password_hash.hash(password), active=True)
-    session.add(user)
-    session.flush()
+    insert_record(session, user)
     record_event(
         session, action="user.created", entity="user", entity_id=user.id, actor=actor,
         details={"username": username, "role": role},

@@ -11,6 +11,7 @@ from rollover_core.unit import Cargo as CoreCargo
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
+from app.db import insert_record
 from app.models import Cargo
 from app.schemas import CargoIn
 from app.services.actors import Actor
@@ -89,8 +90,7 @@ def create_cargo(
     actor.require_role("booking", "Adding cargo")
     parsed, _ = validate_cargo(values, field_prefix=field_prefix)
     cargo = new_cargo_record(parsed, actor)
-    session.add(cargo)
-    session.flush()
+    insert_record(session, cargo)
     record_event(
         session,
         action="cargo.created",

@@ -11,6 +11,7 @@ from rollover_core.unit import TrailerType as CoreTrailerType
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from app.db import insert_record
 from app.models import TrailerType
 from app.schemas import TrailerTypeIn
 from app.services.actors import Actor
@@ -114,8 +115,7 @@ def create_trailer_type(
         created_by=actor.label,
         **parsed.model_dump(),
     )
-    session.add(trailer)
-    session.flush()
+    insert_record(session, trailer)
     record_event(
         session,
         action="trailer_type.created",
@@ -162,8 +162,7 @@ def update_trailer_type(
         created_by=actor.label,
         **new_values,
     )
-    session.add(trailer)
-    session.flush()
+    insert_record(session, trailer)
     record_event(
         session,
         action="trailer_type.updated",

@@ -159,3 +159,40 @@ def test_sqlite_writers_in_one_process_take_turns(sqlite_database_url):
     with sessions() as session:
         assert session.query(Cargo).count() == 81
     engine.dispose()
+
+
+def test_insert_record_stores_one_row_with_its_defaults_and_attaches_it(app, db_session):
+    from app.db import insert_record
+    from app.models import AuditEvent, Cargo
+
+    cargo = Cargo(
+        booking_ref="INS-1", mass_kg=1000.0, length_m=2.0, width_m=1.0, height_m=1.0,
+        cg_lateral_offset_m=0.0, cg_from_rear_m=1.0, cg_height_above_deck_m=0.5, created_by="test",
+    )
+    insert_record(db_session, cargo)
+
+    assert cargo.id is not None
+    assert cargo.description == ""  # the column default, returned by the INSERT
+    assert cargo.created_at.tzinfo is not None
+    assert inspect(cargo).persistent and db_session.get(Cargo, cargo.id) is cargo
+    assert not db_session.dirty and not db_session.new
+    row = db_session.execute(text("SELECT booking_ref, mass_kg FROM cargo WHERE id = :id"), {"id": cargo.id}).one()
+    assert tuple(row) == ("INS-1", 1000.0)
+
+    event = AuditEvent(action="test.done", entity="cargo", entity_id=str(cargo.id), actor="test")
+    insert_record(db_session, event)
+    assert event.details == {} and event.at is not None
+
+
+def test_insert_record_refuses_a_row_the_database_refuses(app, db_session):
+    from app.db import insert_record
+    from app.models import ApiKey
+
+    insert_record(db_session, ApiKey(name="twin", role="booking", prefix="rk_twin0001", key_hash="a"))
+    db_session.commit()
+    twin = ApiKey(name="twin", role="booking", prefix="rk_twin0002", key_hash="b")
+    with pytest.raises(IntegrityError):
+        insert_record(db_session, twin)
+    db_session.rollback()
+    assert db_session.execute(text("SELECT count(*) FROM api_keys WHERE name = 'twin'")).scalar() == 1
+    assert twin.id is None and not inspect(twin).persistent
