@@ -9,12 +9,16 @@ psycopg 3 (``postgresql+psycopg://...``).
 from __future__ import annotations
 
 import functools
+import inspect
 import threading
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from pathlib import Path
+from typing import Any
 
 import anyio
-from sqlalchemy import Engine, create_engine, event, insert, inspect
+from fastapi.routing import APIRoute
+from sqlalchemy import Engine, create_engine, event, insert
+from sqlalchemy import inspect as inspect_record
 from sqlalchemy.engine import make_url
 from sqlalchemy.orm import Session, make_transient_to_detached, sessionmaker
 from starlette.concurrency import run_in_threadpool
@@ -102,7 +106,8 @@ def create_session_factory(engine: Engine) -> sessionmaker[Session]:
 
 @functools.lru_cache(maxsize=64)
 def _insert_returning(table, returned_columns):
-    # Built once per shape: constructing the statement costs as much as executing it.
+    # Built once per shape: building a new statement on every call adds about a third
+    # to the cost of executing it.
     return insert(table).returning(*returned_columns)
 
 
@@ -115,7 +120,7 @@ def insert_record(session: Session, record) -> None:
     time of ``POST /assessments``. The record ends up persistent in the session, as after a
     flush; relationships are not followed, so related rows must already be stored.
     """
-    mapper = inspect(record).mapper
+    mapper = inspect_record(record).mapper
     table = mapper.local_table
     values, unset = {}, []
     for attribute in mapper.column_attrs:
@@ -142,15 +147,19 @@ def _end_session(session: Session, *, commit: bool) -> None:
 
 
 async def get_session(connection: HTTPConnection) -> AsyncIterator[Session]:
-    """One session per request, committed once at the end and rolled back on any error.
+    """One session per request, committed once and rolled back on any error.
 
-    Declare it with ``Depends(get_session, scope="function")`` so that the commit happens
-    before the response is sent: a failing commit then becomes an error response rather
-    than a success the client cannot trust.
+    Declare it with ``Depends(get_session, scope="function")`` and define the route on a
+    router with ``route_class=CommittingRoute``. A sync endpoint's session is then
+    committed at the end of the endpoint, in its thread: before the response is sent, so
+    a failing commit becomes an error response rather than a success the client cannot
+    trust, and without a second hand-over to the thread pool. The latter matters: a
+    transaction that holds SQLite's write lock while it waits for a free thread to commit
+    in can be starved by requests that occupy every thread waiting for that lock.
 
-    Opening a session does no I/O, so it happens on the event loop; the commit (or
-    rollback) and close go to the thread pool in one step. Both save a hand-over to the
-    thread pool on every request.
+    What is left afterwards (work an async route or a late lazy load did) is committed
+    here, in the thread pool. Opening a session does no I/O, so it happens on the event
+    loop, and so does closing one that holds no connection.
     """
     session_factory: sessionmaker[Session] = connection.app.state.session_factory
     session = session_factory()
@@ -161,5 +170,35 @@ async def get_session(connection: HTTPConnection) -> AsyncIterator[Session]:
         with anyio.CancelScope(shield=True):
             await run_in_threadpool(_end_session, session, commit=False)
         raise
-    with anyio.CancelScope(shield=True):
-        await run_in_threadpool(_end_session, session, commit=True)
+    if session.in_transaction():
+        with anyio.CancelScope(shield=True):
+            await run_in_threadpool(_end_session, session, commit=True)
+    else:
+        session.close()
+
+
+def _commit_after(endpoint: Callable[..., Any]) -> Callable[..., Any]:
+    @functools.wraps(endpoint)
+    def endpoint_then_commit(**arguments: Any) -> Any:
+        result = endpoint(**arguments)
+        for argument in arguments.values():
+            if isinstance(argument, Session):
+                argument.commit()
+                break
+        return result
+
+    return endpoint_then_commit
+
+
+class CommittingRoute(APIRoute):
+    """A route whose sync endpoint commits the request's session in its own thread.
+
+    FastAPI runs a sync endpoint in the thread pool and hands it its arguments as keywords;
+    the session among them (see ``get_session``) is committed once the endpoint returns.
+    If the endpoint raises, nothing is committed and ``get_session`` rolls back.
+    """
+
+    def __init__(self, path: str, endpoint: Callable[..., Any], **kwargs: Any) -> None:
+        if not inspect.iscoroutinefunction(endpoint):
+            endpoint = _commit_after(endpoint)
+        super().__init__(path, endpoint, **kwargs)

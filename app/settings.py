@@ -25,6 +25,9 @@ class Settings(BaseSettings):
     # How long a running server trusts an API key it has verified; a revoked key stops
     # working within this time. 0 checks the database on every request.
     api_key_cache_seconds: float = Field(default=30.0, ge=0.0, allow_inf_nan=False)
+    # Requests that run at once in the server's thread pool (route code, database calls);
+    # more wait for a free thread.
+    worker_threads: int = Field(default=40, ge=1, le=1000)
 
     @model_validator(mode="after")
     def _refuse_default_secret_outside_development(self) -> "Settings":

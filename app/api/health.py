@@ -4,10 +4,11 @@ from sqlalchemy.orm import Session
 from sqlalchemy.exc import SQLAlchemyError
 
 from app.api.deps import SessionDep
+from app.db import CommittingRoute
 from app.schemas import HealthOut
 from app.services.assessments import software_version
 
-router = APIRouter(tags=["health"])
+router = APIRouter(tags=["health"], route_class=CommittingRoute)
 
 
 def check_health(session: Session, response: Response) -> HealthOut:

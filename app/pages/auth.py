@@ -13,14 +13,14 @@ from fastapi.responses import JSONResponse, RedirectResponse
 from sqlalchemy.orm import Session
 from starlette.datastructures import FormData
 
-from app.db import get_session
+from app.db import CommittingRoute, get_session
 from app.models import User
 from app.pages.forms import submitted_form
 from app.pages.rendering import render
 from app.services import auth as auth_service
 from app.services.actors import Actor
 
-router = APIRouter(include_in_schema=False)
+router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
 SESSION_USER_KEY = "user_id"
 

@@ -11,7 +11,7 @@ from fastapi.responses import RedirectResponse
 from sqlalchemy.orm import Session
 from starlette.datastructures import FormData
 
-from app.db import get_session
+from app.db import CommittingRoute, get_session
 from app.models import User
 from app.pages import forms
 from app.pages.auth import actor_of, current_user
@@ -19,7 +19,7 @@ from app.pages.rendering import render
 from app.services import trailers as trailer_service
 from app.services.errors import InvalidInput, NotFound, ServiceError
 
-router = APIRouter(include_in_schema=False)
+router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
 
 def _forbidden(request: Request, user: User):

@@ -2,7 +2,11 @@ import os
 import socket
 import subprocess
 import sys
+import threading
 import time
+from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
+from contextlib import contextmanager
 from pathlib import Path
 
 import httpx
@@ -113,9 +117,10 @@ def _free_port() -> int:
         return probe.getsockname()[1]
 
 
-def test_rollover_serve_migrates_seeds_and_answers_over_http(tmp_path):
-    url = f"sqlite:///{tmp_path / 'served' / 'rollover.db'}"
-    environment = _environment(url)
+@contextmanager
+def _served(database_url: str, **settings: str) -> Iterator[str]:
+    """``rollover serve`` in a subprocess on a free port; yields its base URL once healthy."""
+    environment = {**_environment(database_url), **{f"ROLLOVER_{k.upper()}": v for k, v in settings.items()}}
     port = _free_port()
     server = subprocess.Popen(
         [ROLLOVER, "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning"],
@@ -136,28 +141,7 @@ def test_rollover_serve_migrates_seeds_and_answers_over_http(tmp_path):
                 assert time.monotonic() < deadline, "the server did not start within 60 s"
                 time.sleep(0.2)
         assert health.status_code == 200 and health.json()["database"] == "ok"
-
-        created = subprocess.run(
-            [ROLLOVER, "api-key", "create", "booking-system", "--role", "booking"],
-            capture_output=True, text=True, env=environment, timeout=60,
-        )
-        assert created.returncode == 0, created.stderr
-        headers = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
-        with httpx.Client(base_url=base, headers=headers, timeout=10) as client:
-            trailers = client.get("/api/v1/trailer-types").json()
-            assert len(trailers) == 5
-            body = {
-                "trailer_type_id": trailers[0]["id"],
-                "cargo": {
-                    "booking_ref": "BK-SERVE", "mass_kg": 30000, "length_m": 5, "width_m": 2.4, "height_m": 2.5,
-                    "cg_lateral_offset_m": 0, "cg_from_rear_m": 4, "cg_height_above_deck_m": 1.2,
-                },
-            }
-            response = client.post("/api/v1/assessments", json=body)
-            assert response.status_code == 201, response.text
-            assert response.json()["category"] in ("safe", "critical", "unsafe")
-            assert client.get(f"/api/v1/assessments/{response.json()['id']}").status_code == 200
-            assert client.get("/api/v1/assessments", headers={"Authorization": "Bearer nope"}).status_code == 401
+        yield base
     finally:
         server.terminate()
         try:
@@ -165,3 +149,63 @@ def test_rollover_serve_migrates_seeds_and_answers_over_http(tmp_path):
         except subprocess.TimeoutExpired:
             server.kill()
             server.wait()
+
+
+def _new_api_key(database_url: str, name: str) -> dict[str, str]:
+    created = subprocess.run(
+        [ROLLOVER, "api-key", "create", name, "--role", "booking"],
+        capture_output=True, text=True, env=_environment(database_url), timeout=60,
+    )
+    assert created.returncode == 0, created.stderr
+    return {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
+
+
+def _assessment_body(trailer_type_id: int, booking_ref: str) -> dict:
+    return {
+        "trailer_type_id": trailer_type_id,
+        "cargo": {
+            "booking_ref": booking_ref, "mass_kg": 30000, "length_m": 5, "width_m": 2.4, "height_m": 2.5,
+            "cg_lateral_offset_m": 0, "cg_from_rear_m": 4, "cg_height_above_deck_m": 1.2,
+        },
+    }
+
+
+def test_rollover_serve_migrates_seeds_and_answers_over_http(tmp_path):
+    url = f"sqlite:///{tmp_path / 'served' / 'rollover.db'}"
+    with _served(url) as base:
+        headers = _new_api_key(url, "booking-system")
+        with httpx.Client(base_url=base, headers=headers, timeout=10) as client:
+            trailers = client.get("/api/v1/trailer-types").json()
+            assert len(trailers) == 5
+            response = client.post("/api/v1/assessments", json=_assessment_body(trailers[0]["id"], "BK-SERVE"))
+            assert response.status_code == 201, response.text
+            assert response.json()["category"] in ("safe", "critical", "unsafe")
+            assert client.get(f"/api/v1/assessments/{response.json()['id']}").status_code == 200
+            assert client.get("/api/v1/assessments", headers={"Authorization": "Bearer nope"}).status_code == 401
+
+
+def test_more_concurrent_writers_than_threads_all_succeed(tmp_path):
+    # Each writer commits in the thread it wrote in. A commit that needed a second thread
+    # would wait behind writers that hold every thread while they wait for its write lock,
+    # and they would fail with "database is locked" after the busy timeout.
+    url = f"sqlite:///{tmp_path / 'busy.db'}"
+    writers = 12
+    with _served(url, worker_threads="2", sqlite_busy_timeout_ms="3000") as base:
+        headers = _new_api_key(url, "burst")
+        trailer_type_id = httpx.get(f"{base}/api/v1/trailer-types", headers=headers).json()[0]["id"]
+        start = threading.Barrier(writers)
+
+        def post(index: int) -> int:
+            with httpx.Client(base_url=base, headers=headers, timeout=60) as client:
+                start.wait()
+                statuses = [
+                    client.post("/api/v1/assessments", json=_assessment_body(trailer_type_id, f"BURST-{index}")).status_code
+                    for _ in range(3)
+                ]
+            return statuses
+
+        with ThreadPoolExecutor(writers) as pool:
+            statuses = [status for result in pool.map(post, range(writers)) for status in result]
+        assert statuses == [201] * (3 * writers)
+        listed = httpx.get(f"{base}/api/v1/assessments", headers=headers, params={"limit": 1}).json()
+        assert listed["total"] == 3 * writers
