@@ -13,6 +13,7 @@ batch (vectors with x, y, z on axis 0, shape (3, N)); see :mod:`rollover_core.ge
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -112,6 +113,23 @@ def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
         return _impact(*vectors, inertia, m_G, m_A, m_B, d, thesis, xp)
     with np.errstate(invalid="ignore", divide="ignore"):
         return _impact(*vectors, inertia, m_G, m_A, m_B, d, thesis, xp)
+
+
+def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=False) -> Callable[[float], float]:
+    """``impact_state(..., d)["excess"]`` as a function of d alone, for one unit [kg·m].
+
+    Arguments as :func:`bump_arrays` without ``d``, for one unit. They are converted once
+    rather than on every call, which is a quarter of the cost of a call when a root finder
+    evaluates the same unit at many drops.
+    """
+    vectors, inertia, (m_G, m_A, m_B, _), xp = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, 0.0)
+    if xp is not SCALAR:
+        raise InputError("r_B", "excess_of_drop takes one unit; use impact_state for a batch")
+
+    def excess(d: float) -> float:
+        return _impact(*vectors, inertia, m_G, m_A, m_B, float(d), thesis, xp)["excess"]
+
+    return excess
 
 
 def _impact(r_B, r_C, r_G, inertia, m_G, m_A, m_B, d, thesis, xp):

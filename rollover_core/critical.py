@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 from scipy.optimize import brentq
 
-from .bump import check_formulation, impact_state, unit_arrays
+from .bump import check_formulation, excess_of_drop, impact_state, unit_arrays
 from .errors import InputError
 from .rigid_unit import RigidUnit
 
@@ -151,18 +151,24 @@ def first_crossing_scalar(margin: Callable[[float], float], lo: float, hi: float
     if not hi > lo:
         raise InputError("hi", "must be greater than lo")
 
+    scanned = {}
+
     def finite_margin(x):
-        # Brent's method needs finite values; the sign is all that an infinite margin says.
-        return min(margin(x), sys.float_info.max)
+        # Brent's method starts by evaluating both ends, which the scan already did; and it
+        # needs finite values, where the sign is all that an infinite margin says.
+        value = scanned[x] if x in scanned else margin(x)
+        return min(value, sys.float_info.max)
 
     previous = None
     for step in range(grid + 1):
         x = lo + (hi - lo) * step / grid
-        if margin(x) >= 0.0:
+        value = margin(x)
+        if value >= 0.0:
             if previous is None:
                 return lo
+            scanned[x] = value
             return brentq(finite_margin, previous, x, xtol=xtol)
-        previous = x
+        previous, scanned = x, {x: value}
     return None
 
 
@@ -174,7 +180,6 @@ def critical_bump_height(unit: RigidUnit, formulation: str = "exact", *,
     survives every drop up to ``max_height_m`` [m]. Accurate to ``xtol`` [m].
     """
     thesis = check_formulation(formulation)
-    arrays = unit_arrays(unit)
-    height = first_crossing_scalar(lambda d: impact_state(**arrays, d=d, thesis=thesis)["excess"],
+    height = first_crossing_scalar(excess_of_drop(**unit_arrays(unit), thesis=thesis),
                                    0.0, float(max_height_m), xtol=xtol, grid=BUMP_GRID)
     return math.inf if height is None else float(height)

@@ -46,3 +46,37 @@ def test_empty_interval_is_refused():
     with pytest.raises(InputError) as error:
         first_crossing(lambda v: v, 1.0, 1.0)
     assert error.value.field == "hi"
+
+
+def test_excess_of_drop_equals_the_impact_state_it_stands_for():
+    from rollover_core.bump import excess_of_drop, impact_state, unit_arrays
+    from rollover_core.rigid_unit import thesis_unit
+
+    for formulation_is_thesis in (False, True):
+        arrays = unit_arrays(thesis_unit(Gdisp_x=0.05))
+        excess = excess_of_drop(**arrays, thesis=formulation_is_thesis)
+        for d in (0.0, 0.03, 0.108, 0.5):
+            assert excess(d) == impact_state(**arrays, d=d, thesis=formulation_is_thesis)["excess"]
+
+
+def test_excess_of_drop_takes_one_unit_only():
+    from rollover_core.batch import thesis_arrays
+    from rollover_core.bump import excess_of_drop
+
+    batch = thesis_arrays(rG_z=np.array([1.0, 2.0]))
+    batch.pop("d", None)
+    with pytest.raises(InputError, match="one unit"):
+        excess_of_drop(**batch)
+
+
+def test_the_scalar_search_reuses_the_scan_and_finds_the_same_height():
+    from rollover_core.critical import first_crossing_scalar
+
+    calls = []
+
+    def margin(x):
+        calls.append(x)
+        return x - 0.3
+
+    assert first_crossing_scalar(margin, 0.0, 1.0, grid=4) == pytest.approx(0.3, abs=1e-9)
+    assert len(calls) == len(set(calls)), "no point is evaluated twice"
