@@ -14,7 +14,7 @@ Category (DESIGN.md):
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -100,8 +100,15 @@ class Assessment:
     total_mass_kg: float
 
     def to_dict(self) -> dict:
-        """Plain JSON-able values (no NaN or infinity)."""
-        return asdict(self)
+        """Plain JSON-able values (no NaN or infinity), as ``dataclasses.asdict`` gives them.
+
+        Every value is a number, string, bool or None, so shallow copies suffice; asdict's
+        deep copy costs a seventh of a whole assessment.
+        """
+        values = dict(vars(self))
+        values["sides"] = {side: dict(vars(result)) for side, result in self.sides.items()}
+        values["statics"] = dict(vars(self.statics))
+        return values
 
 
 def _stacked(unit: RigidUnit) -> dict:

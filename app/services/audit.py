@@ -4,12 +4,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from sqlalchemy import func, select
+from sqlalchemy import func, insert, select
 from sqlalchemy.orm import Session
 
-from app.db import insert_record
-from app.models import AuditEvent
+from app.models import AuditEvent, utcnow
 from app.services.actors import Actor
+
+_INSERT_EVENT = insert(AuditEvent.__table__)
 
 
 def record_event(
@@ -20,16 +21,19 @@ def record_event(
     entity_id: int | str,
     actor: Actor,
     details: dict[str, Any] | None = None,
-) -> AuditEvent:
-    event = AuditEvent(
-        action=action,
-        entity=entity,
-        entity_id=str(entity_id),
-        actor=actor.label,
-        details=details or {},
+) -> None:
+    # A plain INSERT: nothing reads the event back within the request.
+    session.execute(
+        _INSERT_EVENT,
+        {
+            "action": action,
+            "entity": entity,
+            "entity_id": str(entity_id),
+            "actor": actor.label,
+            "at": utcnow(),
+            "details": details or {},
+        },
     )
-    insert_record(session, event)
-    return event
 
 
 def list_events(

@@ -96,6 +96,17 @@ def test_to_dict_is_json():
     assert data["statics"]["stable_at_rest"] is True
 
 
+def test_to_dict_holds_what_asdict_holds_and_shares_nothing_mutable():
+    import dataclasses
+
+    result = assess(HOUCON_40, CARGO)
+    data = result.to_dict()
+    assert data == dataclasses.asdict(result)
+    data["sides"]["left"]["phi2_deg"] = -1.0
+    data["statics"]["zeta_eff"] = -1.0
+    assert result.sides["left"].phi2_deg != -1.0 and result.statics.zeta_eff != -1.0
+
+
 @pytest.mark.parametrize("kwargs, field", [
     ({"safety_margin_deg": -1.0}, "safety_margin_deg"),
     ({"safety_margin_deg": 90.0}, "safety_margin_deg"),
