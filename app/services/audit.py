@@ -7,7 +7,7 @@ from typing import Any
 from sqlalchemy import func, insert, select
 from sqlalchemy.orm import Session
 
-from app.models import AuditEvent, utcnow
+from app.models import AuditEvent
 from app.services.actors import Actor
 
 _INSERT_EVENT = insert(AuditEvent.__table__)
@@ -22,7 +22,8 @@ def record_event(
     actor: Actor,
     details: dict[str, Any] | None = None,
 ) -> None:
-    # A plain INSERT: nothing reads the event back within the request.
+    # A plain INSERT: nothing reads the event back within the request. The time comes
+    # from the column's default.
     session.execute(
         _INSERT_EVENT,
         {
@@ -30,7 +31,6 @@ def record_event(
             "entity": entity,
             "entity_id": str(entity_id),
             "actor": actor.label,
-            "at": utcnow(),
             "details": details or {},
         },
     )
