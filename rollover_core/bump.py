@@ -110,29 +110,31 @@ def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
     """
     (vectors, inertia, (m_G, m_A, m_B, d), xp) = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d)
     if xp is SCALAR:
-        return _impact(*vectors, inertia, m_G, m_A, m_B, d, thesis, xp)
+        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, thesis, xp), d)
     with np.errstate(invalid="ignore", divide="ignore"):
-        return _impact(*vectors, inertia, m_G, m_A, m_B, d, thesis, xp)
+        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, thesis, xp), d)
 
 
 def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=False) -> Callable[[float], float]:
     """``impact_state(..., d)["excess"]`` as a function of d alone, for one unit [kg·m].
 
-    Arguments as :func:`bump_arrays` without ``d``, for one unit. They are converted once
-    rather than on every call, which is a quarter of the cost of a call when a root finder
-    evaluates the same unit at many drops.
+    Arguments as :func:`bump_arrays` without ``d``, for one unit. The inputs are converted,
+    and what does not depend on d is computed, once rather than on every call: together
+    half the cost of a call, when a root finder evaluates the same unit at many drops.
     """
     vectors, inertia, (m_G, m_A, m_B, _), xp = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, 0.0)
     if xp is not SCALAR:
         raise InputError("r_B", "excess_of_drop takes one unit; use impact_state for a batch")
+    before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, thesis, xp)
 
     def excess(d: float) -> float:
-        return _impact(*vectors, inertia, m_G, m_A, m_B, float(d), thesis, xp)["excess"]
+        return _impact(before_drop, float(d))["excess"]
 
     return excess
 
 
-def _impact(r_B, r_C, r_G, inertia, m_G, m_A, m_B, d, thesis, xp):
+def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, thesis, xp):
+    """What the impact needs that does not depend on d: state 0 and the axis A–C."""
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
@@ -142,14 +144,9 @@ def _impact(r_B, r_C, r_G, inertia, m_G, m_A, m_B, d, thesis, xp):
     phi0 = _tilt(cx - bx, cy - by, cz - bz, ((gx - bx) * m_G - bx * m_A) / m_BAG,
                  ((gy - by) * m_G - by * m_A) / m_BAG, ((gz - bz) * m_G - bz * m_A) / m_BAG, -bx, -by, xp)
 
-    # Rotation 0–1 about A–C (eq. 14): B drops by d.
+    # The axis of rotation 0–1 (eq. 14) and the moment of inertia about it (eq. 15–16).
     length_AC = xp.sqrt(cx * cx + cy * cy + cz * cz)
     ux, uy, uz = cx / length_AC, cy / length_AC, cz / length_AC
-    theta01 = delta_theta_components(ux, uy, uz, bx, by, bz, -d, xp)
-    b1x, b1y, b1z = rotate_components(bx, by, bz, ux, uy, uz, theta01, xp)
-    g1x, g1y, g1z = rotate_components(gx, gy, gz, ux, uy, uz, theta01, xp)
-
-    # Energy (eq. 15–16): ω1² = 2 g A_0.
     inertia_AC = (ux * (inertia[0][0] * ux + inertia[0][1] * uy + inertia[0][2] * uz)
                   + uy * (inertia[1][0] * ux + inertia[1][1] * uy + inertia[1][2] * uz)
                   + uz * (inertia[2][0] * ux + inertia[2][1] * uy + inertia[2][2] * uz))
@@ -158,8 +155,25 @@ def _impact(r_B, r_C, r_G, inertia, m_G, m_A, m_B, d, thesis, xp):
     if not thesis:
         lever_G_sq = lever_G_sq - (ux * gx + uy * gy + uz * gz) ** 2
         lever_B_sq = lever_B_sq - (ux * bx + uy * by + uz * bz) ** 2
+    return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_AC,
+            inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, lever_G_sq, xp)
+
+
+def _impact(before_drop, d):
+    (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_AC, inertia_about_AC, lever_G_sq,
+     xp) = before_drop
+    bx, by, bz = r_B
+    cx, cy, cz = r_C
+    gx, gy, gz = r_G
+
+    # Rotation 0–1 about A–C (eq. 14): B drops by d.
+    theta01 = delta_theta_components(ux, uy, uz, bx, by, bz, -d, xp)
+    b1x, b1y, b1z = rotate_components(bx, by, bz, ux, uy, uz, theta01, xp)
+    g1x, g1y, g1z = rotate_components(gx, gy, gz, ux, uy, uz, theta01, xp)
+
+    # Energy (eq. 15–16): ω1² = 2 g A_0.
     released_over_g = m_G * (gz - g1z) + m_B * d
-    half_omega1_sq = GRAVITY * released_over_g / (inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq)
+    half_omega1_sq = GRAVITY * released_over_g / inertia_about_AC
 
     # Impact (eq. 17): keep the motion compatible with the new axis B–C.
     bc1x, bc1y, bc1z = cx - b1x, cy - b1y, cz - b1z

@@ -24,9 +24,12 @@ def checked_number(name: str, value, *, minimum: float | None = None, strictly: 
     It must be a real number (not a bool or a text), finite, above ``minimum`` (or at
     least ``minimum`` when ``strictly`` is False) and at most ``maximum``.
     """
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(name, "must be a number")
-    value = float(value)
+    # A float is by far the usual case; the abstract-class check for other numbers costs
+    # more than the rest of the check.
+    if type(value) is not float:
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise InputError(name, "must be a number")
+        value = float(value)
     if not math.isfinite(value):
         raise InputError(name, "must be a finite number")
     if minimum is not None:

@@ -7,6 +7,7 @@ of gravity of platform + cargo as one rigid body.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -15,6 +16,23 @@ from .errors import InputError, checked_number
 
 GRAVITY = 9.81
 """Gravitational acceleration g [m/s²], as in the thesis."""
+
+
+def positive_definite(matrix) -> bool:
+    """Whether a symmetric 3×3 matrix is positive definite: its Cholesky factorisation exists.
+
+    Reads the lower triangle. On plain floats this costs a tenth of ``numpy.linalg`` for one
+    matrix, and unlike a closed-form eigenvalue it stays accurate at repeated eigenvalues.
+    """
+    (a, _, _), (b, d, _), (c, e, f) = matrix
+    if not a > 0.0:
+        return False
+    l_b, l_c = b / math.sqrt(a), c / math.sqrt(a)
+    pivot_2 = d - l_b * l_b
+    if not pivot_2 > 0.0:
+        return False
+    l_e = (e - l_c * l_b) / math.sqrt(pivot_2)
+    return f - l_c * l_c - l_e * l_e > 0.0
 
 
 def _finite(name: str, value: float) -> float:
@@ -72,14 +90,18 @@ class RigidUnit:
         inertia = np.asarray(self.inertia_G_kgm2, dtype=float)
         if inertia.shape != (3, 3):
             raise InputError("inertia_G_kgm2", "must be a 3×3 tensor")
-        if not np.all(np.isfinite(inertia)):
+        inertia = tuple(map(tuple, inertia.tolist()))
+        entries = [value for row in inertia for value in row]
+        if not all(map(math.isfinite, entries)):
             raise InputError("inertia_G_kgm2", "must be finite")
-        tolerance = 1e-9 * (1.0 + np.abs(inertia).max())
-        if np.abs(inertia - inertia.T).max() > tolerance:
+        tolerance = 1e-9 * (1.0 + max(map(abs, entries)))
+        if max(abs(inertia[i][j] - inertia[j][i]) for i, j in ((0, 1), (0, 2), (1, 2))) > tolerance:
             raise InputError("inertia_G_kgm2", "must be symmetric")
-        if np.linalg.eigvalsh(inertia)[0] < -tolerance:
+        # Semi-definite within the tolerance: no eigenvalue below −tolerance.
+        if not positive_definite([[v + tolerance if i == j else v for j, v in enumerate(row)]
+                                  for i, row in enumerate(inertia)]):
             raise InputError("inertia_G_kgm2", "must be positive semi-definite")
-        object.__setattr__(self, "inertia_G_kgm2", tuple(map(tuple, inertia.tolist())))
+        object.__setattr__(self, "inertia_G_kgm2", inertia)
         if self.r_C_m[1] <= 0.0:
             raise InputError("r_C_m.y", "the coupling must lie ahead of the pivot line")
 
@@ -94,16 +116,22 @@ class RigidUnit:
         Evaluating the bump under B of the mirrored unit is the bump under A of this one.
         """
         w = self.pivot_track_m
-        flip = np.diag([-1.0, 1.0, 1.0])
-        inertia = flip @ np.asarray(self.inertia_G_kgm2) @ flip
-        return replace(
-            self,
-            r_C_m=(w - self.r_C_m[0], self.r_C_m[1], self.r_C_m[2]),
-            r_G_m=(w - self.r_G_m[0], self.r_G_m[1], self.r_G_m[2]),
-            mass_A_kg=self.mass_B_kg,
-            mass_B_kg=self.mass_A_kg,
-            inertia_G_kgm2=inertia,
-        )
+        # Reflecting x negates the products of inertia that involve x exactly once.
+        (i_xx, i_xy, i_xz), (i_yx, i_yy, i_yz), (i_zx, i_zy, i_zz) = self.inertia_G_kgm2
+        mirrored = object.__new__(RigidUnit)
+        # A reflection of a valid unit is valid: its fields are set without checking again,
+        # which would cost as much as evaluating the bump.
+        for name, value in (
+            ("pivot_track_m", w),
+            ("r_C_m", (w - self.r_C_m[0], self.r_C_m[1], self.r_C_m[2])),
+            ("r_G_m", (w - self.r_G_m[0], self.r_G_m[1], self.r_G_m[2])),
+            ("mass_G_kg", self.mass_G_kg),
+            ("mass_A_kg", self.mass_B_kg),
+            ("mass_B_kg", self.mass_A_kg),
+            ("inertia_G_kgm2", ((i_xx, -i_xy, -i_xz), (-i_yx, i_yy, i_yz), (-i_zx, i_zy, i_zz))),
+        ):
+            object.__setattr__(mirrored, name, value)
+        return mirrored
 
     def scaled_masses(self, factor: float) -> "RigidUnit":
         """Every mass and the inertia multiplied by ``factor`` [-]."""

@@ -178,9 +178,20 @@ def check_cargo_fits(trailer: TrailerType, cargo: Cargo) -> None:
         raise InputError("cg_lateral_offset_m", "the cargo would overhang the side of the deck")
 
 
-def _shifted_inertia(inertia: np.ndarray, mass: float, offset: np.ndarray) -> np.ndarray:
-    """Parallel-axis theorem: inertia about a point ``offset`` away from the body's CG."""
-    return inertia + mass * (offset @ offset * np.eye(3) - np.outer(offset, offset))
+def _box_principal_inertia(mass_kg: float, width_m: float, depth_m: float, height_m: float) -> tuple:
+    """The diagonal of :func:`rollover_core.rigid_unit.box_inertia` on plain floats [kg·m²]."""
+    w2, d2, h2 = width_m * width_m, depth_m * depth_m, height_m * height_m
+    return (mass_kg / 12.0 * (d2 + h2), mass_kg / 12.0 * (w2 + h2), mass_kg / 12.0 * (w2 + d2))
+
+
+def _shifted_inertia(principal: tuple, mass: float, offset: tuple) -> list:
+    """Parallel-axis theorem: the inertia (given by its diagonal about the body's own CG)
+    about a point ``offset`` away, I + m (|o|² 1 − o oᵀ) [kg·m²]."""
+    squared = offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2]
+    return [
+        [(principal[i] + mass * squared if i == j else 0.0) - mass * offset[i] * offset[j] for j in range(3)]
+        for i in range(3)
+    ]
 
 
 def assemble_unit(trailer: TrailerType, cargo: Cargo) -> RigidUnit:
@@ -199,29 +210,29 @@ def assemble_unit(trailer: TrailerType, cargo: Cargo) -> RigidUnit:
         If the cargo does not stand on the deck (see :func:`check_cargo_fits`).
     """
     check_cargo_fits(trailer, cargo)
+    # Plain floats, not numpy: for one unit of 3-vectors numpy costs more than the sums.
     centre_x = trailer.pivot_track_m / 2.0
     deck_z = trailer.deck_height_m - trailer.pivot_height_m
     platform_mass = trailer.platform_mass_kg
-    platform_cg = np.array([centre_x, trailer.platform_length_m / 2.0 - trailer.pivot_from_rear_m, deck_z / 2.0])
-    platform_inertia = box_inertia(platform_mass, trailer.platform_width_m, trailer.platform_length_m, deck_z)
-    cargo_cg = np.array(
-        [
-            centre_x + cargo.cg_lateral_offset_m,
-            cargo.cg_from_rear_m - trailer.pivot_from_rear_m,
-            deck_z + cargo.cg_height_above_deck_m,
-        ]
+    platform_cg = (centre_x, trailer.platform_length_m / 2.0 - trailer.pivot_from_rear_m, deck_z / 2.0)
+    platform_inertia = _box_principal_inertia(platform_mass, trailer.platform_width_m, trailer.platform_length_m, deck_z)
+    cargo_cg = (
+        centre_x + cargo.cg_lateral_offset_m,
+        cargo.cg_from_rear_m - trailer.pivot_from_rear_m,
+        deck_z + cargo.cg_height_above_deck_m,
     )
+    cargo_inertia = cargo.inertia_kgm2 or _box_principal_inertia(cargo.mass_kg, cargo.width_m, cargo.length_m,
+                                                                 cargo.height_m)
     mass = platform_mass + cargo.mass_kg
-    cg = (platform_mass * platform_cg + cargo.mass_kg * cargo_cg) / mass
-    inertia = _shifted_inertia(platform_inertia, platform_mass, platform_cg - cg) + _shifted_inertia(
-        cargo.inertia_tensor(), cargo.mass_kg, cargo_cg - cg
-    )
+    cg = tuple((platform_mass * p + cargo.mass_kg * q) / mass for p, q in zip(platform_cg, cargo_cg))
+    about_platform = _shifted_inertia(platform_inertia, platform_mass, tuple(p - g for p, g in zip(platform_cg, cg)))
+    about_cargo = _shifted_inertia(cargo_inertia, cargo.mass_kg, tuple(q - g for q, g in zip(cargo_cg, cg)))
     return RigidUnit(
         pivot_track_m=trailer.pivot_track_m,
         r_C_m=(centre_x, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m),
-        r_G_m=tuple(cg),
+        r_G_m=cg,
         mass_G_kg=mass,
         mass_A_kg=trailer.running_gear_set_mass_kg,
         mass_B_kg=trailer.running_gear_set_mass_kg,
-        inertia_G_kgm2=inertia,
+        inertia_G_kgm2=tuple(tuple(p + q for p, q in zip(*rows)) for rows in zip(about_platform, about_cargo)),
     )

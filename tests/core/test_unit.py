@@ -2,10 +2,12 @@ import dataclasses
 
 import numpy as np
 import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
 
 from rollover_core.bump import bump_response
 from rollover_core.errors import InputError
-from rollover_core.rigid_unit import RigidUnit, thesis_unit
+from rollover_core.rigid_unit import RigidUnit, box_inertia, positive_definite, thesis_unit
 from rollover_core.unit import Cargo, TrailerType, assemble_unit
 
 # A trailer whose platform weighs nothing and whose pivots sit 0.5 m below the deck: one
@@ -177,3 +179,60 @@ def test_mirror_twice_is_identity_and_swaps_masses():
     assert mirrored.r_G_m[0] == pytest.approx(0.4)
     assert mirrored.inertia_G_kgm2[0][1] == pytest.approx(-0.1)
     assert mirrored.mirrored() == unit
+
+
+def test_mirrored_unit_equals_the_checked_construction_of_its_reflection():
+    unit = RigidUnit(1.2, (0.6, 9.0, 0.1), (0.8, 1.0, 1.4), 100.0, 2.0, 3.0,
+                     [[5.0, 0.1, 0.3], [0.1, 6.0, 0.2], [0.3, 0.2, 7.0]])
+    flip = np.diag([-1.0, 1.0, 1.0])
+    checked = RigidUnit(1.2, (1.2 - 0.6, 9.0, 0.1), (1.2 - 0.8, 1.0, 1.4), 100.0, 3.0, 2.0,
+                        flip @ np.array(unit.inertia_G_kgm2) @ flip)
+    assert unit.mirrored() == checked
+    assert dataclasses.replace(unit.mirrored()) == checked
+
+
+def test_assembled_inertia_equals_the_parallel_axis_theorem_in_numpy():
+    cargo = dataclasses.replace(THESIS_CARGO, cg_lateral_offset_m=0.2, cg_from_rear_m=5.0)
+    unit = assemble_unit(HOUCON_40, cargo)
+    deck_z = HOUCON_40.deck_height_m - HOUCON_40.pivot_height_m
+    parts = [
+        (HOUCON_40.platform_mass_kg,
+         np.array([0.55, HOUCON_40.platform_length_m / 2 - HOUCON_40.pivot_from_rear_m, deck_z / 2]),
+         box_inertia(HOUCON_40.platform_mass_kg, 2.6, 12.2, deck_z)),
+        (100.0, np.array([0.75, 5.0 - 1.5, deck_z + 1.0]), box_inertia(100.0, 2.0, 6.0, 2.0)),
+    ]
+    mass = sum(m for m, _, _ in parts)
+    cg = sum(m * r for m, r, _ in parts) / mass
+    inertia = sum(i + m * ((r - cg) @ (r - cg) * np.eye(3) - np.outer(r - cg, r - cg)) for m, r, i in parts)
+    np.testing.assert_allclose(unit.r_G_m, cg, rtol=1e-14)
+    np.testing.assert_allclose(unit.inertia_G_kgm2, inertia, rtol=1e-13, atol=1e-9)
+
+
+symmetric_matrices = st.lists(st.floats(-1e6, 1e6), min_size=6, max_size=6).map(
+    lambda v: [[v[0], v[1], v[2]], [v[1], v[3], v[4]], [v[2], v[4], v[5]]]
+)
+
+
+@given(symmetric_matrices)
+def test_positive_definite_agrees_with_the_eigenvalues(matrix):
+    eigenvalues = np.linalg.eigvalsh(np.array(matrix))
+    # Away from the boundary, where rounding may decide either way.
+    assume(abs(eigenvalues[0]) > 1e-9 * (1.0 + np.abs(eigenvalues).max()))
+    assert positive_definite(matrix) == (eigenvalues[0] > 0.0)
+
+
+def test_positive_definite_at_repeated_eigenvalues():
+    assert positive_definite([[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 1.0]])
+    assert not positive_definite([[1.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    assert not positive_definite([[1.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+
+
+def test_an_inertia_with_a_slightly_negative_eigenvalue_is_refused():
+    # Eigenvalues 2, 1 and −1e-6 in rotated axes: no diagonal entry or 2×2 minor shows it.
+    angle = np.radians(30.0)
+    rotation = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(angle), -np.sin(angle)], [0.0, np.sin(angle), np.cos(angle)]])
+    inertia = rotation @ np.diag([2.0, 1.0, -1e-6]) @ rotation.T
+    assert np.all(np.diag(inertia) > 0.0)
+    with pytest.raises(InputError, match="semi-definite"):
+        dataclasses.replace(thesis_unit(), inertia_G_kgm2=inertia)
+    dataclasses.replace(thesis_unit(), inertia_G_kgm2=rotation @ np.diag([2.0, 1.0, 0.0]) @ rotation.T)
