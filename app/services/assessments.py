@@ -29,6 +29,7 @@ from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import Conflict, FieldProblem, IdempotencyKeyReused, InvalidInput, NotFound, PermissionDenied
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid
+from app.services.trailers import TrailerTypeRecord
 
 Formulation = Literal["exact", "thesis"]
 CATEGORY_RANK = {"safe": 0, "critical": 1, "unsafe": 2}
@@ -44,7 +45,7 @@ def software_version() -> str:
 class Evaluation:
     """A physics answer that has not (necessarily) been stored."""
 
-    trailer: TrailerType
+    trailer: TrailerTypeRecord
     cargo: Cargo | None
     inputs: dict[str, Any]
     results: dict[str, Any]
@@ -110,7 +111,7 @@ def _resolve_cargo(
 
 
 def _run_physics(
-    trailer: TrailerType, cargo: _ResolvedCargo, design_bump_height_m: float, safety_margin_deg: float, formulation: str
+    trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_height_m: float, safety_margin_deg: float, formulation: str
 ):
     try:
         return assess(
@@ -125,7 +126,7 @@ def _run_physics(
 
 
 def _inputs_snapshot(
-    trailer: TrailerType, cargo: _ResolvedCargo, design_bump_height_m: float, safety_margin_deg: float, formulation: str
+    trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_height_m: float, safety_margin_deg: float, formulation: str
 ) -> dict[str, Any]:
     return {
         "trailer_type": trailer_service.snapshot(trailer),
@@ -436,7 +437,7 @@ def reject_assessment(session: Session, assessment_id: int, *, actor: Actor, com
     return _decide(session, assessment_id, actor=actor, comment=comment, decision="rejected")
 
 
-def _option_for(trailer: TrailerType, cargo: _ResolvedCargo, design_bump_height_m, safety_margin_deg, formulation) -> dict[str, Any]:
+def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_height_m, safety_margin_deg, formulation) -> dict[str, Any]:
     base = {"trailer_type_id": trailer.id, "trailer_type_name": trailer.name}
     try:
         result = assess(
