@@ -117,8 +117,10 @@ def insert_record(session: Session, record) -> None:
     Columns the record leaves unset get their defaults in the statement, and come back
     with the new id. This does what ``session.add(record); session.flush()`` does for a new
     row at half the cost, because it skips the unit of work, which dominates the database
-    time of ``POST /assessments``. The record ends up persistent in the session, as after a
-    flush; relationships are not followed, so related rows must already be stored.
+    time of ``POST /assessments``. The statement goes straight to the transaction's
+    connection: the session has nothing to add to a Core INSERT. The record ends up
+    persistent in the session, as after a flush; relationships are not followed, so
+    related rows must already be stored.
     """
     mapper = inspect_record(record).mapper
     table = mapper.local_table
@@ -129,7 +131,8 @@ def insert_record(session: Session, record) -> None:
             values[column.key] = record.__dict__[attribute.key]
         else:
             unset.append((attribute.key, column))
-    returned = session.execute(_insert_returning(table, tuple(column for _, column in unset)), values).one()
+    statement = _insert_returning(table, tuple(column for _, column in unset))
+    returned = session.connection().execute(statement, values).one()
     for (key, _), value in zip(unset, returned):
         setattr(record, key, value)
     make_transient_to_detached(record)

@@ -22,9 +22,9 @@ def record_event(
     actor: Actor,
     details: dict[str, Any] | None = None,
 ) -> None:
-    # A plain INSERT: nothing reads the event back within the request. The time comes
-    # from the column's default.
-    session.execute(
+    # A plain INSERT on the transaction's connection: nothing reads the event back within
+    # the request. The time comes from the column's default.
+    session.connection().execute(
         _INSERT_EVENT,
         {
             "action": action,
