@@ -81,9 +81,10 @@ def get_current_trailer_type(session: Session, trailer_type_id: int) -> Row:
     """The trailer type to assess with; a superseded version is refused, not substituted.
 
     Returned as a read-only row with the record's attributes, not as an ORM record: every
-    assessment reads one, and loading it through the ORM costs four times as much.
+    assessment reads one, and loading it through the ORM costs four times as much. For the
+    same reason the query goes straight to the transaction's connection.
     """
-    trailer = session.execute(_SELECT_TRAILER_TYPE_ROW, {"trailer_type_id": trailer_type_id}).one_or_none()
+    trailer = session.connection().execute(_SELECT_TRAILER_TYPE_ROW, {"trailer_type_id": trailer_type_id}).one_or_none()
     if trailer is None:
         raise NotFound(f"trailer type {trailer_type_id} does not exist")
     if not trailer.is_current:
