@@ -201,7 +201,8 @@ def create_assessment(
     new_cargo = record is None
     if new_cargo:
         record = cargo_service.new_cargo_record(resolved.values, actor)
-        insert_record(session, record)
+        # Neither record changes again in this transaction: they need not be attached.
+        insert_record(session, record, attach=False)
         resolved = _ResolvedCargo(record=record, values=None, core=resolved.core)
     now = utcnow()
     assessment = Assessment(
@@ -226,7 +227,7 @@ def create_assessment(
         idempotency_key=_idempotency[0] if _idempotency else None,
         request_fingerprint=_idempotency[1] if _idempotency else None,
     )
-    insert_record(session, assessment)
+    insert_record(session, assessment, attach=False)
     # One event covers both records: it names the cargo, and says whether it was new.
     record_event(
         session,

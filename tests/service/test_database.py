@@ -184,6 +184,28 @@ def test_insert_record_stores_one_row_with_its_defaults_and_attaches_it(app, db_
     assert event.details == {} and event.at is not None
 
 
+def test_insert_record_can_leave_the_record_detached(app, db_session):
+    from app.db import insert_record
+    from app.models import Cargo
+
+    cargo = Cargo(
+        booking_ref="INS-2", mass_kg=900.0, length_m=2.0, width_m=1.0, height_m=1.0,
+        cg_lateral_offset_m=0.0, cg_from_rear_m=1.0, cg_height_above_deck_m=0.5, created_by="test",
+    )
+    insert_record(db_session, cargo, attach=False)
+
+    assert inspect(cargo).detached and cargo not in db_session
+    assert cargo.id is not None and cargo.created_at is not None
+    db_session.commit()
+    stored = db_session.get(Cargo, cargo.id)
+    assert stored is not cargo and (stored.booking_ref, stored.mass_kg) == ("INS-2", 900.0)
+    # Added back, it is the stored row: nothing is inserted a second time.
+    db_session.expunge(stored)
+    db_session.add(cargo)
+    db_session.commit()
+    assert db_session.execute(text("SELECT count(*) FROM cargo WHERE booking_ref = 'INS-2'")).scalar() == 1
+
+
 def test_insert_record_refuses_a_row_the_database_refuses(app, db_session):
     from app.db import insert_record
     from app.models import ApiKey
