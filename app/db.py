@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import anyio
+import orjson
 from fastapi.routing import APIRoute
 from sqlalchemy import Engine, create_engine, event, insert
 from sqlalchemy import inspect as inspect_record
@@ -35,13 +36,24 @@ def _ensure_sqlite_directory(database_url: str) -> None:
         Path(database).expanduser().resolve().parent.mkdir(parents=True, exist_ok=True)
 
 
+def _json_text(value: Any) -> str:
+    # Accepts what the standard library's encoder accepts here: numpy numbers (a float64
+    # is a float) and non-text keys, which become text.
+    return orjson.dumps(value, option=orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_NON_STR_KEYS).decode()
+
+
+# JSON columns (an assessment's inputs and results) are written and read with orjson: the
+# standard library's encoder took a tenth of the cost of storing an assessment.
+_JSON_CODEC = {"json_serializer": _json_text, "json_deserializer": orjson.loads}
+
+
 def create_db_engine(database_url: str, *, sqlite_busy_timeout_ms: int = 5000) -> Engine:
     if not is_sqlite(database_url):
-        return create_engine(database_url, pool_pre_ping=True)
+        return create_engine(database_url, pool_pre_ping=True, **_JSON_CODEC)
 
     # The server handles requests on a thread pool, so a pooled connection may be used by
     # a thread other than the one that opened it (never by two at once).
-    engine = create_engine(database_url, connect_args={"check_same_thread": False})
+    engine = create_engine(database_url, connect_args={"check_same_thread": False}, **_JSON_CODEC)
 
     _serialise_writes_in_this_process(engine, timeout_s=sqlite_busy_timeout_ms / 1000)
 

@@ -218,3 +218,36 @@ def test_insert_record_refuses_a_row_the_database_refuses(app, db_session):
     db_session.rollback()
     assert db_session.execute(text("SELECT count(*) FROM api_keys WHERE name = 'twin'")).scalar() == 1
     assert twin.id is None and not inspect(twin).persistent
+
+
+def test_json_columns_take_what_the_standard_encoder_takes_and_read_back_equal():
+    import json
+
+    import numpy as np
+
+    from app.db import _json_text
+
+    values = {"phi2_deg": 76.45123456789012, "tiny": 1e-300, "big": 1e16, "flag": np.bool_(True),
+              "count": np.int64(3), "share": np.float64(0.1), 2: [None, "ü", (1, 2)]}
+    text_form = _json_text(values)
+    assert json.loads(text_form) == json.loads(json.dumps({**values, "flag": True, "count": 3, "share": 0.1}))
+    # Shortest round-trip form: every float reads back to the same bits.
+    assert json.loads(text_form)["phi2_deg"] == 76.45123456789012
+
+
+def test_an_assessment_s_results_read_back_bit_for_bit(app, db_session):
+    from sqlalchemy import select
+
+    from app.models import Assessment
+    from app.services.actors import Actor
+    from app.services.assessments import create_assessment
+
+    cargo = {"description": "JSON", "booking_ref": "JSON-1", "mass_kg": 41234.5678, "length_m": 6.0,
+             "width_m": 2.4, "height_m": 3.0, "cg_lateral_offset_m": 0.0123, "cg_from_rear_m": 5.0,
+             "cg_height_above_deck_m": 1.3}
+    created = create_assessment(db_session, trailer_type_id=1, cargo=cargo, design_bump_height_m=0.05,
+                                safety_margin_deg=5.0, actor=Actor.system("test"))
+    db_session.commit()
+    db_session.expunge_all()
+    stored = db_session.scalars(select(Assessment).where(Assessment.id == created.id)).one()
+    assert stored.results == created.results and stored.inputs == created.inputs
