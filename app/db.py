@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import anyio
+import anyio.to_thread
 import orjson
 from fastapi.routing import APIRoute
 from sqlalchemy import Engine, create_engine, event, insert
@@ -197,9 +198,8 @@ async def get_session(connection: HTTPConnection) -> AsyncIterator[Session]:
         session.close()
 
 
-def _commit_after(endpoint: Callable[..., Any]) -> Callable[..., Any]:
-    @functools.wraps(endpoint)
-    def endpoint_then_commit(**arguments: Any) -> Any:
+def _in_thread_then_commit(endpoint: Callable[..., Any], thread_limiter: Callable[[], anyio.CapacityLimiter]):
+    def endpoint_then_commit(arguments: dict[str, Any]) -> Any:
         result = endpoint(**arguments)
         for argument in arguments.values():
             if isinstance(argument, Session):
@@ -207,18 +207,29 @@ def _commit_after(endpoint: Callable[..., Any]) -> Callable[..., Any]:
                 break
         return result
 
-    return endpoint_then_commit
+    @functools.wraps(endpoint)
+    async def endpoint_in_thread(**arguments: Any) -> Any:
+        return await anyio.to_thread.run_sync(endpoint_then_commit, arguments, limiter=thread_limiter())
+
+    return endpoint_in_thread
 
 
 class CommittingRoute(APIRoute):
-    """A route whose sync endpoint commits the request's session in its own thread.
+    """A route whose sync endpoint runs in a worker thread and commits the request's session there.
 
-    FastAPI runs a sync endpoint in the thread pool and hands it its arguments as keywords;
-    the session among them (see ``get_session``) is committed once the endpoint returns.
-    If the endpoint raises, nothing is committed and ``get_session`` rolls back.
+    FastAPI hands a sync endpoint its arguments as keywords; the session among them (see
+    ``get_session``) is committed once the endpoint returns. If the endpoint raises,
+    nothing is committed and ``get_session`` rolls back.
+
+    The endpoint is wrapped as an async one that makes the hand-over to the thread pool
+    itself: FastAPI would otherwise hand over a second time, only to validate the answer,
+    which here is already a schema instance. ``thread_limiter`` chooses the threads: the
+    default pool, or a lane of the subclass' own.
     """
+
+    thread_limiter: Callable[[], anyio.CapacityLimiter] = staticmethod(anyio.to_thread.current_default_thread_limiter)
 
     def __init__(self, path: str, endpoint: Callable[..., Any], **kwargs: Any) -> None:
         if not inspect.iscoroutinefunction(endpoint):
-            endpoint = _commit_after(endpoint)
+            endpoint = _in_thread_then_commit(endpoint, self.thread_limiter)
         super().__init__(path, endpoint, **kwargs)

@@ -9,6 +9,7 @@ from fastapi import FastAPI
 
 from app.api import api_router
 from app.api import health
+from app.api.routing import api_lane
 from app.db import create_db_engine, create_session_factory
 from app.errors import install_error_handlers
 from app.services.assessments import software_version
@@ -32,6 +33,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     @asynccontextmanager
     async def lifespan(_app: FastAPI):
         to_thread.current_default_thread_limiter().total_tokens = settings.worker_threads
+        api_lane().total_tokens = settings.api_threads
         yield
         engine.dispose()
 

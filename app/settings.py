@@ -28,6 +28,10 @@ class Settings(BaseSettings):
     # Requests that run at once in the server's thread pool (route code, database calls);
     # more wait for a free thread.
     worker_threads: int = Field(default=40, ge=1, le=1000)
+    # JSON API requests that run at once, in a lane of their own (app/api/routing.py);
+    # more wait their turn. Raise it when the database is far away, so that requests
+    # waiting on the network do not hold up the others.
+    api_threads: int = Field(default=1, ge=1, le=1000)
 
     @model_validator(mode="after")
     def _refuse_default_secret_outside_development(self) -> "Settings":

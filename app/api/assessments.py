@@ -3,11 +3,11 @@ from typing import Annotated, Literal
 from fastapi import APIRouter, Header, Query, Response, status
 
 from app.api.deps import PathId, ApproverActor, BookingActor, SessionDep, SettingsDep
-from app.db import CommittingRoute
+from app.api.routing import ApiRoute
 from app.schemas import MAX_RECORD_ID, AssessmentList, AssessmentOut, AssessmentRequest, DecisionIn, assessment_out
 from app.services import assessments
 
-router = APIRouter(prefix="/assessments", tags=["assessments"], route_class=CommittingRoute)
+router = APIRouter(prefix="/assessments", tags=["assessments"], route_class=ApiRoute)
 
 
 @router.post(

@@ -1,11 +1,11 @@
 from fastapi import APIRouter, Query, Response, status
 
 from app.api.deps import PathId, BookingActor, SessionDep
-from app.db import CommittingRoute
+from app.api.routing import ApiRoute
 from app.schemas import MAX_RECORD_ID, CargoIn, CargoList, CargoOut, cargo_out
 from app.services import cargo as cargo_service
 
-router = APIRouter(prefix="/cargo", tags=["cargo"], route_class=CommittingRoute)
+router = APIRouter(prefix="/cargo", tags=["cargo"], route_class=ApiRoute)
 
 
 @router.post("", response_model=CargoOut, status_code=status.HTTP_201_CREATED, summary="Store a cargo record")

@@ -1,7 +1,7 @@
 from fastapi import APIRouter
 
 from app.api.deps import BookingActor, SessionDep, SettingsDep
-from app.db import CommittingRoute
+from app.api.routing import ApiRoute
 from app.schemas import (
     AssessmentRequest,
     EvaluationOut,
@@ -12,7 +12,7 @@ from app.schemas import (
 )
 from app.services import assessments
 
-router = APIRouter(prefix="/evaluate", tags=["evaluate"], route_class=CommittingRoute)
+router = APIRouter(prefix="/evaluate", tags=["evaluate"], route_class=ApiRoute)
 
 
 def _site_defaults(body, settings) -> dict:

@@ -1,11 +1,11 @@
 from fastapi import APIRouter, Query, Response, status
 
 from app.api.deps import PathId, AdminActor, BookingActor, SessionDep
-from app.db import CommittingRoute
+from app.api.routing import ApiRoute
 from app.schemas import TrailerTypeIn, TrailerTypeOut, trailer_type_out
 from app.services import trailers
 
-router = APIRouter(prefix="/trailer-types", tags=["trailer types"], route_class=CommittingRoute)
+router = APIRouter(prefix="/trailer-types", tags=["trailer types"], route_class=ApiRoute)
 
 
 @router.get("", response_model=list[TrailerTypeOut], summary="The trailer catalogue")

@@ -4,6 +4,8 @@ import inspect
 
 from fastapi.routing import APIRoute
 
+from app.api.routing import ApiRoute
+from app.db import CommittingRoute
 from app.pages import assessment_pages, auth, catalogue
 
 
@@ -16,4 +18,7 @@ def test_page_routes_run_in_the_thread_pool():
     ]
     posted = {route.path for route in routes if "POST" in route.methods}
     assert {"/login", "/assessments/new", "/pages-api/preview", "/assessments/{assessment_id}/approve"} <= posted
-    assert [route.path for route in routes if inspect.iscoroutinefunction(route.endpoint)] == []
+    # Written as sync functions, which a CommittingRoute runs in the default thread pool
+    # (not the API lane: a report must not hold up API requests).
+    assert [route.path for route in routes if inspect.iscoroutinefunction(inspect.unwrap(route.endpoint))] == []
+    assert [route.path for route in routes if not isinstance(route, CommittingRoute) or isinstance(route, ApiRoute)] == []

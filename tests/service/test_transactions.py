@@ -62,3 +62,68 @@ def test_the_endpoint_commits_its_writes_and_a_failing_one_commits_nothing(sqlit
         with app.state.session_factory() as session:
             actions = session.scalars(select(AuditEvent.action).where(AuditEvent.entity == "probe")).all()
     assert actions == ["probe.succeeds"]
+
+
+def test_api_routes_run_in_the_api_lane_and_the_health_check_does_not(sqlite_database_url):
+    from app.api.routing import ApiRoute
+
+    app = create_app(make_settings(sqlite_database_url))
+    routes = list(_api_routes(app.router.routes))
+    api_paths = {route.path for route in routes if isinstance(route, ApiRoute)}
+    assert {"/assessments", "/assessments/{assessment_id}/approve", "/cargo", "/trailer-types",
+            "/evaluate", "/evaluate/trailer-options"} <= api_paths
+    assert "/healthz" not in api_paths and "/login" not in api_paths
+
+
+def _max_concurrency_in_api_lane(database_url, api_threads, requests=6):
+    import threading
+    import time
+
+    import anyio
+    import httpx
+    from fastapi import APIRouter
+
+    from app.api.deps import SessionDep
+    from app.api.routing import ApiRoute
+
+    app = create_app(make_settings(database_url, api_threads=api_threads))
+    router = APIRouter(route_class=ApiRoute)
+    running, most, loop_threads, endpoint_threads = [0], [0], set(), set()
+    lock = threading.Lock()
+
+    @router.get("/lane-probe")
+    def lane_probe(session: SessionDep) -> dict:
+        endpoint_threads.add(threading.get_ident())
+        with lock:
+            running[0] += 1
+            most[0] = max(most[0], running[0])
+        time.sleep(0.05)
+        with lock:
+            running[0] -= 1
+        return {"ok": True}
+
+    app.include_router(router)
+
+    async def main():
+        loop_threads.add(threading.get_ident())
+        async with app.router.lifespan_context(app):
+            transport = httpx.ASGITransport(app=app)
+            async with httpx.AsyncClient(transport=transport, base_url="http://test") as client:
+                statuses = []
+
+                async def call():
+                    statuses.append((await client.get("/lane-probe")).status_code)
+
+                async with anyio.create_task_group() as group:
+                    for _ in range(requests):
+                        group.start_soon(call)
+        assert statuses == [200] * requests
+
+    anyio.run(main)
+    assert not endpoint_threads & loop_threads  # the endpoint runs in a worker thread
+    return most[0]
+
+
+def test_the_api_lane_runs_as_many_requests_at_once_as_configured(sqlite_database_url):
+    assert _max_concurrency_in_api_lane(sqlite_database_url, api_threads=1) == 1
+    assert _max_concurrency_in_api_lane(sqlite_database_url, api_threads=3) == 3
