@@ -4,7 +4,8 @@ Starts ``rollover serve`` on a free loopback port with a temporary SQLite databa
 an API key with the CLI, then runs, with 8 concurrent clients, a health-check phase, the
 assessment phase (2000 POSTs, each with slightly different cargo) and a second health-check
 phase. It prints requests/s, p50 and p99 latency, error counts, and how many health checks
-one assessment costs (by throughput and by median latency). The target is at most 3.
+one assessment costs (by throughput, by median latency, and by the server's CPU time per
+request). The target is at most 3, by throughput.
 
     .venv/bin/python bench/bench_service.py [--requests 2000] [--clients 8]
 """
@@ -128,6 +129,12 @@ def _run_phase(name: str, base_url: str, headers: dict, clients: int, total: int
     return result
 
 
+def _cpu_seconds(pid: int) -> float:
+    """CPU time (user + system, all threads) a process has used so far [s]; Linux /proc."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def _physics_cost_ms(calls: int = 300) -> float:
     """The physics alone, as the service calls it (trailer type 2 of the seed, a generator)."""
     from rollover_core.assessment import assess
@@ -187,9 +194,13 @@ def main() -> int:
             _run_phase("warm-up", base_url, headers, args.clients, 200, health)
             _run_phase("warm-up", base_url, headers, args.clients, 100, assessment)
 
+            cpu = [_cpu_seconds(server.pid)]
             health_before = _run_phase("GET /healthz (before)", base_url, headers, args.clients, args.health_requests, health)
+            cpu.append(_cpu_seconds(server.pid))
             assessments = _run_phase("POST /api/v1/assessments", base_url, headers, args.clients, args.requests, assessment)
+            cpu.append(_cpu_seconds(server.pid))
             health_after = _run_phase("GET /healthz (after)", base_url, headers, args.clients, args.health_requests, health)
+            cpu.append(_cpu_seconds(server.pid))
         finally:
             server.terminate()
             server.wait(timeout=30)
@@ -212,6 +223,12 @@ def main() -> int:
     assessment_ms = 1000 / assessments.requests_per_s
     print(f"physics: rollover_core assess() costs {physics_ms:.2f} ms per call in-process; an assessment "
           f"costs the server {assessment_ms:.2f} ms and a health check {1000 / baseline.requests_per_s:.2f} ms")
+    # The clients share the machine with the server, so throughput also depends on them;
+    # the server's own CPU time per request is the cost without them.
+    health_cpu_ms = 1000 * (cpu[1] - cpu[0] + cpu[3] - cpu[2]) / (2 * args.health_requests)
+    assessment_cpu_ms = 1000 * (cpu[2] - cpu[1]) / args.requests
+    print(f"server CPU per request: assessment {assessment_cpu_ms:.2f} ms, health check {health_cpu_ms:.2f} ms, "
+          f"ratio {assessment_cpu_ms / health_cpu_ms:.2f}")
     errors = assessments.errors + baseline.errors
     verdict = "met" if throughput_ratio <= TARGET_RATIO and errors == 0 else "NOT met"
     print(f"target {verdict}: ratio {throughput_ratio:.2f}, errors {errors}")

@@ -37,9 +37,7 @@ SettingsDep = Annotated[Settings, Depends(get_app_settings)]
 
 
 async def _current_actor(
-    request: Request,
-    session: SessionDep,
-    credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
+    request: Request, session: Session, credentials: HTTPAuthorizationCredentials | None
 ) -> Actor:
     presented_key = credentials.credentials if credentials else None
     cache: VerifiedKeyCache = request.app.state.verified_api_keys
@@ -53,7 +51,14 @@ async def _current_actor(
 def require_role(minimum_role: str) -> Callable[..., Actor]:
     """A dependency that returns the calling actor if their role is at least ``minimum_role``."""
 
-    async def _actor_with_role(actor: Annotated[Actor, Depends(_current_actor)]) -> Actor:
+    # One dependency, not one on top of another: FastAPI's cost per dependency is a
+    # noticeable part of a short request.
+    async def _actor_with_role(
+        request: Request,
+        session: SessionDep,
+        credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
+    ) -> Actor:
+        actor = await _current_actor(request, session, credentials)
         actor.require_role(minimum_role, "This request")
         return actor
 
