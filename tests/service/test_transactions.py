@@ -78,6 +78,7 @@ def test_api_routes_run_in_the_api_lane_and_the_health_check_does_not(sqlite_dat
 def _max_concurrency_in_api_lane(database_url, api_threads, requests=6):
     import threading
     import time
+    from concurrent.futures import ThreadPoolExecutor
 
     import anyio
     import httpx
@@ -119,7 +120,9 @@ def _max_concurrency_in_api_lane(database_url, api_threads, requests=6):
                         group.start_soon(call)
         assert statuses == [200] * requests
 
-    anyio.run(main)
+    # A thread of its own: the browser tests' client may leave an event loop in this one.
+    with ThreadPoolExecutor(1) as runner:
+        runner.submit(anyio.run, main).result()
     assert not endpoint_threads & loop_threads  # the endpoint runs in a worker thread
     return most[0]
 
