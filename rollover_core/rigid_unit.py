@@ -145,8 +145,8 @@ class RigidUnit:
         )
 
 
-def box_inertia(mass_kg, width_m, depth_m, height_m) -> np.ndarray:
-    """Inertia of a homogeneous box about its centre, model axes [kg·m²].
+def box_principal_inertia(mass_kg: float, width_m: float, depth_m: float, height_m: float) -> tuple:
+    """Principal inertia (Ixx, Iyy, Izz) of a homogeneous box about its centre [kg·m²].
 
     Parameters
     ----------
@@ -155,9 +155,16 @@ def box_inertia(mass_kg, width_m, depth_m, height_m) -> np.ndarray:
     width_m, depth_m, height_m : float
         Extent along x (lateral), y (longitudinal) and z (vertical) [m].
     """
-    return (mass_kg / 12.0) * np.diag(
-        [depth_m**2 + height_m**2, width_m**2 + height_m**2, width_m**2 + depth_m**2]
-    )
+    w2, d2, h2 = width_m * width_m, depth_m * depth_m, height_m * height_m
+    return (mass_kg / 12.0 * (d2 + h2), mass_kg / 12.0 * (w2 + h2), mass_kg / 12.0 * (w2 + d2))
+
+
+def box_inertia(mass_kg, width_m, depth_m, height_m) -> np.ndarray:
+    """Inertia tensor of a homogeneous box about its centre, model axes [kg·m²].
+
+    The diagonal matrix of :func:`box_principal_inertia`; same parameters.
+    """
+    return np.diag(box_principal_inertia(mass_kg, width_m, depth_m, height_m))
 
 
 THESIS_STANDARD = {

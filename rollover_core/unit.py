@@ -11,10 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from .errors import InputError, checked_number
-from .rigid_unit import RigidUnit, box_inertia
+from .rigid_unit import RigidUnit, box_principal_inertia
 
 
 @dataclass(frozen=True)
@@ -156,11 +154,12 @@ class Cargo:
                 )
             object.__setattr__(self, "inertia_kgm2", tuple(float(v) for v in inertia))
 
-    def inertia_tensor(self) -> np.ndarray:
-        """Inertia about the cargo's centre of gravity, model axes [kg·m²]."""
+    def principal_inertia(self) -> tuple[float, float, float]:
+        """Inertia about the cargo's centre of gravity (Ixx, Iyy, Izz), model axes [kg·m²]:
+        the measured one, or a homogeneous box's."""
         if self.inertia_kgm2 is not None:
-            return np.diag(self.inertia_kgm2)
-        return box_inertia(self.mass_kg, self.width_m, self.length_m, self.height_m)
+            return self.inertia_kgm2
+        return box_principal_inertia(self.mass_kg, self.width_m, self.length_m, self.height_m)
 
 
 def check_cargo_fits(trailer: TrailerType, cargo: Cargo) -> None:
@@ -176,12 +175,6 @@ def check_cargo_fits(trailer: TrailerType, cargo: Cargo) -> None:
         raise InputError("cg_from_rear_m", "the cargo would overhang the front end of the deck")
     if abs(cargo.cg_lateral_offset_m) + cargo.width_m / 2.0 > trailer.platform_width_m / 2.0:
         raise InputError("cg_lateral_offset_m", "the cargo would overhang the side of the deck")
-
-
-def _box_principal_inertia(mass_kg: float, width_m: float, depth_m: float, height_m: float) -> tuple:
-    """The diagonal of :func:`rollover_core.rigid_unit.box_inertia` on plain floats [kg·m²]."""
-    w2, d2, h2 = width_m * width_m, depth_m * depth_m, height_m * height_m
-    return (mass_kg / 12.0 * (d2 + h2), mass_kg / 12.0 * (w2 + h2), mass_kg / 12.0 * (w2 + d2))
 
 
 def _shifted_inertia(principal: tuple, mass: float, offset: tuple) -> list:
@@ -215,18 +208,16 @@ def assemble_unit(trailer: TrailerType, cargo: Cargo) -> RigidUnit:
     deck_z = trailer.deck_height_m - trailer.pivot_height_m
     platform_mass = trailer.platform_mass_kg
     platform_cg = (centre_x, trailer.platform_length_m / 2.0 - trailer.pivot_from_rear_m, deck_z / 2.0)
-    platform_inertia = _box_principal_inertia(platform_mass, trailer.platform_width_m, trailer.platform_length_m, deck_z)
+    platform_inertia = box_principal_inertia(platform_mass, trailer.platform_width_m, trailer.platform_length_m, deck_z)
     cargo_cg = (
         centre_x + cargo.cg_lateral_offset_m,
         cargo.cg_from_rear_m - trailer.pivot_from_rear_m,
         deck_z + cargo.cg_height_above_deck_m,
     )
-    cargo_inertia = cargo.inertia_kgm2 or _box_principal_inertia(cargo.mass_kg, cargo.width_m, cargo.length_m,
-                                                                 cargo.height_m)
     mass = platform_mass + cargo.mass_kg
     cg = tuple((platform_mass * p + cargo.mass_kg * q) / mass for p, q in zip(platform_cg, cargo_cg))
     about_platform = _shifted_inertia(platform_inertia, platform_mass, tuple(p - g for p, g in zip(platform_cg, cg)))
-    about_cargo = _shifted_inertia(cargo_inertia, cargo.mass_kg, tuple(q - g for q, g in zip(cargo_cg, cg)))
+    about_cargo = _shifted_inertia(cargo.principal_inertia(), cargo.mass_kg, tuple(q - g for q, g in zip(cargo_cg, cg)))
     return RigidUnit(
         pivot_track_m=trailer.pivot_track_m,
         r_C_m=(centre_x, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m),
