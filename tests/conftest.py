@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import os
 import shutil
+import socket
+import subprocess
 import uuid
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -209,3 +211,20 @@ def settings_for():
 def new_api_key():
     """Create an API key on an app's database: ``new_api_key(app, name, role)`` -> headers."""
     return create_api_key_headers
+
+
+def free_port() -> int:
+    """A loopback port that nothing listens on now, for a server started by a test."""
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def stop_server(server: subprocess.Popen, timeout_s: float = 20) -> None:
+    """Stop a server a test started: ask it to finish, and kill it if it does not in time."""
+    server.terminate()
+    try:
+        server.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        server.kill()
+        server.wait()

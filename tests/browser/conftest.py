@@ -7,7 +7,6 @@ browser is a failure. Screenshots go to test-artifacts/.
 from __future__ import annotations
 
 import os
-import socket
 import subprocess
 import sys
 import time
@@ -15,6 +14,8 @@ from pathlib import Path
 
 import httpx
 import pytest
+
+from tests.conftest import free_port, stop_server
 
 # Debian's Chromium; ROLLOVER_TEST_CHROMIUM points elsewhere (or nowhere, to check the skip).
 CHROMIUM = Path(os.environ.get("ROLLOVER_TEST_CHROMIUM", "/usr/bin/chromium"))
@@ -49,12 +50,6 @@ def _unavailable(reason: str) -> None:
     pytest.skip(reason)
 
 
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
-
-
 def _run(args: list[str], env: dict[str, str], stdin: str | None = None) -> None:
     done = subprocess.run(ROLLOVER + args, env=env, input=stdin, capture_output=True, text=True, timeout=120,
                           cwd=Path(__file__).resolve().parents[2])
@@ -74,7 +69,7 @@ def live_server(tmp_path_factory):
     _run(["db", "upgrade"], env)
     for name, (role, password) in USERS.items():
         _run(["user", "create", name, "--role", role, "--password-stdin"], env, stdin=password + "\n")
-    port = _free_port()
+    port = free_port()
     log = open(directory / "server.log", "w")
     server = subprocess.Popen(
         ROLLOVER + ["serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning"],
@@ -96,12 +91,7 @@ def live_server(tmp_path_factory):
             time.sleep(0.2)
         yield base_url
     finally:
-        server.terminate()
-        try:
-            server.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            server.kill()
-            server.wait()
+        stop_server(server, timeout_s=15)
         log.close()
 
 

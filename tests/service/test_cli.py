@@ -1,5 +1,4 @@
 import os
-import socket
 import subprocess
 import sys
 import threading
@@ -15,6 +14,7 @@ from sqlalchemy import create_engine, text
 
 from app.cli import main
 from app.settings import get_settings
+from tests.conftest import free_port, stop_server
 
 ROLLOVER = str(Path(sys.executable).parent / "rollover")
 
@@ -111,17 +111,11 @@ def test_db_upgrade_migrates_and_seeds_an_empty_database(tmp_path):
         engine.dispose()
 
 
-def _free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
-
-
 @contextmanager
 def _served(database_url: str, **settings: str) -> Iterator[str]:
     """``rollover serve`` in a subprocess on a free port; yields its base URL once healthy."""
     environment = {**_environment(database_url), **{f"ROLLOVER_{k.upper()}": v for k, v in settings.items()}}
-    port = _free_port()
+    port = free_port()
     server = subprocess.Popen(
         [ROLLOVER, "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning"],
         env=environment,
@@ -143,12 +137,7 @@ def _served(database_url: str, **settings: str) -> Iterator[str]:
         assert health.status_code == 200 and health.json()["database"] == "ok"
         yield base
     finally:
-        server.terminate()
-        try:
-            server.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            server.kill()
-            server.wait()
+        stop_server(server)
 
 
 def _new_api_key(database_url: str, name: str) -> dict[str, str]:
