@@ -15,6 +15,7 @@ from html import escape
 from typing import Iterable, Sequence
 
 from rollover_core.assessment import tilt_curve
+from rollover_core.bump import DEFAULT_FORMULATION
 from rollover_core.simulation import tilt_curve as simulated_tilt_curve
 
 # Colours are paired with words and line styles everywhere, so nothing depends on colour.
@@ -555,7 +556,7 @@ SCREEN_SIZES = {"rear_view": (560, 360), "plan_view": (720, 260), "tilt_curve": 
 PRINT_SIZES = {"rear_view": (430, 330), "plan_view": (560, 240), "tilt_curve": (640, 290)}
 
 
-def assessment_pictures(trailer, cargo, result, formulation: str = "exact",
+def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMULATION,
                         simulate: bool = False, sizes: dict | None = None) -> dict[str, str]:
     """All three pictures of one assessment, keyed rear_view, plan_view, tilt_curve.
 

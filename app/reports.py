@@ -25,9 +25,13 @@ HANDLING_RULES = (
 )
 
 FORMULATION_NOTES = {
+    "impulse": (
+        "The landing keeps the unit's angular momentum about the new tipping axis, as a rigid "
+        "body does (the default)."
+    ),
     "exact": (
-        "Energy terms use the perpendicular distances of G and B from the tipping axis "
-        "(parallel-axis theorem)."
+        "The thesis' energy heuristic (eq. 17), with perpendicular distances: it keeps more "
+        "energy through the landing than a rigid body can."
     ),
     "thesis": (
         "Energy terms use the full lengths |r_AG| and |r_AB| as printed in the thesis, "

@@ -6,6 +6,14 @@ from datetime import datetime
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
+from rollover_core.bump import DEFAULT_FORMULATION
+
+Formulation = Literal["impulse", "exact", "thesis"]
+FORMULATION_HELP = (
+    "How the impact at the landing running gear keeps energy: 'impulse' (default) conserves the "
+    "angular momentum about the new tipping axis, as a rigid body does; 'exact' is the thesis' "
+    "energy heuristic (eq. 17); 'thesis' reproduces the thesis' published figures"
+)
 
 # JSON allows NaN and Infinity through Python's parser; no physical input is either.
 # Strict: a JSON number only, so that true or "60 t" is refused instead of read as 1.0 or
@@ -144,7 +152,7 @@ class AssessmentRequest(_Input):
     safety_margin_deg: FiniteFloat | None = Field(
         default=None, description="Required tilt margin [deg]; the site setting if absent"
     )
-    formulation: Literal["exact", "thesis"] = "exact"
+    formulation: Formulation = Field(default=DEFAULT_FORMULATION, description=FORMULATION_HELP)
 
 
 class TrailerOptionsRequest(_Input):
@@ -152,7 +160,7 @@ class TrailerOptionsRequest(_Input):
     cargo_id: RecordId | None = None
     design_bump_height_m: FiniteFloat | None = None
     safety_margin_deg: FiniteFloat | None = None
-    formulation: Literal["exact", "thesis"] = "exact"
+    formulation: Formulation = Field(default=DEFAULT_FORMULATION, description=FORMULATION_HELP)
 
 
 class EvaluationOut(BaseModel):

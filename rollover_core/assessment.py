@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .bump import bump_arrays, check_bump_height, check_bump_heights, check_formulation, impact_state, unit_arrays
+from .bump import DEFAULT_FORMULATION, bump_arrays, check_bump_height, check_bump_heights, check_formulation, impact_state, unit_arrays
 from .critical import MAX_BUMP_HEIGHT_M, critical_bump_height, first_crossing_scalar
 from .errors import InputError, checked_number
 from .rigid_unit import RigidUnit
@@ -125,7 +125,7 @@ def _stacked(unit: RigidUnit) -> dict:
     }
 
 
-def side_results(unit: RigidUnit, bump_height_m: float, formulation: str = "exact") -> dict:
+def side_results(unit: RigidUnit, bump_height_m: float, formulation: str = DEFAULT_FORMULATION) -> dict:
     """The bump under each running-gear set, with its critical bump height.
 
     Returns
@@ -134,11 +134,11 @@ def side_results(unit: RigidUnit, bump_height_m: float, formulation: str = "exac
         ``{"left": SideResult, "right": SideResult}``: left drops the ground under A (the
         mirrored unit's B), right under B.
     """
-    thesis = check_formulation(formulation)
+    check_formulation(formulation)
     d = check_bump_height(bump_height_m, "design_bump_height_m")
     results = {}
     for side, oriented in zip(SIDES, (unit.mirrored(), unit)):
-        out = bump_arrays(**unit_arrays(oriented), d=d, thesis=thesis)
+        out = bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation)
         critical = critical_bump_height(oriented, formulation)
         results[side] = SideResult(
             side=side,
@@ -218,7 +218,7 @@ def check_safety_margin(safety_margin_deg: float) -> float:
 
 
 def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.05,
-           safety_margin_deg: float = 5.0, formulation: str = "exact") -> Assessment:
+           safety_margin_deg: float = 5.0, formulation: str = DEFAULT_FORMULATION) -> Assessment:
     """Assess a trailer type carrying a cargo.
 
     Parameters
@@ -231,7 +231,7 @@ def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.0
         Tilt margin 90° − ϕ2 below which the result is critical [°]. The default 5°
         covers the thesis' finding that soft, lightly damped tyres tilt the unit up to
         about 5° more than the analytic model.
-    formulation : {"exact", "thesis"}
+    formulation : {"impulse", "exact", "thesis"}
 
     Raises
     ------
@@ -274,7 +274,7 @@ def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.0
     )
 
 
-def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: str = "exact") -> dict:
+def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: str = DEFAULT_FORMULATION) -> dict:
     """ϕ2 against bump height on both sides, for drawing the curve.
 
     Parameters
@@ -288,11 +288,11 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: 
         ``bump_height_m``, ``phi2_left_deg``, ``phi2_right_deg`` as lists of float
         (90.0 where the unit rolls over).
     """
-    thesis = check_formulation(formulation)
+    check_formulation(formulation)
     heights = check_bump_heights(bump_heights_m)
     both = _stacked(assemble_unit(trailer, cargo))
     both = {name: value[..., None] for name, value in both.items()}
-    phi2 = np.degrees(bump_arrays(**both, d=heights[None, :], thesis=thesis)["phi2"])
+    phi2 = np.degrees(bump_arrays(**both, d=heights[None, :], formulation=formulation)["phi2"])
     return {
         "bump_height_m": heights.tolist(),
         "phi2_left_deg": phi2[0].tolist(),
@@ -304,7 +304,7 @@ CARGO_LIMIT_FIELDS = ("cg_height_above_deck_m", "cg_lateral_offset_m", "cg_from_
 
 
 def cargo_limit(trailer: TrailerType, cargo: Cargo, field: str, lo: float, hi: float,
-                design_bump_height_m: float = 0.05, formulation: str = "exact", *, grid: int = 16) -> float | None:
+                design_bump_height_m: float = 0.05, formulation: str = DEFAULT_FORMULATION, *, grid: int = 16) -> float | None:
     """The value of one cargo figure at which the design bump starts to roll the unit over.
 
     For example the highest centre of gravity the trailer carries this cargo with
@@ -320,13 +320,13 @@ def cargo_limit(trailer: TrailerType, cargo: Cargo, field: str, lo: float, hi: f
     """
     if field not in CARGO_LIMIT_FIELDS:
         raise InputError("field", f"must be one of {', '.join(CARGO_LIMIT_FIELDS)}")
-    thesis = check_formulation(formulation)
+    check_formulation(formulation)
     d = check_bump_height(design_bump_height_m, "design_bump_height_m")
     for end in (lo, hi):
         replace(cargo, **{field: float(end)})  # raises InputError naming the field
 
     def margin(value):
         shifted = assemble_unit(trailer, replace(cargo, **{field: value}))
-        return max(impact_state(**unit_arrays(u), d=d, thesis=thesis)["excess"] for u in (shifted, shifted.mirrored()))
+        return max(impact_state(**unit_arrays(u), d=d, formulation=formulation)["excess"] for u in (shifted, shifted.mirrored()))
 
     return first_crossing_scalar(margin, float(lo), float(hi), xtol=1e-6, grid=grid)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .bump import bump_arrays, check_formulation
+from .bump import DEFAULT_FORMULATION, bump_arrays, check_formulation
 from .bump import impact_state
 from .critical import DEFAULT_XTOL, MAX_BUMP_HEIGHT_M, critical_bump_height_arrays, first_crossing
 from .errors import InputError
@@ -94,7 +94,7 @@ def _count(arrays: dict) -> int:
     return sizes.pop() if sizes else 1
 
 
-def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = "exact") -> dict:
+def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = DEFAULT_FORMULATION) -> dict:
     """The bump under B (eq. 13–26) for N setups at once.
 
     Arguments as :func:`rollover_core.bump.bump_arrays`, each given once per scenario
@@ -106,7 +106,7 @@ def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = "e
         ``phi0_deg``, ``phi1_deg``, ``phi2_deg`` [°], ``rollover`` [bool] and the energy
         book of :func:`rollover_core.bump.bump_arrays` [J].
     """
-    thesis = check_formulation(formulation)
+    check_formulation(formulation)
     inputs = {"r_B": r_B, "r_C": r_C, "r_G": r_G, "m_G": m_G, "m_A": m_A, "m_B": m_B, "inertia_G": inertia_G, "d": d}
     n = _count(inputs)
     flat = _flat(inputs, n)
@@ -116,7 +116,7 @@ def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = "e
     for start in range(0, n, CHUNK):
         part = slice(start, min(start + CHUNK, n))
         chunk = {name: value[..., part] for name, value in flat.items()}
-        result = bump_arrays(**chunk, thesis=thesis)
+        result = bump_arrays(**chunk, formulation=formulation)
         for k in keys:
             out[k][part] = result[k]
     for k in ("phi0", "phi1", "phi2"):
@@ -124,12 +124,12 @@ def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = "e
     return out
 
 
-def critical_bump_heights(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation: str = "exact",
+def critical_bump_heights(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation: str = DEFAULT_FORMULATION,
                           max_height_m: float = MAX_BUMP_HEIGHT_M, xtol: float = DEFAULT_XTOL) -> np.ndarray:
     """Critical bump heights of N setups at once [m]; see
     :func:`rollover_core.critical.critical_bump_height_arrays` (0: unstable at rest,
     +inf: no rollover up to ``max_height_m``)."""
-    thesis = check_formulation(formulation)
+    check_formulation(formulation)
     inputs = {"r_B": r_B, "r_C": r_C, "r_G": r_G, "m_G": m_G, "m_A": m_A, "m_B": m_B, "inertia_G": inertia_G}
     n = _count(inputs)
     flat = _flat(inputs, n)
@@ -137,11 +137,11 @@ def critical_bump_heights(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation: 
     for start in range(0, n, CHUNK):
         part = slice(start, min(start + CHUNK, n))
         chunk = {name: value[..., part] for name, value in flat.items()}
-        out[part] = critical_bump_height_arrays(**chunk, thesis=thesis, max_height_m=max_height_m, xtol=xtol)
+        out[part] = critical_bump_height_arrays(**chunk, formulation=formulation, max_height_m=max_height_m, xtol=xtol)
     return out
 
 
-def critical_thesis_variable(name: str, lo: float, hi: float, formulation: str = "exact", *,
+def critical_thesis_variable(name: str, lo: float, hi: float, formulation: str = DEFAULT_FORMULATION, *,
                              grid: int = 32, xtol: float = DEFAULT_XTOL, **fixed: float) -> float | None:
     """The value of one tuneable variable at which the bump starts to roll the unit over.
 
@@ -157,7 +157,7 @@ def critical_thesis_variable(name: str, lo: float, hi: float, formulation: str =
         The crossing; ``lo`` if the unit already rolls over there; None if it survives
         the whole range.
     """
-    thesis = check_formulation(formulation)
+    check_formulation(formulation)
     if name not in THESIS_STANDARD:
         raise InputError(name, f"unknown variable; expected one of {', '.join(THESIS_STANDARD)}")
     if name in fixed:
@@ -168,7 +168,7 @@ def critical_thesis_variable(name: str, lo: float, hi: float, formulation: str =
 
     def margin(values):
         arrays = thesis_arrays(**{name: values}, **fixed)
-        return impact_state(**arrays, thesis=thesis)["excess"]
+        return impact_state(**arrays, formulation=formulation)["excess"]
 
     value, found = first_crossing(margin, lo, hi, xtol=xtol, grid=grid)
     return float(value) if bool(found) else None

@@ -1,8 +1,8 @@
 """The 3D analytic bump model (sec. 2.8, eq. 13–26).
 
 The ground under B drops by d at once. Rotation 0–1 turns the unit about A–C until B
-lands; the impact keeps only the motion that the axis B–C allows (eq. 17); rotation 1–2
-turns it about B–C until the kinetic energy is spent. ϕ2, the tilt at that turning point,
+lands; the impact keeps only the motion that the axis B–C allows; rotation 1–2 turns it
+about B–C until the kinetic energy is spent. ϕ2, the tilt at that turning point,
 is the result; if the energy suffices to lift the centre of gravity over B–C, it rolls over.
 
 One kernel, :func:`bump_arrays`, serves a single unit and a batch of units. It works on
@@ -28,18 +28,29 @@ from .geometry import (
 )
 from .rigid_unit import GRAVITY, RigidUnit
 
-FORMULATIONS = ("exact", "thesis")
-"""``exact`` uses perpendicular distances to the axis in eq. 15–17 (parallel-axis
-theorem); ``thesis`` uses the full lengths |r_AG|, |r_AB| as printed in the thesis."""
+FORMULATIONS = ("impulse", "exact", "thesis")
+"""How the impact at B keeps energy (MODEL.md, "The impact: three formulations").
+
+- ``impulse`` (default): the impulses at B and C both lie on the line B–C, so the unit's
+  angular momentum about B–C is conserved through the impact; what a rigid body does, and
+  what the multibody simulation converges to as the tyres stiffen.
+- ``exact``: the thesis' energy heuristic (eq. 17) with perpendicular distances to the
+  axes (parallel-axis theorem): the box's spin and G's motion are projected onto B–C
+  separately. Usually a little more conservative than ``impulse``.
+- ``thesis``: ``exact`` with the full lengths |r_AG|, |r_AB| as printed in the thesis,
+  for reproducing its published figures.
+"""
+
+DEFAULT_FORMULATION = "impulse"
 
 HALF_PI = math.pi / 2.0
 
 
-def check_formulation(formulation: str) -> bool:
-    """True for ``thesis``, False for ``exact``; anything else is an error."""
+def check_formulation(formulation: str) -> str:
+    """The formulation itself, if it is one of :data:`FORMULATIONS`; otherwise an error."""
     if formulation not in FORMULATIONS:
         raise InputError("formulation", f"must be one of {', '.join(FORMULATIONS)}")
-    return formulation == "thesis"
+    return formulation
 
 
 def _tilt(ax, ay, az, gx, gy, gz, inner_x, inner_y, xp):
@@ -98,10 +109,11 @@ def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d):
     return vectors, inertia, [np.asarray(v, dtype=float) for v in scalars], ARRAY
 
 
-def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
+def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION):
     """Rotation 0–1 and the impact (eq. 13–19): the state from which rotation 1–2 starts.
 
-    Arguments as :func:`bump_arrays`. Returns a dict with ``phi0``, ``phi1`` [rad],
+    Arguments as :func:`bump_arrays`; ``formulation`` is one of :data:`FORMULATIONS`,
+    already checked. Returns a dict with ``phi0``, ``phi1`` [rad],
     ``lift`` (energy after impact over g) [kg·m], ``reserve`` (the rise of the
     mass-weighted centre of gravity that brings it over B–C) [kg·m], ``excess`` =
     lift − reserve (+inf where the unit tips already in rotation 0–1) [kg·m], the energies
@@ -110,12 +122,13 @@ def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
     """
     (vectors, inertia, (m_G, m_A, m_B, d), xp) = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d)
     if xp is SCALAR:
-        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, thesis, xp), d)
+        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp), d)
     with np.errstate(invalid="ignore", divide="ignore"):
-        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, thesis, xp), d)
+        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp), d)
 
 
-def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=False) -> Callable[[float], float]:
+def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G,
+                   formulation=DEFAULT_FORMULATION) -> Callable[[float], float]:
     """``impact_state(..., d)["excess"]`` as a function of d alone, for one unit [kg·m].
 
     Arguments as :func:`bump_arrays` without ``d``, for one unit. The inputs are converted,
@@ -125,7 +138,7 @@ def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=False) -> Cal
     vectors, inertia, (m_G, m_A, m_B, _), xp = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, 0.0)
     if xp is not SCALAR:
         raise InputError("r_B", "excess_of_drop takes one unit; use impact_state for a batch")
-    before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, thesis, xp)
+    before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp)
 
     def excess(d: float) -> float:
         return _impact(before_drop, float(d))["excess"]
@@ -133,7 +146,7 @@ def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=False) -> Cal
     return excess
 
 
-def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, thesis, xp):
+def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp):
     """What the impact needs that does not depend on d: state 0 and the axis A–C."""
     bx, by, bz = r_B
     cx, cy, cz = r_C
@@ -147,21 +160,52 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, thesis, xp):
     # The axis of rotation 0–1 (eq. 14) and the moment of inertia about it (eq. 15–16).
     length_AC = xp.sqrt(cx * cx + cy * cy + cz * cz)
     ux, uy, uz = cx / length_AC, cy / length_AC, cz / length_AC
-    inertia_AC = (ux * (inertia[0][0] * ux + inertia[0][1] * uy + inertia[0][2] * uz)
-                  + uy * (inertia[1][0] * ux + inertia[1][1] * uy + inertia[1][2] * uz)
-                  + uz * (inertia[2][0] * ux + inertia[2][1] * uy + inertia[2][2] * uz))
+    inertia_AC = _quadratic_form(inertia, ux, uy, uz, ux, uy, uz)
     lever_G_sq = gx * gx + gy * gy + gz * gz
     lever_B_sq = bx * bx + by * by + bz * bz
-    if not thesis:
+    if formulation != "thesis":
         lever_G_sq = lever_G_sq - (ux * gx + uy * gy + uz * gz) ** 2
         lever_B_sq = lever_B_sq - (ux * bx + uy * by + uz * bz) ** 2
-    return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_AC,
-            inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, lever_G_sq, xp)
+    return (r_B, r_C, r_G, inertia, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_AC,
+            inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, lever_G_sq, formulation, xp)
+
+
+def _quadratic_form(inertia, ax, ay, az, bx, by, bz):
+    """a · I · b for an inertia tensor I in components [kg·m²]."""
+    return (ax * (inertia[0][0] * bx + inertia[0][1] * by + inertia[0][2] * bz)
+            + ay * (inertia[1][0] * bx + inertia[1][1] * by + inertia[1][2] * bz)
+            + az * (inertia[2][0] * bx + inertia[2][1] * by + inertia[2][2] * bz))
+
+
+def _impulse_energy_ratio(inertia, m_G, m_A, u, v, theta01, g1, c, xp):
+    """E_1 / (½ω1²) when the angular momentum about B–C is conserved [kg·m²].
+
+    (v̂·J_1·û)² / (v̂·J_1·v̂), with J_1 the unit's inertia tensor about C in state 1, û the
+    axis A–C and v̂ the axis B–C after rotation 0–1. The box's part v̂·R I_G Rᵀ·û equals
+    (Rᵀv̂)·I_G·û, since R turns about û; B lies on B–C and drops out of both products, A
+    lies on A–C and drops out of the numerator.
+    """
+    ux, uy, uz = u
+    vx, vy, vz = v
+    g1x, g1y, g1z = g1
+    cx, cy, cz = c
+    # v̂ in the body's state-0 orientation, where I_G is given.
+    v0x, v0y, v0z = rotate_components(vx, vy, vz, ux, uy, uz, -theta01, xp)
+    sx, sy, sz = g1x - cx, g1y - cy, g1z - cz
+    s_sq = sx * sx + sy * sy + sz * sz
+    u_s = ux * sx + uy * sy + uz * sz
+    v_s = vx * sx + vy * sy + vz * sz
+    v_c = vx * cx + vy * cy + vz * cz
+    coupling = _quadratic_form(inertia, v0x, v0y, v0z, ux, uy, uz) + m_G * (s_sq * (ux * vx + uy * vy + uz * vz)
+                                                                              - u_s * v_s)
+    about_BC = (_quadratic_form(inertia, v0x, v0y, v0z, v0x, v0y, v0z) + m_G * (s_sq - v_s * v_s)
+                + m_A * (cx * cx + cy * cy + cz * cz - v_c * v_c))
+    return coupling * coupling / about_BC
 
 
 def _impact(before_drop, d):
-    (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_AC, inertia_about_AC, lever_G_sq,
-     xp) = before_drop
+    (r_B, r_C, r_G, inertia, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_AC, inertia_about_AC, lever_G_sq,
+     formulation, xp) = before_drop
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
@@ -175,17 +219,22 @@ def _impact(before_drop, d):
     released_over_g = m_G * (gz - g1z) + m_B * d
     half_omega1_sq = GRAVITY * released_over_g / inertia_about_AC
 
-    # Impact (eq. 17): keep the motion compatible with the new axis B–C.
+    # The impact keeps the motion compatible with the new axis B–C.
     bc1x, bc1y, bc1z = cx - b1x, cy - b1y, cz - b1z
     length_BC1 = xp.sqrt(bc1x * bc1x + bc1y * bc1y + bc1z * bc1z)
     vx, vy, vz = bc1x / length_BC1, bc1y / length_BC1, bc1z / length_BC1
     bgx, bgy, bgz = g1x - b1x, g1y - b1y, g1z - b1z
-    n1x, n1y, n1z = uy * g1z - uz * g1y, uz * g1x - ux * g1z, ux * g1y - uy * g1x
-    n2x, n2y, n2z = vy * bgz - vz * bgy, vz * bgx - vx * bgz, vx * bgy - vy * bgx
-    cos_normals = (n1x * n2x + n1y * n2y + n1z * n2z) / xp.sqrt(
-        (n1x * n1x + n1y * n1y + n1z * n1z) * (n2x * n2x + n2y * n2y + n2z * n2z))
-    cos_axes = ux * vx + uy * vy + uz * vz
-    energy_after = half_omega1_sq * (inertia_AC * cos_axes**2 + m_G * lever_G_sq * cos_normals**2)
+    if formulation == "impulse":
+        energy_after = half_omega1_sq * _impulse_energy_ratio(inertia, m_G, m_A, (ux, uy, uz), (vx, vy, vz),
+                                                              theta01, (g1x, g1y, g1z), r_C, xp)
+    else:
+        # Eq. 17: the box's spin and G's motion projected onto B–C separately.
+        n1x, n1y, n1z = uy * g1z - uz * g1y, uz * g1x - ux * g1z, ux * g1y - uy * g1x
+        n2x, n2y, n2z = vy * bgz - vz * bgy, vz * bgx - vx * bgz, vx * bgy - vy * bgx
+        cos_normals = (n1x * n2x + n1y * n2y + n1z * n2z) / xp.sqrt(
+            (n1x * n1x + n1y * n1y + n1z * n1z) * (n2x * n2x + n2y * n2y + n2z * n2z))
+        cos_axes = ux * vx + uy * vy + uz * vz
+        energy_after = half_omega1_sq * (inertia_AC * cos_axes**2 + m_G * lever_G_sq * cos_normals**2)
 
     # Start of rotation 1–2 (eq. 18–19): the mass-weighted vector of G and A about B–C.
     wx, wy, wz = bgx * m_G - b1x * m_A, bgy * m_G - b1y * m_A, bgz * m_G - b1z * m_A
@@ -208,7 +257,7 @@ def _impact(before_drop, d):
     }
 
 
-def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
+def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION):
     """ϕ0, ϕ1, ϕ2 and the energy book of the bump under B (eq. 13–26).
 
     Parameters
@@ -221,8 +270,9 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
         Inertia tensor of platform + cargo about G [kg·m²].
     d : float or array_like, shape (...)
         Bump height: how far the ground under B drops [m].
-    thesis : bool
-        Use the thesis' printed full lengths in eq. 15–17 instead of perpendicular distances.
+    formulation : {"impulse", "exact", "thesis"}
+        How the impact keeps energy; see :data:`FORMULATIONS`. Not checked here (the
+        kernel is the hot path): callers check it with :func:`check_formulation`.
 
     Returns
     -------
@@ -233,10 +283,10 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=False):
         g: zero or more means rollover; +inf where the unit already tips in rotation
         0–1), and the energy book [J]: ``energy_released_j`` (potential energy released
         in 0–1, equal to the kinetic energy at impact), ``energy_after_impact_j``
-        (eq. 17), ``energy_absorbed_j``, ``energy_to_tip_j`` (what lifting G over B–C
+        (the formulation's impact), ``energy_absorbed_j``, ``energy_to_tip_j`` (what lifting G over B–C
         after impact takes).
     """
-    state = impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=thesis)
+    state = impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation)
     xp, m_BAG, (vx, vy, vz), (wx, wy, wz), axis, (inner_x, inner_y) = state["start_12"]
     rollover = state["excess"] >= 0.0
     # Rotation 1–2 (eq. 20–21) to the turning point, then its tilt (eq. 22–26).
@@ -304,7 +354,7 @@ def check_bump_heights(bump_heights_m) -> np.ndarray:
     return heights
 
 
-def bump_response(unit: RigidUnit, bump_height_m: float, formulation: str = "exact") -> BumpResult:
+def bump_response(unit: RigidUnit, bump_height_m: float, formulation: str = DEFAULT_FORMULATION) -> BumpResult:
     """The bump under B for one unit (eq. 13–26).
 
     Parameters
@@ -313,12 +363,12 @@ def bump_response(unit: RigidUnit, bump_height_m: float, formulation: str = "exa
         The unit in the model frame.
     bump_height_m : float
         Drop of the ground under B, d [m].
-    formulation : {"exact", "thesis"}
+    formulation : {"impulse", "exact", "thesis"}
         See :data:`FORMULATIONS`.
     """
-    thesis = check_formulation(formulation)
+    check_formulation(formulation)
     d = check_bump_height(bump_height_m)
-    out = bump_arrays(**unit_arrays(unit), d=d, thesis=thesis)
+    out = bump_arrays(**unit_arrays(unit), d=d, formulation=formulation)
     return BumpResult(
         phi0_deg=math.degrees(out["phi0"]),
         phi1_deg=math.degrees(out["phi1"]),

@@ -16,7 +16,7 @@ import sys
 import numpy as np
 
 from .batch import bump_batch, critical_thesis_variable, thesis_arrays
-from .bump import FORMULATIONS, bump_response
+from .bump import DEFAULT_FORMULATION, FORMULATIONS, bump_response
 from .critical import critical_bump_height
 from .errors import InputError
 from .rigid_unit import THESIS_STANDARD, thesis_unit
@@ -252,7 +252,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     def common(sub):
-        sub.add_argument("--formulation", choices=FORMULATIONS, default="exact")
+        sub.add_argument("--formulation", choices=FORMULATIONS, default=DEFAULT_FORMULATION)
         sub.add_argument("--json", action="store_true", help="print JSON")
 
     bump = commands.add_parser("bump", help="ϕ0, ϕ1, ϕ2, rollover and the critical bump height")
@@ -261,7 +261,7 @@ def build_parser() -> argparse.ArgumentParser:
     bump.set_defaults(run=run_bump)
 
     sweep = commands.add_parser("sweep", help="CSV of ϕ1 and ϕ2 against one variable")
-    sweep.add_argument("--formulation", choices=FORMULATIONS, default="exact")
+    sweep.add_argument("--formulation", choices=FORMULATIONS, default=DEFAULT_FORMULATION)
     sweep.add_argument("variable", metavar="VAR")
     sweep.add_argument("start", type=float, metavar="START")
     sweep.add_argument("stop", type=float, metavar="STOP")

@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 from scipy.optimize import brentq
 
-from .bump import check_formulation, excess_of_drop, impact_state, unit_arrays
+from .bump import DEFAULT_FORMULATION, check_formulation, excess_of_drop, impact_state, unit_arrays
 from .errors import InputError
 from .rigid_unit import RigidUnit
 
@@ -108,7 +108,7 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
     return result, found
 
 
-def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=False,
+def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation=DEFAULT_FORMULATION,
                                 max_height_m=MAX_BUMP_HEIGHT_M, xtol=DEFAULT_XTOL):
     """Critical bump height (ϕ2 reaches 90°) for the bump under B, shape-generic [m].
 
@@ -128,7 +128,7 @@ def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, thesis=
     inertia_G = np.asarray(inertia_G, dtype=float)[:, :, None]
 
     def margin(d):
-        return impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, thesis=thesis)["excess"]
+        return impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation)["excess"]
 
     # The margin rises steadily with the drop, so a coarse scan suffices to bracket it.
     heights, found = first_crossing(margin, np.zeros(shape), np.full(shape, float(max_height_m)), xtol=xtol,
@@ -172,14 +172,14 @@ def first_crossing_scalar(margin: Callable[[float], float], lo: float, hi: float
     return None
 
 
-def critical_bump_height(unit: RigidUnit, formulation: str = "exact", *,
+def critical_bump_height(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION, *,
                          max_height_m: float = MAX_BUMP_HEIGHT_M, xtol: float = DEFAULT_XTOL) -> float:
     """Critical bump height of one unit: the drop under B at which ϕ2 reaches 90° [m].
 
     Returns 0.0 for a unit that is unstable at rest and ``math.inf`` for one that
     survives every drop up to ``max_height_m`` [m]. Accurate to ``xtol`` [m].
     """
-    thesis = check_formulation(formulation)
-    height = first_crossing_scalar(excess_of_drop(**unit_arrays(unit), thesis=thesis),
+    check_formulation(formulation)
+    height = first_crossing_scalar(excess_of_drop(**unit_arrays(unit), formulation=formulation),
                                    0.0, float(max_height_m), xtol=xtol, grid=BUMP_GRID)
     return math.inf if height is None else float(height)

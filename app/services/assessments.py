@@ -15,6 +15,7 @@ from typing import Any, Literal
 
 import rollover_core
 from rollover_core.assessment import assess
+from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS
 from rollover_core.errors import InputError
 from sqlalchemy import func, select, update
 from sqlalchemy.exc import IntegrityError
@@ -22,7 +23,7 @@ from sqlalchemy.orm import Session
 
 from app.db import insert_record
 from app.models import Assessment, Cargo, TrailerType, utcnow
-from app.schemas import CargoIn
+from app.schemas import CargoIn, Formulation
 from app.services import cargo as cargo_service
 from app.services import trailers as trailer_service
 from app.services.actors import Actor
@@ -31,7 +32,6 @@ from app.services.errors import Conflict, FieldProblem, IdempotencyKeyReused, In
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid
 from app.services.trailers import TrailerTypeRecord
 
-Formulation = Literal["exact", "thesis"]
 CATEGORY_RANK = {"safe": 0, "critical": 1, "unsafe": 2}
 # The critical bump height is searched up to 1 m; a design bump beyond that is not a bump.
 MAX_DESIGN_BUMP_HEIGHT_M = 1.0
@@ -88,8 +88,8 @@ def _check_site_parameters(design_bump_height_m: float, safety_margin_deg: float
             problems.append(("design_bump_height_m", f"must be above 0 and at most {MAX_DESIGN_BUMP_HEIGHT_M:g} m"))
         if not 0.0 <= safety_margin_deg < 90.0:
             problems.append(("safety_margin_deg", "must be at least 0 and below 90 degrees"))
-    if formulation not in ("exact", "thesis"):
-        problems.append(("formulation", "must be 'exact' or 'thesis'"))
+    if formulation not in FORMULATIONS:
+        problems.append(("formulation", f"must be one of {', '.join(FORMULATIONS)}"))
     if problems:
         raise InvalidInput([FieldProblem(name, reason) for name, reason in problems])
 
@@ -161,7 +161,7 @@ def evaluate(
     cargo_id: int | None = None,
     design_bump_height_m: float,
     safety_margin_deg: float,
-    formulation: Formulation = "exact",
+    formulation: Formulation = DEFAULT_FORMULATION,
 ) -> Evaluation:
     """Assess without storing anything: for what-ifs and live previews."""
     trailer, resolved, result = _assess_request(
@@ -184,7 +184,7 @@ def create_assessment(
     cargo_id: int | None = None,
     design_bump_height_m: float,
     safety_margin_deg: float,
-    formulation: Formulation = "exact",
+    formulation: Formulation = DEFAULT_FORMULATION,
     actor: Actor,
     _idempotency: tuple[str, str] | None = None,
 ) -> Assessment:
@@ -289,7 +289,7 @@ def create_assessment_once(
     cargo_id: int | None = None,
     design_bump_height_m: float,
     safety_margin_deg: float,
-    formulation: Formulation = "exact",
+    formulation: Formulation = DEFAULT_FORMULATION,
     actor: Actor,
 ) -> IdempotentCreation:
     """Like create_assessment, but a repeat of the same request with the same key by the
@@ -497,7 +497,7 @@ def trailer_options(
     cargo_id: int | None = None,
     design_bump_height_m: float,
     safety_margin_deg: float,
-    formulation: Formulation = "exact",
+    formulation: Formulation = DEFAULT_FORMULATION,
 ) -> TrailerOptions:
     """Assess one cargo on every current trailer type, best first: safe before critical
     before unsafe, each by larger tilt margin; types the cargo does not fit come last."""

@@ -33,7 +33,7 @@ def test_create_evaluates_stores_and_answers_with_everything(client, booking, db
     assert body["category"] == "safe" and body["rule"] == "within_margins"
     assert "tips" in body["reason"]
     assert body["status"] == "pending"
-    assert body["model"] == "3d-analytic" and body["formulation"] == "exact"
+    assert body["model"] == "3d-analytic" and body["formulation"] == "impulse"
     assert body["safety_margin_deg"] == 5.0 and body["design_bump_height_m"] == 0.05
     assert body["phi0_deg"] < body["phi1_deg"] < body["phi2_deg"] < 90.0
     assert body["tilt_margin_deg"] == pytest.approx(90.0 - body["phi2_deg"])

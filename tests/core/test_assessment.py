@@ -22,7 +22,7 @@ def test_low_cargo_is_safe_with_the_reason_in_words():
     assert result.tilt_margin_deg >= 5.0
     assert result.tilt_margin_deg == pytest.approx(90.0 - result.phi2_deg)
     assert result.bump_margin_m == pytest.approx(result.critical_bump_height_m - 0.05)
-    assert result.model == "3d-analytic" and result.formulation == "exact"
+    assert result.model == "3d-analytic" and result.formulation == "impulse"
 
 
 def test_high_cargo_is_critical():

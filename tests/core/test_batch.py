@@ -23,7 +23,7 @@ def random_setups(n, seed=1):
     }
 
 
-@pytest.mark.parametrize("formulation", ["exact", "thesis"])
+@pytest.mark.parametrize("formulation", ["impulse", "exact", "thesis"])
 def test_batch_agrees_with_the_scalar_path(formulation, monkeypatch):
     monkeypatch.setattr("rollover_core.batch.CHUNK", 7)  # several chunks, one ragged
     setups = random_setups(40)

@@ -20,8 +20,8 @@ def test_bump_json_has_the_documented_keys(capsys):
     data = json.loads(out)
     assert code == 0
     assert set(data) == {"phi0_deg", "phi1_deg", "phi2_deg", "rollover", "critical_dz_m", "formulation"}
-    assert data["phi2_deg"] == pytest.approx(76.45, abs=0.005)
-    assert data["critical_dz_m"] == pytest.approx(0.1082, abs=5e-5)
+    assert data["phi2_deg"] == pytest.approx(76.385, abs=0.0005)
+    assert data["critical_dz_m"] == pytest.approx(0.1096, abs=0.00005)
 
 
 def test_bump_takes_variables_and_formulation(capsys):
@@ -74,4 +74,4 @@ def test_critical_finds_the_highest_cg(capsys):
 def test_module_entry_point():
     done = subprocess.run([sys.executable, "-m", "rollover_core", "bump", "--json"], capture_output=True, text=True,
                           check=True)
-    assert json.loads(done.stdout)["formulation"] == "exact"
+    assert json.loads(done.stdout)["formulation"] == "impulse"

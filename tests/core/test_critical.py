@@ -52,11 +52,11 @@ def test_excess_of_drop_equals_the_impact_state_it_stands_for():
     from rollover_core.bump import excess_of_drop, impact_state, unit_arrays
     from rollover_core.rigid_unit import thesis_unit
 
-    for formulation_is_thesis in (False, True):
+    for formulation in ("impulse", "exact", "thesis"):
         arrays = unit_arrays(thesis_unit(Gdisp_x=0.05))
-        excess = excess_of_drop(**arrays, thesis=formulation_is_thesis)
+        excess = excess_of_drop(**arrays, formulation=formulation)
         for d in (0.0, 0.03, 0.108, 0.5):
-            assert excess(d) == impact_state(**arrays, d=d, thesis=formulation_is_thesis)["excess"]
+            assert excess(d) == impact_state(**arrays, d=d, formulation=formulation)["excess"]
 
 
 def test_excess_of_drop_takes_one_unit_only():

@@ -23,7 +23,7 @@ def setups():
     return st.fixed_dictionaries({name: st.floats(lo, hi) for name, (lo, hi) in RANGES.items()})
 
 
-def phi2(variables, formulation="exact"):
+def phi2(variables, formulation="impulse"):
     dz = variables["dz"]
     unit = thesis_unit(**{k: v for k, v in variables.items() if k != "dz"})
     return bump_response(unit, dz, formulation).phi2_deg
@@ -31,7 +31,7 @@ def phi2(variables, formulation="exact"):
 
 MONOTONIC = [
     (formulation, name, direction)
-    for formulation in ("exact", "thesis")
+    for formulation in ("impulse", "exact", "thesis")
     for name, direction in (("dz", 1), ("rG_z", 1), ("rG_y", 1), ("Gdisp_x", 1), ("wheelbase_w", -1))
     # The printed eq. 15–17 count the along-axis length of r_AG as lever arm, so moving G
     # forward wrongly adds inertia: see the test below.
@@ -76,9 +76,22 @@ def test_mirrored_unit_with_the_bump_on_the_other_side_gives_the_same_phi2(setup
     assert left_of_mirror.phi2_deg == pytest.approx(right.phi2_deg, abs=1e-9)
 
 
+@settings(max_examples=150, deadline=None)
+@given(setup=setups())
+def test_the_momentum_conserving_impact_always_absorbs_energy(setup):
+    # MODEL.md: by Cauchy–Schwarz, E_1 ≤ the kinetic energy just before the impact.
+    dz = setup.pop("dz")
+    assume(dz > 1e-4)
+    result = bump_response(thesis_unit(**setup), dz, "impulse")
+    # A G left of A–C (unstable at rest towards A) rises as B drops: no impact to speak of.
+    assume(result.phi1_deg < 90.0 and result.energy_released_j > 0.0)
+    assert 0.0 <= result.energy_after_impact_j <= result.energy_released_j * (1 + 1e-12)
+    assert result.energy_absorbed_j >= -1e-12 * result.energy_released_j
+
+
 def test_thesis_formulation_is_not_monotonic_in_rG_y():
     """A finding, not a wish: the printed form lets ϕ2 fall as G moves towards C."""
-    exact = [phi2({"dz": 0.25, "rG_z": 0.5, "rG_y": y}) for y in (0.3, 1.0)]
+    exact = [phi2({"dz": 0.25, "rG_z": 0.5, "rG_y": y}, "exact") for y in (0.3, 1.0)]
     thesis = [phi2({"dz": 0.25, "rG_z": 0.5, "rG_y": y}, "thesis") for y in (0.3, 1.0)]
     assert exact[1] > exact[0] + 1.0
     assert thesis[1] < thesis[0] - 1.0

@@ -7,6 +7,7 @@ import pytest
 
 from rollover_core.assessment import tilt_curve as analytic_curve
 from rollover_core.bump import bump_response, tilt_angle
+from rollover_core.critical import critical_bump_height
 from rollover_core.errors import InputError
 from rollover_core.geometry import delta_theta, height_reserve, rotate
 from rollover_core.rigid_unit import GRAVITY, thesis_unit
@@ -61,53 +62,75 @@ def rigid_impact_phi2(unit, d):
 
 
 # --- against the analytic model ------------------------------------------------------
+# MODEL.md, "Reference values for tests": the simulation against the default analytic
+# formulation, impulse (angular momentum about B–C conserved through the impact).
 
-@pytest.mark.parametrize("d", [0.02, 0.04, 0.06, 0.08, 0.09])
-def test_standard_contact_follows_the_analytic_model(d):
-    simulated = simulate_bump(STANDARD, d)
-    analytic = bump_response(STANDARD, d, "exact")
+STIFF_K_N_PER_M = 3.0e7
+
+
+def _stiff(unit):
+    return ContactLaw.with_damping_ratio(unit, 0.74, STIFF_K_N_PER_M)
+
+
+@pytest.mark.parametrize(
+    "unit, d",
+    [(STANDARD, d) for d in (0.02, 0.05, 0.08, 0.10)]
+    + [(thesis_unit(Gdisp_x=0.1, rC_z=0.3, rG_y=2.0), d) for d in (0.02, 0.04)]
+    + [(thesis_unit(load_w=8.0, rG_z=0.6), d) for d in (0.05, 0.20)],
+)
+def test_the_kernel_impulse_formulation_is_the_rigid_impact_written_out(unit, d):
+    assert bump_response(unit, d, "impulse").phi2_deg == pytest.approx(rigid_impact_phi2(unit, d), abs=1e-9)
+
+
+@pytest.mark.parametrize("d", [0.02, 0.05, 0.08, 0.10])
+def test_very_stiff_contact_converges_to_impulse(d):
+    simulated = simulate_bump(STANDARD, d, contact=_stiff(STANDARD), run_length_s=1.5)
+    assert simulated.phi2_deg == pytest.approx(bump_response(STANDARD, d, "impulse").phi2_deg, abs=0.02)
+
+
+@pytest.mark.parametrize(
+    "variables, d, run_length_s",
+    [({"rG_z": 2.5}, 0.055, 1.5), ({"Gdisp_x": 0.1}, 0.068, 1.5), ({"load_w": 8.0, "rG_z": 0.6}, 0.20, 3.0)],
+)
+def test_very_stiff_contact_converges_to_impulse_for_other_setups(variables, d, run_length_s):
+    unit = thesis_unit(**variables)
+    simulated = simulate_bump(unit, d, contact=_stiff(unit), run_length_s=run_length_s)
     assert not simulated.rollover
-    assert simulated.phi2_deg == pytest.approx(analytic.phi2_deg, abs=0.5)
+    assert simulated.phi2_deg == pytest.approx(bump_response(unit, d, "impulse").phi2_deg, abs=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "at d = 0.10 the simulation is 0.58° below 'exact': 0.36° because eq. 17 (exact) keeps "
-    "more energy at impact than angular-momentum conservation allows (see the rigid-limit "
-    "test), 0.22° from the tyre compliance at k = 3e5"))
-def test_standard_contact_follows_the_analytic_model_at_ten_centimetres():
-    simulated = simulate_bump(STANDARD, 0.10)
-    assert simulated.phi2_deg == pytest.approx(bump_response(STANDARD, 0.10).phi2_deg, abs=0.5)
-
-
-@pytest.mark.parametrize("d", [0.02, 0.06, 0.10])
-def test_standard_contact_stays_below_the_exact_analytic_model(d):
-    # MODEL.md: the exact formulation is conservative against the simulation.
+@pytest.mark.parametrize("d", [0.02, 0.04, 0.06, 0.08, 0.09, 0.10])
+def test_standard_contact_stays_just_below_impulse(d):
+    # The tyres give way and their dampers take energy: never more than 0.05° above.
     simulated = simulate_bump(STANDARD, d)
-    analytic = bump_response(STANDARD, d, "exact")
-    assert analytic.phi2_deg - 0.7 < simulated.phi2_deg < analytic.phi2_deg
-
-
-@pytest.mark.parametrize("d", [0.05, 0.10])
-def test_stiff_tyres_approach_the_rigid_impact_that_conserves_angular_momentum(d):
-    stiff = ContactLaw.with_damping_ratio(STANDARD, 0.74, 3.0e7)
-    simulated = simulate_bump(STANDARD, d, contact=stiff, run_length_s=1.5)
-    assert simulated.phi2_deg == pytest.approx(rigid_impact_phi2(STANDARD, d), abs=0.03)
+    analytic = bump_response(STANDARD, d, "impulse")
+    assert not simulated.rollover
+    assert analytic.phi2_deg - 0.6 <= simulated.phi2_deg <= analytic.phi2_deg + 0.05
 
 
 def test_soft_lightly_damped_tyres_tilt_more_near_ten_centimetres():
     simulated = simulate_bump(STANDARD, 0.10, contact=SOFT_LIGHT)
-    analytic = bump_response(STANDARD, 0.10)
+    analytic = bump_response(STANDARD, 0.10, "impulse")
     assert not simulated.rollover and not analytic.rollover
     assert 2.0 <= simulated.phi2_deg - analytic.phi2_deg <= 6.0
 
 
-def test_soft_lightly_damped_tyres_roll_over_at_a_smaller_bump():
-    # The exact analytic model's critical height is 0.1082 m (MODEL.md).
-    assert not bump_response(STANDARD, 0.105).rollover
+def test_soft_lightly_damped_tyres_roll_over_about_a_centimetre_earlier():
+    assert not bump_response(STANDARD, 0.105, "impulse").rollover
     simulated = simulate_bump(STANDARD, 0.105, contact=SOFT_LIGHT)
     assert simulated.rollover and simulated.rollover_side == "B"
     assert simulated.phi2_deg == 90.0
     assert simulated.phi_rad[-1] > math.pi / 2  # detected by the crossing, not saturation
+    survives, rolls = 0.09, 0.105
+    assert not simulate_bump(STANDARD, survives, contact=SOFT_LIGHT).rollover
+    while rolls - survives > 2e-4:
+        middle = 0.5 * (survives + rolls)
+        if simulate_bump(STANDARD, middle, contact=SOFT_LIGHT).rollover:
+            rolls = middle
+        else:
+            survives = middle
+    earlier_m = critical_bump_height(STANDARD, "impulse") - rolls
+    assert 0.005 <= earlier_m <= 0.015
 
 
 def test_large_bump_rolls_over_and_stops_at_the_crossing():

@@ -36,7 +36,7 @@ def test_cargo_on_a_massless_platform_is_the_thesis_setup():
     assert unit.r_G_m == pytest.approx(reference.r_G_m)
     assert unit.r_C_m == pytest.approx(reference.r_C_m)
     np.testing.assert_allclose(unit.inertia_G_kgm2, reference.inertia_G_kgm2, atol=1e-12)
-    assert bump_response(unit, 0.05).phi2_deg == pytest.approx(76.45, abs=0.005)
+    assert bump_response(unit, 0.05).phi2_deg == pytest.approx(76.385, abs=0.0005)
 
 
 def test_combined_inertia_matches_a_hand_calculation():

@@ -35,7 +35,7 @@ def test_report_has_every_part_of_the_approval(planner_client, approved_id):
         "Diesel generator set", "BK-2001", "entered by pia",  # cargo and its source
         "Design bump height", "Required safety margin",
         "Tilt margin 90° − ϕ2", "Critical bump", "Static rollover threshold",
-        "Method notes", "3d-analytic", "Formulation “exact”", "Software version 0.1.0",
+        "Method notes", "3d-analytic", "Formulation “impulse”", "Software version 0.1.0",
         "Drive at walking pace (about 5 km/h).", "Meet ramps, bumps and rails straight on.",
         "Keep the cargo&#39;s transverse centre of gravity on the centreline.",
         "Prepared by", "Approved by anna", "Lashing as per plan L-7.", "date and signature",
