@@ -1,8 +1,9 @@
 """Batch against scalar evaluation of the 3D bump model, in one run.
 
 Prints scenarios per second for the scalar path (one bump_response per scenario, the
-baseline) and the batch path, their ratio, and the time for critical bump heights of
-100,000 setups in batch against the scalar critical solver.
+baseline) and the batch path with the default formulation (impulse), their ratio, the
+batch path with each other formulation against impulse, and the time for critical bump
+heights of 100,000 setups in batch against the scalar critical solver.
 
     .venv/bin/python bench/bench_core.py [--scenarios 1000000]
 """
@@ -18,7 +19,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from rollover_core.batch import bump_batch, critical_bump_heights, thesis_arrays  # noqa: E402
-from rollover_core.bump import bump_response  # noqa: E402
+from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS, bump_response  # noqa: E402
 from rollover_core.critical import critical_bump_height  # noqa: E402
 from rollover_core.rigid_unit import thesis_unit  # noqa: E402
 
@@ -59,8 +60,11 @@ def main() -> None:
     scalar_rate = args.scalar_scenarios / scalar_time
 
     arrays = thesis_arrays(**setups)
-    batch_time = best_of(3, lambda: bump_batch(**arrays))
-    batch_rate = args.scenarios / batch_time
+    batch_rates = {
+        formulation: args.scenarios / best_of(3, lambda: bump_batch(**arrays, formulation=formulation))
+        for formulation in FORMULATIONS
+    }
+    batch_rate = batch_rates[DEFAULT_FORMULATION]
 
     critical_arrays = {k: v[..., : args.critical_setups] for k, v in arrays.items() if k != "d"}
     critical_batch_time = best_of(3, lambda: critical_bump_heights(**critical_arrays))
@@ -68,8 +72,12 @@ def main() -> None:
     critical_scalar_time = best_of(3, lambda: [critical_bump_height(u) for u, _ in few]) / len(few)
 
     print(f"scalar bump_response        {scalar_rate:14,.0f} scenarios/s  (baseline, {args.scalar_scenarios} scenarios)")
-    print(f"batch bump_batch            {batch_rate:14,.0f} scenarios/s  ({args.scenarios:,} scenarios)")
+    print(f"batch bump_batch            {batch_rate:14,.0f} scenarios/s  ({args.scenarios:,} scenarios,"
+          f" {DEFAULT_FORMULATION})")
     print(f"batch / scalar              {batch_rate / scalar_rate:14,.1f} x")
+    for formulation, rate in batch_rates.items():
+        if formulation != DEFAULT_FORMULATION:
+            print(f"batch {formulation:<8} / {DEFAULT_FORMULATION:<8}  {rate / batch_rate:14,.2f} x  ({rate:,.0f} scenarios/s)")
     print(f"critical heights, batch     {critical_batch_time:14.3f} s for {args.critical_setups:,} setups")
     print(f"critical heights, scalar    {critical_scalar_time * args.critical_setups:14.3f} s for {args.critical_setups:,}"
           f" setups (extrapolated from {len(few)})")

@@ -24,6 +24,7 @@ from .geometry import (
     SCALAR,
     delta_theta_components,
     height_reserve_components,
+    rotate_by_cos_sin,
     rotate_components,
 )
 from .rigid_unit import GRAVITY, RigidUnit
@@ -147,7 +148,13 @@ def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G,
 
 
 def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp):
-    """What the impact needs that does not depend on d: state 0 and the axis A–C."""
+    """What the impact needs that does not depend on d: state 0, the axis A–C, and how
+    much of the unit's motion the landing keeps.
+
+    Rotation 0–1 turns the body about A–C, which holds C, so in the body's own frame the
+    new axis B–C, the inertia about C and every projection the impact takes are those of
+    state 0. Only the speed of rotation 0–1 (eq. 15–16) depends on the drop.
+    """
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
@@ -166,8 +173,34 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp):
     if formulation != "thesis":
         lever_G_sq = lever_G_sq - (ux * gx + uy * gy + uz * gz) ** 2
         lever_B_sq = lever_B_sq - (ux * bx + uy * by + uz * bz) ** 2
-    return (r_B, r_C, r_G, inertia, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_AC,
-            inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, lever_G_sq, formulation, xp)
+
+    # The axis B–C in the body's frame.
+    bcx, bcy, bcz = cx - bx, cy - by, cz - bz
+    length_BC = xp.sqrt(bcx * bcx + bcy * bcy + bcz * bcz)
+    vx, vy, vz = bcx / length_BC, bcy / length_BC, bcz / length_BC
+    cos_axes = ux * vx + uy * vy + uz * vz
+    if formulation == "impulse":
+        # (v̂·J·û)² / (v̂·J·v̂), J the unit's inertia about C: the angular momentum about B–C
+        # is kept. B lies on B–C and drops out of both; A lies on A–C, out of the first.
+        sx, sy, sz = gx - cx, gy - cy, gz - cz
+        s_sq = sx * sx + sy * sy + sz * sz
+        v_s = vx * sx + vy * sy + vz * sz
+        v_c = vx * cx + vy * cy + vz * cz
+        coupling = _quadratic_form(inertia, vx, vy, vz, ux, uy, uz) + m_G * (
+            s_sq * cos_axes - (ux * sx + uy * sy + uz * sz) * v_s)
+        about_BC = (_quadratic_form(inertia, vx, vy, vz, vx, vy, vz) + m_G * (s_sq - v_s * v_s)
+                    + m_A * (cx * cx + cy * cy + cz * cz - v_c * v_c))
+        kept_inertia = coupling * coupling / about_BC
+    else:
+        # Eq. 17: the box's spin and G's motion projected onto B–C separately.
+        n1x, n1y, n1z = uy * gz - uz * gy, uz * gx - ux * gz, ux * gy - uy * gx
+        bgx, bgy, bgz = gx - bx, gy - by, gz - bz
+        n2x, n2y, n2z = vy * bgz - vz * bgy, vz * bgx - vx * bgz, vx * bgy - vy * bgx
+        cos_normals = (n1x * n2x + n1y * n2y + n1z * n2z) / xp.sqrt(
+            (n1x * n1x + n1y * n1y + n1z * n1z) * (n2x * n2x + n2y * n2y + n2z * n2z))
+        kept_inertia = inertia_AC * cos_axes**2 + m_G * lever_G_sq * cos_normals**2
+    return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz),
+            inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, kept_inertia, xp)
 
 
 def _quadratic_form(inertia, ax, ay, az, bx, by, bz):
@@ -177,43 +210,17 @@ def _quadratic_form(inertia, ax, ay, az, bx, by, bz):
             + az * (inertia[2][0] * bx + inertia[2][1] * by + inertia[2][2] * bz))
 
 
-def _impulse_energy_ratio(inertia, m_G, m_A, u, v, theta01, g1, c, xp):
-    """E_1 / (½ω1²) when the angular momentum about B–C is conserved [kg·m²].
-
-    (v̂·J_1·û)² / (v̂·J_1·v̂), with J_1 the unit's inertia tensor about C in state 1, û the
-    axis A–C and v̂ the axis B–C after rotation 0–1. The box's part v̂·R I_G Rᵀ·û equals
-    (Rᵀv̂)·I_G·û, since R turns about û; B lies on B–C and drops out of both products, A
-    lies on A–C and drops out of the numerator.
-    """
-    ux, uy, uz = u
-    vx, vy, vz = v
-    g1x, g1y, g1z = g1
-    cx, cy, cz = c
-    # v̂ in the body's state-0 orientation, where I_G is given.
-    v0x, v0y, v0z = rotate_components(vx, vy, vz, ux, uy, uz, -theta01, xp)
-    sx, sy, sz = g1x - cx, g1y - cy, g1z - cz
-    s_sq = sx * sx + sy * sy + sz * sz
-    u_s = ux * sx + uy * sy + uz * sz
-    v_s = vx * sx + vy * sy + vz * sz
-    v_c = vx * cx + vy * cy + vz * cz
-    coupling = _quadratic_form(inertia, v0x, v0y, v0z, ux, uy, uz) + m_G * (s_sq * (ux * vx + uy * vy + uz * vz)
-                                                                              - u_s * v_s)
-    about_BC = (_quadratic_form(inertia, v0x, v0y, v0z, v0x, v0y, v0z) + m_G * (s_sq - v_s * v_s)
-                + m_A * (cx * cx + cy * cy + cz * cz - v_c * v_c))
-    return coupling * coupling / about_BC
-
-
 def _impact(before_drop, d):
-    (r_B, r_C, r_G, inertia, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_AC, inertia_about_AC, lever_G_sq,
-     formulation, xp) = before_drop
+    r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_about_AC, kept_inertia, xp = before_drop
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
 
     # Rotation 0–1 about A–C (eq. 14): B drops by d.
     theta01 = delta_theta_components(ux, uy, uz, bx, by, bz, -d, xp)
-    b1x, b1y, b1z = rotate_components(bx, by, bz, ux, uy, uz, theta01, xp)
-    g1x, g1y, g1z = rotate_components(gx, gy, gz, ux, uy, uz, theta01, xp)
+    cos01, sin01 = xp.cos(theta01), xp.sin(theta01)
+    b1x, b1y, b1z = rotate_by_cos_sin(bx, by, bz, ux, uy, uz, cos01, sin01)
+    g1x, g1y, g1z = rotate_by_cos_sin(gx, gy, gz, ux, uy, uz, cos01, sin01)
 
     # Energy (eq. 15–16): ω1² = 2 g A_0.
     released_over_g = m_G * (gz - g1z) + m_B * d
@@ -224,17 +231,7 @@ def _impact(before_drop, d):
     length_BC1 = xp.sqrt(bc1x * bc1x + bc1y * bc1y + bc1z * bc1z)
     vx, vy, vz = bc1x / length_BC1, bc1y / length_BC1, bc1z / length_BC1
     bgx, bgy, bgz = g1x - b1x, g1y - b1y, g1z - b1z
-    if formulation == "impulse":
-        energy_after = half_omega1_sq * _impulse_energy_ratio(inertia, m_G, m_A, (ux, uy, uz), (vx, vy, vz),
-                                                              theta01, (g1x, g1y, g1z), r_C, xp)
-    else:
-        # Eq. 17: the box's spin and G's motion projected onto B–C separately.
-        n1x, n1y, n1z = uy * g1z - uz * g1y, uz * g1x - ux * g1z, ux * g1y - uy * g1x
-        n2x, n2y, n2z = vy * bgz - vz * bgy, vz * bgx - vx * bgz, vx * bgy - vy * bgx
-        cos_normals = (n1x * n2x + n1y * n2y + n1z * n2z) / xp.sqrt(
-            (n1x * n1x + n1y * n1y + n1z * n1z) * (n2x * n2x + n2y * n2y + n2z * n2z))
-        cos_axes = ux * vx + uy * vy + uz * vz
-        energy_after = half_omega1_sq * (inertia_AC * cos_axes**2 + m_G * lever_G_sq * cos_normals**2)
+    energy_after = half_omega1_sq * kept_inertia
 
     # Start of rotation 1–2 (eq. 18–19): the mass-weighted vector of G and A about B–C.
     wx, wy, wz = bgx * m_G - b1x * m_A, bgy * m_G - b1y * m_A, bgz * m_G - b1z * m_A

@@ -44,7 +44,11 @@ def math_for(*values):
 
 def rotate_components(rx, ry, rz, ux, uy, uz, angle, xp):
     """R_u(θ) r (eq. 10) in components: r cos θ + (û × r) sin θ + û (û·r)(1 − cos θ)."""
-    c, s = xp.cos(angle), xp.sin(angle)
+    return rotate_by_cos_sin(rx, ry, rz, ux, uy, uz, xp.cos(angle), xp.sin(angle))
+
+
+def rotate_by_cos_sin(rx, ry, rz, ux, uy, uz, c, s):
+    """:func:`rotate_components` for cos θ and sin θ given, to turn several vectors by one θ."""
     along = (ux * rx + uy * ry + uz * rz) * (1.0 - c)
     return (
         rx * c + (uy * rz - uz * ry) * s + ux * along,
