@@ -13,27 +13,48 @@ from .bump import DEFAULT_FORMULATION, bump_arrays, check_formulation
 from .bump import impact_state
 from .critical import DEFAULT_XTOL, MAX_BUMP_HEIGHT_M, critical_bump_height_arrays, first_crossing
 from .errors import InputError
-from .rigid_unit import THESIS_STANDARD
+from .conditions import effective_field_arrays
+from .rigid_unit import GRAVITY, THESIS_STANDARD
 
 CHUNK = 16384
 """Scenarios per pass; 16k float64 arrays fit the L2 cache of current processors."""
+
+
+CONDITION_VARIABLES = {"heel_deg": 0.0, "slope_deg": 0.0, "lat_g": 0.0}
+"""Operating conditions as variables beside the thesis' ones: heel β [°] (+: B lower),
+slope α [°] (+: front higher), total lateral acceleration toward B [g]."""
+
+
+def condition_field(heel_deg=0.0, slope_deg=0.0, lat_g=0.0):
+    """The effective field of :data:`CONDITION_VARIABLES` (scalars or arrays), shape (3, ...)
+    [m/s²]; see :func:`rollover_core.conditions.effective_field`."""
+    try:
+        return effective_field_arrays(np.radians(heel_deg), np.radians(slope_deg), np.asarray(lat_g) * GRAVITY)
+    except InputError as error:
+        # Name the variable as it was given, in its own units.
+        name = {"heel_rad": "heel_deg", "slope_rad": "slope_deg", "lateral_accel_m_per_s2": "lat_g"}[error.field]
+        raise InputError(name, error.reason) from None
 
 
 def thesis_arrays(**variables) -> dict:
     """Broadcast the thesis' tuneable variables (eq. 32–33) to model-frame arrays.
 
     Any of :data:`rollover_core.rigid_unit.THESIS_STANDARD` may be a scalar or an array;
-    the rest take their standard values. All arrays are broadcast to one shape (N,).
+    the rest take their standard values. All arrays are broadcast to one shape (N,). The
+    operating conditions of :data:`CONDITION_VARIABLES` may be given too.
 
     Returns
     -------
     dict
-        Keyword arguments of :func:`rollover_core.bump.bump_arrays`, with ``d`` from dz.
+        Keyword arguments of :func:`rollover_core.bump.bump_arrays`, with ``d`` from dz, and
+        ``field`` (3, N) when a condition is given.
     """
-    unknown = set(variables) - set(THESIS_STANDARD)
+    known = set(THESIS_STANDARD) | set(CONDITION_VARIABLES)
+    unknown = set(variables) - known
     if unknown:
         name = sorted(unknown)[0]
-        raise InputError(name, f"unknown variable; expected one of {', '.join(THESIS_STANDARD)}")
+        raise InputError(name, f"unknown variable; expected one of {', '.join([*THESIS_STANDARD, *CONDITION_VARIABLES])}")
+    conditions = {name: variables.pop(name) for name in CONDITION_VARIABLES if name in variables}
     values = {name: np.asarray(variables.get(name, default), dtype=float) for name, default in THESIS_STANDARD.items()}
     for name, value in values.items():
         if not np.all(np.isfinite(value)):
@@ -56,7 +77,7 @@ def thesis_arrays(**variables) -> dict:
     inertia[0, 0] = m / 12.0 * (d2 + h2)
     inertia[1, 1] = m / 12.0 * (w2 + h2)
     inertia[2, 2] = m / 12.0 * (w2 + d2)
-    return {
+    arrays = {
         "r_B": np.stack((w, zero, zero)),
         "r_C": np.stack((w / 2.0, v["rC_y"], v["rC_z"])),
         "r_G": np.stack((w / 2.0 + v["Gdisp_x"], v["rG_y"], v["rG_z"])),
@@ -66,10 +87,16 @@ def thesis_arrays(**variables) -> dict:
         "inertia_G": inertia,
         "d": v["dz"],
     }
+    if conditions:
+        field = condition_field(**conditions)
+        if field.ndim == 1:
+            field = field.reshape((3,) + (1,) * len(shape))
+        arrays["field"] = np.broadcast_to(field, (3,) + np.broadcast_shapes(shape, field.shape[1:]))
+    return arrays
 
 
 # Axes that hold vector or tensor components, before the scenario axes.
-_COMPONENT_AXES = {"r_B": 1, "r_C": 1, "r_G": 1, "inertia_G": 2}
+_COMPONENT_AXES = {"r_B": 1, "r_C": 1, "r_G": 1, "inertia_G": 2, "field": 1}
 
 
 def _flat(arrays: dict, n: int) -> dict:
@@ -94,11 +121,16 @@ def _count(arrays: dict) -> int:
     return sizes.pop() if sizes else 1
 
 
-def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = DEFAULT_FORMULATION) -> dict:
+def _with_field(inputs: dict, field) -> dict:
+    return inputs if field is None else {**inputs, "field": field}
+
+
+def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = DEFAULT_FORMULATION,
+               field=None) -> dict:
     """The bump under B (eq. 13–26) for N setups at once.
 
     Arguments as :func:`rollover_core.bump.bump_arrays`, each given once per scenario
-    (vectors (3, N), inertia (3, 3, N), the rest (N,)) or once for all.
+    (vectors and the field (3, N), inertia (3, 3, N), the rest (N,)) or once for all.
 
     Returns
     -------
@@ -107,7 +139,8 @@ def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = DE
         book of :func:`rollover_core.bump.bump_arrays` [J].
     """
     check_formulation(formulation)
-    inputs = {"r_B": r_B, "r_C": r_C, "r_G": r_G, "m_G": m_G, "m_A": m_A, "m_B": m_B, "inertia_G": inertia_G, "d": d}
+    inputs = _with_field({"r_B": r_B, "r_C": r_C, "r_G": r_G, "m_G": m_G, "m_A": m_A, "m_B": m_B,
+                          "inertia_G": inertia_G, "d": d}, field)
     n = _count(inputs)
     flat = _flat(inputs, n)
     keys = ("phi0", "phi1", "phi2", "rollover", "energy_released_j", "energy_after_impact_j",
@@ -125,12 +158,14 @@ def bump_batch(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation: str = DE
 
 
 def critical_bump_heights(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation: str = DEFAULT_FORMULATION,
-                          max_height_m: float = MAX_BUMP_HEIGHT_M, xtol: float = DEFAULT_XTOL) -> np.ndarray:
+                          max_height_m: float = MAX_BUMP_HEIGHT_M, xtol: float = DEFAULT_XTOL,
+                          field=None) -> np.ndarray:
     """Critical bump heights of N setups at once [m]; see
     :func:`rollover_core.critical.critical_bump_height_arrays` (0: unstable at rest,
     +inf: no rollover up to ``max_height_m``)."""
     check_formulation(formulation)
-    inputs = {"r_B": r_B, "r_C": r_C, "r_G": r_G, "m_G": m_G, "m_A": m_A, "m_B": m_B, "inertia_G": inertia_G}
+    inputs = _with_field({"r_B": r_B, "r_C": r_C, "r_G": r_G, "m_G": m_G, "m_A": m_A, "m_B": m_B,
+                          "inertia_G": inertia_G}, field)
     n = _count(inputs)
     flat = _flat(inputs, n)
     out = np.empty(n)
@@ -158,8 +193,8 @@ def critical_thesis_variable(name: str, lo: float, hi: float, formulation: str =
         the whole range.
     """
     check_formulation(formulation)
-    if name not in THESIS_STANDARD:
-        raise InputError(name, f"unknown variable; expected one of {', '.join(THESIS_STANDARD)}")
+    if name not in THESIS_STANDARD and name not in CONDITION_VARIABLES:
+        raise InputError(name, f"unknown variable; expected one of {', '.join([*THESIS_STANDARD, *CONDITION_VARIABLES])}")
     if name in fixed:
         raise InputError(name, "is the variable being solved for; do not fix it too")
     lo, hi = float(lo), float(hi)

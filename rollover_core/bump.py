@@ -27,6 +27,7 @@ from .geometry import (
     rotate_by_cos_sin,
     rotate_components,
 )
+from .conditions import LEVEL_FIELD
 from .rigid_unit import GRAVITY, RigidUnit
 
 FORMULATIONS = ("impulse", "exact", "thesis")
@@ -88,29 +89,56 @@ def tilt_angle(r_axis, r_cg, r_inner):
     return _tilt(*r_axis, *r_cg, r_inner[0], r_inner[1], ARRAY)
 
 
-def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d):
-    """The inputs as floats for one unit, or as float arrays for a batch, and their math."""
+def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, field=None):
+    """The inputs as floats for one unit, or as float arrays for a batch, and their math.
+
+    The field comes back as None for level, still ground given as such.
+    """
     scalars = (m_G, m_A, m_B, d)
+    if field is not None and isinstance(field, tuple) and field == LEVEL_FIELD:
+        field = None
     if all(isinstance(v, (float, int)) for v in scalars) and all(
         isinstance(v, tuple) for v in (r_B, r_C, r_G, inertia_G)
-    ):
+    ) and (field is None or isinstance(field, tuple)):
         # Tuples of floats, as :func:`unit_arrays` gives them: one unit, nothing to convert.
-        return (r_B, r_C, r_G), inertia_G, [float(v) for v in scalars], SCALAR
+        return (r_B, r_C, r_G), inertia_G, [float(v) for v in scalars], field, SCALAR
     one_unit = (
         all(np.ndim(v) == 0 for v in scalars)
         and all(np.shape(v) == (3,) for v in (r_B, r_C, r_G))
         and np.shape(inertia_G) == (3, 3)
+        and (field is None or np.shape(field) == (3,))
     )
     if one_unit:
         vectors = [tuple(float(c) for c in v) for v in (r_B, r_C, r_G)]
         inertia = tuple(tuple(float(c) for c in row) for row in inertia_G)
-        return vectors, inertia, [float(v) for v in scalars], SCALAR
+        field = None if field is None else tuple(float(c) for c in field)
+        return vectors, inertia, [float(v) for v in scalars], field, SCALAR
     vectors = [np.asarray(v, dtype=float) for v in (r_B, r_C, r_G)]
     inertia = np.asarray(inertia_G, dtype=float)
-    return vectors, inertia, [np.asarray(v, dtype=float) for v in scalars], ARRAY
+    field = None if field is None else np.asarray(field, dtype=float)
+    return vectors, inertia, [np.asarray(v, dtype=float) for v in scalars], field, ARRAY
 
 
-def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION):
+def _in_field_frame(vectors, inertia, field, xp):
+    """Vectors and inertia in a frame whose z is the effective up ê = −f/|f|.
+
+    There the model of level ground holds unchanged, except that the ground, and with it
+    the drop, is tilted: returns the turned vectors and inertia, the ground normal in the
+    new frame, and |f| [m/s²]. x stays as close to the model's x as ê allows.
+    """
+    fx, fy, fz = field
+    strength = xp.sqrt(fx * fx + fy * fy + fz * fz)
+    ex, ey, ez = -fx / strength, -fy / strength, -fz / strength
+    across = xp.sqrt(ey * ey + ez * ez)
+    x_axis = (across, -ex * ey / across, -ex * ez / across)
+    y_axis = (ey * x_axis[2] - ez * x_axis[1], ez * x_axis[0] - ex * x_axis[2], ex * x_axis[1] - ey * x_axis[0])
+    axes = (x_axis, y_axis, (ex, ey, ez))
+    turned = [tuple(q[0] * v[0] + q[1] * v[1] + q[2] * v[2] for q in axes) for v in vectors]
+    turned_inertia = tuple(tuple(_quadratic_form(inertia, *q_i, *q_j) for q_j in axes) for q_i in axes)
+    return turned, turned_inertia, (x_axis[2], y_axis[2], ez), strength
+
+
+def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION, field=None):
     """Rotation 0–1 and the impact (eq. 13–19): the state from which rotation 1–2 starts.
 
     Arguments as :func:`bump_arrays`; ``formulation`` is one of :data:`FORMULATIONS`,
@@ -118,28 +146,30 @@ def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT
     ``lift`` (energy after impact over g) [kg·m], ``reserve`` (the rise of the
     mass-weighted centre of gravity that brings it over B–C) [kg·m], ``excess`` =
     lift − reserve (+inf where the unit tips already in rotation 0–1) [kg·m], the energies
-    ``energy_released_j``, ``energy_after_impact_j`` [J], and under ``start_12`` the
-    components rotation 1–2 needs.
+    ``energy_released_j``, ``energy_after_impact_j`` [J], ``field_m_per_s2`` (|f|), and
+    under ``start_12`` the components rotation 1–2 needs.
     """
-    (vectors, inertia, (m_G, m_A, m_B, d), xp) = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d)
+    (vectors, inertia, (m_G, m_A, m_B, d), field, xp) = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d,
+                                                                     field)
     if xp is SCALAR:
-        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp), d)
+        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp, field), d)
     with np.errstate(invalid="ignore", divide="ignore"):
-        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp), d)
+        return _impact(_before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp, field), d)
 
 
 def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G,
-                   formulation=DEFAULT_FORMULATION) -> Callable[[float], float]:
+                   formulation=DEFAULT_FORMULATION, field=None) -> Callable[[float], float]:
     """``impact_state(..., d)["excess"]`` as a function of d alone, for one unit [kg·m].
 
     Arguments as :func:`bump_arrays` without ``d``, for one unit. The inputs are converted,
     and what does not depend on d is computed, once rather than on every call: together
     half the cost of a call, when a root finder evaluates the same unit at many drops.
     """
-    vectors, inertia, (m_G, m_A, m_B, _), xp = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, 0.0)
+    vectors, inertia, (m_G, m_A, m_B, _), field, xp = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, 0.0,
+                                                                   field)
     if xp is not SCALAR:
         raise InputError("r_B", "excess_of_drop takes one unit; use impact_state for a batch")
-    before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp)
+    before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp, field)
 
     def excess(d: float) -> float:
         return _impact(before_drop, float(d))["excess"]
@@ -147,14 +177,20 @@ def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G,
     return excess
 
 
-def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp):
+def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=None):
     """What the impact needs that does not depend on d: state 0, the axis A–C, and how
     much of the unit's motion the landing keeps.
 
     Rotation 0–1 turns the body about A–C, which holds C, so in the body's own frame the
     new axis B–C, the inertia about C and every projection the impact takes are those of
     state 0. Only the speed of rotation 0–1 (eq. 15–16) depends on the drop.
+
+    Under an effective field f (:mod:`rollover_core.conditions`) everything is computed in
+    a frame whose z is ê = −f/|f|, with the ground normal to drop along.
     """
+    ground_normal, strength = None, GRAVITY
+    if field is not None:
+        (r_B, r_C, r_G), inertia, ground_normal, strength = _in_field_frame((r_B, r_C, r_G), inertia, field, xp)
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
@@ -200,7 +236,7 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp):
             (n1x * n1x + n1y * n1y + n1z * n1z) * (n2x * n2x + n2y * n2y + n2z * n2z))
         kept_inertia = inertia_AC * cos_axes**2 + m_G * lever_G_sq * cos_normals**2
     return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz),
-            inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, kept_inertia, xp)
+            inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, kept_inertia, ground_normal, strength, xp)
 
 
 def _quadratic_form(inertia, ax, ay, az, bx, by, bz):
@@ -211,20 +247,21 @@ def _quadratic_form(inertia, ax, ay, az, bx, by, bz):
 
 
 def _impact(before_drop, d):
-    r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_about_AC, kept_inertia, xp = before_drop
+    (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_about_AC, kept_inertia, ground_normal,
+     strength, xp) = before_drop
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
 
-    # Rotation 0–1 about A–C (eq. 14): B drops by d.
-    theta01 = delta_theta_components(ux, uy, uz, bx, by, bz, -d, xp)
+    # Rotation 0–1 about A–C (eq. 14): B drops by d, along the ground's normal.
+    theta01 = delta_theta_components(ux, uy, uz, bx, by, bz, -d, xp, along=ground_normal)
     cos01, sin01 = xp.cos(theta01), xp.sin(theta01)
     b1x, b1y, b1z = rotate_by_cos_sin(bx, by, bz, ux, uy, uz, cos01, sin01)
     g1x, g1y, g1z = rotate_by_cos_sin(gx, gy, gz, ux, uy, uz, cos01, sin01)
 
-    # Energy (eq. 15–16): ω1² = 2 g A_0.
-    released_over_g = m_G * (gz - g1z) + m_B * d
-    half_omega1_sq = GRAVITY * released_over_g / inertia_about_AC
+    # Energy (eq. 15–16): ω1² = 2 |f| A_0, heights along ê (z of this frame).
+    released_over_g = m_G * (gz - g1z) + m_B * (d if ground_normal is None else bz - b1z)
+    half_omega1_sq = strength * released_over_g / inertia_about_AC
 
     # The impact keeps the motion compatible with the new axis B–C.
     bc1x, bc1y, bc1z = cx - b1x, cy - b1y, cz - b1z
@@ -236,7 +273,7 @@ def _impact(before_drop, d):
     # Start of rotation 1–2 (eq. 18–19): the mass-weighted vector of G and A about B–C.
     wx, wy, wz = bgx * m_G - b1x * m_A, bgy * m_G - b1y * m_A, bgz * m_G - b1z * m_A
     phi1 = _tilt(bc1x, bc1y, bc1z, wx / m_BAG, wy / m_BAG, wz / m_BAG, -b1x, -b1y, xp)
-    lift = energy_after / GRAVITY
+    lift = energy_after / strength
     reserve = height_reserve_components(vx, vy, vz, wx, wy, wz, xp)
     if xp is SCALAR:
         tips_in_01 = math.isnan(theta01) or phi1 >= HALF_PI or phi0 >= HALF_PI
@@ -248,13 +285,14 @@ def _impact(before_drop, d):
         "lift": lift,
         "reserve": reserve,
         "excess": xp.where(tips_in_01, xp.inf, lift - reserve),
-        "energy_released_j": GRAVITY * released_over_g,
+        "energy_released_j": strength * released_over_g,
+        "field_m_per_s2": strength,
         "energy_after_impact_j": energy_after,
         "start_12": (xp, m_BAG, (vx, vy, vz), (wx, wy, wz), (bc1x, bc1y, bc1z), (-b1x, -b1y)),
     }
 
 
-def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION):
+def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION, field=None):
     """ϕ0, ϕ1, ϕ2 and the energy book of the bump under B (eq. 13–26).
 
     Parameters
@@ -270,6 +308,11 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_
     formulation : {"impulse", "exact", "thesis"}
         How the impact keeps energy; see :data:`FORMULATIONS`. Not checked here (the
         kernel is the hot path): callers check it with :func:`check_formulation`.
+    field : array_like, shape (3,) or (3, ...), optional
+        The effective field f in the unit's frame [m/s²]
+        (:func:`rollover_core.conditions.effective_field`); None for level, still ground.
+        Heights in the energy book and the tilt are taken along ê = −f/|f|; the drop stays
+        along the ground's normal.
 
     Returns
     -------
@@ -283,7 +326,7 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_
         (the formulation's impact), ``energy_absorbed_j``, ``energy_to_tip_j`` (what lifting G over B–C
         after impact takes).
     """
-    state = impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation)
+    state = impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation, field=field)
     xp, m_BAG, (vx, vy, vz), (wx, wy, wz), axis, (inner_x, inner_y) = state["start_12"]
     rollover = state["excess"] >= 0.0
     # Rotation 1–2 (eq. 20–21) to the turning point, then its tilt (eq. 22–26).
@@ -302,7 +345,7 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_
         "energy_released_j": released,
         "energy_after_impact_j": after,
         "energy_absorbed_j": released - after,
-        "energy_to_tip_j": GRAVITY * state["reserve"],
+        "energy_to_tip_j": state["field_m_per_s2"] * state["reserve"],
     }
 
 
@@ -351,7 +394,8 @@ def check_bump_heights(bump_heights_m) -> np.ndarray:
     return heights
 
 
-def bump_response(unit: RigidUnit, bump_height_m: float, formulation: str = DEFAULT_FORMULATION) -> BumpResult:
+def bump_response(unit: RigidUnit, bump_height_m: float, formulation: str = DEFAULT_FORMULATION,
+                  field: tuple[float, float, float] | None = None) -> BumpResult:
     """The bump under B for one unit (eq. 13–26).
 
     Parameters
@@ -362,10 +406,13 @@ def bump_response(unit: RigidUnit, bump_height_m: float, formulation: str = DEFA
         Drop of the ground under B, d [m].
     formulation : {"impulse", "exact", "thesis"}
         See :data:`FORMULATIONS`.
+    field : (f_x, f_y, f_z), optional
+        The effective field in the unit's frame [m/s²]
+        (:func:`rollover_core.conditions.effective_field`); None for level, still ground.
     """
     check_formulation(formulation)
     d = check_bump_height(bump_height_m)
-    out = bump_arrays(**unit_arrays(unit), d=d, formulation=formulation)
+    out = bump_arrays(**unit_arrays(unit), d=d, formulation=formulation, field=field)
     return BumpResult(
         phi0_deg=math.degrees(out["phi0"]),
         phi1_deg=math.degrees(out["phi1"]),

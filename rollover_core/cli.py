@@ -1,8 +1,10 @@
 """The engineer's command line: ``python -m rollover_core bump|sweep|critical|simulate``.
 
 Variables are the thesis' tuneable ones (eq. 32–33) as NAME=VALUE in metres and
-kilograms; the standard setup fills in the rest. ``simulate`` and ``sweep --simulate``
-also take the tyre contact as k=N/m and c=N·s/m, or k with zeta_eff (eq. 34–36).
+kilograms; the standard setup fills in the rest. The operating conditions are variables
+too: heel_deg (+: B lower), slope_deg (+: front higher) and lat_g (total lateral
+acceleration toward B), all 0 by default. ``simulate`` and ``sweep --simulate`` also take
+the tyre contact as k=N/m and c=N·s/m, or k with zeta_eff (eq. 34–36).
 """
 
 from __future__ import annotations
@@ -15,8 +17,9 @@ import sys
 
 import numpy as np
 
-from .batch import bump_batch, critical_thesis_variable, thesis_arrays
+from .batch import CONDITION_VARIABLES, bump_batch, condition_field, critical_thesis_variable, thesis_arrays
 from .bump import DEFAULT_FORMULATION, FORMULATIONS, bump_response
+from .conditions import mirrored_field
 from .critical import critical_bump_height
 from .errors import InputError
 from .rigid_unit import THESIS_STANDARD, thesis_unit
@@ -46,27 +49,41 @@ def parse_value(name: str, text: str) -> float:
     return value
 
 
+VARIABLES = (*THESIS_STANDARD, *CONDITION_VARIABLES)
+"""Every NAME of a NAME=VALUE: the thesis' variables, then the operating conditions."""
+
+
 def parse_assignments(items: list[str]) -> dict[str, float]:
-    """NAME=VALUE pairs of thesis variables, as floats."""
+    """NAME=VALUE pairs of thesis and condition variables, as floats."""
     values = {}
     for item in items:
         name, sep, text = item.partition("=")
         if not sep or not name:
             raise UsageError(f"expected NAME=VALUE, got {item!r}")
-        if name not in THESIS_STANDARD:
-            raise UsageError(f"unknown variable {name!r}; expected one of {', '.join(THESIS_STANDARD)}")
+        if name not in VARIABLES:
+            raise UsageError(f"unknown variable {name!r}; expected one of {', '.join(VARIABLES)}")
         values[name] = parse_value(name, text)
     return values
 
 
 def _variables(items: list[str]) -> dict[str, float]:
-    return {**THESIS_STANDARD, **parse_assignments(items)}
+    return {**THESIS_STANDARD, **CONDITION_VARIABLES, **parse_assignments(items)}
 
 
-def _bump_summary(variables: dict, formulation: str) -> dict:
-    unit = thesis_unit(**variables)
-    result = bump_response(unit, variables["dz"], formulation)
-    critical = critical_bump_height(unit, formulation)
+def unit_and_field(variables: dict, side: str = "B"):
+    """The thesis unit and the effective field [m/s²] of the variables, oriented so that
+    the ground drops under B: for ``side`` A the mirrored unit in the mirrored field."""
+    thesis = {k: v for k, v in variables.items() if k not in CONDITION_VARIABLES}
+    conditions = {k: v for k, v in variables.items() if k in CONDITION_VARIABLES}
+    unit = thesis_unit(**thesis)
+    field = tuple(float(c) for c in condition_field(**conditions))
+    return (unit, field) if side == "B" else (unit.mirrored(), mirrored_field(field))
+
+
+def _bump_summary(variables: dict, formulation: str, side: str = "B") -> dict:
+    unit, field = unit_and_field(variables, side)
+    result = bump_response(unit, variables["dz"], formulation, field=field)
+    critical = critical_bump_height(unit, formulation, field=field)
     return {
         "phi0_deg": result.phi0_deg,
         "phi1_deg": result.phi1_deg,
@@ -78,7 +95,7 @@ def _bump_summary(variables: dict, formulation: str) -> dict:
 
 
 def run_bump(args) -> int:
-    summary = _bump_summary(_variables(args.assignments), args.formulation)
+    summary = _bump_summary(_variables(args.assignments), args.formulation, args.side)
     if args.json:
         print(json.dumps(summary))
         return 0
@@ -130,8 +147,8 @@ def plot_sweep(table: dict, variable: str, fixed: dict, formulation: str, path: 
 
 
 def run_sweep(args) -> int:
-    if args.variable not in THESIS_STANDARD:
-        raise UsageError(f"unknown variable {args.variable!r}; expected one of {', '.join(THESIS_STANDARD)}")
+    if args.variable not in VARIABLES:
+        raise UsageError(f"unknown variable {args.variable!r}; expected one of {', '.join(VARIABLES)}")
     if args.n < 2:
         raise UsageError("N must be at least 2")
     assignments, contact = split_contact(args.assignments)
@@ -191,7 +208,9 @@ def contact_law(unit, contact: dict, side: str = "B"):
 def _simulate_summary(variables: dict, contact: dict, side: str, run_length_s: float) -> dict:
     from .simulation import simulate_bump
 
-    unit = thesis_unit(**variables)
+    if any(variables.get(name, 0.0) != 0.0 for name in CONDITION_VARIABLES):
+        raise UsageError("the multibody simulation is for level, still ground: give no heel_deg, slope_deg or lat_g")
+    unit = thesis_unit(**{k: v for k, v in variables.items() if k not in CONDITION_VARIABLES})
     law = contact_law(unit, contact, side)
     result = simulate_bump(unit, variables["dz"], contact=law, side=side, run_length_s=run_length_s)
     summary = result.summary()
@@ -257,6 +276,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     bump = commands.add_parser("bump", help="ϕ0, ϕ1, ϕ2, rollover and the critical bump height")
     common(bump)
+    bump.add_argument("--side", choices=("A", "B"), default="B", help="the set whose ground drops by dz")
     bump.add_argument("assignments", nargs="*", metavar="NAME=VALUE")
     bump.set_defaults(run=run_bump)
 
@@ -276,7 +296,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     critical = commands.add_parser("critical", help="value of VAR between LO and HI at which the bump rolls it over")
     common(critical)
-    critical.add_argument("variable", metavar="VAR", choices=list(THESIS_STANDARD))
+    critical.add_argument("variable", metavar="VAR", choices=list(VARIABLES))
     critical.add_argument("lo", type=float, metavar="LO")
     critical.add_argument("hi", type=float, metavar="HI")
     critical.add_argument("assignments", nargs="*", metavar="NAME=VALUE")

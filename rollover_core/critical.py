@@ -109,10 +109,11 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
 
 
 def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation=DEFAULT_FORMULATION,
-                                max_height_m=MAX_BUMP_HEIGHT_M, xtol=DEFAULT_XTOL):
+                                max_height_m=MAX_BUMP_HEIGHT_M, xtol=DEFAULT_XTOL, field=None):
     """Critical bump height (ϕ2 reaches 90°) for the bump under B, shape-generic [m].
 
-    Arguments as :func:`rollover_core.bump.bump_arrays`, without ``d``.
+    Arguments as :func:`rollover_core.bump.bump_arrays`, without ``d``; ``field`` the
+    effective field [m/s²] of shape (3,) or (3, ...), None for level, still ground.
 
     Returns
     -------
@@ -126,9 +127,14 @@ def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formula
     # A leading sample axis on every input lets one call evaluate many bump heights.
     r_B, r_C, r_G = (np.asarray(v, dtype=float)[:, None] for v in (r_B, r_C, r_G))
     inertia_G = np.asarray(inertia_G, dtype=float)[:, :, None]
+    if field is not None:
+        field = np.asarray(field, dtype=float)
+        shape = np.broadcast_shapes(shape, field.shape[1:])
+        field = field[:, None]
 
     def margin(d):
-        return impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation)["excess"]
+        return impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation,
+                            field=field)["excess"]
 
     # The margin rises steadily with the drop, so a coarse scan suffices to bracket it.
     heights, found = first_crossing(margin, np.zeros(shape), np.full(shape, float(max_height_m)), xtol=xtol,
@@ -173,13 +179,16 @@ def first_crossing_scalar(margin: Callable[[float], float], lo: float, hi: float
 
 
 def critical_bump_height(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION, *,
-                         max_height_m: float = MAX_BUMP_HEIGHT_M, xtol: float = DEFAULT_XTOL) -> float:
+                         max_height_m: float = MAX_BUMP_HEIGHT_M, xtol: float = DEFAULT_XTOL,
+                         field: tuple[float, float, float] | None = None) -> float:
     """Critical bump height of one unit: the drop under B at which ϕ2 reaches 90° [m].
 
     Returns 0.0 for a unit that is unstable at rest and ``math.inf`` for one that
-    survives every drop up to ``max_height_m`` [m]. Accurate to ``xtol`` [m].
+    survives every drop up to ``max_height_m`` [m]. Accurate to ``xtol`` [m]. ``field``:
+    the effective field in the unit's frame [m/s²]
+    (:func:`rollover_core.conditions.effective_field`); None for level, still ground.
     """
     check_formulation(formulation)
-    height = first_crossing_scalar(excess_of_drop(**unit_arrays(unit), formulation=formulation),
+    height = first_crossing_scalar(excess_of_drop(**unit_arrays(unit), formulation=formulation, field=field),
                                    0.0, float(max_height_m), xtol=xtol, grid=BUMP_GRID)
     return math.inf if height is None else float(height)

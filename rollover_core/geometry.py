@@ -57,16 +57,26 @@ def rotate_by_cos_sin(rx, ry, rz, ux, uy, uz, c, s):
     )
 
 
-def _height_terms(ux, uy, uz, rx, ry, rz):
-    """a, b of [R_u(θ) r]_z = a cos θ + b sin θ + c (eq. 11)."""
-    a = rz - uz * (ux * rx + uy * ry + uz * rz)
-    b = ux * ry - uy * rx
+def _height_terms(ux, uy, uz, rx, ry, rz, along=None):
+    """a, b of [R_u(θ) r]_z = a cos θ + b sin θ + c (eq. 11).
+
+    ``along``: a unit vector n̂ to measure the height along instead of z, for
+    [R_u(θ) r]·n̂ = a cos θ + b sin θ + c.
+    """
+    if along is None:
+        return rz - uz * (ux * rx + uy * ry + uz * rz), ux * ry - uy * rx
+    nx, ny, nz = along
+    a = rx * nx + ry * ny + rz * nz - (ux * nx + uy * ny + uz * nz) * (ux * rx + uy * ry + uz * rz)
+    b = (uy * rz - uz * ry) * nx + (uz * rx - ux * rz) * ny + (ux * ry - uy * rx) * nz
     return a, b
 
 
-def delta_theta_components(ux, uy, uz, rx, ry, rz, dz, xp):
-    """Δθ(u, r, Δz) of eq. 12 in components; NaN where the height cannot be reached."""
-    a, b = _height_terms(ux, uy, uz, rx, ry, rz)
+def delta_theta_components(ux, uy, uz, rx, ry, rz, dz, xp, along=None):
+    """Δθ(u, r, Δz) of eq. 12 in components; NaN where the height cannot be reached.
+
+    The height is z, or the component along the unit vector ``along``.
+    """
+    a, b = _height_terms(ux, uy, uz, rx, ry, rz, along)
     phi = xp.atan2(b, a)
     reach = xp.acos_or_nan((a + dz) / xp.sqrt(a * a + b * b))
     return phi - xp.where(phi >= 0.0, 1.0, -1.0) * reach

@@ -1,6 +1,7 @@
 import csv
 import io
 import json
+import math
 import subprocess
 import sys
 
@@ -75,3 +76,40 @@ def test_module_entry_point():
     done = subprocess.run([sys.executable, "-m", "rollover_core", "bump", "--json"], capture_output=True, text=True,
                           check=True)
     assert json.loads(done.stdout)["formulation"] == "impulse"
+
+
+def test_bump_takes_the_operating_conditions_and_the_side(capsys):
+    _, out, _ = run(capsys, "bump", "--json", "heel_deg=2")
+    heeled = json.loads(out)
+    assert set(heeled) == {"phi0_deg", "phi1_deg", "phi2_deg", "rollover", "critical_dz_m", "formulation"}
+    assert heeled["critical_dz_m"] == pytest.approx(0.0889, abs=0.00005)  # MODEL.md, 2° toward the bump
+    _, out, _ = run(capsys, "bump", "--json", "heel_deg=2", "--side", "A")
+    away = json.loads(out)
+    _, out, _ = run(capsys, "bump", "--json", "heel_deg=-2")
+    mirrored = json.loads(out)
+    assert away["phi2_deg"] == pytest.approx(mirrored["phi2_deg"], abs=1e-9)
+    assert away["phi2_deg"] < heeled["phi2_deg"]
+    _, out, _ = run(capsys, "bump", "--json", f"lat_g={math.tan(math.radians(2.0))}")
+    assert json.loads(out)["phi2_deg"] == pytest.approx(heeled["phi2_deg"], abs=1e-9)
+
+
+def test_sweep_and_critical_over_a_condition(capsys, tmp_path):
+    import csv
+    import io
+
+    svg = tmp_path / "heel.svg"
+    code, out, _ = run(capsys, "sweep", "heel_deg", "-3", "3", "7", "--svg", str(svg))
+    rows = list(csv.DictReader(io.StringIO(out)))
+    assert code == 0 and [float(r["heel_deg"]) for r in rows] == [-3, -2, -1, 0, 1, 2, 3]
+    phi2 = [float(r["phi2_deg"]) for r in rows]
+    assert phi2 == sorted(phi2) and phi2[3] == pytest.approx(76.385, abs=0.0005)
+    assert svg.read_text().startswith("<?xml")
+    code, out, _ = run(capsys, "critical", "heel_deg", "0", "10", "--json")
+    assert json.loads(out)["critical_value"] == pytest.approx(6.435, abs=0.001)
+
+
+def test_conditions_out_of_range_name_the_variable(capsys):
+    code, _, err = run(capsys, "bump", "heel_deg=45")
+    assert code == 2 and err.startswith("error: heel_deg: must be finite and within ±30°")
+    code, _, err = run(capsys, "bump", "lat_g=2")
+    assert code == 2 and err.startswith("error: lat_g: must be finite and within ±1 g")

@@ -47,6 +47,10 @@ def test_phi2_is_monotonic(name, direction, formulation, setup, fraction, step):
     low = lo + fraction * (hi - lo)
     high = min(hi, low + step * (hi - lo))
     assume(high > low)
+    if name == "rG_y":
+        # G near the coupling drops little in rotation 0–1, and ϕ2 falls again: moving G
+        # forward raises ϕ2 only over the rear part of the trailer.
+        assume(high <= setup["rC_y"] / 3.0)
     before = phi2({**setup, name: low}, formulation)
     after = phi2({**setup, name: high}, formulation)
     assert direction * (after - before) >= -1e-9
