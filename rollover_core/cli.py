@@ -1,4 +1,4 @@
-"""The engineer's command line: ``python -m rollover_core bump|sweep|critical|simulate``.
+"""The engineer's command line: ``python -m rollover_core bump|sweep|critical|uncertainty|simulate``.
 
 Variables are the thesis' tuneable ones (eq. 32–33) as NAME=VALUE in metres and
 kilograms; the standard setup fills in the rest. The operating conditions are variables
@@ -23,6 +23,7 @@ from .conditions import mirrored_field
 from .critical import critical_bump_height
 from .errors import InputError
 from .rigid_unit import THESIS_STANDARD, thesis_unit
+from .uncertainty import DEFAULT_SAMPLES, DEFAULT_SEED, Tolerances, thesis_uncertainty
 
 CONTACT_NAMES = ("k", "c", "zeta_eff")
 """Contact assignments of ``simulate`` and ``sweep --simulate``: stiffness [N/m], damping
@@ -253,6 +254,79 @@ def run_simulate(args) -> int:
     return 0
 
 
+TOLERANCE_NAMES = {"tol_rG_z": "cg_height_m", "tol_Gdisp_x": "cg_lateral_m", "tol_rG_y": "cg_along_m",
+                   "tol_load_m_frac": "mass_fraction"}
+"""Tolerance assignments of ``uncertainty``: ± on rG_z, Gdisp_x, rG_y [m] and on load_m as a
+fraction [-]."""
+
+
+def run_uncertainty(args) -> int:
+    assignments, tolerances = [], {}
+    for item in args.assignments:
+        name, sep, text = item.partition("=")
+        if sep and name in TOLERANCE_NAMES:
+            tolerances[TOLERANCE_NAMES[name]] = parse_value(name, text)
+        else:
+            assignments.append(item)
+    try:
+        tolerance = Tolerances(**tolerances)
+    except InputError as error:
+        name = {v: k for k, v in TOLERANCE_NAMES.items()}.get(error.field, error.field)
+        raise InputError(name, error.reason) from None
+    variables = parse_assignments(assignments)
+    result = thesis_uncertainty(variables, tolerance, args.safety_margin_deg, args.formulation,
+                                samples=args.samples, seed=args.seed)
+    summary = {
+        "worst_phi2_deg": result.worst_phi2_deg,
+        "worst_rollover": result.worst_rollover,
+        "worst_critical_dz_m": result.worst_critical_bump_height_m,
+        "p_rollover": result.p_rollover,
+        "p_below_margin": result.p_below_margin,
+        "samples": result.samples,
+        "seed": result.seed,
+        "safety_margin_deg": result.safety_margin_deg,
+    }
+    if args.json:
+        print(json.dumps(summary))
+        return 0
+    worst = dict(zip(TOLERANCE_NAMES, result.worst_offsets))
+    critical = result.worst_critical_bump_height_m
+    print(f"worst case     {', '.join(f'{k[4:]} {v:+g}' for k, v in worst.items() if v)  or 'as declared'}")
+    print(f"worst phi2     {result.worst_phi2_deg:.3f} deg{' (rolls over)' if result.worst_rollover else ''}")
+    print(f"worst crit dz  {'none up to 1 m' if critical is None else f'{critical:.4f} m'}")
+    print(f"P(rollover)    {result.p_rollover:.4f}")
+    print(f"P(margin < {result.safety_margin_deg:g}°) {result.p_below_margin:.4f}")
+    print(f"samples        {result.samples} (seed {result.seed})")
+    return 0
+
+
+def _sample_count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError("must be at least 1")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError("must be at least 0")
+    return value
+
+
+def _margin_degrees(text: str) -> float:
+    value = parse_value("--safety-margin-deg", text)
+    if not 0.0 <= value < 90.0:
+        raise argparse.ArgumentTypeError("must be at least 0 and below 90")
+    return value
+
+
 def run_critical(args) -> int:
     fixed = parse_assignments(args.assignments)
     fixed.pop(args.variable, None)
@@ -301,6 +375,17 @@ def build_parser() -> argparse.ArgumentParser:
     critical.add_argument("hi", type=float, metavar="HI")
     critical.add_argument("assignments", nargs="*", metavar="NAME=VALUE")
     critical.set_defaults(run=run_critical)
+
+    uncertainty = commands.add_parser(
+        "uncertainty", help="worst case and probabilities of rollover under CG tolerances, the bump dz under B")
+    common(uncertainty)
+    uncertainty.add_argument("assignments", nargs="*", metavar="NAME=VALUE",
+                             help="thesis and condition variables, and tol_rG_z=, tol_Gdisp_x=, tol_rG_y= [m], "
+                                  "tol_load_m_frac= [-]")
+    uncertainty.add_argument("--samples", type=_sample_count, default=DEFAULT_SAMPLES, metavar="N")
+    uncertainty.add_argument("--seed", type=_seed, default=DEFAULT_SEED, metavar="S")
+    uncertainty.add_argument("--safety-margin-deg", type=_margin_degrees, default=5.0, metavar="M")
+    uncertainty.set_defaults(run=run_uncertainty)
 
     simulate = commands.add_parser(
         "simulate", help="largest ϕ, its time and rollover from the multibody simulation of the bump")

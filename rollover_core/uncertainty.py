@@ -1,0 +1,232 @@
+"""Uncertainty of the declared centre of gravity: the worst case and the probabilities.
+
+A cargo's centre of gravity is declared, not measured, often only to ±0.1–0.2 m. Given
+tolerances on the CG height, the lateral offset, the position along the trailer and on the
+mass (as a fraction of the cargo's mass), this module finds
+
+- the worst case: the point with the smallest tilt margin among the 16 corners of the
+  tolerance box, the nominal point and the 8 points one tolerance away along each
+  variable; and the smallest critical bump height over those points;
+- the probability of rollover at the design bump, and of a tilt margin below the required
+  one (a rollover counts as below), from N samples: each variable independently normal
+  with its tolerance as 2σ, truncated at ±3σ (samples outside are redrawn, not clipped),
+  drawn with a fixed seed so that the figures are reproducible.
+
+Everything runs on the batch path (:mod:`rollover_core.batch`): one call evaluates every
+point and every sample. What a "point" is (a thesis unit, or a trailer with a cargo) is
+left to an ``evaluate`` function, so that the same search serves the command line and
+the assessment.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .batch import bump_batch, critical_bump_heights, thesis_arrays
+from .bump import DEFAULT_FORMULATION, check_formulation
+from .errors import InputError, checked_number
+from .rigid_unit import THESIS_STANDARD
+
+VARIABLES = ("cg_height", "cg_lateral", "cg_along", "mass_fraction")
+"""The uncertain variables, in this order everywhere: CG height [m], CG lateral offset
+[m], CG position along the trailer [m], cargo mass as a fraction of the declared one [-]."""
+
+DEFAULT_SAMPLES = 10_000
+DEFAULT_SEED = 20130601
+TRUNCATION_SIGMA = 3.0
+"""Samples are normal with the tolerance as 2σ, redrawn beyond ±3σ."""
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """± tolerances on the declared centre of gravity and mass.
+
+    Attributes
+    ----------
+    cg_height_m : float
+        On the CG height [m].
+    cg_lateral_m : float
+        On the CG's lateral offset [m].
+    cg_along_m : float
+        On the CG's position along the trailer [m].
+    mass_fraction : float
+        On the cargo mass, as a fraction of it [-] (0.03 for ±3 %); below 1.
+    """
+
+    cg_height_m: float = 0.0
+    cg_lateral_m: float = 0.0
+    cg_along_m: float = 0.0
+    mass_fraction: float = 0.0
+
+    def __post_init__(self):
+        for name in ("cg_height_m", "cg_lateral_m", "cg_along_m", "mass_fraction"):
+            checked_number(name, getattr(self, name), minimum=0.0, strictly=False)
+        if self.mass_fraction * TRUNCATION_SIGMA / 2.0 >= 1.0:
+            raise InputError("mass_fraction", f"must be below {2.0 / TRUNCATION_SIGMA:.3g} (a cargo keeps some mass)")
+
+    @property
+    def values(self) -> tuple[float, float, float, float]:
+        """The tolerances in the order of :data:`VARIABLES`."""
+        return (self.cg_height_m, self.cg_lateral_m, self.cg_along_m, self.mass_fraction)
+
+    @property
+    def any(self) -> bool:
+        return any(value > 0.0 for value in self.values)
+
+
+NONE = Tolerances()
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """What ``evaluate`` returns for K points: arrays of shape (K,).
+
+    ``tilt_margin_deg`` is 90° − ϕ2 on the worse side at the design bump (0 on rollover),
+    ``rollover`` whether either side rolls over there.
+    """
+
+    phi2_deg: np.ndarray
+    tilt_margin_deg: np.ndarray
+    rollover: np.ndarray
+
+
+@dataclass(frozen=True)
+class UncertaintyResult:
+    """The worst case within the tolerances and the probabilities (module docstring).
+
+    ``worst_offsets`` is the worst point as deviations from the declared values, in the
+    order of :data:`VARIABLES` ([m, m, m, -]). ``worst_critical_bump_height_m`` is None when
+    no drop up to the search limit rolls any of the points over.
+    """
+
+    worst_offsets: tuple[float, float, float, float]
+    worst_phi2_deg: float
+    worst_tilt_margin_deg: float
+    worst_rollover: bool
+    worst_critical_bump_height_m: float | None
+    p_rollover: float
+    p_below_margin: float
+    samples: int
+    seed: int
+    safety_margin_deg: float
+
+    def to_dict(self) -> dict:
+        return dict(vars(self))
+
+
+def search_points(tolerances: Tolerances) -> np.ndarray:
+    """The points of the worst-case search as offsets from the declared values, (4, 25):
+    the nominal point, the 8 points one tolerance away along each variable, and the 16
+    corners of the tolerance box."""
+    tol = np.array(tolerances.values)
+    points = [np.zeros(4)]
+    for i in range(4):
+        for sign in (-1.0, 1.0):
+            step = np.zeros(4)
+            step[i] = sign * tol[i]
+            points.append(step)
+    points.extend(np.array(signs) * tol for signs in itertools.product((-1.0, 1.0), repeat=4))
+    return np.array(points).T
+
+
+def truncated_normal_samples(tolerances: Tolerances, samples: int, seed: int) -> np.ndarray:
+    """Offsets from the declared values, (4, samples): normal with σ = tolerance/2, redrawn
+    beyond ±3σ. A variable without tolerance stays at 0."""
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
+        raise InputError("samples", "must be a whole number of at least 1")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError("seed", "must be a whole number of at least 0")
+    rng = np.random.default_rng(seed)
+    draws = rng.standard_normal((4, samples))
+    while True:
+        outside = np.abs(draws) > TRUNCATION_SIGMA
+        if not outside.any():
+            break
+        draws[outside] = rng.standard_normal(int(outside.sum()))
+    return draws * (np.array(tolerances.values) / 2.0)[:, None]
+
+
+def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
+                       critical_heights: Callable[[np.ndarray], np.ndarray],
+                       tolerances: Tolerances, safety_margin_deg: float, *,
+                       samples: int = DEFAULT_SAMPLES, seed: int = DEFAULT_SEED) -> UncertaintyResult:
+    """The worst case and the probabilities for one declared cargo.
+
+    Parameters
+    ----------
+    evaluate : callable
+        Takes offsets (4, K) from the declared values in the order of :data:`VARIABLES`
+        and returns the :class:`Evaluation` of those K points at the design bump.
+    critical_heights : callable
+        Takes offsets (4, K) and returns the critical bump height of each point [m]
+        (worse side; +inf where no drop up to the search limit rolls it over).
+    tolerances : Tolerances
+    safety_margin_deg : float
+        The required tilt margin [°].
+    samples, seed : int
+        Monte Carlo sample count and the seed of its generator. Without tolerances every
+        sample is the declared cargo, so the probabilities are its own 0 or 1, exactly.
+    """
+    margin_required = checked_number("safety_margin_deg", safety_margin_deg, minimum=0.0, strictly=False)
+    points = search_points(tolerances)
+    at_points = evaluate(points)
+    # Rollover is the smallest margin of all, whatever ϕ2 says at the turning point.
+    ranked = np.where(at_points.rollover, -np.inf, at_points.tilt_margin_deg)
+    worst = int(np.argmin(ranked))
+    heights = np.asarray(critical_heights(points), dtype=float)
+    lowest = float(np.min(heights))
+    offsets = truncated_normal_samples(tolerances, samples, seed)
+    if tolerances.any:
+        sampled = evaluate(offsets)
+        rolls = np.asarray(sampled.rollover, dtype=bool)
+        below = rolls | (np.asarray(sampled.tilt_margin_deg) < margin_required)
+        p_rollover, p_below = float(rolls.mean()), float(below.mean())
+    else:
+        # Without tolerances every sample is the declared cargo: the probabilities are 0 or 1.
+        rolls = bool(at_points.rollover[0])
+        p_rollover = float(rolls)
+        p_below = float(rolls or at_points.tilt_margin_deg[0] < margin_required)
+    return UncertaintyResult(
+        worst_offsets=tuple(float(v) for v in points[:, worst]),
+        worst_phi2_deg=float(at_points.phi2_deg[worst]),
+        worst_tilt_margin_deg=float(at_points.tilt_margin_deg[worst]),
+        worst_rollover=bool(at_points.rollover[worst]),
+        worst_critical_bump_height_m=lowest if math.isfinite(lowest) else None,
+        p_rollover=p_rollover,
+        p_below_margin=p_below,
+        samples=samples,
+        seed=int(seed),
+        safety_margin_deg=margin_required,
+    )
+
+
+def thesis_uncertainty(variables: dict, tolerances: Tolerances, safety_margin_deg: float = 5.0,
+                       formulation: str = DEFAULT_FORMULATION, *, samples: int = DEFAULT_SAMPLES,
+                       seed: int = DEFAULT_SEED) -> UncertaintyResult:
+    """:func:`assess_uncertainty` for the thesis' setup, the bump ``dz`` under B.
+
+    ``variables`` are the thesis' and the condition variables of
+    :func:`rollover_core.batch.thesis_arrays` (the standard setup fills in the rest). The
+    tolerances apply to rG_z, Gdisp_x, rG_y and load_m (as a fraction).
+    """
+    check_formulation(formulation)
+    declared = {**THESIS_STANDARD, **variables}
+
+    def arrays(offsets):
+        return thesis_arrays(**{**declared, "rG_z": declared["rG_z"] + offsets[0],
+                                "Gdisp_x": declared["Gdisp_x"] + offsets[1], "rG_y": declared["rG_y"] + offsets[2],
+                                "load_m": declared["load_m"] * (1.0 + offsets[3])})
+
+    def evaluate(offsets):
+        out = bump_batch(**arrays(offsets), formulation=formulation)
+        return Evaluation(phi2_deg=out["phi2_deg"], tilt_margin_deg=90.0 - out["phi2_deg"], rollover=out["rollover"])
+
+    def critical(offsets):
+        return critical_bump_heights(**{k: v for k, v in arrays(offsets).items() if k != "d"}, formulation=formulation)
+
+    return assess_uncertainty(evaluate, critical, tolerances, safety_margin_deg, samples=samples, seed=seed)
