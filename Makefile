@@ -1,4 +1,5 @@
 # make run   - create .venv if needed, install, migrate and seed, serve at http://127.0.0.1:8000
+#              (another address: make run HOST=0.0.0.0 PORT=8010)
 # make test  - create .venv if needed, install, run the whole test suite
 # make bench - throughput of POST /api/v1/assessments against GET /healthz
 
@@ -7,6 +8,8 @@ VENV := .venv
 PYTHON := $(VENV)/bin/python
 # Reinstall only when the package definition changes; the source is installed editable.
 INSTALLED := $(VENV)/.installed
+HOST ?= 127.0.0.1
+PORT ?= 8000
 
 .PHONY: install run test bench
 
@@ -20,7 +23,7 @@ $(INSTALLED): pyproject.toml | $(PYTHON)
 install: $(INSTALLED)
 
 run: $(INSTALLED)
-	$(VENV)/bin/rollover serve --host 127.0.0.1 --port 8000
+	$(VENV)/bin/rollover serve --host $(HOST) --port $(PORT)
 
 test: $(INSTALLED)
 	$(PYTHON) -m pytest
