@@ -16,10 +16,15 @@ import os
 import shutil
 import socket
 import subprocess
+import sys
+import time
 import uuid
 from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
+from pathlib import Path
 
+import httpx
 import pytest
 from sqlalchemy import create_engine, text
 from sqlalchemy.engine import make_url
@@ -32,6 +37,8 @@ POSTGRES_ADMIN_URL = os.environ.get(
 )
 TEST_SECRET_KEY = "test-secret-key-not-for-production-0123456789"
 RUN_ID = uuid.uuid4().hex[:10]
+ROLLOVER = str(Path(sys.executable).parent / "rollover")
+"""The ``rollover`` command of the environment the tests run in."""
 
 
 def _in_ci() -> bool:
@@ -228,3 +235,40 @@ def stop_server(server: subprocess.Popen, timeout_s: float = 20) -> None:
     except subprocess.TimeoutExpired:
         server.kill()
         server.wait()
+
+
+def cli_environment(database_url: str) -> dict[str, str]:
+    """The environment for a ``rollover`` command or server on this database."""
+    return {**os.environ, "ROLLOVER_DATABASE_URL": database_url, "ROLLOVER_ENVIRONMENT": "development"}
+
+
+@contextmanager
+def served(database_url: str, **settings: str) -> Iterator[str]:
+    """``rollover serve`` in a subprocess on a free port; yields its base URL once healthy.
+
+    ``settings`` become ROLLOVER_* environment variables (``worker_threads="2"``).
+    """
+    environment = {**cli_environment(database_url), **{f"ROLLOVER_{k.upper()}": v for k, v in settings.items()}}
+    port = free_port()
+    server = subprocess.Popen(
+        [ROLLOVER, "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning"],
+        env=environment,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    base = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            assert server.poll() is None, server.stdout.read()
+            try:
+                health = httpx.get(f"{base}/healthz", timeout=2)
+                break
+            except httpx.TransportError:
+                assert time.monotonic() < deadline, "the server did not start within 60 s"
+                time.sleep(0.2)
+        assert health.status_code == 200 and health.json()["database"] == "ok"
+        yield base
+    finally:
+        stop_server(server)

@@ -1,12 +1,6 @@
-import os
 import subprocess
-import sys
 import threading
-import time
-from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
-from contextlib import contextmanager
-from pathlib import Path
 
 import httpx
 import pytest
@@ -14,9 +8,7 @@ from sqlalchemy import create_engine, text
 
 from app.cli import main
 from app.settings import get_settings
-from tests.conftest import free_port, stop_server
-
-ROLLOVER = str(Path(sys.executable).parent / "rollover")
+from tests.conftest import ROLLOVER, cli_environment, served
 
 
 @pytest.fixture
@@ -25,10 +17,6 @@ def cli_database(sqlite_database_url, monkeypatch):
     get_settings.cache_clear()
     yield sqlite_database_url
     get_settings.cache_clear()
-
-
-def _environment(database_url: str) -> dict[str, str]:
-    return {**os.environ, "ROLLOVER_DATABASE_URL": database_url, "ROLLOVER_ENVIRONMENT": "development"}
 
 
 def test_api_key_create_prints_the_key_alone_on_the_last_line(cli_database, capsys):
@@ -77,7 +65,7 @@ def test_user_create_reads_the_password_from_stdin(sqlite_database_url):
         input="a long enough password\n",
         capture_output=True,
         text=True,
-        env=_environment(sqlite_database_url),
+        env=cli_environment(sqlite_database_url),
         timeout=60,
     )
     assert result.returncode == 0, result.stderr
@@ -100,7 +88,7 @@ def test_user_create_with_a_password_option_and_a_short_password(cli_database, c
 def test_db_upgrade_migrates_and_seeds_an_empty_database(tmp_path):
     url = f"sqlite:///{tmp_path / 'fresh.db'}"
     result = subprocess.run(
-        [ROLLOVER, "db", "upgrade"], capture_output=True, text=True, env=_environment(url), timeout=60
+        [ROLLOVER, "db", "upgrade"], capture_output=True, text=True, env=cli_environment(url), timeout=60
     )
     assert result.returncode == 0, result.stderr
     engine = create_engine(url)
@@ -111,39 +99,10 @@ def test_db_upgrade_migrates_and_seeds_an_empty_database(tmp_path):
         engine.dispose()
 
 
-@contextmanager
-def _served(database_url: str, **settings: str) -> Iterator[str]:
-    """``rollover serve`` in a subprocess on a free port; yields its base URL once healthy."""
-    environment = {**_environment(database_url), **{f"ROLLOVER_{k.upper()}": v for k, v in settings.items()}}
-    port = free_port()
-    server = subprocess.Popen(
-        [ROLLOVER, "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning"],
-        env=environment,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-    )
-    base = f"http://127.0.0.1:{port}"
-    try:
-        deadline = time.monotonic() + 60
-        while True:
-            assert server.poll() is None, server.stdout.read()
-            try:
-                health = httpx.get(f"{base}/healthz", timeout=2)
-                break
-            except httpx.TransportError:
-                assert time.monotonic() < deadline, "the server did not start within 60 s"
-                time.sleep(0.2)
-        assert health.status_code == 200 and health.json()["database"] == "ok"
-        yield base
-    finally:
-        stop_server(server)
-
-
 def _new_api_key(database_url: str, name: str) -> dict[str, str]:
     created = subprocess.run(
         [ROLLOVER, "api-key", "create", name, "--role", "booking"],
-        capture_output=True, text=True, env=_environment(database_url), timeout=60,
+        capture_output=True, text=True, env=cli_environment(database_url), timeout=60,
     )
     assert created.returncode == 0, created.stderr
     return {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
@@ -161,7 +120,7 @@ def _assessment_body(trailer_type_id: int, booking_ref: str) -> dict:
 
 def test_rollover_serve_migrates_seeds_and_answers_over_http(tmp_path):
     url = f"sqlite:///{tmp_path / 'served' / 'rollover.db'}"
-    with _served(url) as base:
+    with served(url) as base:
         headers = _new_api_key(url, "booking-system")
         with httpx.Client(base_url=base, headers=headers, timeout=10) as client:
             trailers = client.get("/api/v1/trailer-types").json()
@@ -179,7 +138,7 @@ def test_more_concurrent_writers_than_threads_all_succeed(tmp_path):
     # and they would fail with "database is locked" after the busy timeout.
     url = f"sqlite:///{tmp_path / 'busy.db'}"
     writers = 12
-    with _served(url, worker_threads="2", sqlite_busy_timeout_ms="3000") as base:
+    with served(url, worker_threads="2", sqlite_busy_timeout_ms="3000") as base:
         headers = _new_api_key(url, "burst")
         trailer_type_id = httpx.get(f"{base}/api/v1/trailer-types", headers=headers).json()[0]["id"]
         start = threading.Barrier(writers)
