@@ -23,6 +23,11 @@ analytic bump model.
 
 Authenticate with `Authorization: Bearer <API key>`. Errors have one shape:
 `{"error": {"status", "code", "message", "fields": [{"field", "reason"}]}}`.
+
+In the repository: `docs/design.md` (users, records, categories, decision rules and a
+glossary of every term), `docs/model.md` (the physics, with the thesis' equation numbers),
+`docs/integrators.md` (errors, idempotency, pagination, waiting for a decision), and the
+README's walkthrough of every endpoint.
 """
 
 
