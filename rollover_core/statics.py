@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-
+from dataclasses import dataclass
 
 from .errors import InputError, checked_number
 from .rigid_unit import GRAVITY, RigidUnit
@@ -112,3 +112,156 @@ def static_rollover_threshold_g(unit: RigidUnit) -> float:
     tilt-table test or the static stability factor measures.
     """
     return math.tan(min(static_tilt_angles(unit)))
+
+
+def support_forces(unit: RigidUnit, field: tuple[float, float, float],
+                   r_G_m: tuple[float, float, float] | None = None) -> tuple[float, float, float]:
+    """Normal forces at A, B and C under a quasi-static field f (MODEL.md, operating
+    conditions) [N].
+
+    The six equilibrium equations with normal reactions at A and B, lateral friction at A
+    and B (statically determinate: A and B share y and z) and a spherical joint at C. The
+    running-gear sets stay at A and B; G may be given where it stands after the platform
+    has leaned (``r_G_m``), otherwise the unit's own.
+
+    Parameters
+    ----------
+    field : (f_x, f_y, f_z)
+        Force per unit mass in the unit's frame, e.g. (a_lat, 0, −g) [m/s²]; f_y must be 0.
+    r_G_m : 3 floats, optional
+        Centre of gravity of platform + cargo [m].
+
+    Returns
+    -------
+    (N_A, N_B, N_C) : tuple of float [N]; with f = (0, 0, −g) those of :func:`normal_forces`.
+    """
+    f_x, f_y, f_z = field
+    if f_y != 0.0:
+        raise InputError("field", "a longitudinal component is not supported here")
+    x_G, y_G, z_G = unit.r_G_m if r_G_m is None else r_G_m
+    x_C, y_C, z_C = unit.r_C_m
+    w = unit.pivot_track_m
+    mass = unit.mass_G_kg + unit.mass_A_kg + unit.mass_B_kg
+    # Mass-weighted centre of gravity of G and the sets (A at the origin, B at (w, 0, 0)).
+    m_x = unit.mass_G_kg * x_G + unit.mass_B_kg * w
+    m_y = unit.mass_G_kg * y_G
+    m_z = unit.mass_G_kg * z_G
+    # Moments about the x and z axes through A give C's vertical and lateral reactions.
+    c_z = -m_y * f_z / y_C
+    c_x = -m_y * f_x / y_C
+    # Moment about the y axis through A gives N_B; the vertical balance N_A.
+    n_b = (m_z * f_x - m_x * f_z + z_C * c_x - x_C * c_z) / w
+    n_a = -mass * f_z - n_b - c_z
+    return n_a, n_b, c_z
+
+
+@dataclass(frozen=True)
+class CompliantState:
+    """The unit at rest on its tyres under a field: forces [N], compressions [m], lean [rad].
+
+    ``lean_rad`` is the roll of the platform towards B (positive) that the difference of the
+    tyre compressions gives; ``converged`` is False where the iteration found no
+    equilibrium with both sets loaded (the unit tips on its tyres).
+    """
+
+    normal_force_a_n: float
+    normal_force_b_n: float
+    normal_force_c_n: float
+    compression_a_m: float
+    compression_b_m: float
+    lean_rad: float
+    converged: bool
+
+
+def compliant_state(unit: RigidUnit, stiffness_n_per_m: float, field: tuple[float, float, float] = (0.0, 0.0, -GRAVITY),
+                    *, tolerance_rad: float = 1e-12, max_iterations: int = 200) -> CompliantState:
+    """Static equilibrium on compliant tyres, found by iteration on the compressions (eq. 42).
+
+    Each set's tyres compress by dz = N/k. The difference rolls the platform with its cargo
+    by ψ = asin((dz_B − dz_A)/w) about the line from the pivots' midpoint to the coupling C
+    (which stays where the tractor holds it); G moves with it, the loads shift, and so on
+    until ψ changes by less than ``tolerance_rad``. The common part of the compression, a
+    pitch of millimetres over the coupling distance, is left out: it moves the loads by
+    far less than they are known.
+
+    Parameters
+    ----------
+    stiffness_n_per_m : float
+        Vertical tyre stiffness of one running-gear set, k [N/m].
+    field : (f_x, 0, f_z)
+        Force per unit mass in the unit's frame [m/s²]; gravity on level ground by default.
+    """
+    k = checked_number("stiffness_n_per_m", stiffness_n_per_m, minimum=0.0)
+    w = unit.pivot_track_m
+    middle = (w / 2.0, 0.0, 0.0)
+    axis = [c - m for c, m in zip(unit.r_C_m, middle)]
+    length = math.sqrt(sum(a * a for a in axis))
+    ux, uy, uz = (a / length for a in axis)
+    gx, gy, gz = (g - m for g, m in zip(unit.r_G_m, middle))
+    lean = 0.0
+    n_a, n_b, n_c = support_forces(unit, field)
+    for _ in range(max_iterations):
+        if n_a <= 0.0 or n_b <= 0.0:
+            return CompliantState(n_a, n_b, n_c, max(n_a, 0.0) / k, max(n_b, 0.0) / k, lean, False)
+        ratio = (n_b - n_a) / (k * w)
+        if abs(ratio) >= 1.0:
+            return CompliantState(n_a, n_b, n_c, n_a / k, n_b / k, lean, False)
+        new_lean = math.asin(ratio)
+        # Rodrigues (eq. 10): G about the lean axis by ψ; positive ψ lowers the B side.
+        c, s = math.cos(new_lean), math.sin(new_lean)
+        along = ux * gx + uy * gy + uz * gz
+        cross = (uy * gz - uz * gy, uz * gx - ux * gz, ux * gy - uy * gx)
+        turned = tuple(middle[i] + (gx, gy, gz)[i] * c + cross[i] * s + (ux, uy, uz)[i] * along * (1.0 - c)
+                       for i in range(3))
+        n_a, n_b, n_c = support_forces(unit, field, turned)
+        done = abs(new_lean - lean) < tolerance_rad
+        lean = new_lean
+        if done:
+            break
+    converged = n_a > 0.0 and n_b > 0.0
+    return CompliantState(n_a, n_b, n_c, n_a / k, n_b / k, lean, converged)
+
+
+def _tipping_load_a(unit: RigidUnit, stiffness_n_per_m: float, field) -> float:
+    state = compliant_state(unit, stiffness_n_per_m, field)
+    return state.normal_force_a_n if state.converged else -abs(state.normal_force_a_n) - 1.0
+
+
+def compliant_static_tilt_angles(unit: RigidUnit, stiffness_n_per_m: float) -> tuple[float, float]:
+    """Static tilt angles on compliant tyres: the side slopes at which the unit tips
+    (left, right) [rad], as :func:`static_tilt_angles` but with the lean of eq. 42.
+
+    On a side slope β the field is g (± sin β, 0, −cos β); the angle is where the upper
+    set's load reaches zero. Where the rigid unit already tips on level ground the rigid
+    angle is returned; where only the compliant one does, 0.
+    """
+    return _compliant_limits(unit, stiffness_n_per_m, static_tilt_angles(unit),
+                             lambda beta: (GRAVITY * math.sin(beta), 0.0, -GRAVITY * math.cos(beta)))
+
+
+def compliant_static_rollover_threshold_g(unit: RigidUnit, stiffness_n_per_m: float) -> float:
+    """Lateral acceleration at which the unit tips on compliant tyres, in units of g [-].
+
+    The field is (a, 0, −g); the threshold is the smaller of the two sides' a/g at which
+    the upper set's load reaches zero, the tyres' lean included (eq. 42). Never above
+    the rigid unit's :func:`static_rollover_threshold_g`.
+    """
+    rigid = tuple(math.tan(angle) for angle in static_tilt_angles(unit))
+    return min(_compliant_limits(unit, stiffness_n_per_m, rigid, lambda a: (GRAVITY * a, 0.0, -GRAVITY)))
+
+
+def _compliant_limits(unit: RigidUnit, stiffness_n_per_m: float, rigid: tuple[float, float], field_of) -> tuple:
+    from scipy.optimize import brentq
+
+    limits = []
+    for oriented, rigid_limit in zip((unit.mirrored(), unit), rigid):
+        if rigid_limit <= 0.0:
+            limits.append(rigid_limit)
+            continue
+        if _tipping_load_a(oriented, stiffness_n_per_m, field_of(0.0)) <= 0.0:
+            limits.append(0.0)
+            continue
+        # The compliant unit tips no later than the rigid one, where N_A is zero already.
+        limits.append(brentq(lambda p: _tipping_load_a(oriented, stiffness_n_per_m, field_of(p)),
+                             0.0, rigid_limit, xtol=1e-12, rtol=1e-12))
+    return tuple(limits)

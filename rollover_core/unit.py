@@ -49,6 +49,16 @@ class TrailerType:
         Vertical tyre stiffness of one running-gear set, k [N/m].
     tyre_damping_ns_per_m : float
         Tyre damping of one running-gear set, c [N·s/m].
+    side_overhang_limit_m : float
+        How far cargo may stand out beyond each side of the deck [m].
+    rear_overhang_limit_m, front_overhang_limit_m : float
+        How far cargo may stand out beyond the rear and the front end of the deck [m].
+    running_gear_set_capacity_kg : float or None
+        Static load one running-gear set may carry, as a ground load including the set's
+        own mass (N_A/g, N_B/g) [kg]; None when not stated (not checked).
+    coupling_capacity_kg : float or None
+        Static vertical load the gooseneck coupling may carry (N_C/g) [kg]; None when not
+        stated.
     """
 
     name: str
@@ -66,6 +76,11 @@ class TrailerType:
     axle_oscillation_limit_deg: float
     tyre_stiffness_n_per_m: float = 1.0e7
     tyre_damping_ns_per_m: float = 1.5e5
+    side_overhang_limit_m: float = 0.0
+    rear_overhang_limit_m: float = 0.0
+    front_overhang_limit_m: float = 0.0
+    running_gear_set_capacity_kg: float | None = None
+    coupling_capacity_kg: float | None = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.strip():
@@ -87,6 +102,11 @@ class TrailerType:
         checked_number("running_gear_set_mass_kg", self.running_gear_set_mass_kg, minimum=0.0, strictly=False)
         checked_number("tyre_damping_ns_per_m", self.tyre_damping_ns_per_m, minimum=0.0, strictly=False)
         checked_number("axle_oscillation_limit_deg", self.axle_oscillation_limit_deg, minimum=0.0, maximum=90.0)
+        for field_name in ("side_overhang_limit_m", "rear_overhang_limit_m", "front_overhang_limit_m"):
+            checked_number(field_name, getattr(self, field_name), minimum=0.0, strictly=False)
+        for field_name in ("running_gear_set_capacity_kg", "coupling_capacity_kg"):
+            if getattr(self, field_name) is not None:
+                checked_number(field_name, getattr(self, field_name), minimum=0.0)
         if self.deck_height_m <= self.pivot_height_m:
             raise InputError("deck_height_m", "must be above the pivot height")
         if self.pivot_track_m > self.platform_width_m:
@@ -162,19 +182,67 @@ class Cargo:
         return box_principal_inertia(self.mass_kg, self.width_m, self.length_m, self.height_m)
 
 
-def check_cargo_fits(trailer: TrailerType, cargo: Cargo) -> None:
-    """Raise :class:`InputError` unless the cargo box stands on the deck without overhang."""
-    if cargo.length_m > trailer.platform_length_m:
-        raise InputError("length_m", f"the cargo is longer than the deck ({trailer.platform_length_m:g} m)")
-    if cargo.width_m > trailer.platform_width_m:
-        raise InputError("width_m", f"the cargo is wider than the deck ({trailer.platform_width_m:g} m)")
-    half_length = cargo.length_m / 2.0
-    if cargo.cg_from_rear_m - half_length < 0.0:
-        raise InputError("cg_from_rear_m", "the cargo would overhang the rear end of the deck")
-    if cargo.cg_from_rear_m + half_length > trailer.platform_length_m:
-        raise InputError("cg_from_rear_m", "the cargo would overhang the front end of the deck")
-    if abs(cargo.cg_lateral_offset_m) + cargo.width_m / 2.0 > trailer.platform_width_m / 2.0:
-        raise InputError("cg_lateral_offset_m", "the cargo would overhang the side of the deck")
+@dataclass(frozen=True)
+class Overhang:
+    """How far the cargo box stands out beyond each edge of the deck; 0 where it does not [m]."""
+
+    left_m: float
+    right_m: float
+    rear_m: float
+    front_m: float
+
+    @property
+    def any(self) -> bool:
+        return max(self.left_m, self.right_m, self.rear_m, self.front_m) > 0.0
+
+
+def cargo_overhang(trailer: TrailerType, cargo: Cargo) -> Overhang:
+    """The cargo's overhang beyond the deck as placed (box centred on its CG) [m]."""
+    half_deck = trailer.platform_width_m / 2.0
+    half_width = cargo.width_m / 2.0
+    rear_end = cargo.cg_from_rear_m - cargo.length_m / 2.0
+    front_end = cargo.cg_from_rear_m + cargo.length_m / 2.0
+    return Overhang(
+        left_m=max(0.0, half_width - cargo.cg_lateral_offset_m - half_deck),
+        right_m=max(0.0, half_width + cargo.cg_lateral_offset_m - half_deck),
+        rear_m=max(0.0, -rear_end),
+        front_m=max(0.0, front_end - trailer.platform_length_m),
+    )
+
+
+def check_cargo_fits(trailer: TrailerType, cargo: Cargo) -> Overhang:
+    """The cargo's overhang, or :class:`InputError` unless the cargo stands on the deck within
+    the trailer's overhang limits with its centre of gravity over the deck.
+
+    The field named is the one to change: ``width_m`` or ``length_m`` when the cargo could not
+    stand within the limits even centred, else the CG position that pushes it past one.
+    """
+    side, rear, front = trailer.side_overhang_limit_m, trailer.rear_overhang_limit_m, trailer.front_overhang_limit_m
+    widest = trailer.platform_width_m + 2.0 * side
+    if cargo.width_m > widest + 1e-12:
+        raise InputError("width_m", f"the cargo is {cargo.width_m:g} m wide, wider than the deck "
+                                    f"({trailer.platform_width_m:g} m) with its side overhang limit of {side:g} m "
+                                    f"allows ({widest:g} m)")
+    longest = trailer.platform_length_m + rear + front
+    if cargo.length_m > longest + 1e-12:
+        raise InputError("length_m", f"the cargo is {cargo.length_m:g} m long, longer than the deck "
+                                     f"({trailer.platform_length_m:g} m) with its end overhang limits of {rear:g} m "
+                                     f"rear and {front:g} m front allows ({longest:g} m)")
+    if abs(cargo.cg_lateral_offset_m) > trailer.platform_width_m / 2.0:
+        raise InputError("cg_lateral_offset_m", "the centre of gravity must lie over the deck")
+    if not 0.0 <= cargo.cg_from_rear_m <= trailer.platform_length_m:
+        raise InputError("cg_from_rear_m", "the centre of gravity must lie over the deck")
+    overhang = cargo_overhang(trailer, cargo)
+    for name, value, limit, where in (("rear", overhang.rear_m, rear, "rear end"),
+                                      ("front", overhang.front_m, front, "front end")):
+        if value > limit + 1e-12:
+            raise InputError("cg_from_rear_m", f"the cargo would overhang the {where} of the deck by {value:.2f} m; "
+                                               f"the trailer allows at most {limit:g} m")
+    for value, where in ((overhang.left_m, "left"), (overhang.right_m, "right")):
+        if value > side + 1e-12:
+            raise InputError("cg_lateral_offset_m", f"the cargo would overhang the {where} side of the deck by "
+                                                    f"{value:.2f} m; the trailer allows at most {side:g} m")
+    return overhang
 
 
 def _shifted_inertia(principal: tuple, mass: float, offset: tuple) -> list:
