@@ -122,8 +122,17 @@ class TrailerType(Base):
     axle_oscillation_limit_deg: Mapped[float] = mapped_column(Float)
     tyre_stiffness_n_per_m: Mapped[float] = mapped_column(Float)
     tyre_damping_ns_per_m: Mapped[float] = mapped_column(Float)
+    # How far cargo may stand out beyond the deck's sides and ends.
+    side_overhang_limit_m: Mapped[float] = mapped_column(Float)
+    rear_overhang_limit_m: Mapped[float] = mapped_column(Float)
+    front_overhang_limit_m: Mapped[float] = mapped_column(Float)
+    # Static load capacities; NULL when not stated, and then not checked.
+    running_gear_set_capacity_kg: Mapped[float | None] = mapped_column(Float)
+    coupling_capacity_kg: Mapped[float | None] = mapped_column(Float)
     # Where the figures come from: a drawing reference, or that they are estimates.
     data_source: Mapped[str] = mapped_column(Text)
+    # Where the overhang limits and capacities come from (a load diagram, or estimates).
+    limits_data_source: Mapped[str] = mapped_column(Text)
     created_by: Mapped[str] = mapped_column(String(200))
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
 
@@ -164,7 +173,8 @@ class Assessment(Base):
     booking_ref: Mapped[str | None] = mapped_column(String(64), index=True)
     category: Mapped[str] = mapped_column(String(16), index=True)
     rule: Mapped[str] = mapped_column(String(64))
-    tilt_margin_deg: Mapped[float] = mapped_column(Float)
+    # NULL when the unit rolls over at the design bump: there is no margin to state.
+    tilt_margin_deg: Mapped[float | None] = mapped_column(Float)
     status: Mapped[str] = mapped_column(String(16), index=True, default="pending")
     model: Mapped[str] = mapped_column(String(64))
     formulation: Mapped[str] = mapped_column(String(16))

@@ -77,7 +77,8 @@ def actor_name(label: str | None) -> str:
 
 
 def core_trailer(snapshot: dict[str, Any]) -> CoreTrailerType:
-    return CoreTrailerType(name=snapshot["name"], **{f: snapshot[f] for f in TRAILER_FIGURE_FIELDS})
+    # Snapshots from before a figure existed lack it; the core's default is what held then.
+    return CoreTrailerType(name=snapshot["name"], **{f: snapshot[f] for f in TRAILER_FIGURE_FIELDS if f in snapshot})
 
 
 def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:

@@ -100,10 +100,34 @@ class TrailerTypeIn(_Input):
     tyre_damping_ns_per_m: FiniteFloat = Field(
         default=1.5e5, description="Tyre damping per running-gear set [N·s/m]"
     )
+    side_overhang_limit_m: FiniteFloat = Field(
+        default=0.0, ge=0.0, le=3.0, description="How far cargo may overhang each side of the deck [m]"
+    )
+    rear_overhang_limit_m: FiniteFloat = Field(
+        default=0.0, ge=0.0, le=10.0, description="How far cargo may overhang the rear end of the deck [m]"
+    )
+    front_overhang_limit_m: FiniteFloat = Field(
+        default=0.0, ge=0.0, le=10.0, description="How far cargo may overhang the front end of the deck [m]"
+    )
+    running_gear_set_capacity_kg: FiniteFloat | None = Field(
+        default=None, gt=0.0, le=1.0e6,
+        description="Static ground load one running-gear set may carry, its own mass included [kg]; "
+        "not checked when absent",
+    )
+    coupling_capacity_kg: FiniteFloat | None = Field(
+        default=None, gt=0.0, le=1.0e6,
+        description="Static vertical load the gooseneck coupling may carry [kg]; not checked when absent",
+    )
     data_source: str = Field(
         min_length=1,
         max_length=2000,
         description="Where the figures come from, e.g. the manufacturer's drawing number",
+    )
+    limits_data_source: str = Field(
+        default="not stated: no overhang allowed, capacities not checked",
+        min_length=1,
+        max_length=2000,
+        description="Where the overhang limits and capacities come from, e.g. the load diagram",
     )
 
 
@@ -127,7 +151,13 @@ class TrailerTypeOut(BaseModel):
     axle_oscillation_limit_deg: float
     tyre_stiffness_n_per_m: float
     tyre_damping_ns_per_m: float
+    side_overhang_limit_m: float
+    rear_overhang_limit_m: float
+    front_overhang_limit_m: float
+    running_gear_set_capacity_kg: float | None
+    coupling_capacity_kg: float | None
     data_source: str
+    limits_data_source: str
     created_by: str
     created_at: datetime
 
@@ -155,21 +185,68 @@ class TrailerOptionsRequest(_Input):
     formulation: Literal["exact", "thesis"] = "exact"
 
 
+class OverhangOut(BaseModel):
+    left_m: float = Field(description="Overhang beyond the left edge of the deck [m]; 0 within it")
+    right_m: float
+    rear_m: float
+    front_m: float
+
+
+class GroundContactOut(BaseModel):
+    side: Literal["left", "right"] = Field(description="The side whose ground drops, the tipping side")
+    touches: bool = Field(description="An outer bottom edge reaches the ground before the unit comes to rest")
+    body: Literal["cargo", "platform"] = Field(description="The edge that touches first, or has least clearance")
+    touch_tilt_deg: float | None = Field(
+        description="Tilt ϕ at which the first edge would reach the ground [deg]; null if none does before "
+        "the unit tips"
+    )
+    clearance_at_rest_m: float | None = Field(
+        description="Least gap between an edge and the ground at ϕ2 [m] (negative: touched); null on rollover"
+    )
+    clearance_before_bump_m: float = Field(description="Lowest edge above level ground before the bump [m]")
+
+
+class LoadCheckOut(BaseModel):
+    load_kg: float = Field(description="Static load N/g [kg]")
+    capacity_kg: float | None = Field(description="The trailer type's capacity [kg]; null: not stated")
+    excess_kg: float = Field(description="Load above the capacity [kg]; 0 within it")
+    utilisation: float | None = Field(description="Load over capacity [-]")
+
+
 class EvaluationOut(BaseModel):
     """The physics answer for one trailer and cargo, as stored or as a what-if."""
 
     category: Literal["safe", "critical", "unsafe"]
     rule: str
     reason: str
+    findings: list[str] = Field(
+        default_factory=list,
+        description="What the approver should see beside the category, in words (CG offset, overhang, "
+        "ground contact, overloads)",
+    )
     phi0_deg: float
     phi1_deg: float
     phi2_deg: float
-    rollover: bool
-    tilt_margin_deg: float
+    rollover: bool = Field(description="The unit rolls over at the design bump; then tilt_margin_deg is null")
+    tilt_margin_deg: float | None = Field(description="90° − ϕ2 on the worse side [deg]; null on rollover")
     critical_bump_height_m: float | None
     bump_margin_m: float | None
-    worse_side: str
-    static_rollover_threshold_g: float
+    worse_side: Literal["left", "right", "either"] = Field(
+        description="The side whose bump decides; 'either' when both give the same result"
+    )
+    static_rollover_threshold_g: float = Field(
+        description="Lateral acceleration at which the unit tips on its compliant tyres (eq. 42) [g]"
+    )
+    static_rollover_threshold_rigid_g: float | None = Field(
+        description="The same for the rigid unit [g]; null for assessments made before it was reported"
+    )
+    overhang: OverhangOut | None = Field(description="The cargo's overhang beyond the deck as placed")
+    ground_contact: dict[str, GroundContactOut] | None = Field(
+        description="For the bump under each side ('left', 'right'): ground contact on the tipping side"
+    )
+    load_checks: dict[str, LoadCheckOut] | None = Field(
+        description="Static loads against capacities: 'running_gear_a', 'running_gear_b', 'coupling'"
+    )
     normal_force_a_n: float
     normal_force_b_n: float
     normal_force_c_n: float
@@ -277,12 +354,17 @@ def _evaluation_fields(results: dict[str, Any], inputs: dict[str, Any], software
         "phi0_deg": results["phi0_deg"],
         "phi1_deg": results["phi1_deg"],
         "phi2_deg": results["phi2_deg"],
+        "findings": list(results.get("findings", ())),
         "rollover": results["rollover"],
-        "tilt_margin_deg": results["tilt_margin_deg"],
+        "tilt_margin_deg": None if results["rollover"] else results["tilt_margin_deg"],
         "critical_bump_height_m": results["critical_bump_height_m"],
         "bump_margin_m": results["bump_margin_m"],
         "worse_side": results["worse_side"],
         "static_rollover_threshold_g": statics["static_rollover_threshold_g"],
+        "static_rollover_threshold_rigid_g": statics.get("static_rollover_threshold_rigid_g"),
+        "overhang": results.get("overhang"),
+        "ground_contact": results.get("ground_contact"),
+        "load_checks": results.get("load_checks"),
         "normal_force_a_n": statics["normal_force_a_n"],
         "normal_force_b_n": statics["normal_force_b_n"],
         "normal_force_c_n": statics["normal_force_c_n"],

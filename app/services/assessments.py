@@ -211,7 +211,7 @@ def create_assessment(
         booking_ref=record.booking_ref,
         category=result.category,
         rule=result.rule,
-        tilt_margin_deg=float(result.tilt_margin_deg),
+        tilt_margin_deg=result.tilt_margin_deg,
         status="pending",
         model=result.model,
         formulation=result.formulation,
@@ -473,7 +473,7 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_h
         "rule": result.rule,
         "reason": result.reason,
         "field": None,
-        "tilt_margin_deg": float(result.tilt_margin_deg),
+        "tilt_margin_deg": result.tilt_margin_deg,
         "bump_margin_m": None if result.bump_margin_m is None else float(result.bump_margin_m),
         "critical_bump_height_m": None
         if result.critical_bump_height_m is None
@@ -487,7 +487,9 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_h
 def _option_order(option: dict[str, Any]) -> tuple:
     if not option["fits"]:
         return (1, 0, 0.0, option["trailer_type_name"])
-    return (0, CATEGORY_RANK[option["category"]], -option["tilt_margin_deg"], option["trailer_type_name"])
+    # A rollover has no margin: it sorts after every unit that stays up.
+    margin = option["tilt_margin_deg"]
+    return (0, CATEGORY_RANK[option["category"]], math.inf if margin is None else -margin, option["trailer_type_name"])
 
 
 def trailer_options(

@@ -40,6 +40,7 @@ def snapshot(trailer: TrailerTypeRecord) -> dict[str, Any]:
         "name": trailer.name,
         **{field: getattr(trailer, field) for field in TRAILER_FIGURE_FIELDS},
         "data_source": trailer.data_source,
+        "limits_data_source": trailer.limits_data_source,
     }
 
 

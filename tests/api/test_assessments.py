@@ -38,7 +38,7 @@ def test_create_evaluates_stores_and_answers_with_everything(client, booking, db
     assert body["phi0_deg"] < body["phi1_deg"] < body["phi2_deg"] < 90.0
     assert body["tilt_margin_deg"] == pytest.approx(90.0 - body["phi2_deg"])
     assert body["bump_margin_m"] == pytest.approx(body["critical_bump_height_m"] - 0.05)
-    assert body["worse_side"] in ("left", "right")
+    assert body["worse_side"] in ("left", "right", "either")
     # Level ground: the normal forces carry the whole unit.
     total_weight = (9000.0 + 60000.0) * 9.81
     forces = body["normal_force_a_n"] + body["normal_force_b_n"] + body["normal_force_c_n"]
@@ -118,10 +118,10 @@ def test_site_settings_change_the_defaults(client, booking, settings_for, databa
     "body,field",
     [
         (assessment_body(cg_height_above_deck_m=3.5), "cargo.cg_height_above_deck_m"),  # CG above the box
-        (assessment_body(length_m=13.0, cg_from_rear_m=6.6), "cargo.length_m"),  # longer than the 12.2 m deck
-        (assessment_body(width_m=3.0), "cargo.width_m"),
-        (assessment_body(cg_from_rear_m=1.0), "cargo.cg_from_rear_m"),  # overhangs the rear
-        (assessment_body(cg_lateral_offset_m=0.5), "cargo.cg_lateral_offset_m"),  # overhangs the side
+        (assessment_body(length_m=14.0, cg_from_rear_m=6.6), "cargo.length_m"),  # longer than 12.2 m + 1.5 m overhang
+        (assessment_body(width_m=4.7), "cargo.width_m"),  # wider than 2.6 m + 2 × 1 m overhang
+        (assessment_body(cg_from_rear_m=1.0), "cargo.cg_from_rear_m"),  # overhangs the rear by 2 m
+        (assessment_body(cg_lateral_offset_m=1.2), "cargo.cg_lateral_offset_m"),  # overhangs the side by 1.15 m
         (assessment_body(mass_kg=-5.0), "cargo.mass_kg"),
         (assessment_body(mass_kg="heavy"), "cargo.mass_kg"),
         (assessment_body(mass_kg=None), "cargo.mass_kg"),
@@ -180,7 +180,7 @@ def test_list_filters_and_paginates(client, booking, approver):
         assessment_body(HOUCON_40FT, booking_ref="BK-A"),
         assessment_body(HOUCON_30FT, booking_ref="BK-A"),
         assessment_body(HOUCON_40FT, booking_ref="BK-B", mass_kg=130000.0),
-        assessment_body(CIMIC_72FT, booking_ref="BK-C"),
+        assessment_body(CIMIC_72FT, booking_ref="BK-C", cg_from_rear_m=7.0),  # at 5 m it overloads the running gear
     ):
         made.append(client.post("/api/v1/assessments", json=body, headers=booking).json())
     client.post(f"/api/v1/assessments/{made[3]['id']}/approve", json={"comment": "fine"}, headers=approver)

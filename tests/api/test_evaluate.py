@@ -38,7 +38,7 @@ def test_evaluate_a_stored_cargo(client, booking):
     "body,status,field",
     [
         (assessment_body(cg_height_above_deck_m=3.5), 422, "cargo.cg_height_above_deck_m"),
-        (assessment_body(length_m=13.0, cg_from_rear_m=6.6), 422, "cargo.length_m"),
+        (assessment_body(length_m=14.0, cg_from_rear_m=6.6), 422, "cargo.length_m"),
         ({**assessment_body(), "safety_margin_deg": 95.0}, 422, "safety_margin_deg"),
         (assessment_body(9999), 404, None),
     ],
@@ -58,7 +58,10 @@ def test_trailer_options_lists_every_current_type_best_first(client, booking, db
     rank = {"safe": 0, "critical": 1, "unsafe": 2}
     keys = [(rank[o["category"]], -o["tilt_margin_deg"]) for o in options]
     assert keys == sorted(keys)
-    assert options[-1]["trailer_type_id"] == HOUCON_30FT and options[-1]["category"] == "critical"
+    assert options[-2]["trailer_type_id"] == HOUCON_30FT and options[-2]["category"] == "critical"
+    # 60 t near the rear of the long trailer is more than its running gear carries.
+    assert options[-1]["trailer_type_id"] == CIMIC_72FT and options[-1]["category"] == "unsafe"
+    assert options[-1]["rule"] == "running_gear_over_capacity"
     assert body["design_bump_height_m"] == 0.05 and body["safety_margin_deg"] == 5.0
     # Each option is the same answer as assessing on that trailer.
     single = client.post("/api/v1/evaluate", json=assessment_body(HOUCON_40FT), headers=booking).json()

@@ -101,7 +101,7 @@ def test_to_dict_holds_what_asdict_holds_and_shares_nothing_mutable():
 
     result = assess(HOUCON_40, CARGO)
     data = result.to_dict()
-    assert data == dataclasses.asdict(result)
+    assert data == {**dataclasses.asdict(result), "findings": list(result.findings)}
     data["sides"]["left"]["phi2_deg"] = -1.0
     data["statics"]["zeta_eff"] = -1.0
     assert result.sides["left"].phi2_deg != -1.0 and result.statics.zeta_eff != -1.0
