@@ -44,6 +44,18 @@ def _fmt(value: float) -> str:
     return "0" if text in ("-0", "") else text
 
 
+def _drawn_side(result) -> str:
+    """The side whose bump a picture shows: the worse one, the right (the thesis' case) when
+    both sides are alike."""
+    return "right" if result.worse_side == "either" else result.worse_side
+
+
+def _worse_words(result) -> str:
+    if result.worse_side == "either":
+        return "both sides are alike"
+    return f"the {result.worse_side} side is the worse one"
+
+
 def _points(points: Iterable[tuple[float, float]]) -> str:
     return " ".join(f"{_fmt(x)},{_fmt(y)}" for x, y in points)
 
@@ -229,7 +241,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     cargo_top = deck_top + cargo.height_m
     g = (unit.r_G_m[0], unit.r_G_m[2])
     bump = result.design_bump_height_m
-    bump_on_right = result.worse_side == "right"
+    bump_on_right = _drawn_side(result) == "right"
     pivot = (w, 0.0) if bump_on_right else (0.0, 0.0)
     tilt = math.radians(result.phi2_deg - result.phi0_deg)
     # Towards the bump side: clockwise (negative) when the ground drops under B.
@@ -261,7 +273,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
             f"Rear view looking forward. Pivots A and B, {w:.2f} m apart; the cargo box on the "
             f"deck; the centre of gravity G. Dashed: at rest. Solid: tilted to "
             f"phi2 = {result.phi2_deg:.1f} degrees after a {bump:.3f} m bump on the "
-            f"{result.worse_side} side."
+            f"{_drawn_side(result)} side."
         ),
     )
     # Ground: level, then dropped by the bump height on the bump side of the centreline.
@@ -303,7 +315,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     svg.text((top[0] + (-6 if bump_on_right else 6), top[1] + 12), "90° line: rollover",
              size=11, anchor="end" if bump_on_right else "start", fill=AXIS)
     svg.line(frame(*tilted_pivot), frame(*tilted_g), stroke=INK, width=1, dash="2 3")
-    _margin_arc(svg, frame(*tilted_pivot), frame(*tilted_g), result.tilt_margin_deg)
+    _margin_arc(svg, frame(*tilted_pivot), frame(*tilted_g), 90.0 - result.phi2_deg)
     svg.add("circle", cx=_fmt(frame(*g)[0]), cy=_fmt(frame(*g)[1]), r="3", fill=GHOST,
             class_="cg-at-rest")
     svg.cg_symbol(frame(*tilted_g), role="cg-tilted")
@@ -317,7 +329,8 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
 
     svg.text((12, height - 24), f"ϕ0 {result.phi0_deg:.1f}° at rest · ϕ2 {result.phi2_deg:.1f}° after "
              f"a {bump * 1000:.0f} mm bump under {'B' if bump_on_right else 'A'}", size=12)
-    svg.text((12, height - 8), f"tilt margin 90° − ϕ2 = {result.tilt_margin_deg:.1f}°", size=12)
+    svg.text((12, height - 8), "rolls over: G passes over the tipping axis" if result.rollover
+             else f"tilt margin 90° − ϕ2 = {90.0 - result.phi2_deg:.1f}°", size=12)
     svg.text((width - 12, 18), "dashed: at rest", size=11, anchor="end", fill=MUTED)
     return svg.render()
 
@@ -355,7 +368,7 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
             f"Plan view from above, front to the right. Support triangle A-B-C: pivots A and B "
             f"{w:.2f} m apart and the coupling C {c[1]:.2f} m ahead. G, the centre of gravity "
             f"of platform and cargo, projects {g[1]:.2f} m ahead of the pivot line. The unit "
-            f"tips about line A-C or B-C; the {result.worse_side} side is the worse one."
+            f"tips about line A-C or B-C; {_worse_words(result)}."
         ),
     )
     deck = [at(centreline - half_width, rear), at(centreline - half_width, front),
@@ -369,7 +382,7 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
     triangle = [at(0.0, 0.0), at(w, 0.0), at(*c)]
     svg.polygon(triangle, fill="#d9e8fb", stroke="none", width=0, opacity=0.8)
     svg.line(at(0.0, 0.0), at(w, 0.0), stroke=INK, width=1.5)
-    worse_right = result.worse_side == "right"
+    worse_right = _drawn_side(result) == "right"
     for pivot_x, label, is_worse in ((0.0, "A–C", not worse_right), (w, "B–C", worse_right)):
         svg.line(at(pivot_x, 0.0), at(*c), stroke=AXIS if is_worse else INK,
                  width=2.5 if is_worse else 1.5, dash=None if is_worse else "6 4",
@@ -432,8 +445,8 @@ def tilt_curve_svg(
     critical, 90° is rollover.
     """
     heights = list(curve["bump_height_m"])
-    worse_key = f"phi2_{result.worse_side}_deg"
-    other_key = "phi2_left_deg" if result.worse_side == "right" else "phi2_right_deg"
+    worse_key = f"phi2_{_drawn_side(result)}_deg"
+    other_key = "phi2_left_deg" if _drawn_side(result) == "right" else "phi2_right_deg"
     worse = list(curve[worse_key])
     other = list(curve[other_key])
     series_values = worse + other
@@ -533,8 +546,10 @@ def tilt_curve_svg(
 
     # Legend, below the axis label so it never covers the curve.
     legend_y = height - 8
-    entries = [(CURVE, None, f"bump under the {result.worse_side} side (worse)"),
-               (OTHER_SIDE, "6 4", f"bump under the {'left' if result.worse_side == 'right' else 'right'} side")]
+    drawn = _drawn_side(result)
+    entries = [(CURVE, None, f"bump under the {drawn} side" + (" (both alike)" if result.worse_side == "either"
+                                                                else " (worse)")),
+               (OTHER_SIDE, "6 4", f"bump under the {'left' if drawn == 'right' else 'right'} side")]
     if simulation_curve is not None:
         entries.append((SIMULATION, "2 3", "multibody simulation"))
     x = left
@@ -573,7 +588,7 @@ def assessment_pictures(trailer, cargo, result, formulation: str = "exact",
     simulated = None
     if simulate:
         coarse = curve_bump_heights(result, samples=SIMULATION_SAMPLES)
-        simulated = simulated_tilt_curve(trailer, cargo, coarse, side=result.worse_side)
+        simulated = simulated_tilt_curve(trailer, cargo, coarse, side=_drawn_side(result))
     return {
         "rear_view": rear_view_svg(trailer, cargo, unit, result, *sizes["rear_view"]),
         "plan_view": plan_view_svg(trailer, cargo, unit, result, *sizes["plan_view"]),

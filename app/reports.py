@@ -21,8 +21,17 @@ from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIEL
 HANDLING_RULES = (
     "Drive at walking pace (about 5 km/h).",
     "Meet ramps, bumps and rails straight on.",
-    "Keep the cargo's transverse centre of gravity on the centreline.",
 )
+# A note while the cargo's CG is on the centreline; an offset is a finding instead.
+CENTRELINE_RULE = "Keep the cargo's transverse centre of gravity on the centreline."
+
+
+def handling_rules(cargo: dict[str, Any], results: dict[str, Any]) -> tuple[str, ...]:
+    """The handling rules this approval assumes, for the cargo as assessed. (Assessments
+    made before findings existed keep the rule.)"""
+    if cargo.get("cg_lateral_offset_m", 0.0) == 0.0 or "findings" not in results:
+        return HANDLING_RULES + (CENTRELINE_RULE,)
+    return HANDLING_RULES
 
 FORMULATION_NOTES = {
     "exact": (
@@ -47,8 +56,11 @@ MODEL_NOTES = {
 }
 
 CATEGORY_RULES = (
-    "Unsafe: rollover at the design bump, unstable at rest, or cargo over the SWL.",
-    "Critical: tilt margin 90° − ϕ2 at the design bump below the safety margin.",
+    "Unsafe: rollover at the design bump, unstable at rest, cargo over the SWL, or a running-gear "
+    "set or the gooseneck coupling loaded over its capacity.",
+    "Critical: the cargo or the platform touches the ground on the tipping side before the unit comes "
+    "to rest (the ground there taken at the dropped level), or the tilt margin 90° − ϕ2 at the design "
+    "bump below the safety margin.",
     "Safe: otherwise.",
 )
 
@@ -145,7 +157,7 @@ def report_context(record, *, for_pdf: bool) -> dict[str, Any]:
         "cargo": view.cargo,
         "result": view.result,
         "pictures": view.pictures,
-        "handling_rules": HANDLING_RULES,
+        "handling_rules": handling_rules(record.inputs["cargo"], record.results),
         "category_rules": CATEGORY_RULES,
         "model_note": MODEL_NOTES.get(record.model, record.model),
         "formulation_note": FORMULATION_NOTES.get(record.formulation, record.formulation),

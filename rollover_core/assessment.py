@@ -155,6 +155,7 @@ class Assessment:
         values["overhang"] = dict(vars(self.overhang))
         values["ground_contact"] = {side: dict(vars(result)) for side, result in self.ground_contact.items()}
         values["load_checks"] = {support: dict(vars(check)) for support, check in self.load_checks.items()}
+        values["findings"] = list(self.findings)
         return values
 
 

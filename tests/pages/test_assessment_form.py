@@ -275,9 +275,9 @@ def test_the_result_compares_the_cargo_on_every_trailer_type(planner_client):
 
 
 def test_a_deck_the_cargo_does_not_fit_is_named_in_the_comparison(planner_client):
-    # 10 m long fits the 40 ft deck (12.2 m) but not the 30 ft one (9.1 m).
+    # 11 m long fits the 40 ft deck (12.2 m) but not the 30 ft one (9.1 m and 1.5 m of end overhang).
     html = planner_client.post_form(
-        "/assessments/new", {**form(length_m="10", cg_from_rear_m="6"), "action": "check"}
+        "/assessments/new", {**form(length_m="11", cg_from_rear_m="6"), "action": "check"}
     ).text
     table = html[html.index('id="options-heading"'):]
-    assert "Does not fit: the cargo is longer than the deck" in table
+    assert "Does not fit: the cargo is 11 m long, longer than the deck (9.1 m) with its end overhang limits" in table
