@@ -34,7 +34,7 @@ def _form_page(request: Request, user: User, *, raw, errors, trailer=None, statu
         request, "pages/trailer_form.html", status_code=status_code, user=user, section="catalogue",
         trailer=trailer, raw=raw, errors=errors, form_error=errors.get("__all__"),
         text_fields=forms.TRAILER_TEXT_FIELDS, number_fields=forms.TRAILER_NUMBER_FIELDS,
-        source_field=forms.TRAILER_SOURCE_FIELD,
+        source_field=forms.TRAILER_SOURCE_FIELD, limits_source_field=forms.TRAILER_LIMITS_SOURCE_FIELD,
     )
 
 
@@ -72,7 +72,8 @@ def new_trailer_type(request: Request, user: User = Depends(current_user)):
     if user.role != "admin":
         return _forbidden(request, user)
     defaults = {spec.name: "" for spec in forms.TRAILER_FIELDS}
-    defaults.update(tyre_stiffness_n_per_m="10000000", tyre_damping_ns_per_m="150000")
+    defaults.update(tyre_stiffness_n_per_m="10000000", tyre_damping_ns_per_m="150000", side_overhang_limit_m="0",
+                    rear_overhang_limit_m="0", front_overhang_limit_m="0")
     return _form_page(request, user, raw=defaults, errors={})
 
 

@@ -265,6 +265,18 @@ TRAILER_NUMBER_FIELDS = (
                 "Vertical stiffness of one running-gear set (for simulation).", 1e3, 1e10),
     NumberField("tyre_damping_ns_per_m", "Tyre damping per set", "N·s/m",
                 "Damping of one running-gear set (for simulation).", 0, 1e9),
+    NumberField("side_overhang_limit_m", "Side overhang limit", "m",
+                "How far cargo may stand out beyond each side of the deck (0: not at all).", 0, 3),
+    NumberField("rear_overhang_limit_m", "Rear overhang limit", "m",
+                "How far cargo may stand out beyond the rear end of the deck.", 0, 10),
+    NumberField("front_overhang_limit_m", "Front overhang limit", "m",
+                "How far cargo may stand out beyond the front end of the deck.", 0, 10),
+    NumberField("running_gear_set_capacity_t", "Running-gear set capacity (each)", "t",
+                "Static ground load one set may carry, its own mass included. Empty: not checked.",
+                0.1, 1000, required=False, target="running_gear_set_capacity_kg", factor=1000.0),
+    NumberField("coupling_capacity_t", "Coupling capacity", "t",
+                "Static vertical load the gooseneck coupling may carry. Empty: not checked.",
+                0.1, 1000, required=False, target="coupling_capacity_kg", factor=1000.0),
 )
 
 TRAILER_SOURCE_FIELD = TextField(
@@ -273,10 +285,17 @@ TRAILER_SOURCE_FIELD = TextField(
     2000, required=True, multiline=True,
 )
 
-TRAILER_FIELDS = TRAILER_TEXT_FIELDS + TRAILER_NUMBER_FIELDS + (TRAILER_SOURCE_FIELD,)
+TRAILER_LIMITS_SOURCE_FIELD = TextField(
+    "limits_data_source", "Data source of the overhang limits and capacities",
+    "The load diagram or plate they come from, or 'representative estimate'.",
+    2000, required=True, multiline=True,
+)
+
+TRAILER_FIELDS = TRAILER_TEXT_FIELDS + TRAILER_NUMBER_FIELDS + (TRAILER_SOURCE_FIELD, TRAILER_LIMITS_SOURCE_FIELD)
 
 _TRAILER_SERVICE_TO_FORM = {spec.service_name: spec.name for spec in TRAILER_NUMBER_FIELDS}
-_TRAILER_SERVICE_TO_FORM.update({"name": "name", "data_source": "data_source"})
+_TRAILER_SERVICE_TO_FORM.update({"name": "name", "data_source": "data_source",
+                                 "limits_data_source": "limits_data_source"})
 
 
 def trailer_form_field_for(service_field: str) -> str:
@@ -290,7 +309,8 @@ def parse_trailer_form(form: Mapping[str, Any]) -> ParsedForm:
 
 def trailer_form_values(trailer) -> dict[str, str]:
     """A stored trailer type's figures as the edit form shows them."""
-    values = {"name": trailer.name, "data_source": trailer.data_source}
+    values = {"name": trailer.name, "data_source": trailer.data_source,
+              "limits_data_source": trailer.limits_data_source}
     for spec in TRAILER_NUMBER_FIELDS:
         values[spec.name] = spec.to_form(getattr(trailer, spec.service_name))
     return values

@@ -25,7 +25,13 @@ HOUCON_40FT_FORM = {
     "axle_oscillation_limit_deg": "11",
     "tyre_stiffness_n_per_m": "10000000",
     "tyre_damping_ns_per_m": "150000",
+    "side_overhang_limit_m": "1",
+    "rear_overhang_limit_m": "1",
+    "front_overhang_limit_m": "0.5",
+    "running_gear_set_capacity_t": "45",
+    "coupling_capacity_t": "60",
     "data_source": "Houcon drawing HC-40-120 rev. C",
+    "limits_data_source": "Houcon load diagram HC-40-120-LD rev. A",
 }
 
 
@@ -180,3 +186,32 @@ def test_markup_in_a_trailer_name_is_shown_as_text(admin_client, planner_client)
         html = client.get(path).text
         assert "<b>Bold</b>" not in html
         assert "&lt;b&gt;Bold&lt;/b&gt; trailer" in html
+
+
+def test_an_admin_sets_overhang_limits_and_capacities_with_their_source(admin_client, db):
+    response = admin_client.post_form(
+        f"/catalogue/trailer-types/{HOUCON_40FT}/edit",
+        trailer_form(side_overhang_limit_m="0.8", running_gear_set_capacity_t="50", coupling_capacity_t=""),
+    )
+    assert response.status_code == 303, response.text
+    current = _versions(db, "houcon-rr-gc-40ft-120t")[-1]
+    assert current.side_overhang_limit_m == 0.8 and current.front_overhang_limit_m == 0.5
+    assert current.running_gear_set_capacity_kg == 50000.0 and current.coupling_capacity_kg is None
+    assert current.limits_data_source == "Houcon load diagram HC-40-120-LD rev. A"
+    listing = admin_client.get("/catalogue/trailer-types").text
+    assert "50\u00a0t / —" in listing
+    edit = admin_client.get(f"/catalogue/trailer-types/{current.id}/edit").text
+    assert 'value="50"' in edit and "Houcon load diagram HC-40-120-LD rev. A" in edit
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("side_overhang_limit_m", "4", "Must be between 0 and 3 m."),
+    ("running_gear_set_capacity_t", "0", "Must be between 0.1 and 1000 t."),
+    ("limits_data_source", "", "Enter a value."),
+])
+def test_bad_limits_get_their_message_next_to_the_field(admin_client, db, field, value, message):
+    before = len(_versions(db, "houcon-rr-gc-40ft-120t"))
+    response = admin_client.post_form(f"/catalogue/trailer-types/{HOUCON_40FT}/edit", trailer_form(**{field: value}))
+    assert response.status_code == 422
+    assert field_error(response.text, field) == message
+    assert len(_versions(db, "houcon-rr-gc-40ft-120t")) == before

@@ -251,3 +251,43 @@ def test_an_assessment_s_results_read_back_bit_for_bit(app, db_session):
     db_session.expunge_all()
     stored = db_session.scalars(select(Assessment).where(Assessment.id == created.id)).one()
     assert stored.results == created.results and stored.inputs == created.inputs
+
+
+@pytest.mark.parametrize("empty_database_url", ["sqlite", "postgresql"], indirect=True)
+def test_migration_0003_adds_the_limits_seeds_them_and_keeps_old_assessments(empty_database_url):
+    engine = create_engine(empty_database_url)
+    at = datetime.now(timezone.utc)
+    old_assessment = (
+        "INSERT INTO cargo (description, mass_kg, length_m, width_m, height_m, cg_lateral_offset_m, cg_from_rear_m, "
+        "cg_height_above_deck_m, created_by, created_at) VALUES ('', 1, 1, 1, 1, 0, 1, 0.5, 'x', :at)",
+        "INSERT INTO assessments (trailer_type_id, cargo_id, category, rule, tilt_margin_deg, status, model, "
+        "formulation, software_version, safety_margin_deg, design_bump_height_m, inputs, results, created_by, "
+        "created_at, updated_at) VALUES (1, 1, 'unsafe', 'rollover_at_design_bump', 0, 'pending', 'm', 'exact', "
+        "'v', 5, 0.05, '{}', '{}', 'x', :at, :at)",
+    )
+    try:
+        upgrade_database(empty_database_url, "0002")
+        with engine.begin() as connection:
+            for statement in old_assessment:
+                connection.execute(text(statement), {"at": at})
+        upgrade_database(empty_database_url)
+        with engine.begin() as connection:
+            rows = connection.execute(text(
+                "SELECT type_key, side_overhang_limit_m, rear_overhang_limit_m, front_overhang_limit_m, "
+                "running_gear_set_capacity_kg, coupling_capacity_kg, limits_data_source FROM trailer_types "
+                "ORDER BY id")).all()
+            assert [(r.running_gear_set_capacity_kg, r.coupling_capacity_kg) for r in rows] == [
+                (55000.0, 60000.0), (45000.0, 60000.0), (30000.0, 60000.0), (25000.0, 60000.0), (40000.0, 50000.0)]
+            assert {(r.side_overhang_limit_m, r.rear_overhang_limit_m, r.front_overhang_limit_m) for r in rows} == {
+                (1.0, 1.0, 0.5)}
+            assert all(r.limits_data_source.startswith("representative — verify") for r in rows)
+            assert connection.execute(text("SELECT count(*) FROM assessments")).scalar() == 1
+            # A rollover now stores no tilt margin.
+            connection.execute(text("UPDATE assessments SET tilt_margin_deg = NULL"))
+        downgrade_database(empty_database_url, "0002")
+        engine.dispose()
+        assert "running_gear_set_capacity_kg" not in {c["name"] for c in inspect(engine).get_columns("trailer_types")}
+        with engine.connect() as connection:
+            assert connection.execute(text("SELECT tilt_margin_deg FROM assessments")).scalar() == 0.0
+    finally:
+        engine.dispose()
