@@ -19,10 +19,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
-from .bump import check_formulation, impact_state, tilt_angle, unit_arrays
-from .geometry import delta_theta, rotate
+from .bump import _tilt, check_formulation, impact_state, unit_arrays
+from .errors import InputError
+from .geometry import SCALAR, delta_theta_components, rotate_components
 from .rigid_unit import RigidUnit
 from .unit import Cargo, TrailerType
 
@@ -52,28 +51,44 @@ class GroundContact:
     clearance_before_bump_m: float
 
 
-def _edge_points(trailer: TrailerType, cargo: Cargo) -> dict[str, np.ndarray]:
-    """The ends of the right-hand outer bottom edges, model frame, shape (3, 2) each [m]."""
+def _edge_points(trailer: TrailerType, cargo: Cargo, mirror: bool) -> dict[str, tuple]:
+    """The two ends of each outer bottom edge on the tipping side, model frame [m]: the right
+    side's, or with ``mirror`` the left side's as seen in the mirrored unit."""
     centre_x = trailer.pivot_track_m / 2.0
     deck_z = trailer.deck_height_m - trailer.pivot_height_m
-    cargo_x = centre_x + cargo.cg_lateral_offset_m + cargo.width_m / 2.0
+    offset = -cargo.cg_lateral_offset_m if mirror else cargo.cg_lateral_offset_m
+    cargo_x = centre_x + offset + cargo.width_m / 2.0
     cargo_rear = cargo.cg_from_rear_m - cargo.length_m / 2.0 - trailer.pivot_from_rear_m
     platform_x = centre_x + trailer.platform_width_m / 2.0
     platform_rear = -trailer.pivot_from_rear_m
     return {
-        "cargo": np.array([[cargo_x, cargo_x], [cargo_rear, cargo_rear + cargo.length_m], [deck_z, deck_z]]),
-        "platform": np.array([[platform_x, platform_x],
-                              [platform_rear, platform_rear + trailer.platform_length_m], [0.0, 0.0]]),
+        "cargo": ((cargo_x, cargo_rear, deck_z), (cargo_x, cargo_rear + cargo.length_m, deck_z)),
+        "platform": ((platform_x, platform_rear, 0.0), (platform_x, platform_rear + trailer.platform_length_m, 0.0)),
     }
 
 
-def _first_touch(axis, through, points, ground_z, angle_limit):
-    """Smallest rotation (same sense as ``angle_limit``) about the axis through ``through``
-    that brings one of the points to ``ground_z``; NaN where none reaches it [rad]."""
-    arms = points - through[:, None]
-    angles = delta_theta(np.repeat(axis[:, None], arms.shape[1], axis=1), arms, ground_z - points[2])
-    same_sense = np.where(np.sign(angles) == np.sign(angle_limit), np.abs(angles), np.nan)
-    return float(np.nanmin(same_sense)) if np.any(np.isfinite(same_sense)) else math.nan
+def _rotated(point, through, axis, angle):
+    """``point`` turned by ``angle`` about the axis û through ``through`` (eq. 10) [m]."""
+    arm = [p - t for p, t in zip(point, through)]
+    turned = rotate_components(*arm, *axis, angle, SCALAR)
+    return tuple(t + r for t, r in zip(through, turned))
+
+
+def _first_touch(axis, through, points, ground_z, sense):
+    """Smallest rotation, in the sense of ``sense``, about the axis through ``through`` that
+    brings one of the points down to ``ground_z`` (eq. 11–12); inf where none reaches it [rad]."""
+    first = math.inf
+    for point in points:
+        arm = [p - t for p, t in zip(point, through)]
+        angle = delta_theta_components(*axis, *arm, ground_z - point[2], SCALAR)
+        if math.isfinite(angle) and angle != 0.0 and (angle > 0.0) == (sense > 0.0):
+            first = min(first, abs(angle))
+    return first
+
+
+def _unit_vector(vector):
+    length = math.sqrt(sum(v * v for v in vector))
+    return tuple(v / length for v in vector)
 
 
 def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_height_m: float,
@@ -94,60 +109,64 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
         "right" drops the ground under B, "left" under A (evaluated on the mirrored unit).
     """
     thesis = check_formulation(formulation)
+    if side not in ("left", "right"):
+        raise InputError("side", "must be 'left' or 'right'")
     d = float(bump_height_m)
-    w = unit.pivot_track_m
-    edges = _edge_points(trailer, cargo)
-    if side == "left":
+    mirror = side == "left"
+    if mirror:
         unit = unit.mirrored()
-        mirrored_cargo = Cargo(**{**vars(cargo), "cg_lateral_offset_m": -cargo.cg_lateral_offset_m})
-        edges = _edge_points(trailer, mirrored_cargo)
+    edges = _edge_points(trailer, cargo, mirror)
     ground_z = -trailer.pivot_height_m - d
-    r_B, r_C, r_G = (np.array(v) for v in (unit.r_B_m, unit.r_C_m, unit.r_G_m))
+    r_B, r_C, r_G = unit.r_B_m, unit.r_C_m, unit.r_G_m
     m_G, m_A = unit.mass_G_kg, unit.mass_A_kg
+    origin = (0.0, 0.0, 0.0)
+    lowest_before = min(p[2] for points in edges.values() for p in points) + trailer.pivot_height_m
 
     # Rotation 0–1 about A–C (eq. 14): B drops by d.
-    axis_01 = r_C / np.linalg.norm(r_C)
-    theta01 = float(delta_theta(axis_01, r_B, -d))
-    state = impact_state(**unit_arrays(unit), d=d, thesis=thesis)
-    rolls_over = bool(state["excess"] >= 0.0)
-    lowest_before = min(float(points[2].min()) for points in edges.values()) - (ground_z + d)
+    axis_01 = _unit_vector(r_C)
+    theta01 = delta_theta_components(*axis_01, *r_B, -d, SCALAR)
     if not math.isfinite(theta01):
         # No rotation about A–C brings B down by d: the unit tips over A–C instead.
         return GroundContact(side, False, "cargo", None, None, lowest_before)
-    b1 = rotate(r_B, axis_01, theta01)
-    g1 = rotate(r_G, axis_01, theta01)
+    state = impact_state(**unit_arrays(unit), d=d, thesis=thesis)
+    rolls_over = bool(state["excess"] >= 0.0)
+    b1 = _rotated(r_B, origin, axis_01, theta01)
+    g1 = _rotated(r_G, origin, axis_01, theta01)
     # Rotation 1–2 about B–C (eq. 20–21) of the mass-weighted vector of G and A about B.
-    axis_12 = (r_C - b1) / np.linalg.norm(r_C - b1)
-    weighted = m_G * (g1 - b1) - m_A * b1
+    bc1 = tuple(c - b for c, b in zip(r_C, b1))
+    axis_12 = _unit_vector(bc1)
+    weighted = tuple(m_G * (g - b) - m_A * b for g, b in zip(g1, b1))
     # The turn that lifts G over B–C (a hair short of it, where arccos is still defined).
-    tipping = float(delta_theta(axis_12, weighted, float(state["reserve"]) * (1.0 - 1e-12)))
-    theta12 = tipping if rolls_over else float(delta_theta(axis_12, weighted, float(state["lift"])))
+    tipping = delta_theta_components(*axis_12, *weighted, float(state["reserve"]) * (1.0 - 1e-12), SCALAR)
+    theta12 = tipping if rolls_over else delta_theta_components(*axis_12, *weighted, float(state["lift"]), SCALAR)
+    inner_1 = tuple(-b for b in b1)
 
     def tilt_01(angle):
-        b, g = rotate(r_B, axis_01, angle), rotate(r_G, axis_01, angle)
-        return math.degrees(float(tilt_angle(r_C - b, (m_G * (g - b) - m_A * b) / (m_G + m_A), -b)))
+        b = _rotated(r_B, origin, axis_01, angle)
+        g = _rotated(r_G, origin, axis_01, angle)
+        cg = [(m_G * (gi - bi) - m_A * bi) / (m_G + m_A) for gi, bi in zip(g, b)]
+        return math.degrees(_tilt(*(c - bi for c, bi in zip(r_C, b)), *cg, -b[0], -b[1], SCALAR))
 
     def tilt_12(angle):
-        turned = rotate(weighted, axis_12, angle) / (m_G + m_A)
-        return math.degrees(float(tilt_angle(r_C - b1, turned, -b1)))
+        turned = rotate_components(*weighted, *axis_12, angle, SCALAR)
+        return math.degrees(_tilt(*bc1, *(t / (m_G + m_A) for t in turned), inner_1[0], inner_1[1], SCALAR))
 
     found = []
     for body in BODIES:
         points = edges[body]
-        touch_01 = _first_touch(axis_01, np.zeros(3), points, ground_z, theta01)
-        points_1 = rotate(points, axis_01, theta01)
+        touch_01 = _first_touch(axis_01, origin, points, ground_z, theta01)
+        points_1 = [_rotated(p, origin, axis_01, theta01) for p in points]
         touch_12 = _first_touch(axis_12, b1, points_1, ground_z, tipping)
         clearance = None
         if not rolls_over:
-            at_rest = b1[:, None] + rotate(points_1 - b1[:, None], axis_12, theta12)
-            clearance = float(at_rest[2].min() - ground_z)
-        if math.isfinite(touch_01) and touch_01 <= abs(theta01):
+            clearance = min(_rotated(p, b1, axis_12, theta12)[2] for p in points_1) - ground_z
+        if touch_01 <= abs(theta01):
             found.append((True, (0, touch_01), body, tilt_01(math.copysign(touch_01, theta01)), clearance))
             continue
-        reached = math.isfinite(touch_12) and touch_12 <= abs(tipping)
+        reached = touch_12 <= abs(tipping)
         touches = reached and touch_12 <= abs(theta12)
-        found.append((touches, (1, touch_12 if reached else math.inf), body,
-                      tilt_12(math.copysign(touch_12, tipping)) if reached else None, clearance))
+        found.append((touches, (1, touch_12), body, tilt_12(math.copysign(touch_12, tipping)) if reached else None,
+                      clearance))
     touching = [entry for entry in found if entry[0]]
     if touching:
         decisive = min(touching, key=lambda entry: entry[1])

@@ -207,13 +207,7 @@ def compliant_state(unit: RigidUnit, stiffness_n_per_m: float, field: tuple[floa
         if abs(ratio) >= 1.0:
             return CompliantState(n_a, n_b, n_c, n_a / k, n_b / k, lean, False)
         new_lean = math.asin(ratio)
-        # Rodrigues (eq. 10): G about the lean axis by ψ; positive ψ lowers the B side.
-        c, s = math.cos(new_lean), math.sin(new_lean)
-        along = ux * gx + uy * gy + uz * gz
-        cross = (uy * gz - uz * gy, uz * gx - ux * gz, ux * gy - uy * gx)
-        turned = tuple(middle[i] + (gx, gy, gz)[i] * c + cross[i] * s + (ux, uy, uz)[i] * along * (1.0 - c)
-                       for i in range(3))
-        n_a, n_b, n_c = support_forces(unit, field, turned)
+        n_a, n_b, n_c = support_forces(unit, field, _leaned(middle, (ux, uy, uz), (gx, gy, gz), new_lean))
         done = abs(new_lean - lean) < tolerance_rad
         lean = new_lean
         if done:
@@ -222,21 +216,16 @@ def compliant_state(unit: RigidUnit, stiffness_n_per_m: float, field: tuple[floa
     return CompliantState(n_a, n_b, n_c, n_a / k, n_b / k, lean, converged)
 
 
-def _tipping_load_a(unit: RigidUnit, stiffness_n_per_m: float, field) -> float:
-    state = compliant_state(unit, stiffness_n_per_m, field)
-    return state.normal_force_a_n if state.converged else -abs(state.normal_force_a_n) - 1.0
-
-
 def compliant_static_tilt_angles(unit: RigidUnit, stiffness_n_per_m: float) -> tuple[float, float]:
     """Static tilt angles on compliant tyres: the side slopes at which the unit tips
     (left, right) [rad], as :func:`static_tilt_angles` but with the lean of eq. 42.
 
     On a side slope β the field is g (± sin β, 0, −cos β); the angle is where the upper
-    set's load reaches zero. Where the rigid unit already tips on level ground the rigid
-    angle is returned; where only the compliant one does, 0.
+    set's load reaches zero (see :func:`_compliant_tipping_ratio`). Where the rigid unit
+    already tips on level ground the rigid angle is returned.
     """
-    return _compliant_limits(unit, stiffness_n_per_m, static_tilt_angles(unit),
-                             lambda beta: (GRAVITY * math.sin(beta), 0.0, -GRAVITY * math.cos(beta)))
+    return tuple(math.atan(_compliant_tipping_ratio(oriented, stiffness_n_per_m, on_slope=True))
+                 for oriented in (unit.mirrored(), unit))
 
 
 def compliant_static_rollover_threshold_g(unit: RigidUnit, stiffness_n_per_m: float) -> float:
@@ -246,22 +235,56 @@ def compliant_static_rollover_threshold_g(unit: RigidUnit, stiffness_n_per_m: fl
     the upper set's load reaches zero, the tyres' lean included (eq. 42). Never above
     the rigid unit's :func:`static_rollover_threshold_g`.
     """
-    rigid = tuple(math.tan(angle) for angle in static_tilt_angles(unit))
-    return min(_compliant_limits(unit, stiffness_n_per_m, rigid, lambda a: (GRAVITY * a, 0.0, -GRAVITY)))
+    return min(_compliant_tipping_ratio(oriented, stiffness_n_per_m, on_slope=False)
+               for oriented in (unit.mirrored(), unit))
 
 
-def _compliant_limits(unit: RigidUnit, stiffness_n_per_m: float, rigid: tuple[float, float], field_of) -> tuple:
-    from scipy.optimize import brentq
+def _compliant_tipping_ratio(unit: RigidUnit, stiffness_n_per_m: float, *, on_slope: bool,
+                             tolerance_rad: float = 1e-12, max_iterations: int = 200) -> float:
+    """f_x / |f_z| at which N_A reaches zero, tipping about B–C, on compliant tyres [-].
 
-    limits = []
-    for oriented, rigid_limit in zip((unit.mirrored(), unit), rigid):
-        if rigid_limit <= 0.0:
-            limits.append(rigid_limit)
-            continue
-        if _tipping_load_a(oriented, stiffness_n_per_m, field_of(0.0)) <= 0.0:
-            limits.append(0.0)
-            continue
-        # The compliant unit tips no later than the rigid one, where N_A is zero already.
-        limits.append(brentq(lambda p: _tipping_load_a(oriented, stiffness_n_per_m, field_of(p)),
-                             0.0, rigid_limit, xtol=1e-12, rtol=1e-12))
-    return tuple(limits)
+    At that point A's tyres carry nothing and are uncompressed, so the lean is
+    ψ = asin(dz_B / w) with dz_B = N_B/k (eq. 42). For a given lean the loads are linear in
+    the field, so the ratio that unloads A follows at once; N_B there gives the next lean,
+    and so on until the lean changes by less than ``tolerance_rad``. On a slope the normal
+    field is g cos β instead of g, which compresses the tyres a little less. Where no lean
+    keeps B's tyres within a track's width of compression the unit tips at once (0).
+    """
+    k = checked_number("stiffness_n_per_m", stiffness_n_per_m, minimum=0.0)
+    w = unit.pivot_track_m
+    middle = (w / 2.0, 0.0, 0.0)
+    axis = [c - m for c, m in zip(unit.r_C_m, middle)]
+    length = math.sqrt(sum(a * a for a in axis))
+    u = tuple(a / length for a in axis)
+    arm = tuple(g - m for g, m in zip(unit.r_G_m, middle))
+    lateral, vertical = (GRAVITY, 0.0, 0.0), (0.0, 0.0, -GRAVITY)
+    lean, ratio = 0.0, math.nan
+    for _ in range(max_iterations):
+        g_position = _leaned(middle, u, arm, lean)
+        a_x, b_x, _ = support_forces(unit, lateral, g_position)
+        a_z, b_z, _ = support_forces(unit, vertical, g_position)
+        ratio = -a_z / a_x
+        if lean == 0.0 and ratio <= 0.0:
+            return ratio  # tips on level ground, rigid or not
+        n_b = ratio * b_x + b_z
+        if on_slope:
+            n_b /= math.sqrt(1.0 + ratio * ratio)
+        compression_ratio = n_b / (k * w)
+        if not 0.0 <= compression_ratio < 1.0:
+            return 0.0
+        new_lean = math.asin(compression_ratio)
+        if abs(new_lean - lean) < tolerance_rad:
+            break
+        lean = new_lean
+    return max(ratio, 0.0)
+
+
+def _leaned(middle, u, arm, lean: float) -> tuple[float, float, float]:
+    """G after the platform's roll by ψ about the axis û through the pivots' midpoint
+    (Rodrigues, eq. 10); positive ψ lowers the B side [m]."""
+    c, s = math.cos(lean), math.sin(lean)
+    ux, uy, uz = u
+    gx, gy, gz = arm
+    along = ux * gx + uy * gy + uz * gz
+    cross = (uy * gz - uz * gy, uz * gx - ux * gz, ux * gy - uy * gx)
+    return tuple(middle[i] + arm[i] * c + cross[i] * s + u[i] * along * (1.0 - c) for i in range(3))
