@@ -144,7 +144,8 @@ def _physics_cost_ms(calls: int = 300) -> float:
         name="Houcon RR-GC-40ft/120t", pivot_track_m=1.1, pivot_height_m=0.35, pivot_from_rear_m=1.5,
         coupling_ahead_of_pivots_m=11.0, coupling_height_above_pivots_m=0.0, deck_height_m=0.8,
         platform_length_m=12.2, platform_width_m=2.6, tare_mass_kg=9000.0, running_gear_set_mass_kg=1000.0,
-        swl_kg=120000.0, axle_oscillation_limit_deg=11.0,
+        swl_kg=120000.0, axle_oscillation_limit_deg=11.0, side_overhang_limit_m=1.0, rear_overhang_limit_m=1.0,
+        front_overhang_limit_m=0.5, running_gear_set_capacity_kg=45000.0, coupling_capacity_kg=60000.0,
     )
     cargo = Cargo(mass_kg=50000.0, length_m=6.0, width_m=2.4, height_m=3.0, cg_lateral_offset_m=0.0,
                   cg_from_rear_m=5.0, cg_height_above_deck_m=1.4)

@@ -198,20 +198,18 @@ def compliant_state(unit: RigidUnit, stiffness_n_per_m: float, field: tuple[floa
     length = math.sqrt(sum(a * a for a in axis))
     ux, uy, uz = (a / length for a in axis)
     gx, gy, gz = (g - m for g, m in zip(unit.r_G_m, middle))
-    lean = 0.0
-    n_a, n_b, n_c = support_forces(unit, field)
+    lean, previous = 0.0, None
     for _ in range(max_iterations):
+        n_a, n_b, n_c = support_forces(unit, field, _leaned(middle, (ux, uy, uz), (gx, gy, gz), lean))
         if n_a <= 0.0 or n_b <= 0.0:
             return CompliantState(n_a, n_b, n_c, max(n_a, 0.0) / k, max(n_b, 0.0) / k, lean, False)
         ratio = (n_b - n_a) / (k * w)
         if abs(ratio) >= 1.0:
             return CompliantState(n_a, n_b, n_c, n_a / k, n_b / k, lean, False)
         new_lean = math.asin(ratio)
-        n_a, n_b, n_c = support_forces(unit, field, _leaned(middle, (ux, uy, uz), (gx, gy, gz), new_lean))
-        done = abs(new_lean - lean) < tolerance_rad
-        lean = new_lean
-        if done:
+        if abs(new_lean - lean) < tolerance_rad:
             break
+        lean, previous = _next_lean(lean, new_lean, previous), (lean, new_lean)
     converged = n_a > 0.0 and n_b > 0.0
     return CompliantState(n_a, n_b, n_c, n_a / k, n_b / k, lean, converged)
 
@@ -258,7 +256,7 @@ def _compliant_tipping_ratio(unit: RigidUnit, stiffness_n_per_m: float, *, on_sl
     u = tuple(a / length for a in axis)
     arm = tuple(g - m for g, m in zip(unit.r_G_m, middle))
     lateral, vertical = (GRAVITY, 0.0, 0.0), (0.0, 0.0, -GRAVITY)
-    lean, ratio = 0.0, math.nan
+    lean, previous, ratio = 0.0, None, math.nan
     for _ in range(max_iterations):
         g_position = _leaned(middle, u, arm, lean)
         a_x, b_x, _ = support_forces(unit, lateral, g_position)
@@ -275,8 +273,21 @@ def _compliant_tipping_ratio(unit: RigidUnit, stiffness_n_per_m: float, *, on_sl
         new_lean = math.asin(compression_ratio)
         if abs(new_lean - lean) < tolerance_rad:
             break
-        lean = new_lean
+        lean, previous = _next_lean(lean, new_lean, previous), (lean, new_lean)
     return max(ratio, 0.0)
+
+
+def _next_lean(lean: float, new_lean: float, previous: tuple[float, float] | None) -> float:
+    """The next lean of a fixed-point iteration ψ ← F(ψ), accelerated by the secant through
+    the last two steps (F is nearly linear over a few degrees): a handful of steps to
+    1e-12 rad instead of a dozen or more."""
+    if previous is None:
+        return new_lean
+    old_lean, old_new = previous
+    slope = (new_lean - lean) - (old_new - old_lean)
+    if slope == 0.0:
+        return new_lean
+    return lean - (new_lean - lean) * (lean - old_lean) / slope
 
 
 def _leaned(middle, u, arm, lean: float) -> tuple[float, float, float]:
