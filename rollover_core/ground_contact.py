@@ -1,0 +1,185 @@
+"""Ground contact at the design bump: does the cargo or the platform touch the ground on
+the tipping side before the unit comes to rest at ϕ2? (The thesis proposes the check,
+sec. 5; MODEL.md, "The bump problem".)
+
+The outer bottom edges on the tipping side are followed through the bump's two rotations
+(eq. 14 and 20–21): rotation 0–1 about A–C by θ01, then rotation 1–2 about B–C by θ12, the
+axis through B where it lands. The cargo's edge is its bottom on the deck at its outer
+side; the platform's is the underside of the deck slab (at pivot height, where the model's
+slab ends) at the deck's outer side. Each edge runs along the trailer, and a rotation moves
+its points' heights linearly along it, so its lowest point is one of its two ends.
+
+The ground on the tipping side is taken at the dropped level: pivot height plus d below the
+pivots, i.e. the edge the running gear went over extends under the overhang. That is the
+conservative reading; a dip only under the wheels leaves more room.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .bump import DEFAULT_FORMULATION, _tilt, check_formulation, impact_state, unit_arrays
+from .errors import InputError
+from .geometry import SCALAR, delta_theta_components, rotate_components
+from .rigid_unit import RigidUnit
+from .unit import Cargo, TrailerType
+
+BODIES = ("cargo", "platform")
+
+
+@dataclass(frozen=True)
+class GroundContact:
+    """Ground contact for the bump under one side. Heights [m], angles [°].
+
+    ``touches`` says whether an edge reaches the ground before the unit comes to rest at ϕ2
+    (or before it tips over, when it rolls over). ``touch_tilt_deg`` is the tilt ϕ at
+    which the first edge would reach the ground, continuing the rotation past ϕ2 if need
+    be; None if no edge reaches it before the centre of gravity is over the tipping axis.
+    ``clearance_at_rest_m`` is the smallest gap between an edge and the ground at ϕ2
+    (negative: that far below the ground surface, i.e. it touched); None on rollover.
+    ``body`` names the edge that decides: the one that touches first, or else the one
+    with the least clearance at rest. ``clearance_before_bump_m`` is the lowest edge's
+    height above the ground standing on level ground.
+    """
+
+    side: str
+    touches: bool
+    body: str
+    touch_tilt_deg: float | None
+    clearance_at_rest_m: float | None
+    clearance_before_bump_m: float
+
+
+def _edge_points(trailer: TrailerType, cargo: Cargo, mirror: bool) -> dict[str, tuple]:
+    """The two ends of each outer bottom edge on the tipping side, model frame [m]: the right
+    side's, or with ``mirror`` the left side's as seen in the mirrored unit."""
+    centre_x = trailer.pivot_track_m / 2.0
+    deck_z = trailer.deck_height_m - trailer.pivot_height_m
+    offset = -cargo.cg_lateral_offset_m if mirror else cargo.cg_lateral_offset_m
+    cargo_x = centre_x + offset + cargo.width_m / 2.0
+    cargo_rear = cargo.cg_from_rear_m - cargo.length_m / 2.0 - trailer.pivot_from_rear_m
+    platform_x = centre_x + trailer.platform_width_m / 2.0
+    platform_rear = -trailer.pivot_from_rear_m
+    return {
+        "cargo": ((cargo_x, cargo_rear, deck_z), (cargo_x, cargo_rear + cargo.length_m, deck_z)),
+        "platform": ((platform_x, platform_rear, 0.0), (platform_x, platform_rear + trailer.platform_length_m, 0.0)),
+    }
+
+
+def _rotated(point, through, axis, angle):
+    """``point`` turned by ``angle`` about the axis û through ``through`` (eq. 10) [m]."""
+    arm = [p - t for p, t in zip(point, through)]
+    turned = rotate_components(*arm, *axis, angle, SCALAR)
+    return tuple(t + r for t, r in zip(through, turned))
+
+
+def _first_touch(axis, through, points, ground_z, sense):
+    """Smallest rotation, in the sense of ``sense``, about the axis through ``through`` that
+    brings one of the points down to ``ground_z`` (eq. 11–12); inf where none reaches it [rad]."""
+    first = math.inf
+    for point in points:
+        arm = [p - t for p, t in zip(point, through)]
+        angle = delta_theta_components(*axis, *arm, ground_z - point[2], SCALAR)
+        if math.isfinite(angle) and angle != 0.0 and (angle > 0.0) == (sense > 0.0):
+            first = min(first, abs(angle))
+    return first
+
+
+def _unit_vector(vector):
+    length = math.sqrt(sum(v * v for v in vector))
+    return tuple(v / length for v in vector)
+
+
+def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_height_m: float,
+                   formulation: str = DEFAULT_FORMULATION, side: str = "right") -> GroundContact:
+    """Ground contact of the outer bottom edges on the tipping side at a bump (see module).
+
+    Parameters
+    ----------
+    unit : RigidUnit
+        ``assemble_unit(trailer, cargo)``, not mirrored.
+    trailer, cargo : TrailerType, Cargo
+        Where the edges are.
+    bump_height_m : float
+        Drop of the ground under the tipping side's running gear, d [m].
+    formulation : str
+        The impact formulation of :mod:`rollover_core.bump`.
+    side : {"left", "right"}
+        "right" drops the ground under B, "left" under A (evaluated on the mirrored unit).
+    """
+    check_formulation(formulation)
+    if side not in ("left", "right"):
+        raise InputError("side", "must be 'left' or 'right'")
+    d = float(bump_height_m)
+    mirror = side == "left"
+    if mirror:
+        unit = unit.mirrored()
+    edges = _edge_points(trailer, cargo, mirror)
+    ground_z = -trailer.pivot_height_m - d
+    r_B, r_C, r_G = unit.r_B_m, unit.r_C_m, unit.r_G_m
+    m_G, m_A = unit.mass_G_kg, unit.mass_A_kg
+    origin = (0.0, 0.0, 0.0)
+    lowest_before = min(p[2] for points in edges.values() for p in points) + trailer.pivot_height_m
+
+    # Rotation 0–1 about A–C (eq. 14): B drops by d.
+    axis_01 = _unit_vector(r_C)
+    theta01 = delta_theta_components(*axis_01, *r_B, -d, SCALAR)
+    if not math.isfinite(theta01):
+        # No rotation about A–C brings B down by d: the unit tips over A–C instead.
+        return GroundContact(side, False, "cargo", None, None, lowest_before)
+    state = impact_state(**unit_arrays(unit), d=d, formulation=formulation)
+    rolls_over = bool(state["excess"] >= 0.0)
+    b1 = _rotated(r_B, origin, axis_01, theta01)
+    g1 = _rotated(r_G, origin, axis_01, theta01)
+    # Rotation 1–2 about B–C (eq. 20–21) of the mass-weighted vector of G and A about B.
+    bc1 = tuple(c - b for c, b in zip(r_C, b1))
+    axis_12 = _unit_vector(bc1)
+    weighted = tuple(m_G * (g - b) - m_A * b for g, b in zip(g1, b1))
+    # The turn that lifts G over B–C (a hair short of it, where arccos is still defined).
+    tipping = delta_theta_components(*axis_12, *weighted, float(state["reserve"]) * (1.0 - 1e-12), SCALAR)
+    theta12 = tipping if rolls_over else delta_theta_components(*axis_12, *weighted, float(state["lift"]), SCALAR)
+    inner_1 = tuple(-b for b in b1)
+
+    def tilt_01(angle):
+        b = _rotated(r_B, origin, axis_01, angle)
+        g = _rotated(r_G, origin, axis_01, angle)
+        cg = [(m_G * (gi - bi) - m_A * bi) / (m_G + m_A) for gi, bi in zip(g, b)]
+        return math.degrees(_tilt(*(c - bi for c, bi in zip(r_C, b)), *cg, -b[0], -b[1], SCALAR))
+
+    def tilt_12(angle):
+        turned = rotate_components(*weighted, *axis_12, angle, SCALAR)
+        return math.degrees(_tilt(*bc1, *(t / (m_G + m_A) for t in turned), inner_1[0], inner_1[1], SCALAR))
+
+    found = []
+    for body in BODIES:
+        points = edges[body]
+        touch_01 = _first_touch(axis_01, origin, points, ground_z, theta01)
+        points_1 = [_rotated(p, origin, axis_01, theta01) for p in points]
+        touch_12 = _first_touch(axis_12, b1, points_1, ground_z, tipping)
+        clearance = None
+        if not rolls_over:
+            clearance = min(_rotated(p, b1, axis_12, theta12)[2] for p in points_1) - ground_z
+        if touch_01 <= abs(theta01):
+            found.append((True, (0, touch_01), body, tilt_01(math.copysign(touch_01, theta01)), clearance))
+            continue
+        reached = touch_12 <= abs(tipping)
+        touches = reached and touch_12 <= abs(theta12)
+        found.append((touches, (1, touch_12), body, tilt_12(math.copysign(touch_12, tipping)) if reached else None,
+                      clearance))
+    touching = [entry for entry in found if entry[0]]
+    if touching:
+        decisive = min(touching, key=lambda entry: entry[1])
+    elif rolls_over:
+        decisive = min(found, key=lambda entry: entry[1])
+    else:
+        decisive = min(found, key=lambda entry: entry[4])
+    clearances = [entry[4] for entry in found if entry[4] is not None]
+    return GroundContact(
+        side=side,
+        touches=decisive[0],
+        body=decisive[2],
+        touch_tilt_deg=decisive[3],
+        clearance_at_rest_m=min(clearances) if clearances else None,
+        clearance_before_bump_m=lowest_before,
+    )
