@@ -187,16 +187,17 @@ def split_contact(items: list[str]) -> tuple[list[str], dict[str, float]]:
     return rest, contact
 
 
-def contact_law(unit, contact: dict, side: str = "B"):
+def contact_law(unit, contact: dict, field=None):
     """The ContactLaw of k/c/zeta_eff assignments; the thesis' eq. 34 for what is missing.
 
-    zeta_eff sets c for this unit by eq. 36 (with the static normal force on ``side``).
+    zeta_eff sets c for this unit by eq. 36, with the static normal force N_B on the set
+    under B in the effective field ``field`` [m/s²] (None: level ground).
     """
     from .simulation import ContactLaw
 
     stiffness = contact.get("k", ContactLaw().stiffness_n_per_m)
     if "zeta_eff" in contact:
-        return ContactLaw.with_damping_ratio(unit, contact["zeta_eff"], stiffness, side=side)
+        return ContactLaw.with_damping_ratio(unit, contact["zeta_eff"], stiffness, field=field)
     try:
         return ContactLaw(stiffness_n_per_m=stiffness, damping_ns_per_m=contact.get("c", ContactLaw().damping_ns_per_m))
     except InputError as error:
@@ -208,11 +209,9 @@ def contact_law(unit, contact: dict, side: str = "B"):
 def _simulate_summary(variables: dict, contact: dict, side: str, run_length_s: float) -> dict:
     from .simulation import simulate_bump
 
-    if any(variables.get(name, 0.0) != 0.0 for name in CONDITION_VARIABLES):
-        raise UsageError("the multibody simulation is for level, still ground: give no heel_deg, slope_deg or lat_g")
-    unit = thesis_unit(**{k: v for k, v in variables.items() if k not in CONDITION_VARIABLES})
-    law = contact_law(unit, contact, side)
-    result = simulate_bump(unit, variables["dz"], contact=law, side=side, run_length_s=run_length_s)
+    unit, field = unit_and_field(variables, side)
+    law = contact_law(unit, contact, field)
+    result = simulate_bump(unit, variables["dz"], contact=law, run_length_s=run_length_s, field=field)
     summary = result.summary()
     return {key: summary[key] for key in ("phi2_deg", "t_peak_s", "rollover", "k", "c", "zeta_eff")}
 

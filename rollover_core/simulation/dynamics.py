@@ -1,7 +1,10 @@
 """Equations of motion of the multibody bump model (sec. 2.9, eq. 27–31).
 
 The rigid unit (platform + cargo m_G with I_G, running-gear point masses m_A and m_B)
-turns about the spherical joint at the coupling C, which is fixed in space. Its state is
+turns about the spherical joint at the coupling C, which is fixed in space. The world
+frame is the ground's: x right, y forward, z normal to the ground plane z = 0. Gravity is
+the effective field f of the operating conditions (:mod:`rollover_core.conditions`), a
+vector in that frame; (0, 0, −g) on level, still ground. Its state is
 
     y = (q0, q1, q2, q3, ω_x, ω_y, ω_z)
 
@@ -35,16 +38,17 @@ P_J_INV = 18  # 18..26: its inverse [1/(kg·m²)]
 P_M_A = 27  # running-gear mass at A [kg]
 P_M_B = 28  # running-gear mass at B [kg]
 P_M_G = 29  # platform + cargo mass [kg]
-P_GRAVITY = 30  # g [m/s²]
-P_K = 31  # tyre stiffness k [N/m]
-P_C = 32  # tyre damping c [N·s/m]
-P_FC = 33  # Coulomb level F_C, relative to breakaway [-]
-P_FV = 34  # viscous coefficient f, relative to breakaway [s/m]
-P_VTH = 35  # velocity threshold v_th [m/s]
-P_CV = 36  # transition coefficient c_v [s/m]
-P_CBRK = 37  # breakaway coefficient c_brk [-]
-P_R_C = 38  # 38..40: C in the world frame [m]
-N_PARAMS = 41
+P_FIELD = 30  # 30..32: effective field f, the gravity of the run, world axes [m/s²]
+P_K = 33  # tyre stiffness k [N/m]
+P_C = 34  # tyre damping c [N·s/m]
+P_FC = 35  # Coulomb level F_C, relative to breakaway [-]
+P_FV = 36  # viscous coefficient f, relative to breakaway [s/m]
+P_VTH = 37  # velocity threshold v_th [m/s]
+P_CV = 38  # transition coefficient c_v [s/m]
+P_CBRK = 39  # breakaway coefficient c_brk [-]
+P_R_C = 40  # 40..42: C in the world frame [m]
+P_UP_FRAME = 43  # 43..51: rows x', y', ê of a frame whose z is the effective up ê = −f/|f|
+N_PARAMS = 52
 
 N_STATE = 7
 
@@ -108,7 +112,7 @@ def rhs(y, params, ground, dydt, aux):
     the damper never pulls the wheel down.
 
     Friction (eq. 28–31): v_F is the wheel velocity with its rolling-direction (body y)
-    component removed, projected onto the horizontal ground plane. Its magnitude
+    component removed, projected onto the ground plane. Its magnitude
     c_brk F_z (F_C + (1 − F_C) e^(−c_v |v_F|) + f |v_F|) above v_th, linear in |v_F| below;
     it acts opposite to v_F.
     """
@@ -126,7 +130,9 @@ def rhs(y, params, ground, dydt, aux):
     Wy = r10 * wx + r11 * wy + r12 * wz
     Wz = r20 * wx + r21 * wy + r22 * wz
 
-    g = params[P_GRAVITY]
+    f_x = params[P_FIELD]
+    f_y = params[P_FIELD + 1]
+    f_z = params[P_FIELD + 2]
     k = params[P_K]
     c = params[P_C]
     f_coulomb = params[P_FC]
@@ -140,16 +146,17 @@ def rhs(y, params, ground, dydt, aux):
     rdy = r11
     rdz = r21
 
-    # Torque about C in world axes: gravity on G first.
+    # Torque about C in world axes: the field on G first.
     sx = params[P_S_G]
     sy = params[P_S_G + 1]
     sz = params[P_S_G + 2]
     gx = r00 * sx + r01 * sy + r02 * sz
     gy = r10 * sx + r11 * sy + r12 * sz
-    weight_G = -params[P_M_G] * g
-    tx = gy * weight_G
-    ty = -gx * weight_G
-    tz = 0.0
+    gz = r20 * sx + r21 * sy + r22 * sz
+    m_G = params[P_M_G]
+    tx = m_G * (gy * f_z - gz * f_y)
+    ty = m_G * (gz * f_x - gx * f_z)
+    tz = m_G * (gx * f_y - gy * f_x)
 
     for wheel in range(2):
         base = P_S_A if wheel == 0 else P_S_B
@@ -194,10 +201,12 @@ def rhs(y, params, ground, dydt, aux):
                 fx = -slope * fvx
                 fy = -slope * fvy
         mass = params[P_M_A] if wheel == 0 else params[P_M_B]
-        fz_total = fz - mass * g
-        tx += py * fz_total - pz * fy
-        ty += pz * fx - px * fz_total
-        tz += px * fy - py * fx
+        force_x = fx + mass * f_x
+        force_y = fy + mass * f_y
+        force_z = fz + mass * f_z
+        tx += py * force_z - pz * force_y
+        ty += pz * force_x - px * force_z
+        tz += px * force_y - py * force_x
         aux[AUX_FZ_A + wheel] = fz
         aux[AUX_Z_A + wheel] = z_wheel
         aux[AUX_PEN_A + wheel] = compression
@@ -239,18 +248,31 @@ def observe(y, params, aux, out):
     out : ndarray, shape (3,)
         Output: ϕ_B, the signed tilt about the current axis B–C of the centre of gravity of
         G and A [rad]; ϕ_A, the same about A–C with G and B [rad]; the total energy
-        ½ωᵀJω + g Σ m z + ½ k Σ δ₊² [J] (gravity from the pivot plane, springs compressed).
+        ½ωᵀJω − Σ m f·r + ½ k Σ δ₊² [J] (the field's potential from the pivot A at rest,
+        springs compressed).
 
     Notes
     -----
-    The tilt is the one of :func:`rollover_core.bump.tilt_angle`: atan2 of the height of
-    the combined centre of gravity over the axis and its horizontal distance from the
-    axis' vertical plane, positive towards the inner pivot. It passes 90° when the centre
-    of gravity crosses over the axis, so ϕ > 90° is rollover, not a saturated angle.
+    The tilt is the one of :func:`rollover_core.bump.tilt_angle`, measured against the
+    effective up ê = −f/|f| as the analytic kernel measures it: atan2 of the height of
+    the combined centre of gravity over the axis along ê and its distance from the plane
+    through the axis and ê, positive towards the inner pivot. It passes 90° when the
+    centre of gravity crosses that plane, so ϕ > 90° is rollover, not a saturated angle.
     """
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_matrix(y)
+    w00, w01, w02, w10, w11, w12, w20, w21, w22 = rotation_matrix(y)
+    # Body → up frame: the up frame's rows applied to body → world.
+    u = P_UP_FRAME
+    r00 = params[u] * w00 + params[u + 1] * w10 + params[u + 2] * w20
+    r01 = params[u] * w01 + params[u + 1] * w11 + params[u + 2] * w21
+    r02 = params[u] * w02 + params[u + 1] * w12 + params[u + 2] * w22
+    r10 = params[u + 3] * w00 + params[u + 4] * w10 + params[u + 5] * w20
+    r11 = params[u + 3] * w01 + params[u + 4] * w11 + params[u + 5] * w21
+    r12 = params[u + 3] * w02 + params[u + 4] * w12 + params[u + 5] * w22
+    r20 = params[u + 6] * w00 + params[u + 7] * w10 + params[u + 8] * w20
+    r21 = params[u + 6] * w01 + params[u + 7] * w11 + params[u + 8] * w21
+    r22 = params[u + 6] * w02 + params[u + 7] * w12 + params[u + 8] * w22
 
-    # World positions relative to C of A, B and G.
+    # Positions relative to C of A, B and G, in the up frame.
     sx = params[P_S_A]
     sy = params[P_S_A + 1]
     sz = params[P_S_A + 2]
@@ -308,8 +330,11 @@ def observe(y, params, aux, out):
     hy = params[J + 3] * wx + params[J + 4] * wy + params[J + 5] * wz
     hz = params[J + 6] * wx + params[J + 7] * wy + params[J + 8] * wz
     kinetic = 0.5 * (wx * hx + wy * hy + wz * hz)
-    z_C = params[P_R_C + 2]
-    potential = params[P_GRAVITY] * (m_A * (z_C + az) + m_B * (z_C + bz) + m_G * (z_C + gz))
+    # The field's potential −Σ m f·r needs world positions: ê·(r_C + s) in the up frame.
+    c_up = (params[u + 6] * params[P_R_C] + params[u + 7] * params[P_R_C + 1]
+            + params[u + 8] * params[P_R_C + 2])
+    strength = math.sqrt(params[P_FIELD] ** 2 + params[P_FIELD + 1] ** 2 + params[P_FIELD + 2] ** 2)
+    potential = strength * (m_A * (c_up + az) + m_B * (c_up + bz) + m_G * (c_up + gz))
     spring = 0.0
     for wheel in range(2):
         compression = aux[AUX_PEN_A + wheel]
@@ -338,7 +363,21 @@ def inertia_about(point, point_masses, inertia_G):
     return total
 
 
-def pack_params(unit, contact, gravity):
+def up_frame(field):
+    """Rows x', y', ê of a right-handed frame whose z is the effective up ê = −f/|f|.
+
+    x' stays as close to the ground's x as ê allows, the choice of the analytic kernel
+    (:mod:`rollover_core.bump`); the tilt does not depend on it, only on ê. Exactly the
+    identity on level, still ground.
+    """
+    f = np.asarray(field, dtype=float)
+    e = -f / np.linalg.norm(f)
+    across = math.hypot(e[1], e[2])
+    x_axis = np.array([across, -e[0] * e[1] / across, -e[0] * e[2] / across])
+    return np.array([x_axis, np.cross(e, x_axis), e])
+
+
+def pack_params(unit, contact, field):
     """The flat parameter vector of :func:`rhs` for a unit and a contact law.
 
     Parameters
@@ -347,8 +386,9 @@ def pack_params(unit, contact, gravity):
         The unit in the model frame (A at the origin).
     contact : rollover_core.simulation.ContactLaw
         Stiffness, damping and friction constants (eq. 27–31).
-    gravity : float
-        g [m/s²].
+    field : 3 floats
+        The effective field f in the unit's frame, the run's gravity [m/s²]
+        (:func:`rollover_core.conditions.effective_field`; (0, 0, −g) on level ground).
     """
     r_A = np.zeros(3)
     r_B = np.array(unit.r_B_m)
@@ -368,7 +408,7 @@ def pack_params(unit, contact, gravity):
     params[P_M_A] = unit.mass_A_kg
     params[P_M_B] = unit.mass_B_kg
     params[P_M_G] = unit.mass_G_kg
-    params[P_GRAVITY] = gravity
+    params[P_FIELD : P_FIELD + 3] = field
     params[P_K] = contact.stiffness_n_per_m
     params[P_C] = contact.damping_ns_per_m
     params[P_FC] = contact.coulomb_level
@@ -377,4 +417,5 @@ def pack_params(unit, contact, gravity):
     params[P_CV] = contact.transition_s_per_m
     params[P_CBRK] = contact.breakaway_coefficient
     params[P_R_C : P_R_C + 3] = r_C
+    params[P_UP_FRAME : P_UP_FRAME + 9] = up_frame(field).ravel()
     return params

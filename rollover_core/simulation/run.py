@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..conditions import LEVEL_FIELD
 from ..errors import InputError, checked_number
 from ..rigid_unit import GRAVITY, RigidUnit
 from ..statics import damping_for_ratio, effective_damping_ratio, normal_forces
@@ -73,22 +74,23 @@ class ContactLaw:
 
     @classmethod
     def with_damping_ratio(cls, unit: RigidUnit, zeta_eff: float, stiffness_n_per_m: float = 3.0e5,
-                           side: str = "B", **friction) -> "ContactLaw":
+                           side: str = "B", field=None, **friction) -> "ContactLaw":
         """The contact law whose damping gives ζ_eff on ``unit`` (eq. 36 solved for c).
 
-        ζ_eff = c / (2√(k N/g)) with N the static normal force on the set that drops
-        (``side``), the thesis' definition (N_B for the bump under B).
+        ζ_eff = c / (2√(k N/|f|)) with N the static normal force on the set that drops
+        (``side``) under the effective field f [m/s²] (None: level ground, |f| = g), the
+        thesis' definition (N_B for the bump under B) as MODEL.md extends it.
         """
         _check_side(side)
         stiffness = _number("k", stiffness_n_per_m, minimum=0.0, strictly=True)
         zeta = _number("zeta_eff", zeta_eff, minimum=0.0)
-        damping = damping_for_ratio(zeta, stiffness, _static_force(unit, side))
+        damping = damping_for_ratio(zeta, stiffness, _static_weight(unit, side, field))
         return cls(stiffness_n_per_m=stiffness, damping_ns_per_m=damping, **friction)
 
-    def damping_ratio(self, unit: RigidUnit, side: str = "B") -> float:
-        """ζ_eff of this law on ``unit`` for the set on ``side`` (eq. 36) [-]."""
+    def damping_ratio(self, unit: RigidUnit, side: str = "B", field=None) -> float:
+        """ζ_eff of this law on ``unit`` for the set on ``side`` under the field f (eq. 36) [-]."""
         return effective_damping_ratio(self.damping_ns_per_m, self.stiffness_n_per_m,
-                                       _static_force(unit, side))
+                                       _static_weight(unit, side, field))
 
 
 @dataclass(frozen=True)
@@ -130,8 +132,9 @@ class SimulationResult:
     time_s : ndarray
         Times of the accepted steps [s].
     phi_rad : ndarray
-        Tilt about the axis of ``tilt_side`` (B–C for the bump under B) [rad] (eq. 22–26);
-        above π/2 once the centre of gravity has crossed the axis.
+        Tilt about the axis of ``tilt_side`` (B–C for the bump under B) [rad] (eq. 22–26),
+        measured against the effective up ê = −f/|f|; above π/2 once the centre of
+        gravity has crossed the plane through the axis and ê.
     phi_A_rad, phi_B_rad : ndarray
         Tilt about A–C (centre of gravity of G and B) and about B–C (G and A) [rad].
     normal_force_A_n, normal_force_B_n : ndarray
@@ -141,7 +144,8 @@ class SimulationResult:
     ground_height_A_m, ground_height_B_m : ndarray
         Ground under A and B, static tyre compression included [m].
     energy_j : ndarray
-        Kinetic + gravitational + spring energy [J] (gravity from the pivot plane).
+        Kinetic + field potential + spring energy [J] (potential −Σ m f·r, from pivot A
+        at rest).
     state : ndarray, shape (n, 7)
         Quaternion (body → world) and body angular velocity [rad/s].
     phi2_deg : float
@@ -152,6 +156,10 @@ class SimulationResult:
         Whether the combined centre of gravity crossed A–C or B–C.
     rollover_side : str or None
         ``"A"`` or ``"B"``: the axis it crossed.
+    zeta_eff : float
+        ζ_eff of the contact on the ``tilt_side`` set under the field (eq. 36) [-].
+    field_m_per_s2 : tuple of 3 floats
+        The effective field f the run had as its gravity [m/s²].
     """
 
     time_s: np.ndarray
@@ -176,6 +184,7 @@ class SimulationResult:
     method: str
     steps_accepted: int
     steps_rejected: int
+    field_m_per_s2: tuple
 
     def summary(self) -> dict:
         """The headline numbers: ϕ2 [deg], its time [s], rollover, k, c, ζ_eff."""
@@ -195,9 +204,25 @@ def _check_side(side):
         raise InputError("side", "must be A or B")
 
 
-def _static_force(unit, side):
-    n_a, n_b, _ = normal_forces(unit)
-    return n_b if side == "B" else n_a
+def _static_weight(unit, side, field):
+    """The static normal force on ``side`` as the level-ground weight of the mass it
+    carries, N g/|f| [N]: eq. 36 takes the carried mass N/|f| and is written with g."""
+    field = _field(field)
+    if field == LEVEL_FIELD:
+        n_a, n_b, _ = normal_forces(unit)
+        return n_b if side == "B" else n_a
+    n_a, n_b, _ = normal_forces(unit, field)
+    return (n_b if side == "B" else n_a) * GRAVITY / math.hypot(*field)
+
+
+def _field(field):
+    """The effective field as a tuple of three finite floats [m/s²], or an InputError."""
+    if field is None:
+        return LEVEL_FIELD
+    vector = _vector("field", field)
+    if not np.linalg.norm(vector) > 0.0:
+        raise InputError("field", "must not be zero")
+    return tuple(float(c) for c in vector)
 
 
 def _as_profile(profile, name, run_length_s, settings):
@@ -246,12 +271,14 @@ def simulate(
     stop_at_rollover: bool = True,
     solver: SolverSettings | None = None,
     method: str = "rosenbrock",
+    field=None,
 ) -> SimulationResult:
     """Simulate the rigid unit on the spherical joint at C over given ground (sec. 2.9).
 
-    The unit starts at rest on level ground, wheels at zero level; the ground under each
-    set is the profile plus that set's static tyre compression dz = N/k (eq. 39–42), so
-    the start is an exact equilibrium.
+    The unit starts at rest, wheels at zero level; the ground under each set is the
+    profile plus that set's static tyre compression dz = N/k under the field (eq. 39–42),
+    so the start is an equilibrium (under a lateral field the friction takes up the
+    lateral load within microseconds of creep).
 
     Parameters
     ----------
@@ -275,6 +302,10 @@ def simulate(
         Tolerances and step limits.
     method : {"rosenbrock", "lsoda"}
         The compiled Rosenbrock integrator, or plain Python under scipy's LSODA.
+    field : 3 floats, optional
+        The effective field f in the unit's frame [m/s²], the run's gravity
+        (:func:`rollover_core.conditions.effective_field`); None for level, still ground.
+        The ground plane stays z = 0; tilts are measured against ê = −f/|f|.
 
     Raises
     ------
@@ -301,8 +332,9 @@ def simulate(
     )
     if np.linalg.cond(inertia_C) > 1e12:
         raise InputError("inertia_G_kgm2", "the unit has no inertia about some axis through C")
-    params = dynamics.pack_params(unit, contact, GRAVITY)
-    n_a, n_b, _ = normal_forces(unit)
+    field = _field(field)
+    params = dynamics.pack_params(unit, contact, field)
+    n_a, n_b, _ = normal_forces(unit) if field == LEVEL_FIELD else normal_forces(unit, field)
     if n_a <= 0.0 or n_b <= 0.0:
         raise InputError("unit", "both running-gear sets must carry load at rest")
     k = contact.stiffness_n_per_m
@@ -323,9 +355,9 @@ def simulate(
         )
         if event_side is not None:
             # The run ended on the located crossing, where ϕ = 90° to solver precision.
-            return _result(record, unit, contact, tilt_side, method, accepted, rejected,
+            return _result(record, unit, contact, tilt_side, method, accepted, rejected, field,
                            crossing=(len(record) - 1, event_side))
-    return _result(record, unit, contact, tilt_side, method, accepted, rejected)
+    return _result(record, unit, contact, tilt_side, method, accepted, rejected, field)
 
 
 def simulate_bump(unit: RigidUnit, bump_height_m: float, contact: ContactLaw | None = None,
@@ -343,7 +375,7 @@ def simulate_bump(unit: RigidUnit, bump_height_m: float, contact: ContactLaw | N
     side : {"A", "B"}
         The set whose ground drops; ϕ is the tilt about that side's axis.
     **options
-        Passed to :func:`simulate` (``run_length_s``, ``solver``, ``method``, ...).
+        Passed to :func:`simulate` (``run_length_s``, ``solver``, ``method``, ``field``, ...).
     """
     _check_side(side)
     d = _number("dz", bump_height_m, minimum=0.0)
@@ -352,7 +384,8 @@ def simulate_bump(unit: RigidUnit, bump_height_m: float, contact: ContactLaw | N
     return simulate(unit, contact=contact, tilt_side=side, **grounds, **options)
 
 
-def _result(record, unit, contact, tilt_side, method, accepted, rejected, crossing=None) -> SimulationResult:
+def _result(record, unit, contact, tilt_side, method, accepted, rejected, field,
+            crossing=None) -> SimulationResult:
     """Summarise a record; ``crossing`` = (row, side) where a solver located the crossing."""
     R = rosenbrock
     time = record[:, R.REC_T]
@@ -402,7 +435,8 @@ def _result(record, unit, contact, tilt_side, method, accepted, rejected, crossi
         rollover_side=rollover_side,
         tilt_side=tilt_side,
         contact=contact,
-        zeta_eff=contact.damping_ratio(unit, tilt_side),
+        zeta_eff=contact.damping_ratio(unit, tilt_side, field),
+        field_m_per_s2=field,
         method=method,
         steps_accepted=int(accepted),
         steps_rejected=int(rejected),

@@ -7,6 +7,7 @@ import pytest
 
 from rollover_core.assessment import tilt_curve as analytic_curve
 from rollover_core.bump import bump_response, tilt_angle
+from rollover_core.conditions import LEVEL_FIELD
 from rollover_core.critical import critical_bump_height
 from rollover_core.errors import InputError
 from rollover_core.geometry import delta_theta, height_reserve, rotate
@@ -155,7 +156,7 @@ def test_the_tilt_at_rest_is_the_analytic_phi0():
 def test_observed_tilt_equals_the_analytic_tilt_for_any_orientation():
     rng = np.random.default_rng(3)
     unit = thesis_unit(Gdisp_x=0.1, rG_y=2.0, rC_z=0.3)
-    params = dynamics.pack_params(unit, ContactLaw(), GRAVITY)
+    params = dynamics.pack_params(unit, ContactLaw(), LEVEL_FIELD)
     r_C = np.array(unit.r_C_m)
     for _ in range(20):
         y = initial_state(rng.normal(scale=0.3, size=3))
