@@ -1,10 +1,11 @@
-"""The engineer's command line: ``python -m rollover_core bump|sweep|critical|simulate``.
+"""The engineer's command line: ``python -m rollover_core bump|sweep|critical|simulate|drive|critical-speed``.
 
 Variables are the thesis' tuneable ones (eq. 32–33) as NAME=VALUE in metres and
 kilograms; the standard setup fills in the rest. The operating conditions are variables
 too: heel_deg (+: B lower), slope_deg (+: front higher) and lat_g (total lateral
-acceleration toward B), all 0 by default. ``simulate`` and ``sweep --simulate`` also take
-the tyre contact as k=N/m and c=N·s/m, or k with zeta_eff (eq. 34–36).
+acceleration toward B), all 0 by default. ``simulate``, ``sweep --simulate``, ``drive``
+and ``critical-speed`` also take the tyre contact as k=N/m and c=N·s/m, or k with
+zeta_eff (eq. 34–36).
 """
 
 from __future__ import annotations
@@ -252,6 +253,94 @@ def run_simulate(args) -> int:
     return 0
 
 
+KMH = 3.6
+"""km/h per m/s."""
+
+
+def parse_profile(option: str, text: str):
+    """A road profile "x0:z0,x1:z1,…" (distance travelled [m] : height [m])."""
+    from .simulation import RoadProfile
+
+    points = []
+    for item in text.split(","):
+        x, sep, z = item.partition(":")
+        if not sep:
+            raise UsageError(f"{option}: expected x:z pairs separated by commas, got {item.strip()!r}")
+        points.append((parse_value(option, x.strip()), parse_value(option, z.strip())))
+    try:
+        return RoadProfile(tuple(x for x, _ in points), tuple(z for _, z in points))
+    except InputError as error:
+        raise UsageError(f"{option}: {error.reason}") from None
+
+
+def parse_speed_grid(text: str) -> np.ndarray:
+    """START:STOP:N towing speeds [km/h]: N evenly spaced, both ends included."""
+    parts = text.split(":")
+    if len(parts) != 3:
+        raise UsageError(f"--speeds-kmh: expected START:STOP:N, got {text!r}")
+    start, stop = (parse_value("--speeds-kmh", part) for part in parts[:2])
+    try:
+        n = int(parts[2])
+    except ValueError:
+        raise UsageError(f"--speeds-kmh: N must be a whole number, got {parts[2]!r}") from None
+    if n < 1:
+        raise UsageError("--speeds-kmh: N must be at least 1")
+    if not (start > 0.0 and stop > 0.0):
+        raise UsageError("--speeds-kmh: speeds must be greater than 0")
+    return np.linspace(start, stop, n)
+
+
+def _towing_setup(args):
+    """The unit, field, contact law and the two road profiles of ``drive`` and ``critical-speed``."""
+    assignments, contact = split_contact(args.assignments)
+    unit, field = unit_and_field(_variables(assignments))
+    law = contact_law(unit, contact, field)
+    profile_a = parse_profile("--profile-a", args.profile_a) if args.profile_a is not None else None
+    return unit, field, law, profile_a, parse_profile("--profile-b", args.profile_b)
+
+
+def run_drive(args) -> int:
+    from .simulation import roll_mode, towing_run
+
+    if not (math.isfinite(args.speed_kmh) and args.speed_kmh > 0.0):
+        raise UsageError("--speed-kmh: must be greater than 0")
+    unit, field, law, profile_a, profile_b = _towing_setup(args)
+    run = towing_run(unit, profile_a, profile_b, args.speed_kmh / KMH, law, field=field, duration_s=args.duration_s)
+    summary = {"phi_max_deg": run.phi_max_deg, "rollover": run.rollover, "t_peak_s": run.t_peak_s,
+               "speed_kmh": args.speed_kmh}
+    if args.json:
+        print(json.dumps(summary))
+        return 0
+    mode = roll_mode(unit, law, field)
+    print(f"phi_max        {run.phi_max_deg:.3f} deg (largest over {run.time_s[-1]:g} s)")
+    print(f"rollover       {'yes' if run.rollover else 'no'}")
+    print(f"t_peak         {run.t_peak_s:.3f} s")
+    print(f"speed          {args.speed_kmh:g} km/h")
+    print(f"roll period    {mode.period_s:.3f} s (damping ratio {mode.damping_ratio:.3f})")
+    return 0
+
+
+def run_critical_speed(args) -> int:
+    from .simulation import critical_towing_speed, roll_mode
+
+    speeds_kmh = parse_speed_grid(args.speeds_kmh)
+    unit, field, law, profile_a, profile_b = _towing_setup(args)
+    sweep = critical_towing_speed(unit, profile_a, profile_b, speeds_kmh / KMH, law, field=field,
+                                  duration_s=args.duration_s)
+    critical = None if sweep.critical_speed_m_per_s is None else float(speeds_kmh[np.argmax(sweep.rollover)])
+    if args.json:
+        print(json.dumps({"critical_speed_kmh": critical, "speeds_kmh": speeds_kmh.tolist(),
+                          "phi_max_deg": sweep.phi_max_deg.tolist()}))
+        return 0
+    print("speed_kmh,phi_max_deg,rollover")
+    for speed, phi, rolls in zip(speeds_kmh, sweep.phi_max_deg, sweep.rollover):
+        print(f"{speed:.6g},{phi:.6g},{str(bool(rolls)).lower()}")
+    mode = roll_mode(unit, law, field)
+    print(f"critical speed {'none in the grid' if critical is None else f'{critical:g} km/h'}")
+    print(f"roll period    {mode.period_s:.3f} s (damping ratio {mode.damping_ratio:.3f})")
+    return 0
+
+
 def run_critical(args) -> int:
     fixed = parse_assignments(args.assignments)
     fixed.pop(args.variable, None)
@@ -308,6 +397,28 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("assignments", nargs="*", metavar="NAME=VALUE",
                           help="thesis variables, and k=N/m, c=N·s/m or zeta_eff=")
     simulate.set_defaults(run=run_simulate)
+
+    def towing(sub):
+        sub.add_argument("--json", action="store_true", help="print JSON")
+        sub.add_argument("--profile-b", required=True, metavar="X:Z,…",
+                         help="ground under B: distance travelled [m] : height [m] pairs, first height 0")
+        sub.add_argument("--profile-a", metavar="X:Z,…", help="ground under A, the same way (default level)")
+        sub.add_argument("--duration-s", type=_positive_seconds, metavar="T",
+                         help="simulated time [s] (default: to the profiles' end plus 3 s)")
+        sub.add_argument("assignments", nargs="*", metavar="NAME=VALUE",
+                         help="thesis and condition variables, and k=N/m, c=N·s/m or zeta_eff=")
+
+    drive = commands.add_parser("drive", help="largest tilt towing over road profiles at one speed")
+    drive.add_argument("--speed-kmh", type=float, required=True, metavar="V", help="towing speed [km/h]")
+    towing(drive)
+    drive.set_defaults(run=run_drive)
+
+    critical_speed = commands.add_parser(
+        "critical-speed", help="lowest towing speed of a grid that rolls the unit over the road profiles")
+    critical_speed.add_argument("--speeds-kmh", required=True, metavar="START:STOP:N",
+                                help="N evenly spaced towing speeds [km/h], both ends included")
+    towing(critical_speed)
+    critical_speed.set_defaults(run=run_critical_speed)
     return parser
 
 

@@ -403,18 +403,13 @@ def _result(record, unit, contact, tilt_side, method, accepted, rejected, field,
         tilt = phi_B if rollover_side == "B" else phi_A
         if crossing is not None and row == crossing[0] and rollover_side == crossing[1]:
             t_peak = float(time[row])
-        elif row > 0:
-            # Linear interpolation of the crossing between the two steps around it.
-            t0, t1 = time[row - 1], time[row]
-            p0, p1 = tilt[row - 1], tilt[row]
-            t_peak = float(t0 + (0.5 * math.pi - p0) / (p1 - p0) * (t1 - t0))
         else:
-            t_peak = float(time[0])
+            t_peak = crossing_time(time, tilt, row)
         phi2_deg = 90.0 if rollover_side == tilt_side else float(np.degrees(phi[: row + 1].max()))
         if rollover_side != tilt_side:
             t_peak = float(time[int(np.argmax(phi[: row + 1]))])
     else:
-        phi2_rad, t_peak = _refined_peak(time, phi)
+        phi2_rad, t_peak = refined_peak(time, phi)
         phi2_deg = float(np.degrees(phi2_rad))
     return SimulationResult(
         time_s=time,
@@ -443,7 +438,16 @@ def _result(record, unit, contact, tilt_side, method, accepted, rejected, field,
     )
 
 
-def _refined_peak(time, phi):
+def crossing_time(time, tilt, row) -> float:
+    """When ``tilt`` [rad] passes π/2 between ``row`` − 1 and ``row``, linearly interpolated [s]."""
+    if row == 0:
+        return float(time[0])
+    t0, t1 = time[row - 1], time[row]
+    p0, p1 = tilt[row - 1], tilt[row]
+    return float(t0 + (0.5 * math.pi - p0) / (p1 - p0) * (t1 - t0))
+
+
+def refined_peak(time, phi):
     """Largest ϕ, refined by the parabola through the best sample and its neighbours."""
     i = int(np.argmax(phi))
     if 0 < i < len(phi) - 1:
