@@ -105,7 +105,7 @@ def test_a_single_step_reproduces_the_single_drop_at_any_speed(unit, contact, d,
     single = simulate_bump(unit, d, contact=contact, run_length_s=3.0)
     towed = towing_run(unit, None, RoadProfile.steps([-d], [1.5]), speed_kmh / KMH, contact)
     assert not towed.rollover
-    assert towed.phi_max_deg == pytest.approx(single.phi2_deg, abs=0.1)
+    assert towed.phi_max_deg == pytest.approx(single.phi2_deg, abs=1e-4)  # MODEL.md asks 0.1°
     assert towed.t_peak_s == pytest.approx(1.5 / (speed_kmh / KMH) + single.t_peak_s, abs=0.01)
     assert towed.time_s[-1] == pytest.approx(1.5 / (speed_kmh / KMH) + 3.0)
 
