@@ -22,8 +22,20 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .conditions import (
+    LEVEL,
+    LEVEL_FIELD,
+    MAX_LATERAL_ACCEL_M_PER_S2,
+    Conditions,
+    ResolvedConditions,
+    effective_field_arrays,
+    resolve,
+)
+from .uncertainty import DEFAULT_SAMPLES, DEFAULT_SEED, Evaluation, assess_uncertainty
+from .uncertainty import NONE as NO_TOLERANCES
+from .uncertainty import Tolerances
 from .bump import DEFAULT_FORMULATION, bump_arrays, check_bump_height, check_bump_heights, check_formulation, impact_state, unit_arrays
-from .critical import MAX_BUMP_HEIGHT_M, critical_bump_height, first_crossing_scalar
+from .critical import MAX_BUMP_HEIGHT_M, critical_bump_height, critical_bump_height_arrays, first_crossing_scalar
 from .errors import InputError, checked_number
 from .ground_contact import GroundContact, ground_contact
 from .rigid_unit import GRAVITY, RigidUnit
@@ -33,12 +45,13 @@ from .statics import (
     compliant_static_tilt_angles,
     effective_damping_ratio,
     normal_forces,
+    remaining_lateral_thresholds_g,
     stable_at_rest,
     static_rollover_threshold_g,
     static_tilt_angles,
     tyre_compression,
 )
-from .unit import Cargo, Overhang, TrailerType, assemble_unit, check_cargo_fits
+from .unit import Cargo, Overhang, TrailerType, assemble_unit, check_cargo_fits, varied_unit_arrays
 
 MODEL = "3d-analytic"
 SIDES = ("left", "right")
@@ -79,6 +92,8 @@ class Statics:
     rollover threshold without a suffix are on the trailer's compliant tyres (eq. 42, the
     figures to use); ``_rigid`` ones are those of the rigid unit. ``lean_at_rest_deg`` is
     the platform's roll towards B standing on level ground on its tyres.
+    ``remaining_rollover_threshold_g`` is the further lateral acceleration the rigid unit
+    takes under the operating conditions before it tips (the rigid threshold when level).
     """
 
     normal_force_a_n: float
@@ -95,6 +110,7 @@ class Statics:
     static_tilt_angle_right_rigid_deg: float
     static_rollover_threshold_rigid_g: float
     lean_at_rest_deg: float
+    remaining_rollover_threshold_g: float
 
 
 @dataclass(frozen=True)
@@ -142,6 +158,11 @@ class Assessment:
     ground_contact: dict
     load_checks: dict
     findings: tuple
+    conditions: dict
+    envelope: dict
+    uncertainty: dict | None = None
+    nominal: dict | None = None
+    towing: dict | None = None
 
     def to_dict(self) -> dict:
         """Plain JSON-able values (no NaN or infinity), as ``dataclasses.asdict`` gives them.
@@ -156,6 +177,8 @@ class Assessment:
         values["ground_contact"] = {side: dict(vars(result)) for side, result in self.ground_contact.items()}
         values["load_checks"] = {support: dict(vars(check)) for support, check in self.load_checks.items()}
         values["findings"] = list(self.findings)
+        values["conditions"] = dict(self.conditions)
+        values["envelope"] = {name: dict(entry) for name, entry in self.envelope.items()}
         return values
 
 
@@ -173,8 +196,13 @@ def _stacked(unit: RigidUnit) -> dict:
     }
 
 
-def side_results(unit: RigidUnit, bump_height_m: float, formulation: str = DEFAULT_FORMULATION) -> dict:
+def side_results(unit: RigidUnit, bump_height_m: float, formulation: str = DEFAULT_FORMULATION,
+                 field: tuple[float, float, float] | None = None) -> dict:
     """The bump under each running-gear set, with its critical bump height.
+
+    ``field``: the effective field of the operating conditions pushing toward the side
+    assessed, in the frame of the unit as evaluated (heel, turn and wind are magnitudes,
+    so the unit and its mirror see the same field) [m/s²]; None for level, still ground.
 
     Returns
     -------
@@ -186,8 +214,8 @@ def side_results(unit: RigidUnit, bump_height_m: float, formulation: str = DEFAU
     d = check_bump_height(bump_height_m, "design_bump_height_m")
     results = {}
     for side, oriented in zip(SIDES, (unit.mirrored(), unit)):
-        out = bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation)
-        critical = critical_bump_height(oriented, formulation)
+        out = bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation, field=field)
+        critical = critical_bump_height(oriented, formulation, field=field)
         results[side] = SideResult(
             side=side,
             phi0_deg=math.degrees(out["phi0"]),
@@ -203,9 +231,20 @@ def side_results(unit: RigidUnit, bump_height_m: float, formulation: str = DEFAU
     return results
 
 
-def unit_statics(unit: RigidUnit, stiffness_n_per_m: float, damping_ns_per_m: float) -> Statics:
-    """Level-ground statics of the unit with its tyres (eq. 36–42)."""
-    n_a, n_b, n_c = normal_forces(unit)
+def unit_statics(unit: RigidUnit, stiffness_n_per_m: float, damping_ns_per_m: float,
+                 field: tuple[float, float, float] | None = None) -> Statics:
+    """Statics of the unit with its tyres (eq. 36–42).
+
+    Under the operating conditions (``field`` pushing toward B, as :func:`side_results`
+    takes it) the normal forces are those with the conditions pushing toward B; the unit
+    must stand with them pushing either way, and the remaining threshold is the further
+    lateral acceleration it takes toward the weaker side. The static tilt angles and the
+    compliant threshold are the trailer's own, on level ground.
+    """
+    n_a, n_b, n_c = normal_forces(unit, field)
+    stable = stable_at_rest(unit, field) and stable_at_rest(unit.mirrored(), field)
+    remaining = min(remaining_lateral_thresholds_g(oriented, LEVEL_FIELD if field is None else field)[1]
+                    for oriented in (unit, unit.mirrored()))
     left, right = static_tilt_angles(unit)
     compliant_left, compliant_right = compliant_static_tilt_angles(unit, stiffness_n_per_m)
     at_rest = compliant_state(unit, stiffness_n_per_m)
@@ -216,7 +255,7 @@ def unit_statics(unit: RigidUnit, stiffness_n_per_m: float, damping_ns_per_m: fl
         tyre_compression_a_m=tyre_compression(n_a, stiffness_n_per_m),
         tyre_compression_b_m=tyre_compression(n_b, stiffness_n_per_m),
         zeta_eff=effective_damping_ratio(damping_ns_per_m, stiffness_n_per_m, n_b) if n_b > 0.0 else 0.0,
-        stable_at_rest=stable_at_rest(unit),
+        stable_at_rest=stable,
         static_tilt_angle_left_deg=math.degrees(compliant_left),
         static_tilt_angle_right_deg=math.degrees(compliant_right),
         static_rollover_threshold_g=compliant_static_rollover_threshold_g(unit, stiffness_n_per_m),
@@ -224,16 +263,25 @@ def unit_statics(unit: RigidUnit, stiffness_n_per_m: float, damping_ns_per_m: fl
         static_tilt_angle_right_rigid_deg=math.degrees(right),
         static_rollover_threshold_rigid_g=static_rollover_threshold_g(unit),
         lean_at_rest_deg=math.degrees(at_rest.lean_rad),
+        remaining_rollover_threshold_g=remaining,
     )
 
 
-def load_checks(trailer: TrailerType, statics: Statics) -> dict[str, LoadCheck]:
+def load_checks(trailer: TrailerType, unit: RigidUnit,
+                field: tuple[float, float, float] | None = None) -> dict[str, LoadCheck]:
     """The static loads N_A/g, N_B/g on the running-gear sets and N_C/g on the coupling
-    against the trailer's capacities [kg]."""
+    against the trailer's capacities [kg].
+
+    Under the operating conditions each set is checked with them pushing toward it (the
+    mirrored unit's B is this unit's A), and the coupling with the larger of the two."""
+    n_a, n_b, n_c = normal_forces(unit, field)
+    if field is not None:
+        mirrored_a, mirrored_b, mirrored_c = normal_forces(unit.mirrored(), field)
+        n_a, n_b, n_c = max(n_a, mirrored_b), max(n_b, mirrored_a), max(n_c, mirrored_c)
     checks = (
-        LoadCheck.of("running_gear_a", statics.normal_force_a_n / GRAVITY, trailer.running_gear_set_capacity_kg),
-        LoadCheck.of("running_gear_b", statics.normal_force_b_n / GRAVITY, trailer.running_gear_set_capacity_kg),
-        LoadCheck.of("coupling", statics.normal_force_c_n / GRAVITY, trailer.coupling_capacity_kg),
+        LoadCheck.of("running_gear_a", n_a / GRAVITY, trailer.running_gear_set_capacity_kg),
+        LoadCheck.of("running_gear_b", n_b / GRAVITY, trailer.running_gear_set_capacity_kg),
+        LoadCheck.of("coupling", n_c / GRAVITY, trailer.coupling_capacity_kg),
     )
     return {check.support: check for check in checks}
 
@@ -334,8 +382,296 @@ def check_safety_margin(safety_margin_deg: float) -> float:
     return value
 
 
+@dataclass(frozen=True)
+class _Evaluation:
+    """The deterministic part of an assessment for one cargo (declared or worst case)."""
+
+    sides: dict
+    worse: SideResult
+    worse_side: str
+    critical_height: float | None
+    statics: Statics
+    contacts: dict
+    checks: dict
+    category: str
+    rule: str
+    reason: str
+
+
+def _evaluate(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, d: float, safety_margin_deg: float,
+              formulation: str, field) -> _Evaluation:
+    sides = side_results(unit, d, formulation, field)
+    worse = max((sides["right"], sides["left"]), key=lambda s: (s.rollover, s.phi2_deg))
+    tie = (sides["right"].rollover == sides["left"].rollover
+           and abs(sides["right"].phi2_deg - sides["left"].phi2_deg) <= SIDE_TIE_DEG)
+    worse_side = "either" if tie else worse.side
+    heights = [s.critical_bump_height_m for s in sides.values() if s.critical_bump_height_m is not None]
+    critical_height = min(heights) if heights else None
+    statics = unit_statics(unit, trailer.tyre_stiffness_n_per_m, trailer.tyre_damping_ns_per_m, field)
+    contacts = {side: ground_contact(unit, trailer, cargo, d, formulation, side, field) for side in SIDES}
+    checks = load_checks(trailer, unit, field)
+    category, rule, reason = categorise(
+        cargo_mass_kg=cargo.mass_kg, swl_kg=trailer.swl_kg, stable=statics.stable_at_rest, worse=worse,
+        critical_height_m=critical_height, design_bump_height_m=d, safety_margin_deg=safety_margin_deg,
+        checks=checks, contacts=contacts, worse_side=worse_side,
+    )
+    return _Evaluation(sides, worse, worse_side, critical_height, statics, contacts, checks, category, rule, reason)
+
+
+def _resolved(conditions: Conditions, trailer: TrailerType, cargo: Cargo, unit: RigidUnit) -> ResolvedConditions:
+    return resolve(conditions, mass_kg=unit.mass_G_kg, cg_height_above_pivots_m=unit.r_G_m[2],
+                   deck_height_above_pivots_m=trailer.deck_height_m - trailer.pivot_height_m,
+                   cargo_length_m=cargo.length_m, cargo_height_m=cargo.height_m)
+
+
+def _field_of(resolved: ResolvedConditions):
+    return None if resolved.is_level else resolved.field_toward_b
+
+
+def conditions_words(conditions: Conditions) -> str:
+    """The operating conditions as a planner says them, "" for level, still ground:
+    "with 1.0° heel, a 7.0° slope, a 15 m turn at 5 km/h and 15 m/s wind"."""
+    parts = []
+    if conditions.heel_rad > 0.0:
+        parts.append(f"{math.degrees(conditions.heel_rad):.1f}° heel")
+    if conditions.slope_rad != 0.0:
+        parts.append(f"a {math.degrees(conditions.slope_rad):.1f}° slope "
+                     f"({'front' if conditions.slope_rad > 0 else 'rear'} higher)")
+    if conditions.turn_radius_m is not None and conditions.towing_speed_m_per_s > 0.0:
+        parts.append(f"a {conditions.turn_radius_m:g} m turn at {conditions.towing_speed_m_per_s * KMH_PER_M_PER_S:g} km/h")
+    if conditions.wind_speed_m_per_s > 0.0:
+        parts.append(f"{conditions.wind_speed_m_per_s:g} m/s wind")
+    if not parts:
+        return ""
+    return "with " + (parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1])
+
+
+def _conditions_record(conditions: Conditions, resolved: ResolvedConditions) -> dict:
+    return {
+        "heel_deg": math.degrees(conditions.heel_rad),
+        "slope_deg": math.degrees(conditions.slope_rad),
+        "turn_radius_m": conditions.turn_radius_m,
+        "towing_speed_kmh": conditions.towing_speed_m_per_s * KMH_PER_M_PER_S,
+        "wind_speed_ms": conditions.wind_speed_m_per_s,
+        "wind_drag_coefficient": conditions.wind_drag_coefficient,
+        "wind_area_m2": resolved.wind_area_m2,
+        "wind_centre_height_above_deck_m": resolved.wind_centre_height_above_deck_m,
+        "lateral_accel_g": resolved.lateral_accel_g,
+        "wind_accel_g": resolved.wind_accel_g,
+    }
+
+
+KMH_PER_M_PER_S = 3.6
+ENVELOPE_RANGES = {"max_heel_deg": 10.0, "max_towing_speed_kmh": 30.0, "max_wind_speed_ms": 40.0}
+"""The ranges the envelope searches, from 0: heel [°], towing speed on the turn [km/h],
+wind speed [m/s]."""
+
+
+def _shortfall(units, d, formulation, fields, safety_margin_deg) -> np.ndarray:
+    """How far the tilt criterion is from being met under each of K fields (3, K) [°]: the
+    required margin less the smaller of the two sides' tilt margins; +inf where either
+    side rolls over or the unit does not stand. Zero or more means not safe."""
+    worst = np.full(fields.shape[1], -np.inf)
+    for oriented in units:
+        standing = np.logical_and.reduce([force > 0.0 for force in normal_forces(oriented, tuple(fields))])
+        out = bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation, field=fields)
+        short = safety_margin_deg - (90.0 - np.degrees(out["phi2"]))
+        worst = np.maximum(worst, np.where(out["rollover"] | ~standing, np.inf, short))
+    return worst
+
+
+ENVELOPE_GRID = 32
+"""Steps of each of the envelope's two scans: the limit is found to a 1/1024 of its range."""
+
+
+def _last_safe(searches: dict, ranges: dict, shortfall_of) -> dict:
+    """For each search, the largest value of its range up to which every scanned value is
+    safe: a scan of the range, then a scan of the step where it stops being safe. All the
+    searches' values of one scan are evaluated as one batch.
+
+    ``searches`` maps a name to a function from values to fields (3, K); ``ranges`` a name
+    to the range's end. Returns ``{name: (value, "safe_limit" | "range")}``.
+    """
+    brackets = {name: (0.0, ranges[name]) for name in searches}
+    found = {}
+    for _ in range(2):
+        open_searches = [name for name in searches if name not in found]
+        if not open_searches:
+            break
+        grids = {name: np.linspace(*brackets[name], ENVELOPE_GRID + 1) for name in open_searches}
+        unsafe = shortfall_of(np.concatenate([searches[name](grids[name]) for name in open_searches], axis=1)) >= 0.0
+        for index, name in enumerate(open_searches):
+            scanned = unsafe[index * (ENVELOPE_GRID + 1):(index + 1) * (ENVELOPE_GRID + 1)]
+            values = grids[name]
+            if not scanned.any():
+                found[name] = (values[-1], "range" if values[-1] == ranges[name] else "safe_limit")
+            elif scanned[0]:
+                found[name] = (values[0], "safe_limit")
+            else:
+                first = int(np.argmax(scanned))
+                brackets[name] = (values[first - 1], values[first])
+    for name in searches:
+        found.setdefault(name, (brackets[name][0], "safe_limit"))
+    return found
+
+
+def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Conditions, d: float,
+             safety_margin_deg: float, formulation: str = DEFAULT_FORMULATION) -> dict:
+    """How much heel, towing speed on the turn and wind the unit takes and stays safe.
+
+    Each is scanned over :data:`ENVELOPE_RANGES` from 0 with the other conditions held at
+    their values: the largest heel toward the worse side, the largest towing speed on the
+    conditions' turn radius (any speed while driving straight), the largest wind speed.
+    Safe here is the tilt criterion: the unit stands, neither side rolls over at the design
+    bump, and both keep the required tilt margin (the load checks and the ground contact
+    are the assessment's own). Returns ``{name: {"value": ..., "bounded_by":
+    "safe_limit" | "range"}}``; a value of 0 bounded by the safe limit means it is not safe
+    even without that condition. The value is the last one scanned that is safe, so it
+    errs low by at most 1/1024 of the range.
+    """
+    units = (unit, unit.mirrored())
+    resolved = _resolved(conditions, trailer, cargo, unit)
+    lateral, wind = resolved.lateral_accel_m_per_s2, resolved.wind_accel_m_per_s2
+    # The wind's acceleration grows with the square of its speed, the turn's with the speed's.
+    wind_per_speed_sq = 0.0
+    if conditions.wind_speed_m_per_s > 0.0:
+        wind_per_speed_sq = wind / conditions.wind_speed_m_per_s ** 2
+    else:
+        unit_wind = _resolved(conditions.replaced(wind_speed_m_per_s=1.0), trailer, cargo, unit)
+        wind_per_speed_sq = unit_wind.wind_accel_m_per_s2
+    turn_per_speed_sq = 0.0 if conditions.turn_radius_m is None else 1.0 / conditions.turn_radius_m
+
+    def fields(heel_rad, lateral_m_per_s2):
+        heel_rad, lateral_m_per_s2 = np.broadcast_arrays(heel_rad, lateral_m_per_s2)
+        return effective_field_arrays(heel_rad, np.full(heel_rad.shape, conditions.slope_rad),
+                                      np.minimum(lateral_m_per_s2, MAX_LATERAL_ACCEL_M_PER_S2))
+
+    def shortfall(field_arrays):
+        return _shortfall(units, d, formulation, field_arrays, safety_margin_deg)
+
+    searches = {
+        "max_heel_deg": lambda degrees: fields(np.radians(degrees), lateral + wind),
+        "max_towing_speed_kmh": lambda kmh: fields(conditions.heel_rad,
+                                                   (kmh / KMH_PER_M_PER_S) ** 2 * turn_per_speed_sq + wind),
+        "max_wind_speed_ms": lambda speed: fields(conditions.heel_rad, lateral + speed ** 2 * wind_per_speed_sq),
+    }
+    found = _last_safe(searches, ENVELOPE_RANGES, shortfall)
+    return {name: {"value": float(value), "bounded_by": bound} for name, (value, bound) in found.items()}
+
+
+def envelope_words(values: dict, conditions: Conditions) -> str:
+    """The envelope as a planner reads it: "stays safe up to 2.3° heel, 9 km/h on a 15 m
+    turn, 18 m/s wind" ("+" where the search range ended first)."""
+    def amount(name, unit_words, digits):
+        entry = values[name]
+        more = "+" if entry["bounded_by"] == "range" else ""
+        return f"{entry['value']:.{digits}f}{more} {unit_words}"
+
+    turn = (f"km/h on a {conditions.turn_radius_m:g} m turn" if conditions.turn_radius_m is not None
+            else "km/h straight ahead")
+    parts = [amount("max_heel_deg", "° heel", 1), amount("max_towing_speed_kmh", turn, 0),
+             amount("max_wind_speed_ms", "m/s wind", 0)]
+    if all(values[name]["value"] == 0.0 for name in values):
+        return "not safe even on level ground in still air, standing still"
+    return "stays safe up to " + ", ".join(p.replace(" °", "°") for p in parts)
+
+
+def _varied_evaluation(trailer, cargo, d, formulation, field):
+    """Evaluate and critical-height functions of offsets (4, K) for the uncertainty search."""
+    def evaluate(offsets):
+        right, left = varied_unit_arrays(trailer, cargo, offsets)
+        both = [bump_arrays(**arrays, d=d, formulation=formulation, field=field) for arrays in (right, left)]
+        phi2 = np.degrees(np.maximum(both[0]["phi2"], both[1]["phi2"]))
+        rollover = both[0]["rollover"] | both[1]["rollover"]
+        return Evaluation(phi2_deg=phi2, tilt_margin_deg=np.where(rollover, 0.0, 90.0 - phi2), rollover=rollover)
+
+    def critical(offsets):
+        right, left = varied_unit_arrays(trailer, cargo, offsets)
+        return np.minimum(*(critical_bump_height_arrays(**arrays, formulation=formulation, field=field)
+                            for arrays in (right, left)))
+
+    return evaluate, critical
+
+
+def _bounded_offsets(trailer: TrailerType, cargo: Cargo, offsets) -> tuple[float, float, float, float]:
+    """Offsets that keep the CG inside the cargo box and over the deck (a tolerance cannot
+    put it where no cargo has it) [m, m, m, -]."""
+    dh, dl, da, dm = offsets
+    dh = min(max(dh, -cargo.cg_height_above_deck_m), cargo.height_m - cargo.cg_height_above_deck_m)
+    half = trailer.platform_width_m / 2.0
+    dl = min(max(dl, -half - cargo.cg_lateral_offset_m), half - cargo.cg_lateral_offset_m)
+    da = min(max(da, -cargo.cg_from_rear_m), trailer.platform_length_m - cargo.cg_from_rear_m)
+    return dh, dl, da, dm
+
+
+def uncertainty_words(offsets, cargo: Cargo) -> str:
+    """The worst case's deviation as a planner reads it: "with the CG up to 0.20 m higher and
+    0.05 m further right than declared" ("" when it is the declared cargo)."""
+    dh, dl, da, dm = offsets
+    parts = []
+    if dh:
+        parts.append(f"{abs(dh):.2f} m {'higher' if dh > 0 else 'lower'}")
+    if dl:
+        parts.append(f"{abs(dl):.2f} m further {'right' if dl > 0 else 'left'}")
+    if da:
+        parts.append(f"{abs(da):.2f} m further {'forward' if da > 0 else 'back'}")
+    words = ""
+    if parts:
+        words = "with the CG up to " + (parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1])
+        words += " than declared"
+    if dm:
+        words += (" and " if words else "with ") + f"the cargo {abs(dm) * 100:.0f} % {'heavier' if dm > 0 else 'lighter'}"
+    return words
+
+
+def _prefixed(words: str, reason: str) -> str:
+    if not words:
+        return reason
+    return words[0].upper() + words[1:] + ": " + reason[0].lower() + reason[1:]
+
+
+def _towing(unit: RigidUnit, trailer: TrailerType, route, conditions: Conditions, field,
+            safety_margin_deg: float) -> dict:
+    """The towing run over the site's route at its towing speed, the critical speed over
+    :data:`TOWING_SPEEDS_KMH` and the roll period; imported lazily (numba)."""
+    from .simulation import ContactLaw, critical_towing_speed, roll_period_s, towing_run
+
+    contact = ContactLaw(stiffness_n_per_m=trailer.tyre_stiffness_n_per_m,
+                         damping_ns_per_m=trailer.tyre_damping_ns_per_m)
+    profile_a, profile_b = route.profiles()
+    speed = conditions.towing_speed_m_per_s
+    run = towing_run(unit, profile_a, profile_b, speed, contact, field) if speed > 0.0 else None
+    speeds = np.array(TOWING_SPEEDS_KMH) / KMH_PER_M_PER_S
+    sweep = critical_towing_speed(unit, profile_a, profile_b, speeds, contact, field)
+    record = {
+        "speed_kmh": speed * KMH_PER_M_PER_S,
+        "phi_max_deg": None if run is None else run.phi_max_deg,
+        "rollover": None if run is None else run.rollover,
+        "t_peak_s": None if run is None else run.t_peak_s,
+        "tilt_margin_deg": None if run is None or run.rollover else 90.0 - run.phi_max_deg,
+        "critical_speed_kmh": None if sweep.critical_speed_m_per_s is None
+        else sweep.critical_speed_m_per_s * KMH_PER_M_PER_S,
+        "speeds_kmh": list(TOWING_SPEEDS_KMH),
+        "phi_max_by_speed_deg": [float(v) for v in sweep.phi_max_deg],
+        "roll_period_s": roll_period_s(unit, contact, field),
+        "route": route.to_list(),
+    }
+    if run is not None:
+        # The time series for a chart, thinned to at most 400 points.
+        step = max(1, len(run.time_s) // 400)
+        record["time_s"] = [float(t) for t in run.time_s[::step]]
+        record["phi_deg"] = [float(math.degrees(p)) for p in run.phi_rad[::step]]
+    return record
+
+
+TOWING_SPEEDS_KMH = tuple(float(v) for v in range(1, 21))
+"""The towing speeds an assessment's route is run at to find the critical speed [km/h]."""
+
+
 def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.05,
-           safety_margin_deg: float = 5.0, formulation: str = DEFAULT_FORMULATION) -> Assessment:
+           safety_margin_deg: float = 5.0, formulation: str = DEFAULT_FORMULATION, *,
+           conditions: Conditions = LEVEL, tolerances: Tolerances = NO_TOLERANCES, route=None,
+           samples: int = DEFAULT_SAMPLES, seed: int = DEFAULT_SEED) -> Assessment:
     """Assess a trailer type carrying a cargo.
 
     Parameters
@@ -349,6 +685,18 @@ def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.0
         covers the thesis' finding that soft, lightly damped tyres tilt the unit up to
         about 5° more than the analytic model.
     formulation : {"impulse", "exact", "thesis"}
+    conditions : Conditions
+        Heel, slope, turn and wind (:mod:`rollover_core.conditions`); heel, turn and wind
+        push toward each side as it is assessed.
+    tolerances : Tolerances
+        ± on the declared CG and mass (:mod:`rollover_core.uncertainty`); the worst case
+        within them decides the category, and the declared result is kept as ``nominal``.
+    route : Route, optional
+        The site's level changes in order (:class:`rollover_core.simulation.Route`): the unit
+        is towed over them at the conditions' towing speed in the multibody simulation;
+        rollover there is unsafe, a tilt margin below the required one critical.
+    samples, seed : int
+        The Monte Carlo sample count and seed of the uncertainty.
 
     Raises
     ------
@@ -357,23 +705,56 @@ def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.0
     """
     safety_margin_deg = check_safety_margin(safety_margin_deg)
     d = check_bump_height(design_bump_height_m, "design_bump_height_m", maximum=MAX_BUMP_HEIGHT_M)
+    check_formulation(formulation)
     overhang = check_cargo_fits(trailer, cargo)
     unit = assemble_unit(trailer, cargo)
-    sides = side_results(unit, d, formulation)
-    worse = max((sides["right"], sides["left"]), key=lambda s: (s.rollover, s.phi2_deg))
-    tie = (sides["right"].rollover == sides["left"].rollover
-           and abs(sides["right"].phi2_deg - sides["left"].phi2_deg) <= SIDE_TIE_DEG)
-    worse_side = "either" if tie else worse.side
-    heights = [s.critical_bump_height_m for s in sides.values() if s.critical_bump_height_m is not None]
-    critical_height = min(heights) if heights else None
-    statics = unit_statics(unit, trailer.tyre_stiffness_n_per_m, trailer.tyre_damping_ns_per_m)
-    contacts = {side: ground_contact(unit, trailer, cargo, d, formulation, side) for side in SIDES}
-    checks = load_checks(trailer, statics)
-    category, rule, reason = categorise(
-        cargo_mass_kg=cargo.mass_kg, swl_kg=trailer.swl_kg, stable=statics.stable_at_rest, worse=worse,
-        critical_height_m=critical_height, design_bump_height_m=d, safety_margin_deg=safety_margin_deg,
-        checks=checks, contacts=contacts, worse_side=worse_side,
-    )
+    resolved = _resolved(conditions, trailer, cargo, unit)
+    field = _field_of(resolved)
+    nominal = _evaluate(trailer, cargo, unit, d, safety_margin_deg, formulation, field)
+    deciding, deciding_cargo, deciding_unit = nominal, cargo, unit
+    uncertainty = None
+    if tolerances.any:
+        evaluate, critical = _varied_evaluation(trailer, cargo, d, formulation, field)
+        found = assess_uncertainty(evaluate, critical, tolerances, safety_margin_deg, samples=samples, seed=seed)
+        offsets = _bounded_offsets(trailer, cargo, found.worst_offsets)
+        uncertainty = {**found.to_dict(), "worst_offsets": dict(zip(
+            ("cg_height_m", "cg_lateral_m", "cg_along_m", "mass_fraction"), offsets)),
+            "tolerances": dict(zip(("cg_height_m", "cg_lateral_m", "cg_along_m", "mass_fraction"),
+                                   tolerances.values))}
+        if any(offsets):
+            dh, dl, da, dm = offsets
+            deciding_cargo = replace(cargo, mass_kg=cargo.mass_kg * (1.0 + dm),
+                                     cg_height_above_deck_m=cargo.cg_height_above_deck_m + dh,
+                                     cg_lateral_offset_m=cargo.cg_lateral_offset_m + dl,
+                                     cg_from_rear_m=cargo.cg_from_rear_m + da,
+                                     inertia_kgm2=None if cargo.inertia_kgm2 is None
+                                     else tuple(v * (1.0 + dm) for v in cargo.inertia_kgm2))
+            # The box stays where it is declared: only its CG and mass differ, so the
+            # overhang is not checked again for the worst case.
+            deciding_unit = assemble_unit(replace(trailer, side_overhang_limit_m=1e6, rear_overhang_limit_m=1e6,
+                                                  front_overhang_limit_m=1e6), deciding_cargo)
+            deciding = _evaluate(trailer, deciding_cargo, deciding_unit, d, safety_margin_deg, formulation, field)
+    category, rule, reason = deciding.category, deciding.rule, deciding.reason
+    towing = None
+    if route is not None:
+        towing = _towing(unit, trailer, route, conditions, field, safety_margin_deg)
+        if towing["rollover"] and CATEGORY_RANK[category] < CATEGORY_RANK["unsafe"]:
+            category, rule = "unsafe", "rollover_on_route"
+            reason = (f"Towed over the site's route ({route.words()}) at {towing['speed_kmh']:g} km/h the unit "
+                      f"rolls over" + (f"; it rolls over from {towing['critical_speed_kmh']:g} km/h"
+                                       if towing["critical_speed_kmh"] is not None else "") + ".")
+        elif (towing["tilt_margin_deg"] is not None and towing["tilt_margin_deg"] < safety_margin_deg
+              and CATEGORY_RANK[category] < CATEGORY_RANK["critical"]):
+            category, rule = "critical", "tilt_margin_below_safety_margin_on_route"
+            reason = (f"Towed over the site's route ({route.words()}) at {towing['speed_kmh']:g} km/h the unit "
+                      f"tilts to {towing['phi_max_deg']:.1f}°, leaving {towing['tilt_margin_deg']:.1f}° before it "
+                      f"tips: less than the required {safety_margin_deg:.1f}°.")
+    if rule == deciding.rule:
+        # The bump's own rule decided: say under which conditions and which CG.
+        worst_words = uncertainty_words(_bounded_offsets(trailer, cargo, found.worst_offsets), cargo) \
+            if deciding is not nominal else ""
+        reason = _prefixed(" and ".join(w for w in (conditions_words(conditions), worst_words) if w), reason)
+    worse = deciding.worse
     return Assessment(
         category=category,
         rule=rule,
@@ -383,22 +764,46 @@ def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.0
         phi2_deg=worse.phi2_deg,
         rollover=worse.rollover,
         tilt_margin_deg=None if worse.rollover else 90.0 - worse.phi2_deg,
-        critical_bump_height_m=critical_height,
-        bump_margin_m=None if critical_height is None else critical_height - d,
-        worse_side=worse_side,
-        sides=sides,
-        statics=statics,
+        critical_bump_height_m=deciding.critical_height,
+        bump_margin_m=None if deciding.critical_height is None else deciding.critical_height - d,
+        worse_side=deciding.worse_side,
+        sides=deciding.sides,
+        statics=deciding.statics,
         model=MODEL,
         formulation=formulation,
         design_bump_height_m=d,
         safety_margin_deg=safety_margin_deg,
         swl_kg=trailer.swl_kg,
-        total_mass_kg=trailer.tare_mass_kg + cargo.mass_kg,
+        total_mass_kg=trailer.tare_mass_kg + deciding_cargo.mass_kg,
         overhang=overhang,
-        ground_contact=contacts,
-        load_checks=checks,
-        findings=findings_for(cargo, overhang, contacts, checks),
+        ground_contact=deciding.contacts,
+        load_checks=deciding.checks,
+        findings=findings_for(cargo, overhang, deciding.contacts, deciding.checks),
+        conditions=_conditions_record(conditions, resolved),
+        envelope=envelope(trailer, deciding_cargo, deciding_unit, conditions, d, safety_margin_deg, formulation),
+        uncertainty=uncertainty,
+        nominal=None if deciding is nominal else _nominal_record(nominal, d),
+        towing=towing,
     )
+
+
+CATEGORY_RANK = {"safe": 0, "critical": 1, "unsafe": 2}
+
+
+def _nominal_record(nominal: _Evaluation, d: float) -> dict:
+    """The declared cargo's own result, kept beside the worst case that decides."""
+    worse = nominal.worse
+    return {
+        "category": nominal.category,
+        "rule": nominal.rule,
+        "reason": nominal.reason,
+        "phi2_deg": worse.phi2_deg,
+        "rollover": worse.rollover,
+        "tilt_margin_deg": None if worse.rollover else 90.0 - worse.phi2_deg,
+        "critical_bump_height_m": nominal.critical_height,
+        "bump_margin_m": None if nominal.critical_height is None else nominal.critical_height - d,
+        "worse_side": nominal.worse_side,
+    }
 
 
 def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: str = DEFAULT_FORMULATION) -> dict:

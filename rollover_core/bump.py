@@ -89,6 +89,18 @@ def tilt_angle(r_axis, r_cg, r_inner):
     return _tilt(*r_axis, *r_cg, r_inner[0], r_inner[1], ARRAY)
 
 
+def tilt_in_field(r_axis, r_cg, r_inner, field=None) -> float:
+    """Signed tilt ϕ (eq. 22–26) of one unit measured against the effective up ê = −f/|f|
+    [rad]; :func:`tilt_angle` for plain floats, and for level ground when ``field`` is None.
+
+    ``r_axis``, ``r_cg``, ``r_inner``: 3 floats each, as :func:`tilt_angle` [m]; ``field``
+    the effective field in the unit's frame [m/s²].
+    """
+    if field is not None:
+        (r_axis, r_cg, r_inner), _, _, _ = _in_field_frame((r_axis, r_cg, r_inner), None, field, SCALAR)
+    return _tilt(*r_axis, *r_cg, r_inner[0], r_inner[1], SCALAR)
+
+
 def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, field=None):
     """The inputs as floats for one unit, or as float arrays for a batch, and their math.
 
@@ -120,7 +132,8 @@ def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, field=None):
 
 
 def _in_field_frame(vectors, inertia, field, xp):
-    """Vectors and inertia in a frame whose z is the effective up ê = −f/|f|.
+    """Vectors (and an inertia tensor, unless None) in a frame whose z is the effective up
+    ê = −f/|f|.
 
     There the model of level ground holds unchanged, except that the ground, and with it
     the drop, is tilted: returns the turned vectors and inertia, the ground normal in the
@@ -134,7 +147,8 @@ def _in_field_frame(vectors, inertia, field, xp):
     y_axis = (ey * x_axis[2] - ez * x_axis[1], ez * x_axis[0] - ex * x_axis[2], ex * x_axis[1] - ey * x_axis[0])
     axes = (x_axis, y_axis, (ex, ey, ez))
     turned = [tuple(q[0] * v[0] + q[1] * v[1] + q[2] * v[2] for q in axes) for v in vectors]
-    turned_inertia = tuple(tuple(_quadratic_form(inertia, *q_i, *q_j) for q_j in axes) for q_i in axes)
+    turned_inertia = None if inertia is None else tuple(
+        tuple(_quadratic_form(inertia, *q_i, *q_j) for q_j in axes) for q_i in axes)
     return turned, turned_inertia, (x_axis[2], y_axis[2], ez), strength
 
 
@@ -185,20 +199,15 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=N
     new axis B–C, the inertia about C and every projection the impact takes are those of
     state 0. Only the speed of rotation 0–1 (eq. 15–16) depends on the drop.
 
-    Under an effective field f (:mod:`rollover_core.conditions`) everything is computed in
-    a frame whose z is ê = −f/|f|, with the ground normal to drop along.
+    Under an effective field f (:mod:`rollover_core.conditions`) the heights, the tilts and
+    the drop are computed in a frame whose z is ê = −f/|f|, with the ground normal to drop
+    along. Moments of inertia and projections are the same in any frame, so the inertia
+    stays where it is given.
     """
-    ground_normal, strength = None, GRAVITY
-    if field is not None:
-        (r_B, r_C, r_G), inertia, ground_normal, strength = _in_field_frame((r_B, r_C, r_G), inertia, field, xp)
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
     m_BAG = m_G + m_A
-
-    # State 0: tilt about B–C at rest, of the centre of gravity of G and A.
-    phi0 = _tilt(cx - bx, cy - by, cz - bz, ((gx - bx) * m_G - bx * m_A) / m_BAG,
-                 ((gy - by) * m_G - by * m_A) / m_BAG, ((gz - bz) * m_G - bz * m_A) / m_BAG, -bx, -by, xp)
 
     # The axis of rotation 0–1 (eq. 14) and the moment of inertia about it (eq. 15–16).
     length_AC = xp.sqrt(cx * cx + cy * cy + cz * cz)
@@ -235,6 +244,18 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=N
         cos_normals = (n1x * n2x + n1y * n2y + n1z * n2z) / xp.sqrt(
             (n1x * n1x + n1y * n1y + n1z * n1z) * (n2x * n2x + n2y * n2y + n2z * n2z))
         kept_inertia = inertia_AC * cos_axes**2 + m_G * lever_G_sq * cos_normals**2
+
+    ground_normal, strength = None, GRAVITY
+    if field is not None:
+        (r_B, r_C, r_G, (ux, uy, uz)), _, ground_normal, strength = _in_field_frame(
+            (r_B, r_C, r_G, (ux, uy, uz)), None, field, xp)
+        bx, by, bz = r_B
+        cx, cy, cz = r_C
+        gx, gy, gz = r_G
+
+    # State 0: tilt about B–C at rest, of the centre of gravity of G and A.
+    phi0 = _tilt(cx - bx, cy - by, cz - bz, ((gx - bx) * m_G - bx * m_A) / m_BAG,
+                 ((gy - by) * m_G - by * m_A) / m_BAG, ((gz - bz) * m_G - bz * m_A) / m_BAG, -bx, -by, xp)
     return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz),
             inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, kept_inertia, ground_normal, strength, xp)
 

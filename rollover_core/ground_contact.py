@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .bump import DEFAULT_FORMULATION, _tilt, check_formulation, impact_state, unit_arrays
+from .bump import DEFAULT_FORMULATION, check_formulation, impact_state, tilt_in_field, unit_arrays
 from .errors import InputError
 from .geometry import SCALAR, delta_theta_components, rotate_components
 from .rigid_unit import RigidUnit
@@ -92,7 +92,8 @@ def _unit_vector(vector):
 
 
 def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_height_m: float,
-                   formulation: str = DEFAULT_FORMULATION, side: str = "right") -> GroundContact:
+                   formulation: str = DEFAULT_FORMULATION, side: str = "right",
+                   field: tuple[float, float, float] | None = None) -> GroundContact:
     """Ground contact of the outer bottom edges on the tipping side at a bump (see module).
 
     Parameters
@@ -107,6 +108,11 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
         The impact formulation of :mod:`rollover_core.bump`.
     side : {"left", "right"}
         "right" drops the ground under B, "left" under A (evaluated on the mirrored unit).
+    field : (f_x, f_y, f_z), optional
+        The effective field of the operating conditions in the frame of the unit as
+        evaluated (the mirrored one for "left") [m/s²]; None for level, still ground. The
+        rotation 1–2 then ends where the rise along ê = −f/|f| has used the energy, and the
+        tilts are measured against ê; the ground and the drop stay geometric.
     """
     check_formulation(formulation)
     if side not in ("left", "right"):
@@ -128,7 +134,11 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
     if not math.isfinite(theta01):
         # No rotation about A–C brings B down by d: the unit tips over A–C instead.
         return GroundContact(side, False, "cargo", None, None, lowest_before)
-    state = impact_state(**unit_arrays(unit), d=d, formulation=formulation)
+    state = impact_state(**unit_arrays(unit), d=d, formulation=formulation, field=field)
+    up = None
+    if field is not None:
+        strength = math.sqrt(sum(f * f for f in field))
+        up = tuple(-f / strength for f in field)
     rolls_over = bool(state["excess"] >= 0.0)
     b1 = _rotated(r_B, origin, axis_01, theta01)
     g1 = _rotated(r_G, origin, axis_01, theta01)
@@ -137,19 +147,20 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
     axis_12 = _unit_vector(bc1)
     weighted = tuple(m_G * (g - b) - m_A * b for g, b in zip(g1, b1))
     # The turn that lifts G over B–C (a hair short of it, where arccos is still defined).
-    tipping = delta_theta_components(*axis_12, *weighted, float(state["reserve"]) * (1.0 - 1e-12), SCALAR)
-    theta12 = tipping if rolls_over else delta_theta_components(*axis_12, *weighted, float(state["lift"]), SCALAR)
+    tipping = delta_theta_components(*axis_12, *weighted, float(state["reserve"]) * (1.0 - 1e-12), SCALAR, along=up)
+    theta12 = tipping if rolls_over else delta_theta_components(*axis_12, *weighted, float(state["lift"]), SCALAR,
+                                                                along=up)
     inner_1 = tuple(-b for b in b1)
 
     def tilt_01(angle):
         b = _rotated(r_B, origin, axis_01, angle)
         g = _rotated(r_G, origin, axis_01, angle)
         cg = [(m_G * (gi - bi) - m_A * bi) / (m_G + m_A) for gi, bi in zip(g, b)]
-        return math.degrees(_tilt(*(c - bi for c, bi in zip(r_C, b)), *cg, -b[0], -b[1], SCALAR))
+        return math.degrees(tilt_in_field(tuple(c - bi for c, bi in zip(r_C, b)), cg, tuple(-bi for bi in b), field))
 
     def tilt_12(angle):
         turned = rotate_components(*weighted, *axis_12, angle, SCALAR)
-        return math.degrees(_tilt(*bc1, *(t / (m_G + m_A) for t in turned), inner_1[0], inner_1[1], SCALAR))
+        return math.degrees(tilt_in_field(bc1, tuple(t / (m_G + m_A) for t in turned), inner_1, field))
 
     found = []
     for body in BODIES:

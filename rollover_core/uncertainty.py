@@ -175,10 +175,14 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
     margin_required = checked_number("safety_margin_deg", safety_margin_deg, minimum=0.0, strictly=False)
     points = search_points(tolerances)
     at_points = evaluate(points)
-    # Rollover is the smallest margin of all, whatever ϕ2 says at the turning point.
-    ranked = np.where(at_points.rollover, -np.inf, at_points.tilt_margin_deg)
-    worst = int(np.argmin(ranked))
     heights = np.asarray(critical_heights(points), dtype=float)
+    # Rollover is worse than any margin; of the points that roll over, the one that does so
+    # at the smallest drop is the worst.
+    rolls = np.asarray(at_points.rollover, dtype=bool)
+    if rolls.any():
+        worst = int(np.flatnonzero(rolls)[np.argmin(heights[rolls])])
+    else:
+        worst = int(np.argmin(at_points.tilt_margin_deg))
     lowest = float(np.min(heights))
     offsets = truncated_normal_samples(tolerances, samples, seed)
     if tolerances.any:

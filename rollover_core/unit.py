@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from .errors import InputError, checked_number
 from .rigid_unit import RigidUnit, box_principal_inertia
 
@@ -255,6 +257,28 @@ def _shifted_inertia(principal: tuple, mass: float, offset: tuple) -> list:
     ]
 
 
+def _assembly(trailer: TrailerType, cargo_mass, cargo_cg, cargo_principal):
+    """Platform and cargo combined: mass [kg], centre of gravity [m] and inertia about it
+    [kg·m²] in the model frame. The cargo's figures may be floats, or arrays of one shape
+    for many cargoes at once (the sums are the same)."""
+    centre_x = trailer.pivot_track_m / 2.0
+    deck_z = trailer.deck_height_m - trailer.pivot_height_m
+    platform_mass = trailer.platform_mass_kg
+    platform_cg = (centre_x, trailer.platform_length_m / 2.0 - trailer.pivot_from_rear_m, deck_z / 2.0)
+    platform_inertia = box_principal_inertia(platform_mass, trailer.platform_width_m, trailer.platform_length_m, deck_z)
+    mass = platform_mass + cargo_mass
+    cg = tuple((platform_mass * p + cargo_mass * q) / mass for p, q in zip(platform_cg, cargo_cg))
+    about_platform = _shifted_inertia(platform_inertia, platform_mass, tuple(p - g for p, g in zip(platform_cg, cg)))
+    about_cargo = _shifted_inertia(cargo_principal, cargo_mass, tuple(q - g for q, g in zip(cargo_cg, cg)))
+    return mass, cg, tuple(tuple(p + q for p, q in zip(*rows)) for rows in zip(about_platform, about_cargo))
+
+
+def _cargo_cg(trailer: TrailerType, lateral_offset, from_rear, height_above_deck):
+    """The cargo's centre of gravity in the model frame [m]."""
+    return (trailer.pivot_track_m / 2.0 + lateral_offset, from_rear - trailer.pivot_from_rear_m,
+            trailer.deck_height_m - trailer.pivot_height_m + height_above_deck)
+
+
 def assemble_unit(trailer: TrailerType, cargo: Cargo) -> RigidUnit:
     """Combine platform and cargo into the rigid unit G in the model frame.
 
@@ -272,26 +296,52 @@ def assemble_unit(trailer: TrailerType, cargo: Cargo) -> RigidUnit:
     """
     check_cargo_fits(trailer, cargo)
     # Plain floats, not numpy: for one unit of 3-vectors numpy costs more than the sums.
-    centre_x = trailer.pivot_track_m / 2.0
-    deck_z = trailer.deck_height_m - trailer.pivot_height_m
-    platform_mass = trailer.platform_mass_kg
-    platform_cg = (centre_x, trailer.platform_length_m / 2.0 - trailer.pivot_from_rear_m, deck_z / 2.0)
-    platform_inertia = box_principal_inertia(platform_mass, trailer.platform_width_m, trailer.platform_length_m, deck_z)
-    cargo_cg = (
-        centre_x + cargo.cg_lateral_offset_m,
-        cargo.cg_from_rear_m - trailer.pivot_from_rear_m,
-        deck_z + cargo.cg_height_above_deck_m,
-    )
-    mass = platform_mass + cargo.mass_kg
-    cg = tuple((platform_mass * p + cargo.mass_kg * q) / mass for p, q in zip(platform_cg, cargo_cg))
-    about_platform = _shifted_inertia(platform_inertia, platform_mass, tuple(p - g for p, g in zip(platform_cg, cg)))
-    about_cargo = _shifted_inertia(cargo.principal_inertia(), cargo.mass_kg, tuple(q - g for q, g in zip(cargo_cg, cg)))
+    mass, cg, inertia = _assembly(trailer, cargo.mass_kg, _cargo_cg(trailer, cargo.cg_lateral_offset_m,
+                                                                     cargo.cg_from_rear_m, cargo.cg_height_above_deck_m),
+                                  cargo.principal_inertia())
     return RigidUnit(
         pivot_track_m=trailer.pivot_track_m,
-        r_C_m=(centre_x, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m),
+        r_C_m=(trailer.pivot_track_m / 2.0, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m),
         r_G_m=cg,
         mass_G_kg=mass,
         mass_A_kg=trailer.running_gear_set_mass_kg,
         mass_B_kg=trailer.running_gear_set_mass_kg,
-        inertia_G_kgm2=tuple(tuple(p + q for p, q in zip(*rows)) for rows in zip(about_platform, about_cargo)),
+        inertia_G_kgm2=inertia,
     )
+
+
+def varied_unit_arrays(trailer: TrailerType, cargo: Cargo, offsets) -> tuple[dict, dict]:
+    """Keyword arguments of :func:`rollover_core.bump.bump_arrays` for K variants of one cargo.
+
+    ``offsets`` (4, K): deviations of the CG height, lateral offset and position along the
+    trailer from the declared ones [m], and of the cargo mass as a fraction of it [-] (the
+    inertia scales with the mass; the box keeps its size and place on the deck, which is
+    checked for the declared cargo only). Returns the arrays for the bump under B and under
+    A (the mirrored units), each without ``d``.
+    """
+    dh, dl, da, dm = (np.asarray(v, dtype=float) for v in offsets)
+    scale = 1.0 + dm
+    principal = tuple(value * scale for value in cargo.principal_inertia())
+    mass, cg, inertia = _assembly(trailer, cargo.mass_kg * scale,
+                                  _cargo_cg(trailer, cargo.cg_lateral_offset_m + dl, cargo.cg_from_rear_m + da,
+                                            cargo.cg_height_above_deck_m + dh), principal)
+    w = trailer.pivot_track_m
+    count = dh.shape
+    ones = np.ones(count)
+    r_C = (w / 2.0, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m)
+    tensor = np.array([[np.broadcast_to(c, count) for c in row] for row in inertia])
+    right = {
+        "r_B": np.array([w * ones, 0.0 * ones, 0.0 * ones]),
+        "r_C": np.array([c * ones for c in r_C]),
+        "r_G": np.array([np.broadcast_to(c, count) for c in cg]),
+        "m_G": mass * ones,
+        "m_A": trailer.running_gear_set_mass_kg * ones,
+        "m_B": trailer.running_gear_set_mass_kg * ones,
+        "inertia_G": tensor,
+    }
+    # Reflecting x about the centreline negates the products of inertia with x once.
+    flip = np.array([[1.0, -1.0, -1.0], [-1.0, 1.0, 1.0], [-1.0, 1.0, 1.0]])[:, :, None]
+    # C lies on the centreline, so the mirror keeps it.
+    left = {**right, "r_G": np.array([w - right["r_G"][0], right["r_G"][1], right["r_G"][2]]),
+            "inertia_G": tensor * flip}
+    return right, left

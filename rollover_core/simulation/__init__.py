@@ -27,6 +27,8 @@ from .run import (
 )
 from .towing import (
     CriticalSpeedResult,
+    LevelChange,
+    Route,
     RoadProfile,
     RollMode,
     TowingResult,
@@ -42,6 +44,8 @@ __all__ = [
     "ContactLaw",
     "CriticalSpeedResult",
     "GroundProfile",
+    "LevelChange",
+    "Route",
     "RoadProfile",
     "RollMode",
     "SimulationResult",

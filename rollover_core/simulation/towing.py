@@ -104,6 +104,84 @@ class RoadProfile:
         return GroundProfile(tuple(x / speed for x in self.distances_m), self.heights_m)
 
 
+ROUTE_SIDES = ("left", "right", "both")
+TYRE_RADIUS_M = 0.4
+"""Tyre radius for the length a rise is climbed over, √(2 R h) [m]."""
+
+
+@dataclass(frozen=True)
+class LevelChange:
+    """One level change of a route: at ``position_m`` along it [m], the ground under
+    ``side`` ("left": A, "right": B, or "both") changes by ``height_change_m`` [m]
+    (+: a rise)."""
+
+    position_m: float
+    height_change_m: float
+    side: str
+
+    def __post_init__(self):
+        checked_number("position_m", self.position_m, minimum=0.0, strictly=False)
+        change = checked_number("height_change_m", self.height_change_m)
+        if change == 0.0:
+            raise InputError("height_change_m", "must not be 0 (a level change changes the level)")
+        if abs(change) > 0.5:
+            raise InputError("height_change_m", "must be within ±0.5 m: port edges are centimetres")
+        if self.side not in ROUTE_SIDES:
+            raise InputError("side", f"must be one of {', '.join(ROUTE_SIDES)}")
+
+
+@dataclass(frozen=True)
+class Route:
+    """A site's level changes in the order the unit meets them (MODEL.md, towing)."""
+
+    changes: tuple
+
+    def __post_init__(self):
+        changes = tuple(self.changes)
+        if not changes:
+            raise InputError("route", "needs at least one level change")
+        if not all(isinstance(c, LevelChange) for c in changes):
+            raise InputError("route", "must be level changes")
+        if any(b.position_m < a.position_m for a, b in zip(changes, changes[1:])):
+            raise InputError("route", "positions must not decrease")
+        object.__setattr__(self, "changes", changes)
+
+    def profiles(self) -> tuple[RoadProfile, RoadProfile]:
+        """The road profiles under A and under B. A drop is a step; a rise is climbed over
+        √(2 R h) (:data:`TYRE_RADIUS_M`), since a true step up is not physical."""
+        profiles = []
+        for name in ("left", "right"):
+            distances, heights, level = [0.0], [0.0], 0.0
+            for change in self.changes:
+                if change.side not in (name, "both"):
+                    continue
+                start = max(change.position_m, distances[-1])
+                length = math.sqrt(2.0 * TYRE_RADIUS_M * change.height_change_m) if change.height_change_m > 0 else 0.0
+                level += change.height_change_m
+                if start == distances[-1] and length == 0.0 and len(distances) > 1 and distances[-2] == start:
+                    heights[-1] = level  # a second drop at the same place deepens the step
+                elif start == distances[-1]:
+                    distances.append(start + length)
+                    heights.append(level)
+                else:
+                    distances += [start, start + length]
+                    heights += [heights[-1], level]
+            profiles.append(RoadProfile(tuple(distances), tuple(heights)) if len(distances) > 1
+                            else RoadProfile.level())
+        return profiles[0], profiles[1]
+
+    def words(self) -> str:
+        """"a 3.0 cm drop at 0.0 m under the right side, then a 2.0 cm drop at 1.8 m ..." """
+        parts = [f"a {abs(c.height_change_m) * 100:.1f} cm {'rise' if c.height_change_m > 0 else 'drop'} at "
+                 f"{c.position_m:g} m under {'both sides' if c.side == 'both' else 'the ' + c.side + ' side'}"
+                 for c in self.changes]
+        return ", then ".join(parts)
+
+    def to_list(self) -> list[dict]:
+        return [{"position_m": c.position_m, "height_change_m": c.height_change_m, "side": c.side}
+                for c in self.changes]
+
+
 @dataclass(frozen=True)
 class TowingResult:
     """The largest tilt of one towing run.
