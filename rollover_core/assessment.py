@@ -658,7 +658,7 @@ def _towing(unit: RigidUnit, trailer: TrailerType, route, conditions: Conditions
     }
     if run is not None:
         # The time series for a chart, thinned to at most 400 points.
-        step = max(1, len(run.time_s) // 400)
+        step = -(-len(run.time_s) // 400)
         record["time_s"] = [float(t) for t in run.time_s[::step]]
         record["phi_deg"] = [float(math.degrees(p)) for p in run.phi_rad[::step]]
     return record
