@@ -17,7 +17,7 @@ from rollover_core.unit import TrailerType as CoreTrailerType
 from app.pictures import PRINT_SIZES, assessment_pictures
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
 
-# The operators' own handling rules (DESIGN.md), printed on every approval.
+# The operators' own handling rules (docs/design.md), printed on every approval.
 HANDLING_RULES = (
     "Drive at walking pace (about 5 km/h).",
     "Meet ramps, bumps and rails straight on.",

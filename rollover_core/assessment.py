@@ -4,7 +4,7 @@ The ground may drop under either running-gear set, so both are evaluated: "right
 the ground under B (the thesis' case), "left" under A (the unit mirrored). The worse side
 is the one with the larger ϕ2, or the one that rolls over.
 
-Category (DESIGN.md):
+Category (docs/design.md):
 - unsafe: the cargo exceeds the SWL, the unit is unstable at rest, a running-gear set or
   the coupling carries more than its capacity, or it rolls over at the design bump;
 - critical: the cargo or the platform touches the ground on the tipping side before the

@@ -31,7 +31,7 @@ from .conditions import LEVEL_FIELD
 from .rigid_unit import GRAVITY, RigidUnit
 
 FORMULATIONS = ("impulse", "exact", "thesis")
-"""How the impact at B keeps energy (MODEL.md, "The impact: three formulations").
+"""How the impact at B keeps energy (docs/model.md, "The impact: three formulations").
 
 - ``impulse`` (default): the impulses at B and C both lie on the line B–C, so the unit's
   angular momentum about B–C is conserved through the impact; what a rigid body does, and

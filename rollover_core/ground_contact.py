@@ -1,6 +1,6 @@
 """Ground contact at the design bump: does the cargo or the platform touch the ground on
 the tipping side before the unit comes to rest at ϕ2? (The thesis proposes the check,
-sec. 5; MODEL.md, "The bump problem".)
+sec. 5; docs/model.md, "The bump problem".)
 
 The outer bottom edges on the tipping side are followed through the bump's two rotations
 (eq. 14 and 20–21): rotation 0–1 about A–C by θ01, then rotation 1–2 about B–C by θ12, the

@@ -79,7 +79,7 @@ class ContactLaw:
 
         ζ_eff = c / (2√(k N/|f|)) with N the static normal force on the set that drops
         (``side``) under the effective field f [m/s²] (None: level ground, |f| = g), the
-        thesis' definition (N_B for the bump under B) as MODEL.md extends it.
+        thesis' definition (N_B for the bump under B) as docs/model.md extends it.
         """
         _check_side(side)
         stiffness = _number("k", stiffness_n_per_m, minimum=0.0, strictly=True)

@@ -1,6 +1,6 @@
 """Towing over a sequence of level changes, and the unit's roll mode on its tyres.
 
-The thesis proposes this as the next step (MODEL.md, "Towing over a sequence of level
+The thesis proposes this as the next step (docs/model.md, "Towing over a sequence of level
 changes"): the ground under each running-gear set is a road profile, height against
 distance travelled, driven at a constant towing speed v, so that the ground level under
 a set at time t is p(v t). A and B share one station along the trailer; a level change
@@ -132,7 +132,7 @@ class LevelChange:
 
 @dataclass(frozen=True)
 class Route:
-    """A site's level changes in the order the unit meets them (MODEL.md, towing)."""
+    """A site's level changes in the order the unit meets them (docs/model.md, towing)."""
 
     changes: tuple
 
@@ -229,7 +229,7 @@ def _profile(profile, name):
 def towing_run(unit: RigidUnit, profile_a: RoadProfile | None, profile_b: RoadProfile | None,
                speed_m_per_s: float, contact: ContactLaw | None = None, field=None,
                duration_s: float | None = None, **options) -> TowingResult:
-    """Tow the unit at a constant speed over a road profile under each set (MODEL.md).
+    """Tow the unit at a constant speed over a road profile under each set (docs/model.md).
 
     The ground under A at time t is p_A(v t), under B p_B(v t); the tyre force follows the
     relative motion, F_z = k δ + c δ̇ with δ = z_ground − z_wheel, never pulling (eq. 27).
@@ -308,7 +308,7 @@ class CriticalSpeedResult:
 def critical_towing_speed(unit: RigidUnit, profile_a: RoadProfile | None, profile_b: RoadProfile | None,
                           speeds_m_per_s, contact: ContactLaw | None = None, field=None,
                           duration_s: float | None = None, **options) -> CriticalSpeedResult:
-    """The lowest towing speed of a grid that rolls the unit over (MODEL.md).
+    """The lowest towing speed of a grid that rolls the unit over (docs/model.md).
 
     One :func:`towing_run` at every speed; the tilt need not grow with speed (the
     excitation's period s/v meets the roll period at one speed), so no speed is skipped.

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import copy
 
-# Trailer ids as seeded by migration 0002 (in table order of DESIGN.md).
+# Trailer ids as seeded by migration 0002 (in table order of docs/design.md).
 HOUCON_30FT = 1
 HOUCON_40FT = 2
 CIMIC_62FT = 3

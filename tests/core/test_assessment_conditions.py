@@ -1,4 +1,4 @@
-"""The assessment under operating conditions, CG tolerances and a route (MODEL.md)."""
+"""The assessment under operating conditions, CG tolerances and a route (docs/model.md)."""
 
 import math
 
@@ -32,7 +32,7 @@ def test_level_conditions_change_nothing():
 
 @pytest.mark.parametrize("degrees, height", [(0, 0.064), (1, 0.054), (2, 0.045), (3, 0.037)])
 def test_about_a_centimetre_less_per_degree_of_heel(degrees, height):
-    # MODEL.md: critical 6.4 cm level, about 1 cm less per degree toward the bump side.
+    # docs/model.md: critical 6.4 cm level, about 1 cm less per degree toward the bump side.
     result = assess(HOUCON_40, GENERATOR, conditions=heel(degrees))
     assert result.critical_bump_height_m == pytest.approx(height, abs=0.0015)
 
@@ -99,7 +99,7 @@ def test_the_envelope_of_the_speed_on_a_turn():
 
 
 def test_the_worst_case_within_the_tolerances_decides_and_the_nominal_stays():
-    # MODEL.md / the issue: 5 cm of lateral offset takes the generator (CG 4.5 m from the
+    # docs/model.md / the issue: 5 cm of lateral offset takes the generator (CG 4.5 m from the
     # rear) from 6.8 to 5.4 cm of critical bump height.
     declared = Cargo(**{**vars(GENERATOR), "cg_from_rear_m": 4.5})
     exact = assess(HOUCON_40, declared)

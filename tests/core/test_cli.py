@@ -82,7 +82,7 @@ def test_bump_takes_the_operating_conditions_and_the_side(capsys):
     _, out, _ = run(capsys, "bump", "--json", "heel_deg=2")
     heeled = json.loads(out)
     assert set(heeled) == {"phi0_deg", "phi1_deg", "phi2_deg", "rollover", "critical_dz_m", "formulation"}
-    assert heeled["critical_dz_m"] == pytest.approx(0.0889, abs=0.00005)  # MODEL.md, 2° toward the bump
+    assert heeled["critical_dz_m"] == pytest.approx(0.0889, abs=0.00005)  # docs/model.md, 2° toward the bump
     _, out, _ = run(capsys, "bump", "--json", "heel_deg=2", "--side", "A")
     away = json.loads(out)
     _, out, _ = run(capsys, "bump", "--json", "heel_deg=-2")

@@ -1,4 +1,4 @@
-"""Operating conditions as one effective field (MODEL.md, "Operating conditions")."""
+"""Operating conditions as one effective field (docs/model.md, "Operating conditions")."""
 
 import math
 
@@ -79,7 +79,7 @@ def test_zero_conditions_give_todays_results(formulation):
 
 @pytest.mark.parametrize("degrees, height", [(0.0, 0.1096), (1.0, 0.0990), (2.0, 0.0889)])
 def test_reference_critical_heights_under_heel_toward_the_bump(degrees, height):
-    # MODEL.md: standard setup, impulse; 10.96 cm level, 9.90 cm at 1°, 8.89 cm at 2°.
+    # docs/model.md: standard setup, impulse; 10.96 cm level, 9.90 cm at 1°, 8.89 cm at 2°.
     assert critical_bump_height(STANDARD, field=heel(degrees)) == pytest.approx(height, abs=0.00005)
 
 

@@ -83,7 +83,7 @@ def test_mirrored_unit_with_the_bump_on_the_other_side_gives_the_same_phi2(setup
 @settings(max_examples=150, deadline=None)
 @given(setup=setups())
 def test_the_momentum_conserving_impact_always_absorbs_energy(setup):
-    # MODEL.md: by Cauchy–Schwarz, E_1 ≤ the kinetic energy just before the impact.
+    # docs/model.md: by Cauchy–Schwarz, E_1 ≤ the kinetic energy just before the impact.
     dz = setup.pop("dz")
     assume(dz > 1e-4)
     result = bump_response(thesis_unit(**setup), dz, "impulse")

@@ -1,4 +1,4 @@
-"""The reference values of MODEL.md, pinned."""
+"""The reference values of docs/model.md, pinned."""
 
 import math
 
@@ -44,7 +44,7 @@ def test_impulse_is_the_default_formulation():
     assert critical_bump_height(STANDARD) == critical_bump_height(STANDARD, "impulse")
 
 
-# MODEL.md: ϕ2 of the standard setup against d, impulse / exact / thesis [°].
+# docs/model.md: ϕ2 of the standard setup against d, impulse / exact / thesis [°].
 STANDARD_CURVE = {
     0.02: (73.224, 73.245, 73.224),
     0.05: (76.385, 76.451, 76.383),
@@ -72,7 +72,7 @@ def test_standard_setup_critical_bump_height(formulation, height):
     [
         ({"rG_z": 2.5}, 0.055, 86.670, 86.737),
         ({"Gdisp_x": 0.1}, 0.068, 86.034, 86.379),
-        # MODEL.md lists this one as "load_w = 8, d = 0.20"; its values are those of a CG at
+        # docs/model.md lists this one as "load_w = 8, d = 0.20"; its values are those of a CG at
         # rG_z = 0.6 m (at the standard 1.5 m every formulation rolls over from d = 0.1 m).
         ({"load_w": 8.0, "rG_z": 0.6}, 0.20, 78.022, 80.149),
     ],
@@ -97,7 +97,7 @@ def test_far_coupling_converges_to_2d_approach_3(d, phi2):
 
 
 def _planar_momentum_form(w, x_g, z_g, d, k):
-    """MODEL.md's 2D limit of ``impulse``: approach 3 with the angular momentum about B kept."""
+    """docs/model.md's 2D limit of ``impulse``: approach 3 with the angular momentum about B kept."""
     r_a, r_b = math.hypot(x_g, z_g), math.hypot(w - x_g, z_g)
     phi_a0, phi_b0 = math.atan2(z_g, x_g), math.atan2(z_g, w - x_g)
     tilt = math.asin(d / w)
@@ -116,7 +116,7 @@ def test_far_coupling_impulse_is_the_planar_momentum_form(d, phi2):
 
 
 def test_impulse_equals_exact_for_a_point_mass_without_running_gear_inertia():
-    # MODEL.md: with I_G = 0 and m_A = 0 the momentum form reduces to eq. 17 (exact).
+    # docs/model.md: with I_G = 0 and m_A = 0 the momentum form reduces to eq. 17 (exact).
     from dataclasses import replace
 
     unit = replace(thesis_unit(), inertia_G_kgm2=((0.0,) * 3,) * 3, mass_A_kg=0.0)

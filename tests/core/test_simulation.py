@@ -63,7 +63,7 @@ def rigid_impact_phi2(unit, d):
 
 
 # --- against the analytic model ------------------------------------------------------
-# MODEL.md, "Reference values for tests": the simulation against the default analytic
+# docs/model.md, "Reference values for tests": the simulation against the default analytic
 # formulation, impulse (angular momentum about B–C conserved through the impact).
 
 STIFF_K_N_PER_M = 3.0e7

@@ -26,7 +26,7 @@ CONDITIONS = {
 CASES = [(name, d) for name in CONDITIONS for d in (0.03, 0.05)]
 
 
-# --- against the analytic model (MODEL.md, reference values, under conditions) --------
+# --- against the analytic model (docs/model.md, reference values, under conditions) --------
 
 @pytest.mark.parametrize("name, d", CASES)
 def test_very_stiff_contact_converges_to_impulse_under_conditions(name, d):

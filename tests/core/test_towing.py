@@ -26,7 +26,7 @@ from rollover_core.unit import Cargo, assemble_unit
 from .test_unit import HOUCON_40
 
 STANDARD = thesis_unit()
-# The README's 60 t generator on the Houcon 40 ft, on the trailer's own tyres (MODEL.md).
+# The README's 60 t generator on the Houcon 40 ft, on the trailer's own tyres (docs/model.md).
 GENERATOR = assemble_unit(HOUCON_40, Cargo(mass_kg=60000.0, length_m=6.0, width_m=2.5, height_m=3.0,
                                            cg_lateral_offset_m=0.0, cg_from_rear_m=5.0,
                                            cg_height_above_deck_m=1.5))
@@ -105,7 +105,7 @@ def test_a_single_step_reproduces_the_single_drop_at_any_speed(unit, contact, d,
     single = simulate_bump(unit, d, contact=contact, run_length_s=3.0)
     towed = towing_run(unit, None, RoadProfile.steps([-d], [1.5]), speed_kmh / KMH, contact)
     assert not towed.rollover
-    assert towed.phi_max_deg == pytest.approx(single.phi2_deg, abs=1e-4)  # MODEL.md asks 0.1°
+    assert towed.phi_max_deg == pytest.approx(single.phi2_deg, abs=1e-4)  # docs/model.md asks 0.1°
     assert towed.t_peak_s == pytest.approx(1.5 / (speed_kmh / KMH) + single.t_peak_s, abs=0.01)
     assert towed.time_s[-1] == pytest.approx(1.5 / (speed_kmh / KMH) + 3.0)
 
@@ -146,7 +146,7 @@ def test_towing_in_a_field_heel_toward_B_raises_the_tilt_of_a_drop_under_B():
     assert heeled.simulation.field_m_per_s2 == effective_field(heel_rad=math.radians(1.5))
 
 
-# --- sequences (MODEL.md) ----------------------------------------------------------------
+# --- sequences (docs/model.md) ----------------------------------------------------------------
 
 def test_the_generator_is_rocked_most_a_little_slower_than_its_roll_period():
     period = roll_period_s(GENERATOR, GENERATOR_TYRES)

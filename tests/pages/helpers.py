@@ -16,7 +16,7 @@ PASSWORDS = {
 }
 ROLES = {"pia": "planner", "paul": "planner", "anna": "approver", "otto": "approver", "adam": "admin"}
 
-# Trailer ids as seeded by the catalogue migration (DESIGN.md's table order).
+# Trailer ids as seeded by the catalogue migration (docs/design.md's table order).
 HOUCON_40FT = 2
 
 # A generator on the Houcon 40 ft trailer, as a planner types it (mass in tonnes).
