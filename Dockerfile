@@ -20,6 +20,7 @@ WORKDIR /srv/rollover
 COPY pyproject.toml README.md alembic.ini ./
 COPY rollover_core ./rollover_core
 COPY app ./app
+COPY charts ./charts
 COPY migrations ./migrations
 COPY templates ./templates
 RUN pip install . \

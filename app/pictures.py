@@ -1,6 +1,7 @@
 """Inline SVG pictures of an assessment, drawn from the model's own numbers.
 
-Every coordinate comes from rollover_core: the rigid unit of ``assemble_unit`` (model frame:
+The rear view, the plan view and the drop sketch are schematics drawn by hand here; the
+tilt curve is a data chart and comes from the ``charts`` package. Every coordinate comes from rollover_core: the rigid unit of ``assemble_unit`` (model frame:
 origin at pivot A, x to the right, y forward, z up from the pivot height), the angles of
 ``assess`` and the curve of ``tilt_curve``. Nothing here computes physics; it only scales,
 rotates for display, and labels. Text is escaped, so trailer names and the like cannot
@@ -14,25 +15,21 @@ from dataclasses import dataclass
 from html import escape
 from typing import Iterable, Sequence
 
+from charts import style
 from rollover_core.assessment import tilt_curve
 from rollover_core.simulation import tilt_curve as simulated_tilt_curve
 
-# Colours are paired with words and line styles everywhere, so nothing depends on colour.
-INK = "#1f2933"
-MUTED = "#7b8794"
+# The charts' palette, so that schematics and charts read alike. Colours are paired with
+# words and line styles everywhere, so nothing depends on colour.
+INK = style.INK
+AXIS = style.ALARM
+MUTED = style.MUTED
 GHOST = "#b8c2cc"
 DECK = "#52606d"
 DECK_FILL = "#cbd2d9"
 CARGO_FILL = "#f7c948"
 CARGO_EDGE = "#8d6e00"
 WHEEL = "#323f4b"
-AXIS = "#c81e1e"
-SAFE_BAND = "#e3f9e5"
-CRITICAL_BAND = "#fff3c4"
-UNSAFE_BAND = "#ffe3e3"
-CURVE = "#0b4f9c"
-OTHER_SIDE = "#7b93b0"
-SIMULATION = "#7c2d9c"
 FONT = "font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\""
 
 
@@ -213,7 +210,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     """Rear view (looking forward): pivots A and B, deck, cargo box, G, the pose at ϕ2.
 
     The rest pose is drawn dashed. The tilted pose turns the drawing about the pivot on the
-    bump side by ϕ2 − ϕ0 and lowers it by the bump height, so that the wheel on that side
+    drop side by ϕ2 − ϕ0 and lowers it by the drop height, so that the wheel on that side
     stands on the dropped ground. The vertical line through that pivot is the 90° line:
     the unit rolls over when G reaches it.
     """
@@ -228,16 +225,16 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     cargo_left, cargo_right = _cargo_box_lateral(trailer, cargo)
     cargo_top = deck_top + cargo.height_m
     g = (unit.r_G_m[0], unit.r_G_m[2])
-    bump = result.design_bump_height_m
-    bump_on_right = result.worse_side == "right"
-    pivot = (w, 0.0) if bump_on_right else (0.0, 0.0)
+    drop = result.design_bump_height_m
+    drop_on_right = result.worse_side == "right"
+    pivot = (w, 0.0) if drop_on_right else (0.0, 0.0)
     tilt = math.radians(result.phi2_deg - result.phi0_deg)
-    # Towards the bump side: clockwise (negative) when the ground drops under B.
-    angle = -tilt if bump_on_right else tilt
+    # Towards the drop side: clockwise (negative) when the ground drops under B.
+    angle = -tilt if drop_on_right else tilt
 
     def pose(point):
         x, z = _rotate_about(point, pivot, angle)
-        return (x, z - bump)
+        return (x, z - drop)
 
     deck = [(centreline - half_width, deck_bottom), (centreline + half_width, deck_bottom),
             (centreline + half_width, deck_top), (centreline - half_width, deck_top)]
@@ -249,7 +246,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     all_points = deck + cargo_box + [g, (0.0, ground), (w, ground)]
     tilted_points = [pose(p) for p in all_points]
     u_values = [p[0] for p in all_points + tilted_points]
-    v_values = [p[1] for p in all_points + tilted_points] + [ground - bump - 0.25]
+    v_values = [p[1] for p in all_points + tilted_points] + [ground - drop - 0.25]
     v_top = max(v_values) + 0.35
     bounds = (min(u_values) - 0.5, max(u_values) + 0.5, min(v_values), v_top)
     frame = _fit(bounds, width, height - 44, 16)
@@ -260,17 +257,17 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
         description=(
             f"Rear view looking forward. Pivots A and B, {w:.2f} m apart; the cargo box on the "
             f"deck; the centre of gravity G. Dashed: at rest. Solid: tilted to "
-            f"phi2 = {result.phi2_deg:.1f} degrees after a {bump:.3f} m bump on the "
+            f"phi2 = {result.phi2_deg:.1f} degrees after a {drop:.3f} m drop on the "
             f"{result.worse_side} side."
         ),
     )
-    # Ground: level, then dropped by the bump height on the bump side of the centreline.
+    # Ground: level, then dropped by the drop height on the drop side of the centreline.
     left_edge, right_edge = bounds[0], bounds[1]
-    if bump_on_right:
+    if drop_on_right:
         ground_line = [(left_edge, ground), (centreline, ground),
-                       (centreline, ground - bump), (right_edge, ground - bump)]
+                       (centreline, ground - drop), (right_edge, ground - drop)]
     else:
-        ground_line = [(left_edge, ground - bump), (centreline, ground - bump),
+        ground_line = [(left_edge, ground - drop), (centreline, ground - drop),
                        (centreline, ground), (right_edge, ground)]
     svg.polygon(
         [frame(*p) for p in ground_line] + [frame(right_edge, bounds[2]), frame(left_edge, bounds[2])],
@@ -300,8 +297,8 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     # The 90° line through the tipping axis, and the line from it to G.
     top = frame(tilted_pivot[0], v_top - 0.1)
     svg.line(frame(*tilted_pivot), top, stroke=AXIS, width=1.5, dash="7 4", class_="ninety-degree-line")
-    svg.text((top[0] + (-6 if bump_on_right else 6), top[1] + 12), "90° line: rollover",
-             size=11, anchor="end" if bump_on_right else "start", fill=AXIS)
+    svg.text((top[0] + (-6 if drop_on_right else 6), top[1] + 12), "90° line: rollover",
+             size=11, anchor="end" if drop_on_right else "start", fill=AXIS)
     svg.line(frame(*tilted_pivot), frame(*tilted_g), stroke=INK, width=1, dash="2 3")
     _margin_arc(svg, frame(*tilted_pivot), frame(*tilted_g), result.tilt_margin_deg)
     svg.add("circle", cx=_fmt(frame(*g)[0]), cy=_fmt(frame(*g)[1]), r="3", fill=GHOST,
@@ -316,7 +313,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
                  anchor="middle", weight="bold")
 
     svg.text((12, height - 24), f"ϕ0 {result.phi0_deg:.1f}° at rest · ϕ2 {result.phi2_deg:.1f}° after "
-             f"a {bump * 1000:.0f} mm bump under {'B' if bump_on_right else 'A'}", size=12)
+             f"a {drop * 1000:.0f} mm drop under {'B' if drop_on_right else 'A'}", size=12)
     svg.text((12, height - 8), f"tilt margin 90° − ϕ2 = {result.tilt_margin_deg:.1f}°", size=12)
     svg.text((width - 12, 18), "dashed: at rest", size=11, anchor="end", fill=MUTED)
     return svg.render()
@@ -326,7 +323,7 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
     """Plan view from above, front to the right: triangle A-B-C, G's projection, tipping lines.
 
     A (left) is at the top because the trailer's left side is up when its front points
-    right. The unit tips over the line A–C or B–C; the bump side's line is drawn in red.
+    right. The unit tips over the line A–C or B–C; the drop side's line is drawn in red.
     """
     w = unit.pivot_track_m
     c = (unit.r_C_m[0], unit.r_C_m[1])
@@ -396,17 +393,8 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
     return svg.render()
 
 
-def _nice_step(span: float, target_ticks: int) -> float:
-    raw = span / max(target_ticks, 1)
-    magnitude = 10 ** math.floor(math.log10(raw))
-    for factor in (1, 2, 2.5, 5, 10):
-        if raw <= factor * magnitude:
-            return factor * magnitude
-    return 10 * magnitude
-
-
-def curve_bump_heights(result, samples: int = 121) -> list[float]:
-    """Bump heights from 0 to past the critical height (or well past the design bump) [m]."""
+def curve_drop_heights(result, samples: int = 121) -> list[float]:
+    """Drop heights from 0 to past the critical height (or well past the design drop) [m]."""
     design = result.design_bump_height_m
     critical = result.critical_bump_height_m
     if critical is not None:
@@ -417,132 +405,32 @@ def curve_bump_heights(result, samples: int = 121) -> list[float]:
     return [upper * i / (samples - 1) for i in range(samples)]
 
 
-def tilt_curve_svg(
-    curve: dict,
-    result,
-    simulation_curve: dict | None = None,
-    width: int = 720,
-    height: int = 330,
-) -> str:
-    """ϕ2 against bump height for both sides, with the design bump and the critical point.
+def tilt_curve_svg(curve: dict, result, simulation_curve: dict | None = None, size=None) -> str:
+    """ϕ2 against drop height for both sides, with the design drop and the critical point.
 
-    ``curve`` is what ``rollover_core.assessment.tilt_curve`` returns. ``simulation_curve``
+    ``curve`` is what ``rollover_core.assessment.tilt_curve`` returns; ``simulation_curve``
     ({"bump_height_m": [...], "phi2_deg": [...]}) adds the multibody simulation's curve.
-    Background bands show the categories: below 90° − safety margin is safe, above it
-    critical, 90° is rollover.
+    The chart itself is the charts package's, in the one style of all data charts.
     """
-    heights = list(curve["bump_height_m"])
-    worse_key = f"phi2_{result.worse_side}_deg"
-    other_key = "phi2_left_deg" if result.worse_side == "right" else "phi2_right_deg"
-    worse = list(curve[worse_key])
-    other = list(curve[other_key])
-    series_values = worse + other
-    if simulation_curve is not None:
-        series_values += list(simulation_curve["phi2_deg"])
-    threshold = 90.0 - result.safety_margin_deg
-    phi_floor = min(series_values + [threshold]) - 3.0
-    phi_step = _nice_step(95.0 - phi_floor, 6)
-    phi_min = phi_step * math.floor(phi_floor / phi_step)
-    phi_max = 95.0
-    d_max = heights[-1]
+    from charts.tilt_curve import SCREEN, TiltCurve, tilt_curve_chart
 
-    left, right, top, bottom = 62, width - 18, 16, height - 60
-    sx = (right - left) / d_max
-    sy = (bottom - top) / (phi_max - phi_min)
-
-    def at(d, phi):
-        return (left + sx * d, bottom - sy * (min(max(phi, phi_min), phi_max) - phi_min))
-
-    svg = _Svg(
-        width, height,
-        title="Tilt after the bump against bump height",
-        description=(
-            f"phi2 against bump height from 0 to {d_max:.3f} m for the bump under each side. "
-            f"Design bump {result.design_bump_height_m:.3f} m gives phi2 = "
-            f"{result.phi2_deg:.1f} degrees. "
-            + (
-                f"The unit rolls over from a bump of {result.critical_bump_height_m:.3f} m."
-                if result.critical_bump_height_m is not None
-                else "It does not roll over for any bump up to 1 m."
-            )
+    other_side = "left" if result.worse_side == "right" else "right"
+    return tilt_curve_chart(
+        TiltCurve(
+            drop_heights_m=list(curve["bump_height_m"]),
+            phi2_worse_deg=list(curve[f"phi2_{result.worse_side}_deg"]),
+            phi2_other_deg=list(curve[f"phi2_{other_side}_deg"]),
+            worse_side=result.worse_side,
+            design_drop_height_m=result.design_bump_height_m,
+            phi2_deg=result.phi2_deg,
+            rollover=result.rollover,
+            critical_drop_height_m=result.critical_bump_height_m,
+            safety_margin_deg=result.safety_margin_deg,
+            simulation_drop_heights_m=None if simulation_curve is None else list(simulation_curve["bump_height_m"]),
+            simulation_phi2_deg=None if simulation_curve is None else list(simulation_curve["phi2_deg"]),
         ),
+        size or SCREEN,
     )
-    # Category bands, each named in words at the right edge.
-    svg.add("rect", x=_fmt(left), y=_fmt(at(0, 90)[1]), width=_fmt(right - left),
-            height=_fmt(at(0, threshold)[1] - at(0, 90)[1]), fill=CRITICAL_BAND)
-    svg.add("rect", x=_fmt(left), y=_fmt(top), width=_fmt(right - left),
-            height=_fmt(at(0, 90)[1] - top), fill=UNSAFE_BAND)
-    svg.add("rect", x=_fmt(left), y=_fmt(at(0, threshold)[1]), width=_fmt(right - left),
-            height=_fmt(bottom - at(0, threshold)[1]), fill=SAFE_BAND)
-    svg.text((right - 6, at(0, 90)[1] - 4), "rollover", size=11, anchor="end", fill=AXIS)
-    svg.text((right - 6, at(0, threshold)[1] - 4),
-             f"critical (margin < {result.safety_margin_deg:g}°)", size=11, anchor="end",
-             fill="#8d6e00")
-    svg.text((right - 6, bottom - 6), "safe", size=11, anchor="end", fill="#207227")
-
-    # Grid and axes.
-    phi = phi_min
-    while phi <= phi_max + 1e-9:
-        y = at(0, phi)[1]
-        svg.line((left, y), (right, y), stroke="#d5dbe1", width=0.8)
-        svg.text((left - 6, y + 4), f"{phi:g}°", size=11, anchor="end", fill=MUTED)
-        phi += phi_step
-    d_step = _nice_step(d_max, 8)
-    tick = 0.0
-    while tick <= d_max + 1e-12:
-        x = at(tick, phi_min)[0]
-        svg.line((x, bottom), (x, bottom + 4), stroke=INK, width=1)
-        svg.text((x, bottom + 17), f"{tick:.3f}".rstrip("0").rstrip(".") if tick else "0",
-                 size=11, anchor="middle", fill=MUTED)
-        tick += d_step
-    svg.line((left, bottom), (right, bottom), stroke=INK, width=1.2)
-    svg.line((left, top), (left, bottom), stroke=INK, width=1.2)
-    svg.text(((left + right) / 2, bottom + 34), "bump height d [m]", size=12, anchor="middle")
-    svg.raw(
-        f'<text x="16" y="{_fmt((top + bottom) / 2)}" font-size="12" text-anchor="middle" '
-        f'fill="{INK}" {FONT} transform="rotate(-90 16 {_fmt((top + bottom) / 2)})">'
-        "tilt after the bump ϕ2 [°]</text>"
-    )
-
-    svg.polyline([at(d, p) for d, p in zip(heights, other)], stroke=OTHER_SIDE, width=1.6,
-                 dash="6 4", role="curve-other-side")
-    svg.polyline([at(d, p) for d, p in zip(heights, worse)], stroke=CURVE, width=2.4,
-                 role="curve-worse-side")
-    if simulation_curve is not None:
-        svg.polyline(
-            [at(d, p) for d, p in zip(simulation_curve["bump_height_m"], simulation_curve["phi2_deg"])],
-            stroke=SIMULATION, width=2.0, dash="2 3", role="curve-simulation",
-        )
-
-    design = result.design_bump_height_m
-    svg.line(at(design, phi_min), at(design, phi_max), stroke=INK, width=1.2, dash="4 3")
-    design_point = at(design, result.phi2_deg)
-    svg.add("circle", cx=_fmt(design_point[0]), cy=_fmt(design_point[1]), r="5", fill=CURVE,
-            stroke="#ffffff", stroke_width="1.5", class_="design-point")
-    svg.text((design_point[0] + 8, design_point[1] + 16),
-             f"design bump {design:.3f} m: "
-             + ("rolls over" if result.rollover else f"ϕ2 {result.phi2_deg:.1f}°"), size=11)
-    critical = result.critical_bump_height_m
-    if critical is not None and critical <= d_max:
-        point = at(critical, 90.0)
-        svg.add("rect", x=_fmt(point[0] - 5), y=_fmt(point[1] - 5), width="10", height="10",
-                fill=AXIS, stroke="#ffffff", stroke_width="1.5", class_="critical-point",
-                transform=f"rotate(45 {_fmt(point[0])} {_fmt(point[1])})")
-        svg.text((point[0] - 8, point[1] - 8), f"critical {critical:.3f} m", size=11,
-                 anchor="end", fill=AXIS, weight="bold")
-
-    # Legend, below the axis label so it never covers the curve.
-    legend_y = height - 8
-    entries = [(CURVE, None, f"bump under the {result.worse_side} side (worse)"),
-               (OTHER_SIDE, "6 4", f"bump under the {'left' if result.worse_side == 'right' else 'right'} side")]
-    if simulation_curve is not None:
-        entries.append((SIMULATION, "2 3", "multibody simulation"))
-    x = left
-    for colour, dash, words in entries:
-        svg.line((x, legend_y - 4), (x + 26, legend_y - 4), stroke=colour, width=2.4, dash=dash)
-        svg.text((x + 32, legend_y), words, size=11)
-        x += 40 + 6.4 * len(words)
-    return svg.render()
 
 
 # Every simulated point is a run of a few milliseconds, so the simulation gets a coarser
@@ -550,40 +438,42 @@ def tilt_curve_svg(
 SIMULATION_SAMPLES = 16
 
 
-SCREEN_SIZES = {"rear_view": (560, 360), "plan_view": (720, 260), "tilt_curve": (720, 330)}
-# Smaller canvases for print: the same text sizes then read larger on a narrow A4 column.
-PRINT_SIZES = {"rear_view": (430, 330), "plan_view": (560, 240), "tilt_curve": (640, 290)}
+SCREEN_SIZES = {"rear_view": (560, 360), "plan_view": (720, 260)}
+# Printed at their own size, 1 px = 0.75 pt, so that 11 px text prints at 8 pt or more.
+PRINT_SIZES = {"rear_view": (400, 300), "plan_view": (560, 240)}
 
 
 def assessment_pictures(trailer, cargo, result, formulation: str = "exact",
-                        simulate: bool = False, sizes: dict | None = None) -> dict[str, str]:
+                        simulate: bool = False, for_print: bool = False) -> dict[str, str]:
     """All three pictures of one assessment, keyed rear_view, plan_view, tilt_curve.
 
     ``trailer`` and ``cargo`` are rollover_core's TrailerType and Cargo; ``result`` is the
     Assessment that ``assess`` returned for them (or its stored dict as attributes).
     ``simulate`` adds the multibody simulation's curve, a few milliseconds per point, so
-    it is for the saved assessment rather than the live form. ``sizes`` maps each picture to its canvas (width, height) in pixels.
+    it is for the saved assessment rather than the live form. ``for_print`` sizes the
+    pictures for the A4 report.
     """
-    sizes = {**SCREEN_SIZES, **(sizes or {})}
+    from charts.tilt_curve import PRINT, SCREEN
     from rollover_core.unit import assemble_unit
 
+    sizes = PRINT_SIZES if for_print else SCREEN_SIZES
     unit = assemble_unit(trailer, cargo)
-    heights = curve_bump_heights(result)
+    heights = curve_drop_heights(result)
     curve = tilt_curve(trailer, cargo, heights, formulation=formulation)
     simulated = None
     if simulate:
-        coarse = curve_bump_heights(result, samples=SIMULATION_SAMPLES)
+        coarse = curve_drop_heights(result, samples=SIMULATION_SAMPLES)
         simulated = simulated_tilt_curve(trailer, cargo, coarse, side=result.worse_side)
     return {
         "rear_view": rear_view_svg(trailer, cargo, unit, result, *sizes["rear_view"]),
         "plan_view": plan_view_svg(trailer, cargo, unit, result, *sizes["plan_view"]),
-        "tilt_curve": tilt_curve_svg(curve, result, simulated, *sizes["tilt_curve"]),
+        "tilt_curve": tilt_curve_svg(curve, result, simulated, PRINT if for_print else SCREEN),
     }
 
 
 __all__: Sequence[str] = (
     "assessment_pictures",
-    "curve_bump_heights",
+    "curve_drop_heights",
     "plan_view_svg",
     "PRINT_SIZES",
     "SCREEN_SIZES",

@@ -14,7 +14,7 @@ from typing import Any
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
 
-from app.pictures import PRINT_SIZES, assessment_pictures
+from app.pictures import assessment_pictures
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
 
 # The operators' own handling rules (DESIGN.md), printed on every approval.
@@ -97,7 +97,7 @@ def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: 
             Values(results),
             formulation=inputs.get("formulation", results.get("formulation", "exact")),
             simulate=simulate,
-            sizes=PRINT_SIZES if for_print else None,
+            for_print=for_print,
         )
     )
     pictures["has_simulation"] = simulate

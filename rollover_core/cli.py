@@ -104,29 +104,38 @@ def sweep_table(variable: str, values: np.ndarray, fixed: dict, formulation: str
     }
 
 
+AXES = {
+    "wheelbase_w": ("pivot track w", "m"),
+    "rC_y": ("coupling ahead of the pivots rC_y", "m"),
+    "rC_z": ("coupling height rC_z", "m"),
+    "Gdisp_x": ("lateral CG offset Gdisp_x", "m"),
+    "rG_y": ("CG ahead of the pivots rG_y", "m"),
+    "rG_z": ("CG height rG_z", "m"),
+    "sup_m": ("running-gear set mass sup_m", "kg"),
+    "load_m": ("load mass load_m", "kg"),
+    "load_w": ("load width load_w", "m"),
+    "load_d": ("load length load_d", "m"),
+    "load_h": ("load height load_h", "m"),
+    "dz": ("drop height d", "m"),
+}
+"""Each thesis variable as a plot axis names it: (quantity, unit)."""
+
+
 def plot_sweep(table: dict, variable: str, fixed: dict, formulation: str, path: str, extra_curves=()) -> None:
-    """Draw ϕ1 and ϕ2 against the variable as the thesis' Figures 3-1 to 3-13 do."""
-    import matplotlib
+    """Draw ϕ1 and ϕ2 against the variable as the thesis' Figures 3-1 to 3-13 do, as SVG.
 
-    matplotlib.use("svg" if path.endswith(".svg") else "Agg")
-    import matplotlib.pyplot as plt
+    ``extra_curves`` are (label, values [°]) pairs, drawn as points."""
+    # The charts package (and with it matplotlib) loads only when a plot is asked for.
+    from charts import write
+    from charts.sweep import Series, Sweep, sweep_chart
 
-    x = table[variable]
-    figure, axes = plt.subplots(figsize=(7.0, 4.4))
-    axes.plot(x, table["phi1_deg"], label=r"$\phi_1$ (after rotation 0–1)", color="#1f77b4", linestyle="--")
-    axes.plot(x, table["phi2_deg"], label=rf"$\phi_2$ (analytic, {formulation})", color="#d62728")
-    for label, values, style in extra_curves:
-        axes.plot(x, values, label=label, **style)
-    axes.axhline(90.0, color="black", linewidth=0.8, linestyle=":")
-    axes.set_xlabel(variable)
-    axes.set_ylabel("tilt angle [deg]")
-    others = ", ".join(f"{k}={v:g}" for k, v in fixed.items() if k != variable)
-    axes.set_title(f"Tilt against {variable}\n{others}", fontsize=8)
-    axes.grid(True, alpha=0.3)
-    axes.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path)
-    plt.close(figure)
+    quantity, _ = AXES[variable]
+    series = [Series("ϕ1 (after the first rotation)", table["phi1_deg"], "dashed"),
+              Series(f"ϕ2 (analytic, {formulation})", table["phi2_deg"])]
+    series += [Series(label, values, "points") for label, values in extra_curves]
+    others = ", ".join(f"{k} = {v:g}" for k, v in fixed.items() if k != variable)
+    write(sweep_chart(Sweep(variable=AXES[variable], values=table[variable], series=series,
+                            title=f"Tilt against the {quantity}", note=others)), path)
 
 
 def run_sweep(args) -> int:
@@ -145,8 +154,7 @@ def run_sweep(args) -> int:
         simulated, law = simulation_sweep(args.variable, values, fixed, contact, args.side, args.run_length)
         table["phi2_sim_deg"] = simulated["phi2_deg"]
         table["rollover_sim"] = simulated["rollover"]
-        extra_curves = ((rf"$\phi_2$ (simulation, {law})", simulated["phi2_deg"],
-                         {"color": "#2ca02c", "marker": "o", "markersize": 3}),)
+        extra_curves = ((f"ϕ2 (simulation, {law})", simulated["phi2_deg"]),)
     writer = csv.writer(sys.stdout, lineterminator="\n")
     writer.writerow(list(table))
     for row in zip(*table.values()):
@@ -267,7 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("stop", type=float, metavar="STOP")
     sweep.add_argument("n", type=int, metavar="N")
     sweep.add_argument("assignments", nargs="*", metavar="NAME=VALUE")
-    sweep.add_argument("--svg", metavar="FILE", help="also draw the curves to FILE")
+    sweep.add_argument("--svg", metavar="FILE", help="also draw the curves to FILE, an SVG")
     sweep.add_argument("--simulate", action="store_true",
                        help="add the multibody simulation's ϕ2 (columns phi2_sim_deg, rollover_sim); "
                             "takes k=, c=, zeta_eff= among the assignments")

@@ -62,7 +62,11 @@ def test_sweep_prints_csv_and_draws_svg(capsys, tmp_path):
     assert list(rows[0]) == ["dz", "phi1_deg", "phi2_deg", "rollover"]
     assert float(rows[0]["phi2_deg"]) == pytest.approx(71.385, abs=1e-3)
     assert rows[-1]["rollover"] == "true"
-    assert svg.read_text().lstrip().startswith("<?xml") and "<svg" in svg.read_text()
+    text = svg.read_text()
+    assert text.lstrip().startswith("<?xml") and "<svg" in text
+    # Every axis names its unit; the title is the chart's own, wrapped to fit.
+    assert ">drop height d [m]<" in text and ">tilt angle [°]<" in text
+    assert "Tilt against the drop height d" in text
 
 
 def test_critical_finds_the_highest_cg(capsys):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -69,8 +70,27 @@ def test_all_pictures_are_well_formed_svg_for_every_kind_of_result(name):
                     assert math.isfinite(float(element.get(attribute))), (element.tag, attribute)
             for pair in (element.get("points") or "").split():
                 assert all(math.isfinite(float(v)) for v in pair.split(","))
-        # Self-contained: no external references of any kind.
-        assert "href" not in svg and "url(" not in svg and "<script" not in svg
+        _assert_self_contained(root, svg)
+
+
+def _assert_self_contained(root: ET.Element, svg: str) -> None:
+    """No script, no inline style the pages' CSP would block, references only within the picture."""
+    assert "<script" not in svg and "<style" not in svg
+    assert all(element.get("style") is None for element in root.iter())
+    ids = {element.get("id") for element in root.iter() if element.get("id")}
+    for element in root.iter():
+        for name, value in element.attrib.items():
+            if name.endswith("href"):
+                assert value.startswith("#") and value[1:] in ids, (name, value)
+            for target in re.findall(r"url\(([^)]*)\)", value):
+                assert target.startswith("#") and target[1:] in ids, (name, value)
+
+
+def _vertices(root: ET.Element, role: str) -> int:
+    """Points of the polyline or path drawn for a curve."""
+    [group] = _with_class(root, role)
+    shape = group if group.tag != f"{SVG}g" else next(group.iter(f"{SVG}path"))
+    return len(re.findall(r"[ML]", shape.get("d")))
 
 
 def test_the_cases_cover_each_category():
@@ -148,15 +168,15 @@ def test_plan_view_marks_the_worse_tipping_line_and_the_cg_projection():
 def test_tilt_curve_runs_past_the_critical_height_and_marks_it():
     load = CASES["unsafe_rollover"]
     result = assess(HOUCON_40FT, load)
-    heights = pictures.curve_bump_heights(result)
+    heights = pictures.curve_drop_heights(result)
     assert heights[0] == 0.0
     assert heights[-1] > result.critical_bump_height_m
     curve = tilt_curve(HOUCON_40FT, load, heights)
     root = _parse(pictures.tilt_curve_svg(curve, result))
     assert _with_class(root, "critical-point")
     assert _with_class(root, "design-point")
-    worse = _with_class(root, "curve-worse-side")[0]
-    assert len(worse.get("points").split()) == len(heights)
+    assert _vertices(root, "curve-worse-side") == len(heights)
+    assert _vertices(root, "curve-other-side") == len(heights)
     assert not _with_class(root, "curve-simulation")
     text = " ".join(t.text or "" for t in root.iter(f"{SVG}text"))
     assert f"critical {result.critical_bump_height_m:.3f} m" in text
@@ -169,7 +189,7 @@ def test_tilt_curve_without_a_critical_height_has_no_critical_mark():
     load = cargo(mass_kg=2000.0, height_m=0.5, cg_height_above_deck_m=0.2)
     result = assess(wide, load)
     assert result.critical_bump_height_m is None
-    heights = pictures.curve_bump_heights(result)
+    heights = pictures.curve_drop_heights(result)
     assert heights[-1] >= 4 * result.design_bump_height_m
     root = _parse(pictures.tilt_curve_svg(tilt_curve(wide, load, heights), result))
     assert not _with_class(root, "critical-point")
@@ -179,7 +199,7 @@ def test_tilt_curve_without_a_critical_height_has_no_critical_mark():
 def test_a_simulation_curve_is_drawn_when_given():
     load = CASES["critical"]
     result = assess(HOUCON_40FT, load)
-    heights = pictures.curve_bump_heights(result)
+    heights = pictures.curve_drop_heights(result)
     curve = tilt_curve(HOUCON_40FT, load, heights)
     simulated = {"bump_height_m": heights, "phi2_deg": [p + 1.0 for p in curve["phi2_right_deg"]]}
     root = _parse(pictures.tilt_curve_svg(curve, result, simulation_curve=simulated))

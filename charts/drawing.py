@@ -1,0 +1,177 @@
+"""From a matplotlib figure to one self-contained inline ``<svg>`` the pages can embed.
+
+matplotlib's SVG carries a ``<style>`` element, ``style`` attributes and ids such as
+``figure_1`` that every chart repeats. A page's content security policy blocks inline
+styles without its nonce, and two charts on one page must not share ids, so ``render``
+turns every style into presentation attributes, drops the ids nothing refers to, and
+prefixes the rest with a name of the chart's own.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import re
+import threading
+import xml.etree.ElementTree as ET
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Iterator
+
+from charts import style
+from charts.style import Size
+
+SVG_NS = "http://www.w3.org/2000/svg"
+XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
+ET.register_namespace("", SVG_NS)
+
+ROLE_PREFIX = "role--"
+"""gids starting with this name what an element shows; they become its class."""
+
+# matplotlib keeps style settings and its font cache in process-wide state: one chart at a
+# time, whichever thread of the server asks.
+_LOCK = threading.RLock()
+
+# CSS properties matplotlib writes that SVG also accepts as presentation attributes.
+_PRESENTATION = {
+    "fill", "fill-opacity", "fill-rule", "stroke", "stroke-width", "stroke-opacity",
+    "stroke-linecap", "stroke-linejoin", "stroke-miterlimit", "stroke-dasharray",
+    "stroke-dashoffset", "opacity", "font-family", "font-size", "font-style", "font-weight",
+    "font-variant", "text-anchor", "dominant-baseline", "clip-path", "visibility", "display",
+}
+_FONT_SIZE = re.compile(r"^[0-9.]+(px|pt)$")
+_REFERENCE = re.compile(r"url\(#([^)]+)\)")
+
+
+@contextmanager
+def new_figure(size: Size) -> Iterator:
+    """A matplotlib Figure in the charts' style, laid out so that no text is cut.
+
+    Draw and ``render`` inside the ``with`` block: the style applies while it is open."""
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    with _LOCK, matplotlib.rc_context(style.RC):
+        yield Figure(figsize=(size.width_in, size.height_in), layout="constrained")
+
+
+def mark(artist, role: str):
+    """Name what an artist shows; it becomes the class of its SVG group."""
+    artist.set_gid(ROLE_PREFIX + role)
+    return artist
+
+
+def render(figure, title: str, description: str, css_class: str = "picture chart") -> str:
+    """The figure as an inline SVG string with ``<title>`` and ``<desc>``."""
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="svg", metadata={"Date": None, "Creator": None, "Format": None,
+                                                   "Type": None})
+    raw = buffer.getvalue()
+    root = ET.fromstring(raw)
+    _inline_styles(root)
+    _rename_ids(root, "chart-" + hashlib.sha1(raw).hexdigest()[:10])
+    root.attrib.pop("version", None)
+    # Sized in CSS pixels like the hand-drawn pictures: 1 pt of the figure is 4/3 px.
+    for name in ("width", "height"):
+        root.set(name, _points_to_pixels(root.get(name)))
+    root.set("role", "img")
+    root.set("class", css_class)
+    root.set("preserveAspectRatio", "xMidYMid meet")
+    title_element = ET.Element(f"{{{SVG_NS}}}title")
+    title_element.text = title
+    desc_element = ET.Element(f"{{{SVG_NS}}}desc")
+    desc_element.text = description
+    root.insert(0, desc_element)
+    root.insert(0, title_element)
+    return ET.tostring(root, encoding="unicode")
+
+
+def _points_to_pixels(length: str) -> str:
+    if not length.endswith("pt"):
+        raise ValueError(f"matplotlib's SVG length {length!r} is not in points")
+    return f"{float(length[:-2]) * 4.0 / 3.0:.1f}".rstrip("0").rstrip(".")
+
+
+def write(svg: str, path: str | Path) -> None:
+    """A chart as a standalone SVG file."""
+    Path(path).write_text('<?xml version="1.0" encoding="utf-8"?>\n' + svg + "\n", encoding="utf-8")
+
+
+def _style_pairs(text: str) -> list[tuple[str, str]]:
+    pairs = []
+    for declaration in text.split(";"):
+        name, sep, value = declaration.partition(":")
+        if sep:
+            pairs.append((name.strip(), value.strip()))
+    return pairs
+
+
+def _font_shorthand(value: str) -> dict[str, str]:
+    """matplotlib's ``font: 400 9px 'DejaVu Sans'`` as separate attributes."""
+    tokens = value.split()
+    attributes: dict[str, str] = {}
+    for index, token in enumerate(tokens):
+        if _FONT_SIZE.match(token):
+            attributes["font-size"] = token[:-2]
+            attributes["font-family"] = " ".join(tokens[index + 1:]).replace("'", "").replace('"', "")
+            for word in tokens[:index]:
+                if word in ("italic", "oblique"):
+                    attributes["font-style"] = word
+                elif word.isdigit() or word in ("bold", "normal", "light"):
+                    attributes["font-weight"] = word
+            break
+    return attributes
+
+
+def _inline_styles(root: ET.Element) -> None:
+    for parent in list(root.iter()):
+        for child in list(parent):
+            tag = child.tag.rsplit("}", 1)[-1]
+            if tag == "metadata":
+                parent.remove(child)
+            elif tag == "style":
+                # matplotlib's only rule is '*{stroke-linejoin: round; stroke-linecap: butt}':
+                # inherited attributes on the root do the same.
+                for name, value in _style_pairs((child.text or "").split("{", 1)[-1].rstrip("} \n")):
+                    if name in _PRESENTATION:
+                        root.set(name, value)
+                parent.remove(child)
+    for element in root.iter():
+        text = element.attrib.pop("style", None)
+        if not text:
+            continue
+        for name, value in _style_pairs(text):
+            if name == "font":
+                for font_name, font_value in _font_shorthand(value).items():
+                    element.set(font_name, font_value)
+            elif name in _PRESENTATION:
+                element.set(name, value)
+
+
+def _rename_ids(root: ET.Element, prefix: str) -> None:
+    referenced = set()
+    for element in root.iter():
+        href = element.attrib.pop(XLINK_HREF, None)
+        if href is not None:
+            element.set("href", href)
+        href = element.get("href")
+        if href and href.startswith("#"):
+            referenced.add(href[1:])
+        for value in element.attrib.values():
+            referenced.update(_REFERENCE.findall(value))
+    for element in root.iter():
+        gid = element.attrib.pop("id", None)
+        if gid is None:
+            continue
+        if gid.startswith(ROLE_PREFIX):
+            classes = (element.get("class", "") + " " + gid[len(ROLE_PREFIX):]).strip()
+            element.set("class", classes)
+        elif gid in referenced:
+            element.set("id", f"{prefix}-{gid}")
+    for element in root.iter():
+        href = element.get("href")
+        if href and href.startswith("#"):
+            element.set("href", f"#{prefix}-{href[1:]}")
+        for name, value in element.attrib.items():
+            if "url(#" in value:
+                element.set(name, _REFERENCE.sub(lambda m: f"url(#{prefix}-{m.group(1)})", value))

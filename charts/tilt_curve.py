@@ -1,0 +1,128 @@
+"""The tilt curve of an assessment: ϕ2 against the drop height, for a drop under either side."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+from charts import style
+from charts.drawing import mark, new_figure, render
+from charts.style import PRINT, SCREEN, Size, label_axes
+
+__all__ = ["PRINT", "SCREEN", "TiltCurve", "tilt_curve_chart"]
+
+
+@dataclass(frozen=True)
+class TiltCurve:
+    """What the tilt curve shows, in the units of the assessment.
+
+    ``drop_heights_m`` [m] with ``phi2_worse_deg`` and ``phi2_other_deg`` [°] for the drop
+    under the worse and the other side; optionally the multibody simulation's ϕ2 on its own
+    coarser grid; and the assessment's design drop, its ϕ2, the critical drop height
+    (None when no drop up to 1 m tips the unit) and the safety margin.
+    """
+
+    drop_heights_m: Sequence[float]
+    phi2_worse_deg: Sequence[float]
+    phi2_other_deg: Sequence[float]
+    worse_side: str
+    design_drop_height_m: float
+    phi2_deg: float
+    rollover: bool
+    critical_drop_height_m: float | None
+    safety_margin_deg: float
+    simulation_drop_heights_m: Sequence[float] | None = None
+    simulation_phi2_deg: Sequence[float] | None = None
+
+    @property
+    def other_side(self) -> str:
+        return "left" if self.worse_side == "right" else "right"
+
+    @property
+    def has_simulation(self) -> bool:
+        return self.simulation_phi2_deg is not None
+
+
+TOP_DEG = 95.0
+"""The axis ends a little above 90°, where the unit rolls over [°]."""
+
+
+def _clipped(values: Sequence[float]) -> list[float]:
+    return [min(float(value), TOP_DEG) for value in values]
+
+
+def _description(curve: TiltCurve) -> str:
+    end = curve.drop_heights_m[-1]
+    parts = [
+        f"Tilt after the drop phi2 against the drop height from 0 to {end:.3f} m, for a drop of "
+        f"the ground under the {curve.worse_side} side (the worse one) and under the "
+        f"{curve.other_side} side.",
+        f"At the design drop of {curve.design_drop_height_m:.3f} m "
+        + ("the unit rolls over." if curve.rollover else f"phi2 is {curve.phi2_deg:.1f} degrees."),
+        f"The unit rolls over from a drop of {curve.critical_drop_height_m:.3f} m."
+        if curve.critical_drop_height_m is not None
+        else "It does not roll over for any drop up to 1 m.",
+    ]
+    if curve.has_simulation:
+        parts.append("A second curve shows the multibody simulation for the drop under the worse side.")
+    return " ".join(parts)
+
+
+def tilt_curve_chart(curve: TiltCurve, size: Size = SCREEN) -> str:
+    """The tilt curve as inline SVG: category bands, both sides, design drop, critical point."""
+    heights = [float(d) for d in curve.drop_heights_m]
+    threshold = 90.0 - curve.safety_margin_deg
+    values = list(curve.phi2_worse_deg) + list(curve.phi2_other_deg) + list(curve.simulation_phi2_deg or [])
+    bottom = 5.0 * math.floor((min(values + [threshold]) - 3.0) / 5.0)
+    with new_figure(size) as figure:
+        from matplotlib.ticker import MaxNLocator
+
+        axes = figure.add_subplot()
+        axes.set_xlim(0.0, heights[-1])
+        axes.set_ylim(bottom, TOP_DEG)
+        axes.yaxis.set_major_locator(MaxNLocator(nbins=7, steps=[1, 2, 5, 10], integer=True))
+        for low, high, colour in ((bottom, threshold, style.SAFE_BAND),
+                                  (threshold, 90.0, style.CRITICAL_BAND),
+                                  (90.0, TOP_DEG, style.UNSAFE_BAND)):
+            if high > low:
+                axes.axhspan(low, high, color=colour, linewidth=0, zorder=0)
+        band_words = axes.get_yaxis_transform()
+        note = dict(transform=band_words, ha="right", va="bottom", fontsize=style.SMALLEST_TEXT_PT)
+        axes.text(0.99, 90.3, "rollover", color=style.ALARM, **note)
+        axes.text(0.99, threshold + 0.3, f"critical (margin < {curve.safety_margin_deg:g}°)",
+                  color=style.CRITICAL_WORDS, **note)
+        axes.text(0.99, bottom + 0.4, "safe", color=style.SAFE_WORDS, **note)
+
+        mark(axes.plot(heights, _clipped(curve.phi2_worse_deg), color=style.CURVE, linewidth=2.2, zorder=3,
+                       label=f"drop under the {curve.worse_side} side (worse)")[0], "curve-worse-side")
+        mark(axes.plot(heights, _clipped(curve.phi2_other_deg), color=style.OTHER_CURVE,
+                       linestyle=(0, (6, 4)), linewidth=1.5,
+                       label=f"drop under the {curve.other_side} side")[0], "curve-other-side")
+        if curve.has_simulation:
+            mark(axes.plot(list(curve.simulation_drop_heights_m), _clipped(curve.simulation_phi2_deg),
+                           color=style.SIMULATION, linestyle=(0, (1.5, 2.5)), linewidth=1.8, marker="o",
+                           markersize=3.2, label="multibody simulation, worse side")[0],
+                 "curve-simulation")
+
+        design = curve.design_drop_height_m
+        axes.axvline(design, color=style.INK, linewidth=1.0, linestyle=(0, (4, 3)))
+        design_phi = min(curve.phi2_deg, TOP_DEG)
+        mark(axes.plot([design], [design_phi], "o", color=style.CURVE, markeredgecolor="white",
+                       markersize=7)[0], "design-point")
+        axes.annotate(
+            f"design drop {design:.3f} m: " + ("rolls over" if curve.rollover else f"ϕ2 {curve.phi2_deg:.1f}°"),
+            (design, design_phi), xytext=(6, -14), textcoords="offset points", fontsize=style.TEXT_PT,
+        )
+        critical = curve.critical_drop_height_m
+        if critical is not None and critical <= heights[-1]:
+            mark(axes.plot([critical], [90.0], "D", color=style.ALARM, markeredgecolor="white",
+                           markersize=7)[0], "critical-point")
+            axes.annotate(f"critical {critical:.3f} m", (critical, 90.0), xytext=(-6, 6),
+                          textcoords="offset points", ha="right", color=style.ALARM,
+                          fontsize=style.TEXT_PT, fontweight="bold")
+
+        label_axes(axes, x=("drop height d", "m"), y=("tilt after the drop ϕ2", "°"))
+        # Below the plot, so that it never covers a curve and the layout keeps it whole.
+        figure.legend(loc="outside lower center", ncols=2)
+        return render(figure, "Tilt after the drop against the drop height", _description(curve))
