@@ -48,7 +48,9 @@ def _points(points: Iterable[tuple[float, float]]) -> str:
 class _Svg:
     """Collects SVG elements; attribute values and text are escaped on the way in."""
 
-    def __init__(self, width: float, height: float, title: str, description: str):
+    def __init__(self, width: float, height: float, title: str, description: str,
+                 css_class: str = "picture"):
+        self.css_class = css_class
         self.width = width
         self.height = height
         self.title = title
@@ -124,7 +126,7 @@ class _Svg:
         head = (
             f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {_fmt(self.width)} '
             f'{_fmt(self.height)}" width="{_fmt(self.width)}" height="{_fmt(self.height)}" '
-            f'role="img" class="picture" preserveAspectRatio="xMidYMid meet">'
+            f'role="img" class="{escape(self.css_class, quote=True)}" preserveAspectRatio="xMidYMid meet">'
             f"<title>{escape(self.title)}</title><desc>{escape(self.description)}</desc>"
         )
         return head + "".join(self.parts) + "</svg>"
@@ -393,6 +395,48 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
     return svg.render()
 
 
+def drop_sketch_svg(width: int = 300, height: int = 130) -> str:
+    """The case the model assesses, for the form's definition: seen from behind, the ground
+    drops by the drop height d under one running-gear set (B) while the other (A) stays level.
+
+    A fixed sketch, not to scale: it explains the term, not an assessment."""
+    svg = _Svg(
+        width, height,
+        title="A drop under one running-gear set",
+        description=(
+            "Seen from behind: the trailer's two running-gear sets A and B stand on level ground; "
+            "under B the ground steps down by the drop height d, as off a ramp's edge, so B "
+            "falls by d while A stays where it is."
+        ),
+        css_class="picture sketch",
+    )
+    ground, drop = 96.0, 24.0
+    svg.polygon([(0, ground), (150, ground), (150, ground + drop), (width, ground + drop),
+                 (width, height), (0, height)], fill="#e4e7eb", stroke="none", width=0)
+    svg.polyline([(0, ground), (150, ground), (150, ground + drop), (width, ground + drop)],
+                 stroke=INK, width=2)
+    # The unit just after B has dropped: turned about A towards the drop.
+    a, b = (86.0, ground - 14.0), (214.0, ground + drop - 14.0)
+    svg.circle(a, 14, fill=WHEEL)
+    svg.circle(b, 14, fill=WHEEL)
+    angle = math.atan2(b[1] - a[1], b[0] - a[0])
+    deck = [(62, -15), (238, -15), (238, -29), (62, -29)]
+    svg.polygon([_rotate_about((a[0] + x - 86, a[1] + y), a, angle) for x, y in deck],
+                fill=DECK_FILL, stroke=DECK, width=1.5)
+    for label, centre in (("A", a), ("B", b)):
+        svg.text((centre[0], centre[1] + 5), label, size=12, anchor="middle", fill="#ffffff", weight="bold")
+    # The dimension d between the two ground levels, beside the step.
+    x = 262.0
+    svg.line((x - 12, ground), (x + 12, ground), stroke=MUTED, width=1, dash="3 2")
+    svg.line((x, ground + 2), (x, ground + drop - 2), stroke=AXIS, width=1.5)
+    svg.polygon([(x, ground), (x - 4, ground + 6), (x + 4, ground + 6)], fill=AXIS, stroke="none", width=0)
+    svg.polygon([(x, ground + drop), (x - 4, ground + drop - 6), (x + 4, ground + drop - 6)],
+                fill=AXIS, stroke="none", width=0)
+    svg.text((x - 8, ground + drop / 2 + 5), "d", size=14, anchor="end", fill=AXIS, weight="bold")
+    svg.text((8, 18), "seen from behind", size=11, fill=MUTED)
+    return svg.render()
+
+
 def curve_drop_heights(result, samples: int = 121) -> list[float]:
     """Drop heights from 0 to past the critical height (or well past the design drop) [m]."""
     design = result.design_bump_height_m
@@ -474,6 +518,7 @@ def assessment_pictures(trailer, cargo, result, formulation: str = "exact",
 __all__: Sequence[str] = (
     "assessment_pictures",
     "curve_drop_heights",
+    "drop_sketch_svg",
     "plan_view_svg",
     "PRINT_SIZES",
     "SCREEN_SIZES",

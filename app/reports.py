@@ -20,7 +20,7 @@ from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIEL
 # The operators' own handling rules (DESIGN.md), printed on every approval.
 HANDLING_RULES = (
     "Drive at walking pace (about 5 km/h).",
-    "Meet ramps, bumps and rails straight on.",
+    "Meet ramps, edges and rails straight on.",
     "Keep the cargo's transverse centre of gravity on the centreline.",
 )
 
@@ -38,7 +38,7 @@ FORMULATION_NOTES = {
 MODEL_NOTES = {
     "3d-analytic": (
         "Three-dimensional analytic bump model (Huss, KTH 2013, sec. 2.8): the ground drops "
-        "by the design bump height under one running-gear set; the unit turns about the axis "
+        "by the design drop height under one running-gear set; the unit turns about the axis "
         "through the other pivot and the coupling, hits the ground, and turns on about the "
         "new axis until its kinetic energy is spent. ϕ2 is the tilt at that turning point; "
         "90° means the centre of gravity is over the tipping axis and the unit rolls over. "
@@ -47,8 +47,8 @@ MODEL_NOTES = {
 }
 
 CATEGORY_RULES = (
-    "Unsafe: rollover at the design bump, unstable at rest, or cargo over the SWL.",
-    "Critical: tilt margin 90° − ϕ2 at the design bump below the safety margin.",
+    "Unsafe: rollover at the design drop, unstable at rest, or cargo over the SWL.",
+    "Critical: tilt margin 90° − ϕ2 at the design drop below the safety margin.",
     "Safe: otherwise.",
 )
 

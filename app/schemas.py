@@ -132,6 +132,19 @@ class TrailerTypeOut(BaseModel):
     created_at: datetime
 
 
+# One term for the case the model assesses, as on the pages and the report. The JSON field
+# names keep the thesis' word "bump"; their descriptions say what it is.
+DESIGN_DROP = (
+    "Design drop height d [m]: how far the ground drops under one running-gear set (a step "
+    "down, such as a ramp's edge; the thesis' 'bump'), which the unit must survive"
+)
+CRITICAL_DROP = (
+    "Critical drop height [m]: the smallest drop under either side that rolls the unit over; "
+    "null when no drop up to 1 m does"
+)
+DROP_MARGIN = "Drop margin [m]: critical drop height minus design drop height; null without a critical drop height"
+
+
 class AssessmentRequest(_Input):
     trailer_type_id: RecordId
     cargo: CargoIn | None = Field(
@@ -139,7 +152,7 @@ class AssessmentRequest(_Input):
     )
     cargo_id: RecordId | None = Field(default=None, description="A stored cargo record instead")
     design_bump_height_m: FiniteFloat | None = Field(
-        default=None, description="Design bump (edge) height [m]; the site setting if absent"
+        default=None, description=DESIGN_DROP + "; the site setting if absent"
     )
     safety_margin_deg: FiniteFloat | None = Field(
         default=None, description="Required tilt margin [deg]; the site setting if absent"
@@ -150,7 +163,9 @@ class AssessmentRequest(_Input):
 class TrailerOptionsRequest(_Input):
     cargo: CargoIn | None = None
     cargo_id: RecordId | None = None
-    design_bump_height_m: FiniteFloat | None = None
+    design_bump_height_m: FiniteFloat | None = Field(
+        default=None, description=DESIGN_DROP + "; the site setting if absent"
+    )
     safety_margin_deg: FiniteFloat | None = None
     formulation: Literal["exact", "thesis"] = "exact"
 
@@ -166,9 +181,9 @@ class EvaluationOut(BaseModel):
     phi2_deg: float
     rollover: bool
     tilt_margin_deg: float
-    critical_bump_height_m: float | None
-    bump_margin_m: float | None
-    worse_side: str
+    critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
+    bump_margin_m: float | None = Field(description=DROP_MARGIN)
+    worse_side: str = Field(description="The side whose drop tilts the unit more: 'left' (under A) or 'right' (under B)")
     static_rollover_threshold_g: float
     normal_force_a_n: float
     normal_force_b_n: float
@@ -176,7 +191,7 @@ class EvaluationOut(BaseModel):
     total_mass_kg: float
     swl_kg: float
     safety_margin_deg: float
-    design_bump_height_m: float
+    design_bump_height_m: float = Field(description=DESIGN_DROP)
     model: str
     formulation: str
     software_version: str
@@ -224,8 +239,8 @@ class TrailerOptionOut(BaseModel):
         default=None, description="When the cargo does not fit: the cargo field that decides it"
     )
     tilt_margin_deg: float | None
-    bump_margin_m: float | None
-    critical_bump_height_m: float | None
+    bump_margin_m: float | None = Field(description=DROP_MARGIN)
+    critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
     phi2_deg: float | None
     worse_side: str | None
     static_rollover_threshold_g: float | None
@@ -233,7 +248,7 @@ class TrailerOptionOut(BaseModel):
 
 class TrailerOptionsOut(BaseModel):
     cargo: dict[str, Any]
-    design_bump_height_m: float
+    design_bump_height_m: float = Field(description=DESIGN_DROP)
     safety_margin_deg: float
     formulation: str
     software_version: str

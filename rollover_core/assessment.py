@@ -178,7 +178,7 @@ def _tonnes(kg: float) -> str:
 
 
 def _critical_words(height: float | None) -> str:
-    return "no bump up to 1 m tips it" if height is None else f"it would tip at a {height:.3f} m bump"
+    return "no drop up to 1 m tips it" if height is None else f"it would tip at a {height:.3f} m drop"
 
 
 def categorise(*, cargo_mass_kg: float, swl_kg: float, stable: bool, worse: SideResult,
@@ -196,16 +196,16 @@ def categorise(*, cargo_mass_kg: float, swl_kg: float, stable: bool, worse: Side
                 "the unit tips over standing still on level ground.")
     if worse.rollover:
         return ("unsafe", "rollover_at_design_bump",
-                f"The unit rolls over when the ground drops {d:.3f} m under the {SIDE_WORDS[worse.side]} "
+                f"The unit rolls over at a {d:.3f} m drop under the {SIDE_WORDS[worse.side]} "
                 f"running gear; {_critical_words(critical_height_m)}.")
     margin = 90.0 - worse.phi2_deg
     if margin < safety_margin_deg:
         return ("critical", "tilt_margin_below_safety_margin",
-                f"At a {d:.3f} m bump under the {SIDE_WORDS[worse.side]} running gear the unit tilts to "
+                f"At a {d:.3f} m drop under the {SIDE_WORDS[worse.side]} running gear the unit tilts to "
                 f"{worse.phi2_deg:.1f}°, leaving {margin:.1f}° before it tips: less than the required "
                 f"{safety_margin_deg:.1f}°; {_critical_words(critical_height_m)}.")
     return ("safe", "within_margins",
-            f"At a {d:.3f} m bump under the {SIDE_WORDS[worse.side]} running gear the unit tilts to "
+            f"At a {d:.3f} m drop under the {SIDE_WORDS[worse.side]} running gear the unit tilts to "
             f"{worse.phi2_deg:.1f}°, leaving {margin:.1f}° before it tips (required: {safety_margin_deg:.1f}°); "
             f"{_critical_words(critical_height_m)}.")
 

@@ -16,6 +16,7 @@ from app.models import ASSESSMENT_STATUSES, CATEGORIES, User
 from app.pages import forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import CATEGORY_WORDS, environment, page_context, render
+from app.pictures import drop_sketch_svg
 from app.reports import Values, assessment_view, pictures_for, report_context, report_filename, report_pdf
 from app.services import assessments as assessment_service
 from app.services import audit as audit_service
@@ -25,6 +26,7 @@ from app.services.errors import InvalidInput, NotFound, ServiceError
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
 PAGE_SIZE = 25
+DROP_SKETCH = drop_sketch_svg()
 
 
 def _form_specs() -> dict[str, Any]:
@@ -33,6 +35,7 @@ def _form_specs() -> dict[str, Any]:
         "cargo_number_fields": forms.CARGO_NUMBER_FIELDS,
         "cargo_inertia_fields": forms.CARGO_INERTIA_FIELDS,
         "condition_fields": forms.CONDITION_FIELDS,
+        "drop_sketch": DROP_SKETCH,
     }
 
 
@@ -178,11 +181,13 @@ def preview(request: Request, user: User = Depends(current_user),
     parsed = forms.parse_assessment_form(form)
     selected = _selected_trailer(db, parsed)
     evaluation = _evaluate(db, parsed)
+    labels = _field_labels(parsed.errors)
     context = page_context(
         request, user, raw=parsed.raw, errors=parsed.errors, selected_trailer=selected,
-        **_field_labels(parsed.errors), **_result_context(db, parsed, evaluation),
+        **labels, **_result_context(db, parsed, evaluation),
     )
     result_html = environment.get_template("pages/_result.html").render(context)
+    result_bar_html = environment.get_template("pages/_result_bar.html").render(context)
     trailer_html = environment.get_template("pages/_trailer_panel.html").render(context)
     category = evaluation.results["category"] if evaluation is not None else None
     return JSONResponse(
@@ -190,7 +195,9 @@ def preview(request: Request, user: User = Depends(current_user),
             "category": category,
             "category_word": CATEGORY_WORDS.get(category) if category else None,
             "errors": {name: message for name, message in parsed.errors.items()},
+            "invalid_labels": labels["invalid_labels"],
             "result_html": result_html,
+            "result_bar_html": result_bar_html,
             "trailer_html": trailer_html,
         },
         headers={"Cache-Control": "no-store"},

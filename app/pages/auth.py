@@ -72,11 +72,16 @@ async def login_required_handler(request: Request, exc: LoginRequired):
     return RedirectResponse(f"/login?next={quote(target, safe='/')}", status_code=303)
 
 
+LOGGED_OUT = "You are logged out."
+
+
 @router.get("/login")
-def login_page(request: Request, next: str = "/", db: Session = Depends(get_session, scope="function")):
+def login_page(request: Request, next: str = "/", logged_out: str = "",
+               db: Session = Depends(get_session, scope="function")):
     if _session_user(request, db) is not None:
         return RedirectResponse(safe_next_url(next), status_code=303)
-    return render(request, "pages/login.html", next_url=safe_next_url(next), username="", error=None)
+    return render(request, "pages/login.html", next_url=safe_next_url(next), username="", error=None,
+                  notice=LOGGED_OUT if logged_out else None)
 
 
 @router.post("/login")
@@ -89,7 +94,7 @@ def login(request: Request, db: Session = Depends(get_session, scope="function")
     if user is None:
         return render(
             request, "pages/login.html", status_code=401, next_url=next_url, username=username,
-            error="Wrong user name or password.",
+            error="Wrong user name or password.", notice=None,
         )
     # A fresh session on every login, so nothing from before it carries over.
     request.session.clear()
@@ -100,7 +105,7 @@ def login(request: Request, db: Session = Depends(get_session, scope="function")
 @router.post("/logout")
 def logout(request: Request):
     request.session.clear()
-    return RedirectResponse("/login", status_code=303)
+    return RedirectResponse("/login?logged_out=1", status_code=303)
 
 
 @router.get("/")

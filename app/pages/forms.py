@@ -76,7 +76,7 @@ def _parse_number(spec: NumberField, text: str, parsed: ParsedForm) -> None:
     try:
         value = float(text)
     except ValueError:
-        parsed.errors[spec.name] = "Enter a number, e.g. 1.25."
+        parsed.errors[spec.name] = "Not a number. Enter digits, e.g. 1.25."
         return
     if not math.isfinite(value):
         parsed.errors[spec.name] = "Enter a finite number."
@@ -151,8 +151,8 @@ CARGO_INERTIA_FIELDS = (
 )
 
 CONDITION_FIELDS = (
-    NumberField("design_bump_height_m", "Design bump height", "m",
-                "The edge or dip the unit must survive, e.g. a ramp lip. Site setting by default.",
+    NumberField("design_bump_height_m", "Design drop height d", "m",
+                "The drop the unit must survive, e.g. off a ramp's edge. Site setting by default.",
                 0.001, 1.0, step="0.005"),
     NumberField("safety_margin_deg", "Safety margin", "°",
                 "Tilt margin below which the result is 'critical'. Site setting by default.",

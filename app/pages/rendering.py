@@ -29,7 +29,7 @@ CATEGORY_ADVICE = {
 }
 STATUS_WORDS = {"pending": "Pending approval", "approved": "Approved", "rejected": "Rejected"}
 ROLE_WORDS = {"planner": "Planner", "approver": "Approver", "admin": "Admin"}
-SIDE_WORDS = {"left": "left (ground drops under A)", "right": "right (ground drops under B)"}
+SIDE_WORDS = {"left": "left (drop under A)", "right": "right (drop under B)"}
 
 
 def number(value: Any, digits: int = 2, unit: str = "") -> str:

@@ -6,6 +6,7 @@
   var result = document.getElementById("result");
   var trailerPanel = document.getElementById("trailer-figures");
   var state = document.getElementById("preview-state");
+  var resultBar = document.getElementById("result-bar");
   var token = form.querySelector("input[name='{{ CSRF_FORM_FIELD }}']").value;
   var touched = {};
   var timer = null;
@@ -44,9 +45,13 @@
       if (mine !== sequence) { return; }
       trailerPanel.innerHTML = data.trailer_html;
       if (data.result_html !== null) { result.innerHTML = data.result_html; }
+      resultBar.innerHTML = data.result_bar_html;
       showErrors(data.errors || {});
-      // One short announcement instead of re-reading the whole result panel.
-      state.textContent = data.category ? "Preview updated: " + data.category_word : "Preview: fields to complete";
+      // One short announcement instead of re-reading the whole result panel; a wrong value
+      // is named, an empty one is only still to complete.
+      var wrong = data.invalid_labels || [];
+      state.textContent = data.category ? "Preview updated: " + data.category_word
+        : wrong.length ? "Preview: correct " + wrong.join(", ") : "Preview: fields to complete";
     }).catch(function () {
       if (mine === sequence) { state.textContent = "Preview unavailable; press Check."; }
     });

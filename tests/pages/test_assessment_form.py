@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import re
 
+import pytest
+
 from sqlalchemy import func, select
 
 from app.models import Assessment, AuditEvent, Cargo
@@ -40,11 +42,10 @@ def test_every_form_control_has_a_label(planner_client):
 def test_cargo_fields_show_units_help_and_limits(planner_client):
     html = planner_client.get("/assessments/new").text
     mass = by_id(html, "mass_t")
-    assert mass.attrs["type"] == "number"
-    assert float(mass.attrs["min"]) > 0 and float(mass.attrs["max"]) >= 200
+    # Text with a number keyboard, so that what was typed reaches the server as typed.
+    assert (mass.attrs["type"], mass.attrs["inputmode"]) == ("text", "decimal")
     assert "Mass <span class=\"unit\">[t]</span>" in html
     assert by_id(html, "cg_lateral_offset_m-help").text.startswith("From the centreline")
-    assert float(by_id(html, "cg_lateral_offset_m").attrs["min"]) < 0
 
 
 def test_conditions_default_to_the_site_settings(sqlite_database_url, users):
@@ -75,9 +76,9 @@ def test_check_shows_the_result_on_the_same_page_and_stores_nothing(planner_clie
     banner = html[html.index('class="banner safe"'):]
     assert ">Safe<" in banner[:200]
     assert "leaving" in banner and "before it tips" in banner
-    for words in ("Tilt margin 90° − ϕ2", "Critical bump height", "Worse side", "Bump margin"):
+    for words in ("Tilt margin 90° − ϕ2", "Critical drop height", "Worse side", "Drop margin"):
         assert words in html
-    assert html.count("<svg") == 3
+    assert html[html.index("id=\"result\""):].count("<svg") == 3
     # The form answers at typing speed: the simulation's curve waits for the saved assessment.
     assert 'class="curve-simulation"' not in html
     assert _stored(db) == 0
@@ -105,7 +106,7 @@ def test_a_critical_result_is_written_out(planner_client):
 def test_a_malformed_number_is_reported_next_to_its_field(planner_client, db):
     response = planner_client.post_form("/assessments/new", {**form(mass_t="forty"), "action": "save"})
     assert response.status_code == 422
-    assert field_error(response.text, "mass_t") == "Enter a number, e.g. 1.25."
+    assert field_error(response.text, "mass_t") == "Not a number. Enter digits, e.g. 1.25."
     assert field_error(response.text, "length_m") == ""
     assert by_id(response.text, "mass_t").attrs.get("aria-invalid") == "true"
     assert _stored(db) == 0
@@ -281,3 +282,41 @@ def test_a_deck_the_cargo_does_not_fit_is_named_in_the_comparison(planner_client
     ).text
     table = html[html.index('id="options-heading"'):]
     assert "Does not fit: the cargo is longer than the deck" in table
+
+
+@pytest.mark.parametrize("typed", ["4e", "forty", "1.2.3"])
+def test_a_number_typed_wrong_is_not_a_number_not_missing(planner_client, typed):
+    response = planner_client.post_form("/assessments/new", {**form(mass_t=typed), "action": "check"})
+    assert field_error(response.text, "mass_t") == "Not a number. Enter digits, e.g. 1.25."
+    assert by_id(response.text, "mass_t").attrs["value"] == typed
+
+
+def test_the_preview_names_the_wrong_field_for_the_status_line(planner_client):
+    headers = {"X-CSRFToken": planner_client.token()}
+    wrong = planner_client.http.post("/pages-api/preview", data=form(mass_t="4e"), headers=headers).json()
+    assert wrong["invalid_labels"] == ["Mass"]
+    assert "correct Mass" in wrong["result_bar_html"]
+    missing = planner_client.http.post("/pages-api/preview", data=form(mass_t=""), headers=headers).json()
+    assert missing["invalid_labels"] == []
+    safe = planner_client.http.post("/pages-api/preview", data=form(), headers=headers).json()
+    assert 'class="badge safe"' in safe["result_bar_html"] and "tilt margin" in safe["result_bar_html"]
+
+
+def test_the_form_defines_the_drop_once_with_a_sketch(planner_client):
+    html = planner_client.get("/assessments/new").text
+    definition = html[html.index('id="drop-definition"'):]
+    definition = definition[:definition.index("</div>")]
+    assert "<svg" in definition and "<title>A drop under one running-gear set</title>" in definition
+    assert "drop height d" in definition
+    assert html.count('id="drop-definition"') == 1
+    # One term: the older words for the same case are gone from the page.
+    for older in ("bump", "edge or dip", "ground drops"):
+        assert older not in html.replace("design_bump_height_m", "").replace("_bump_", "").lower().replace(
+            "call it a <em>bump</em>", "")
+
+
+def test_trailer_choices_do_not_repeat_their_safe_working_load(planner_client):
+    options = [e for e in elements(planner_client.get("/assessments/new").text) if e.tag == "option"]
+    names = [o.text for o in options if o.attrs.get("value")]
+    assert "ROKO ROLLTRAILER 40 f SWL 100 t" in names
+    assert not any("(SWL" in name for name in names)

@@ -125,7 +125,7 @@ def test_malformed_and_missing_figures_are_reported(admin_client, db):
         f"/catalogue/trailer-types/{HOUCON_40FT}/edit", trailer_form(pivot_track_m="wide", data_source="")
     )
     assert response.status_code == 422
-    assert field_error(response.text, "pivot_track_m") == "Enter a number, e.g. 1.25."
+    assert field_error(response.text, "pivot_track_m") == "Not a number. Enter digits, e.g. 1.25."
     assert field_error(response.text, "data_source") == "Enter a value."
     assert "nothing has been saved" in response.text
     assert len(_versions(db, key)) == 1

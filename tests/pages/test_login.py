@@ -97,8 +97,15 @@ def test_logout_ends_the_session(planner_client):
     assert planner_client.get("/assessments").status_code == 200
     response = planner_client.post_form("/logout")
     assert response.status_code == 303
-    assert response.headers["location"] == "/login"
+    assert response.headers["location"] == "/login?logged_out=1"
     assert planner_client.get("/assessments").status_code == 303
+    page = elements(planner_client.get("/login?logged_out=1").text)
+    [notice] = [e for e in page if e.attrs.get("class") == "flash" and e.attrs.get("role") == "status"]
+    assert notice.text == "You are logged out."
+
+
+def test_the_plain_login_page_says_nothing_about_logging_out(anonymous):
+    assert "logged out" not in anonymous.get("/login").text
 
 
 def test_a_deactivated_user_is_logged_out(planner_client, db):

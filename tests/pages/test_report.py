@@ -33,10 +33,10 @@ def test_report_has_every_part_of_the_approval(planner_client, approved_id):
         f"Assessment #{approved_id}", "Status: <strong>Approved</strong>", "Category: <strong>Safe</strong>",
         "Houcon RR-GC-40ft/120t", "catalogue version 1", "representative",  # trailer and its source
         "Diesel generator set", "BK-2001", "entered by pia",  # cargo and its source
-        "Design bump height", "Required safety margin",
-        "Tilt margin 90° − ϕ2", "Critical bump", "Static rollover threshold",
+        "Design drop height d", "Required safety margin",
+        "Tilt margin 90° − ϕ2", "Critical drop", "Static rollover threshold",
         "Method notes", "3d-analytic", "Formulation “exact”", "Software version 0.1.0",
-        "Drive at walking pace (about 5 km/h).", "Meet ramps, bumps and rails straight on.",
+        "Drive at walking pace (about 5 km/h).", "Meet ramps, edges and rails straight on.",
         "Keep the cargo&#39;s transverse centre of gravity on the centreline.",
         "Prepared by", "Approved by anna", "Lashing as per plan L-7.", "date and signature",
     ):
