@@ -484,7 +484,7 @@ SIMULATION_SAMPLES = 16
 
 SCREEN_SIZES = {"rear_view": (560, 360), "plan_view": (720, 260)}
 # Printed at their own size, 1 px = 0.75 pt, so that 11 px text prints at 8 pt or more.
-PRINT_SIZES = {"rear_view": (400, 300), "plan_view": (560, 240)}
+PRINT_SIZES = {"rear_view": (400, 300), "plan_view": (560, 210)}
 
 
 def assessment_pictures(trailer, cargo, result, formulation: str = "exact",

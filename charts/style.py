@@ -74,7 +74,7 @@ class Size:
 
 SCREEN = Size(7.0, 3.9)
 """On a page: the result column is about 650 px (6.8 in) wide on a 1366 px screen."""
-PRINT = Size(7.0, 3.5)
+PRINT = Size(7.0, 3.2)
 """On the A4 report, whose text column is 182 mm (7.17 in) wide."""
 
 

@@ -24,6 +24,8 @@ CHROMIUM_ARGS = [
     "--disable-component-update", "--no-first-run",
 ]
 ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
+README_SCREENSHOTS = Path(__file__).resolve().parents[2] / "docs" / "screenshots"
+"""The README's screenshots: written by the tests, so they show the pages as they are."""
 ROLLOVER = [sys.executable, "-m", "app.cli"]
 
 USERS = {
@@ -134,10 +136,14 @@ def new_page(browser, live_server):
         context.close()
 
 
-def screenshot(page, name: str, full_page: bool = True) -> Path:
+def screenshot(page, name: str, full_page: bool = True, readme: bool = False) -> Path:
+    """A PNG in test-artifacts/, and with ``readme`` also the README's copy in docs/screenshots/."""
     ARTIFACTS.mkdir(exist_ok=True)
     path = ARTIFACTS / f"{name}.png"
     page.screenshot(path=str(path), full_page=full_page)
+    if readme:
+        README_SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+        (README_SCREENSHOTS / path.name).write_bytes(path.read_bytes())
     return path
 
 

@@ -26,7 +26,7 @@ CARGO = {
 
 
 def _fill_cargo(page, **changes) -> None:
-    page.select_option("#trailer_type_id", label="Houcon RR-GC-40ft/120t (SWL 120 t)")
+    page.select_option("#trailer_type_id", label="Houcon RR-GC-40ft/120t")
     for selector, value in {**CARGO, **changes}.items():
         page.fill(selector, value)
 
@@ -35,7 +35,7 @@ def test_logging_in_from_the_keyboard(new_page):
     page = new_page()
     page.goto("/assessments/new")
     assert page.url.endswith("/login?next=/assessments/new")
-    screenshot(page, "login", full_page=False)
+    screenshot(page, "login", full_page=False, readme=True)
     page.focus("#username")
     page.keyboard.type("pia")
     page.keyboard.press("Tab")
