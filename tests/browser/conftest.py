@@ -32,6 +32,7 @@ USERS = {
     "pia": ("planner", "pia-planner-password"),
     "anna": ("approver", "anna-approver-password"),
     "otto": ("approver", "otto-approver-password"),
+    "adam": ("admin", "adam-admin-password"),
 }
 
 

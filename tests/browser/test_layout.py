@@ -245,3 +245,32 @@ def test_the_pdf_report_for_the_readme(page_at, approved_assessment):
     image.save(README_SCREENSHOTS / "report-pdf-page-1.png")
     pictures = pdf[1].render(scale=1.5).to_pil()
     pictures.save(ARTIFACTS / "report-pdf-page-2.png")
+
+
+# Inputs of fields that share a row of a form, by the row: their tops must be one.
+INPUT_ROWS = """() => {
+  const rows = {};
+  for (const field of document.querySelectorAll(".fields > .field")) {
+    const input = field.querySelector("input, select, textarea");
+    if (!input) continue;
+    const row = Math.round(field.getBoundingClientRect().top);
+    (rows[row] = rows[row] || []).push({name: input.name, top: input.getBoundingClientRect().top});
+  }
+  return Object.values(rows).filter((inputs) => inputs.length > 1)
+    .map((inputs) => inputs.map((i) => [i.name, Math.round(i.top)]));
+}"""
+
+
+@pytest.mark.parametrize("width", [PHONE, DESKTOP])
+def test_admin_form_inputs_line_up_when_a_label_wraps(page_at, width):
+    page = page_at(width, "adam")
+    page.goto("/catalogue/trailer-types/new")
+    rows = page.evaluate(INPUT_ROWS)
+    wrapped = page.evaluate("""() => [...document.querySelectorAll(".fields > .field > label")]
+        .some((label) => label.getBoundingClientRect().height > 1.6 * parseFloat(getComputedStyle(label).lineHeight))""")
+    if width == DESKTOP:
+        assert rows and wrapped, "expected a row of fields with a wrapped label"
+    for inputs in rows:
+        assert len({top for _, top in inputs}) == 1, inputs
+    assert page.evaluate(OVERFLOWS) == []
+    screenshot(page, f"trailer-form-{width}")
