@@ -39,7 +39,6 @@ _PRESENTATION = {
     "stroke-dashoffset", "opacity", "font-family", "font-size", "font-style", "font-weight",
     "font-variant", "text-anchor", "dominant-baseline", "clip-path", "visibility", "display",
 }
-_FONT_SIZE = re.compile(r"^[0-9.]+(px|pt)$")
 _REFERENCE = re.compile(r"url\(#([^)]+)\)")
 
 
@@ -106,23 +105,6 @@ def _style_pairs(text: str) -> list[tuple[str, str]]:
     return pairs
 
 
-def _font_shorthand(value: str) -> dict[str, str]:
-    """matplotlib's ``font: 400 9px 'DejaVu Sans'`` as separate attributes."""
-    tokens = value.split()
-    attributes: dict[str, str] = {}
-    for index, token in enumerate(tokens):
-        if _FONT_SIZE.match(token):
-            attributes["font-size"] = token[:-2]
-            attributes["font-family"] = " ".join(tokens[index + 1:]).replace("'", "").replace('"', "")
-            for word in tokens[:index]:
-                if word in ("italic", "oblique"):
-                    attributes["font-style"] = word
-                elif word.isdigit() or word in ("bold", "normal", "light"):
-                    attributes["font-weight"] = word
-            break
-    return attributes
-
-
 def _inline_styles(root: ET.Element) -> None:
     for parent in list(root.iter()):
         for child in list(parent):
@@ -141,10 +123,7 @@ def _inline_styles(root: ET.Element) -> None:
         if not text:
             continue
         for name, value in _style_pairs(text):
-            if name == "font":
-                for font_name, font_value in _font_shorthand(value).items():
-                    element.set(font_name, font_value)
-            elif name in _PRESENTATION:
+            if name in _PRESENTATION:
                 element.set(name, value)
 
 
