@@ -23,7 +23,6 @@ from charts.style import Size
 
 SVG_NS = "http://www.w3.org/2000/svg"
 XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
-ET.register_namespace("", SVG_NS)
 
 ROLE_PREFIX = "role--"
 """gids starting with this name what an element shows; they become its class."""
@@ -82,6 +81,11 @@ def render(figure, title: str, description: str, css_class: str = "picture chart
     desc_element.text = description
     root.insert(0, desc_element)
     root.insert(0, title_element)
+    # Plain names and an explicit xmlns, so that no prefix registered in ElementTree by
+    # another library in the process (WeasyPrint's SVG reader has its own) can creep in.
+    for element in root.iter():
+        element.tag = element.tag.rsplit("}", 1)[-1]
+    root.set("xmlns", SVG_NS)
     return ET.tostring(root, encoding="unicode")
 
 

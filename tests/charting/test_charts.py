@@ -127,3 +127,17 @@ def test_matplotlib_styles_become_attributes():
     assert path.get("stroke-dasharray") and path.get("stroke") == style.SERIES[0]
     assert root.get("stroke-linejoin") == "round"
     assert "time t [s]" in words(svg)
+
+
+def test_a_namespace_prefix_registered_elsewhere_does_not_change_the_svg():
+    # WeasyPrint, drawing a PDF report in the same server, registers one: the pages' charts
+    # then came out as <svg:svg>, which HTML does not draw.
+    before = tilt_curve_chart(CURVE)
+    registered = dict(ET._namespace_map)
+    ET.register_namespace("svg", "http://www.w3.org/2000/svg")
+    try:
+        assert tilt_curve_chart(CURVE) == before
+        assert before.startswith("<svg ")
+    finally:
+        ET._namespace_map.clear()
+        ET._namespace_map.update(registered)
