@@ -12,7 +12,7 @@ HOUCON_30FT = 1
 
 
 def _listed_ids(html: str) -> list[int]:
-    return [int(n) for n in re.findall(r'<td><a href="/assessments/(\d+)">#\d+</a></td>', html)]
+    return [int(n) for n in re.findall(r'<td data-label="No\."><a href="/assessments/(\d+)">#\d+</a></td>', html)]
 
 
 @pytest.fixture
