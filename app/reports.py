@@ -14,13 +14,13 @@ from typing import Any
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
 
-from app.pictures import PRINT_SIZES, assessment_pictures
+from app.pictures import assessment_pictures
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
 
 # The operators' own handling rules (docs/design.md), printed on every approval.
 HANDLING_RULES = (
     "Drive at walking pace (about 5 km/h).",
-    "Meet ramps, bumps and rails straight on.",
+    "Meet ramps, edges and rails straight on.",
 )
 # A note while the cargo's CG is on the centreline; an offset is a finding instead.
 CENTRELINE_RULE = "Keep the cargo's transverse centre of gravity on the centreline."
@@ -51,7 +51,7 @@ FORMULATION_NOTES = {
 MODEL_NOTES = {
     "3d-analytic": (
         "Three-dimensional analytic bump model (Huss, KTH 2013, sec. 2.8): the ground drops "
-        "by the design bump height under one running-gear set; the unit turns about the axis "
+        "by the design drop height under one running-gear set; the unit turns about the axis "
         "through the other pivot and the coupling, hits the ground, and turns on about the "
         "new axis until its kinetic energy is spent. ϕ2 is the tilt at that turning point; "
         "90° means the centre of gravity is over the tipping axis and the unit rolls over. "
@@ -60,11 +60,11 @@ MODEL_NOTES = {
 }
 
 CATEGORY_RULES = (
-    "Unsafe: rollover at the design bump, unstable at rest, cargo over the SWL, or a running-gear "
+    "Unsafe: rollover at the design drop, unstable at rest, cargo over the SWL, or a running-gear "
     "set or the gooseneck coupling loaded over its capacity.",
     "Critical: the cargo or the platform touches the ground on the tipping side before the unit comes "
     "to rest (the ground there taken at the dropped level), or the tilt margin 90° − ϕ2 at the design "
-    "bump below the safety margin.",
+    "drop below the safety margin.",
     "Safe: otherwise.",
 )
 
@@ -114,7 +114,7 @@ def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: 
             Values(results),
             formulation=inputs.get("formulation", results.get("formulation", "exact")),
             simulate=simulate,
-            sizes=PRINT_SIZES if for_print else None,
+            for_print=for_print,
         )
     )
     pictures["has_simulation"] = simulate
