@@ -136,8 +136,11 @@ AXES = {
     "load_d": ("load length load_d", "m"),
     "load_h": ("load height load_h", "m"),
     "dz": ("drop height d", "m"),
+    "heel_deg": ("heel toward B β", "°"),
+    "slope_deg": ("slope α (front higher)", "°"),
+    "lat_g": ("lateral acceleration toward B", "g"),
 }
-"""Each thesis variable as a plot axis names it: (quantity, unit)."""
+"""Each variable as a plot axis names it: (quantity, unit)."""
 
 
 def plot_sweep(table: dict, variable: str, fixed: dict, formulation: str, path: str, extra_curves=()) -> None:
@@ -152,7 +155,8 @@ def plot_sweep(table: dict, variable: str, fixed: dict, formulation: str, path: 
     series = [Series("ϕ1 (after the first rotation)", table["phi1_deg"], "dashed"),
               Series(f"ϕ2 (analytic, {formulation})", table["phi2_deg"])]
     series += [Series(label, values, "points") for label, values in extra_curves]
-    others = ", ".join(f"{k} = {v:g}" for k, v in fixed.items() if k != variable)
+    others = ", ".join(f"{k} = {v:g}" for k, v in fixed.items()
+                       if k != variable and not (k in CONDITION_VARIABLES and v == 0.0))
     write(sweep_chart(Sweep(variable=AXES[variable], values=table[variable], series=series,
                             title=f"Tilt against the {quantity}", note=others)), path)
 

@@ -120,7 +120,7 @@ def test_wide_flat_cargo_on_a_low_deck_touches_the_ground_and_is_critical():
     assert result.ground_contact["right"].clearance_at_rest_m < 0.0
     assert result.category == "critical" and result.rule == "ground_contact"
     assert "lower right edge touches the ground at a tilt of" in result.reason
-    assert "bump model no longer holds" in result.reason
+    assert "drop model no longer holds" in result.reason
 
 
 def test_touching_tilt_lies_between_rest_and_phi2_when_it_touches_and_beyond_when_not():
@@ -242,7 +242,7 @@ def test_a_symmetric_unit_is_worse_on_either_side():
     result = assess(HOUCON_40, GENERATOR)
     assert result.worse_side == "either"
     assert "under the either running gear" not in result.reason
-    assert "bump under either running gear" in result.reason
+    assert "drop under either running gear" in result.reason
 
 
 def test_an_offset_cargo_names_its_worse_side_and_the_offset_as_a_finding():
