@@ -15,7 +15,7 @@ from fastapi.responses import JSONResponse
 from sqlalchemy.exc import IntegrityError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from app.services.errors import FieldProblem, ServiceError
+from app.services.errors import FieldProblem, ServiceError, field_path
 
 logger = logging.getLogger(__name__)
 
@@ -59,7 +59,7 @@ def _field_name(location: tuple[Any, ...] | list[Any]) -> str:
     # parameters keep their place so that "query.limit" is not mistaken for a body field.
     if parts and parts[0] == "body":
         parts = parts[1:]
-    return ".".join(parts) or "body"
+    return field_path(parts) or "body"
 
 
 def _reason(error: dict[str, Any]) -> str:

@@ -1,19 +1,47 @@
-"""Request and response bodies of the JSON API. Units are part of every field name."""
+"""Request and response bodies of the JSON API. Units are part of every field name.
+
+Every figure's range comes from ``app.limits``, so the OpenAPI document states it and the
+service refuses what the form refuses.
+"""
 
 from __future__ import annotations
 
 from datetime import datetime
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic_core import PydanticCustomError
+
+from app import limits
+from app.limits import MAX_OFFSET, MAX_RECORD_ID, Limit
 
 # JSON allows NaN and Infinity through Python's parser; no physical input is either.
 # Strict: a JSON number only, so that true or "60 t" is refused instead of read as 1.0 or
 # parsed from text.
 FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
-# Ids are 64-bit integers in every database; a larger number cannot name a record.
-MAX_RECORD_ID = 2**63 - 1
 RecordId = Annotated[int, Field(strict=True, ge=1, le=MAX_RECORD_ID)]
+
+
+def _plain_text(value: str) -> str:
+    if limits.has_control_characters(value):
+        raise PydanticCustomError("control_characters", limits.CONTROL_CHARACTERS_REASON)
+    return value
+
+
+# Any text a person or a booking system sends: control characters are refused.
+PlainText = Annotated[str, AfterValidator(_plain_text)]
+
+
+def figure(limit: Limit, description: str, **field_options: Any) -> Any:
+    """A number field with its range from app.limits (OpenAPI minimum and maximum)."""
+    return Field(ge=limit.minimum, le=limit.maximum, description=description, **field_options)
+
+
+_INERTIA = limits.CARGO["inertia_kgm2"]
+InertiaFigure = Annotated[FiniteFloat, Field(ge=_INERTIA.minimum, le=_INERTIA.maximum)]
+_CARGO = limits.CARGO
+_TRAILER = limits.TRAILER_TYPE
+_CONDITIONS = limits.CONDITIONS
 
 
 class _Input(BaseModel):
@@ -22,20 +50,17 @@ class _Input(BaseModel):
 
 
 class CargoFigures(_Input):
-    mass_kg: FiniteFloat = Field(description="Cargo mass [kg]")
-    length_m: FiniteFloat = Field(description="Length along the trailer [m]")
-    width_m: FiniteFloat = Field(description="Width across the trailer [m]")
-    height_m: FiniteFloat = Field(description="Height above the deck [m]")
-    cg_lateral_offset_m: FiniteFloat = Field(
-        description="Centre of gravity from the trailer's centreline, + to the right [m]"
+    mass_kg: FiniteFloat = figure(_CARGO["mass_kg"], "Cargo mass [kg]")
+    length_m: FiniteFloat = figure(_CARGO["length_m"], "Length along the trailer [m]")
+    width_m: FiniteFloat = figure(_CARGO["width_m"], "Width across the trailer [m]")
+    height_m: FiniteFloat = figure(_CARGO["height_m"], "Height above the deck [m]")
+    cg_lateral_offset_m: FiniteFloat = figure(_CARGO["cg_lateral_offset_m"], "Centre of gravity from the trailer's centreline, + to the right [m]"
     )
-    cg_from_rear_m: FiniteFloat = Field(
-        description="Centre of gravity from the trailer's rear end [m]"
+    cg_from_rear_m: FiniteFloat = figure(_CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]"
     )
-    cg_height_above_deck_m: FiniteFloat = Field(
-        description="Centre of gravity above the deck surface [m]"
+    cg_height_above_deck_m: FiniteFloat = figure(_CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]"
     )
-    inertia_kgm2: tuple[FiniteFloat, FiniteFloat, FiniteFloat] | None = Field(
+    inertia_kgm2: tuple[InertiaFigure, InertiaFigure, InertiaFigure] | None = Field(
         default=None,
         description="Measured (Ixx, Iyy, Izz) about the cargo's own centre of gravity "
         "[kg·m²]; a uniform box is assumed when absent",
@@ -43,8 +68,8 @@ class CargoFigures(_Input):
 
 
 class CargoIn(CargoFigures):
-    description: str = Field(default="", max_length=2000)
-    booking_ref: str | None = Field(default=None, min_length=1, max_length=64)
+    description: PlainText = Field(default="", max_length=limits.CARGO_DESCRIPTION_LENGTH)
+    booking_ref: PlainText | None = Field(default=None, min_length=1, max_length=limits.BOOKING_REF_LENGTH)
 
 
 class CargoOut(BaseModel):
@@ -71,38 +96,31 @@ class CargoList(BaseModel):
 
 
 class TrailerTypeIn(_Input):
-    name: str = Field(min_length=1, max_length=200)
-    pivot_track_m: FiniteFloat = Field(description="Lateral distance between pivots A and B [m]")
-    pivot_height_m: FiniteFloat = Field(description="Pivot height above ground [m]")
-    pivot_from_rear_m: FiniteFloat = Field(
-        description="Pivot line's distance from the trailer's rear end [m]"
+    name: PlainText = Field(min_length=1, max_length=limits.TRAILER_NAME_LENGTH)
+    pivot_track_m: FiniteFloat = figure(_TRAILER["pivot_track_m"], "Lateral distance between pivots A and B [m]")
+    pivot_height_m: FiniteFloat = figure(_TRAILER["pivot_height_m"], "Pivot height above ground [m]")
+    pivot_from_rear_m: FiniteFloat = figure(_TRAILER["pivot_from_rear_m"], "Pivot line's distance from the trailer's rear end [m]"
     )
-    coupling_ahead_of_pivots_m: FiniteFloat = Field(
-        description="Gooseneck coupling ahead of the pivot line, rC_y [m]"
+    coupling_ahead_of_pivots_m: FiniteFloat = figure(_TRAILER["coupling_ahead_of_pivots_m"], "Gooseneck coupling ahead of the pivot line, rC_y [m]"
     )
-    coupling_height_above_pivots_m: FiniteFloat = Field(
-        description="Coupling height relative to the pivots, rC_z [m]"
+    coupling_height_above_pivots_m: FiniteFloat = figure(_TRAILER["coupling_height_above_pivots_m"], "Coupling height relative to the pivots, rC_z [m]"
     )
-    deck_height_m: FiniteFloat = Field(description="Deck surface above ground [m]")
-    platform_length_m: FiniteFloat = Field(description="Deck length [m]")
-    platform_width_m: FiniteFloat = Field(description="Deck width [m]")
-    tare_mass_kg: FiniteFloat = Field(description="Empty trailer including running gear [kg]")
-    running_gear_set_mass_kg: FiniteFloat = Field(
-        description="Mass of each of the two running-gear sets [kg]"
+    deck_height_m: FiniteFloat = figure(_TRAILER["deck_height_m"], "Deck surface above ground [m]")
+    platform_length_m: FiniteFloat = figure(_TRAILER["platform_length_m"], "Deck length [m]")
+    platform_width_m: FiniteFloat = figure(_TRAILER["platform_width_m"], "Deck width [m]")
+    tare_mass_kg: FiniteFloat = figure(_TRAILER["tare_mass_kg"], "Empty trailer including running gear [kg]")
+    running_gear_set_mass_kg: FiniteFloat = figure(_TRAILER["running_gear_set_mass_kg"], "Mass of each of the two running-gear sets [kg]"
     )
-    swl_kg: FiniteFloat = Field(description="Safe working load [kg]")
-    axle_oscillation_limit_deg: FiniteFloat = Field(
-        description="Largest running-gear oscillation about its pivot [deg]"
+    swl_kg: FiniteFloat = figure(_TRAILER["swl_kg"], "Safe working load [kg]")
+    axle_oscillation_limit_deg: FiniteFloat = figure(_TRAILER["axle_oscillation_limit_deg"], "Largest running-gear oscillation about its pivot [deg]"
     )
-    tyre_stiffness_n_per_m: FiniteFloat = Field(
-        default=1.0e7, description="Vertical tyre stiffness per running-gear set [N/m]"
+    tyre_stiffness_n_per_m: FiniteFloat = figure(_TRAILER["tyre_stiffness_n_per_m"], default=1.0e7, description="Vertical tyre stiffness per running-gear set [N/m]"
     )
-    tyre_damping_ns_per_m: FiniteFloat = Field(
-        default=1.5e5, description="Tyre damping per running-gear set [N·s/m]"
+    tyre_damping_ns_per_m: FiniteFloat = figure(_TRAILER["tyre_damping_ns_per_m"], default=1.5e5, description="Tyre damping per running-gear set [N·s/m]"
     )
-    data_source: str = Field(
+    data_source: PlainText = Field(
         min_length=1,
-        max_length=2000,
+        max_length=limits.DATA_SOURCE_LENGTH,
         description="Where the figures come from, e.g. the manufacturer's drawing number",
     )
 
@@ -138,11 +156,9 @@ class AssessmentRequest(_Input):
         default=None, description="The cargo inline; it is stored as a cargo record"
     )
     cargo_id: RecordId | None = Field(default=None, description="A stored cargo record instead")
-    design_bump_height_m: FiniteFloat | None = Field(
-        default=None, description="Design bump (edge) height [m]; the site setting if absent"
+    design_bump_height_m: FiniteFloat | None = figure(_CONDITIONS["design_bump_height_m"], "Design bump (edge) height [m]; the site setting if absent", default=None
     )
-    safety_margin_deg: FiniteFloat | None = Field(
-        default=None, description="Required tilt margin [deg]; the site setting if absent"
+    safety_margin_deg: FiniteFloat | None = figure(_CONDITIONS["safety_margin_deg"], "Required tilt margin [deg]; the site setting if absent", default=None
     )
     formulation: Literal["exact", "thesis"] = "exact"
 
@@ -150,8 +166,10 @@ class AssessmentRequest(_Input):
 class TrailerOptionsRequest(_Input):
     cargo: CargoIn | None = None
     cargo_id: RecordId | None = None
-    design_bump_height_m: FiniteFloat | None = None
-    safety_margin_deg: FiniteFloat | None = None
+    design_bump_height_m: FiniteFloat | None = figure(_CONDITIONS["design_bump_height_m"], "Design bump (edge) height [m]; the site setting if absent", default=None
+    )
+    safety_margin_deg: FiniteFloat | None = figure(_CONDITIONS["safety_margin_deg"], "Required tilt margin [deg]; the site setting if absent", default=None
+    )
     formulation: Literal["exact", "thesis"] = "exact"
 
 
@@ -210,7 +228,12 @@ class AssessmentList(BaseModel):
 
 
 class DecisionIn(_Input):
-    comment: str = Field(default="", max_length=4000)
+    comment: PlainText = Field(
+        default="",
+        max_length=limits.DECISION_COMMENT_LENGTH,
+        description="Printed on the report. Required to reject (why), and to approve a "
+        "critical assessment (the conditions of approval: the measures taken)",
+    )
 
 
 class TrailerOptionOut(BaseModel):

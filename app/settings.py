@@ -8,6 +8,11 @@ from typing import Literal
 from pydantic import Field, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from app.limits import CONDITIONS
+
+_SAFETY_MARGIN = CONDITIONS["safety_margin_deg"]
+_DESIGN_BUMP = CONDITIONS["design_bump_height_m"]
+
 # Deliberately recognisable so that a deployment that forgot to set a key is refused.
 DEVELOPMENT_SECRET_KEY = "development-only-secret-key-change-me"
 
@@ -18,8 +23,12 @@ class Settings(BaseSettings):
     database_url: str = "sqlite:///./var/rollover.db"
     secret_key: str = DEVELOPMENT_SECRET_KEY
     environment: Literal["development", "test", "staging", "production"] = "development"
-    safety_margin_deg: float = Field(default=5.0, ge=0.0, lt=90.0, allow_inf_nan=False)
-    design_bump_height_m: float = Field(default=0.05, gt=0.0, le=1.0, allow_inf_nan=False)
+    safety_margin_deg: float = Field(
+        default=5.0, ge=_SAFETY_MARGIN.minimum, le=_SAFETY_MARGIN.maximum, allow_inf_nan=False
+    )
+    design_bump_height_m: float = Field(
+        default=0.05, ge=_DESIGN_BUMP.minimum, le=_DESIGN_BUMP.maximum, allow_inf_nan=False
+    )
     session_cookie_secure: bool = False
     sqlite_busy_timeout_ms: int = Field(default=5000, ge=0)
     # How long a running server trusts an API key it has verified; a revoked key stops

@@ -4,7 +4,8 @@ from fastapi import APIRouter, Header, Query, Response, status
 
 from app.api.deps import PathId, ApproverActor, BookingActor, SessionDep, SettingsDep
 from app.api.routing import ApiRoute
-from app.schemas import MAX_RECORD_ID, AssessmentList, AssessmentOut, AssessmentRequest, DecisionIn, assessment_out
+from app.limits import BOOKING_REF_LENGTH, MAX_OFFSET, MAX_RECORD_ID
+from app.schemas import AssessmentList, AssessmentOut, AssessmentRequest, DecisionIn, PlainText, assessment_out
 from app.services import assessments
 
 router = APIRouter(prefix="/assessments", tags=["assessments"], route_class=ApiRoute)
@@ -63,9 +64,9 @@ def list_assessments(
     category: Literal["safe", "critical", "unsafe"] | None = None,
     status_: Annotated[Literal["pending", "approved", "rejected"] | None, Query(alias="status")] = None,
     trailer_type_id: int | None = Query(None, ge=1, le=MAX_RECORD_ID, description="Any version of this trailer type"),
-    booking_ref: str | None = Query(None, max_length=64),
+    booking_ref: Annotated[PlainText | None, Query(max_length=BOOKING_REF_LENGTH)] = None,
     limit: int = Query(50, ge=1, le=200),
-    offset: int = Query(0, ge=0, le=MAX_RECORD_ID),
+    offset: int = Query(0, ge=0, le=MAX_OFFSET),
 ) -> AssessmentList:
     items, total = assessments.list_assessments(
         session,

@@ -1,8 +1,11 @@
+from typing import Annotated
+
 from fastapi import APIRouter, Query, Response, status
 
 from app.api.deps import PathId, BookingActor, SessionDep
 from app.api.routing import ApiRoute
-from app.schemas import MAX_RECORD_ID, CargoIn, CargoList, CargoOut, cargo_out
+from app.limits import BOOKING_REF_LENGTH, MAX_OFFSET
+from app.schemas import CargoIn, CargoList, CargoOut, PlainText, cargo_out
 from app.services import cargo as cargo_service
 
 router = APIRouter(prefix="/cargo", tags=["cargo"], route_class=ApiRoute)
@@ -19,9 +22,9 @@ def create_cargo(body: CargoIn, session: SessionDep, actor: BookingActor, respon
 def list_cargo(
     session: SessionDep,
     actor: BookingActor,
-    booking_ref: str | None = Query(None, max_length=64),
+    booking_ref: Annotated[PlainText | None, Query(max_length=BOOKING_REF_LENGTH)] = None,
     limit: int = Query(50, ge=1, le=200),
-    offset: int = Query(0, ge=0, le=MAX_RECORD_ID),
+    offset: int = Query(0, ge=0, le=MAX_OFFSET),
 ) -> CargoList:
     items, total = cargo_service.list_cargo(session, booking_ref=booking_ref, limit=limit, offset=offset)
     return CargoList(items=[cargo_out(c) for c in items], total=total, limit=limit, offset=offset)

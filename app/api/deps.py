@@ -13,7 +13,7 @@ from starlette.concurrency import run_in_threadpool
 from app.db import get_session
 from app.services.actors import Actor
 from app.services.auth import VerifiedKeyCache, authenticate_api_key
-from app.schemas import MAX_RECORD_ID
+from app.limits import MAX_RECORD_ID
 from app.settings import Settings
 
 # scope="function": the session commits before the answer is sent, so a client never sees
@@ -70,5 +70,6 @@ ApproverActor = Annotated[Actor, Depends(require_role("approver"))]
 AdminActor = Annotated[Actor, Depends(require_role("admin"))]
 
 
-# A record id in a URL: a positive 64-bit integer (anything else is a 422, not a database error).
+# A record id in a URL: a positive integer within the databases' INTEGER keys (anything
+# else is a 422, not a database error).
 PathId = Annotated[int, Path(ge=1, le=MAX_RECORD_ID)]

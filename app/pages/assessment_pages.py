@@ -12,6 +12,7 @@ from sqlalchemy.orm import Session
 from starlette.datastructures import FormData
 
 from app.db import CommittingRoute, get_session
+from app.limits import BOOKING_REF_LENGTH, MAX_OFFSET, has_control_characters
 from app.models import ASSESSMENT_STATUSES, CATEGORIES, User
 from app.pages import forms
 from app.pages.auth import actor_of, current_user
@@ -141,8 +142,8 @@ def _form_page(request: Request, db: Session, user: User, parsed: forms.ParsedFo
 def new_assessment(request: Request, trailer_type_id: str = "", user: User = Depends(current_user),
                    db: Session = Depends(get_session, scope="function")):
     parsed = forms.ParsedForm(raw={**_default_raw(request), "trailer_type_id": trailer_type_id})
-    if trailer_type_id.isdigit():
-        parsed.values["trailer_type_id"] = int(trailer_type_id)
+    if forms.whole_number(trailer_type_id) is not None:
+        parsed.values["trailer_type_id"] = forms.whole_number(trailer_type_id)
     return _form_page(request, db, user, parsed, None)
 
 
@@ -205,19 +206,31 @@ def _filter_value(value: str, allowed: tuple[str, ...]) -> str | None:
 def list_assessments(request: Request, category: str = "", status: str = "", trailer_type_id: str = "",
                      booking_ref: str = "", page: str = "1", user: User = Depends(current_user),
                      db: Session = Depends(get_session, scope="function")):
-    page = max(int(page), 1) if page.isdigit() else 1
-    booking_ref = booking_ref.strip()[:64]
+    page_number = forms.whole_number(page) if page else 1
+    if page_number is None or page_number < 1:
+        return _error_page(request, user, 422, "No such page", "The page number must be a whole number from 1.")
+    booking_ref = booking_ref.strip()[:BOOKING_REF_LENGTH]
     filters = {
         "category": _filter_value(category, CATEGORIES),
         "status": _filter_value(status, ASSESSMENT_STATUSES),
-        "trailer_type_id": int(trailer_type_id) if trailer_type_id.isdigit() else None,
+        "trailer_type_id": forms.whole_number(trailer_type_id),
         "booking_ref": booking_ref or None,
     }
-    items, total = assessment_service.list_assessments(
-        db, **filters, limit=PAGE_SIZE, offset=(page - 1) * PAGE_SIZE
-    )
-    query = {key: value for key, value in filters.items() if value is not None}
+    offset = (page_number - 1) * PAGE_SIZE
+    try:
+        items, total = ([], 0) if offset > MAX_OFFSET else assessment_service.list_assessments(
+            db, **filters, limit=PAGE_SIZE, offset=offset
+        )
+    except InvalidInput as error:
+        problem = error.fields[0]
+        return _error_page(request, user, 422, "Cannot filter the list",
+                           _sentence(f"the {problem.field.replace('_', ' ')} {problem.reason}"))
     pages = max(1, -(-total // PAGE_SIZE))
+    if page_number > pages:
+        return _error_page(request, user, 404, "No such page",
+                           f"Page {page_number} does not exist; this list has {pages} page{'s' if pages > 1 else ''}.")
+    page = page_number
+    query = {key: value for key, value in filters.items() if value is not None}
     return render(
         request, "pages/assessment_list.html", user=user, section="list",
         items=items, total=total, page=page, pages=pages, filters=filters,
@@ -228,103 +241,116 @@ def list_assessments(request: Request, category: str = "", status: str = "", tra
     )
 
 
+def _error_page(request: Request, user: User, status_code: int, heading: str, message: str):
+    return render(request, "pages/error.html", status_code=status_code, user=user, heading=heading, message=message)
+
+
 def _not_found(request: Request, user: User, what: str):
-    return render(request, "pages/error.html", status_code=404, user=user,
-                  heading="Not found", message=f"{what} does not exist.")
+    return _error_page(request, user, 404, "Not found", f"{what} does not exist.")
 
 
-def decision_rights(user: User, record) -> dict[str, Any]:
-    """Whether this user may decide this assessment, and if not, why, in words."""
-    actor = actor_of(user)
-    if record.status != "pending":
-        return {"can_decide": False, "why_not": None}
-    if not actor.has_role("approver"):
-        return {"can_decide": False,
-                "why_not": "Waiting for an approver. Planners cannot approve or reject assessments."}
-    if record.created_by == actor.label:
-        return {"can_decide": False, "can_reject": True,
-                "why_not": "You created this assessment, so another approver must approve it. You may still reject it."}
-    return {"can_decide": True, "why_not": None}
+def _sentence(reason: str) -> str:
+    message = reason[:1].upper() + reason[1:]
+    return message if message.endswith(".") else message + "."
+
+
+def _stored_assessment(db: Session, assessment_id: str):
+    """The assessment a URL names, or None when there is none (whatever the URL says)."""
+    record_id = forms.record_id(assessment_id)
+    if record_id is None:
+        return None
+    try:
+        return assessment_service.get_assessment(db, record_id)
+    except NotFound:
+        return None
+
+
+# The decision rules are the service's; these say to a person why the Approve button is missing.
+WHY_NOT_APPROVE = {
+    "role": "Waiting for an approver. Planners cannot approve or reject assessments.",
+    "own": "You created this assessment, so another approver must approve or reject it.",
+    "unsafe": "This assessment is unsafe, so it cannot be approved. Reject it, and assess the cargo "
+              "on another trailer type or under other conditions (a lower or centred centre of "
+              "gravity, or a site with a lower design bump).",
+}
 
 
 def _detail_page(request: Request, db: Session, user: User, record, status_code: int = 200,
                  decision_error: str | None = None, comment: str = "", flash: str | None = None):
     events, _ = audit_service.list_events(db, entity="assessment", entity_id=record.id)
-    rights = decision_rights(user, record)
+    rights = assessment_service.decision_rights(actor_of(user), record)
     return render(
         request, "pages/assessment_detail.html", status_code=status_code, user=user, section="list",
         view=assessment_view(record), record=record, events=events,
-        decision_error=decision_error, comment=comment, flash=flash,
-        can_decide=rights["can_decide"], can_reject=rights.get("can_reject", rights["can_decide"]),
-        why_not=rights["why_not"],
+        decision_error=decision_error, comment=comment, flash=flash, rights=rights,
+        why_not=WHY_NOT_APPROVE.get(rights.approve_refused_by),
     )
 
 
 @router.get("/assessments/{assessment_id}")
-def assessment_detail(request: Request, assessment_id: int, saved: int = 0, decided: str = "",
+def assessment_detail(request: Request, assessment_id: str, saved: str = "", decided: str = "",
                       user: User = Depends(current_user), db: Session = Depends(get_session, scope="function")):
-    try:
-        record = assessment_service.get_assessment(db, assessment_id)
-    except NotFound:
-        return _not_found(request, user, f"Assessment {assessment_id}")
+    record = _stored_assessment(db, assessment_id)
+    if record is None:
+        return _not_found(request, user, f"Assessment {assessment_id[:40]}")
     flash = None
-    if saved:
+    if saved == "1":
         flash = "Saved. The assessment is pending until an approver approves or rejects it."
     elif decided in ("approved", "rejected"):
         flash = f"Assessment {decided}. It can no longer be changed."
     return _detail_page(request, db, user, record, flash=flash)
 
 
-def _decide(request: Request, assessment_id: int, user: User, db: Session, form: FormData, decision: str):
-    comment = str(form.get("comment", ""))
-    try:
-        record = assessment_service.get_assessment(db, assessment_id)
-    except NotFound:
-        return _not_found(request, user, f"Assessment {assessment_id}")
+def _decide(request: Request, assessment_id: str, user: User, db: Session, form: FormData, decision: str):
+    comment = form.get("comment", "")
+    comment = comment if isinstance(comment, str) else ""
+    record = _stored_assessment(db, assessment_id)
+    if record is None:
+        return _not_found(request, user, f"Assessment {assessment_id[:40]}")
     decide = (assessment_service.approve_assessment if decision == "approved"
               else assessment_service.reject_assessment)
     try:
-        decide(db, assessment_id, actor=actor_of(user), comment=comment)
+        decide(db, record.id, actor=actor_of(user), comment=comment)
     except ServiceError as error:
         message = error.fields[0].reason if isinstance(error, InvalidInput) and error.fields else error.message
         db.rollback()
-        record = assessment_service.get_assessment(db, assessment_id)
+        record = assessment_service.get_assessment(db, record.id)
+        # The comment is shown again for correcting, but not with characters it cannot hold.
+        shown_comment = "" if has_control_characters(comment) else comment
         return _detail_page(request, db, user, record, status_code=error.status,
-                            decision_error=message[:1].upper() + message[1:], comment=comment)
-    return RedirectResponse(f"/assessments/{assessment_id}?decided={decision}", status_code=303)
+                            decision_error=_sentence(message), comment=shown_comment)
+    return RedirectResponse(f"/assessments/{record.id}?decided={decision}", status_code=303)
 
 
 @router.post("/assessments/{assessment_id}/approve")
-def approve(request: Request, assessment_id: int, user: User = Depends(current_user),
+def approve(request: Request, assessment_id: str, user: User = Depends(current_user),
             db: Session = Depends(get_session, scope="function"),
             form: FormData = Depends(forms.submitted_form)):
     return _decide(request, assessment_id, user, db, form, "approved")
 
 
 @router.post("/assessments/{assessment_id}/reject")
-def reject(request: Request, assessment_id: int, user: User = Depends(current_user),
+def reject(request: Request, assessment_id: str, user: User = Depends(current_user),
            db: Session = Depends(get_session, scope="function"),
            form: FormData = Depends(forms.submitted_form)):
     return _decide(request, assessment_id, user, db, form, "rejected")
 
 
 @router.get("/assessments/{assessment_id}/report")
-def report(request: Request, assessment_id: int, user: User = Depends(current_user),
+def report(request: Request, assessment_id: str, user: User = Depends(current_user),
            db: Session = Depends(get_session, scope="function")):
-    try:
-        record = assessment_service.get_assessment(db, assessment_id)
-    except NotFound:
-        return _not_found(request, user, f"Assessment {assessment_id}")
+    record = _stored_assessment(db, assessment_id)
+    if record is None:
+        return _not_found(request, user, f"Assessment {assessment_id[:40]}")
     return render(request, "report/report.html", user=user, **report_context(record, for_pdf=False))
 
 
 @router.get("/assessments/{assessment_id}/report.pdf")
-def report_download(request: Request, assessment_id: int, user: User = Depends(current_user),
+def report_download(request: Request, assessment_id: str, user: User = Depends(current_user),
                     db: Session = Depends(get_session, scope="function")):
-    try:
-        record = assessment_service.get_assessment(db, assessment_id)
-    except NotFound:
-        return _not_found(request, user, f"Assessment {assessment_id}")
+    record = _stored_assessment(db, assessment_id)
+    if record is None:
+        return _not_found(request, user, f"Assessment {assessment_id[:40]}")
     html = environment.get_template("report/report.html").render(
         page_context(request, user, **report_context(record, for_pdf=True))
     )

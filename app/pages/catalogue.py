@@ -38,6 +38,16 @@ def _form_page(request: Request, user: User, *, raw, errors, trailer=None, statu
     )
 
 
+def _stored_trailer_type(db: Session, trailer_type_id: str):
+    record_id = forms.record_id(trailer_type_id)
+    if record_id is None:
+        return None
+    try:
+        return trailer_service.get_trailer_type(db, record_id)
+    except NotFound:
+        return None
+
+
 def _apply_problems(parsed: forms.ParsedForm, error: ServiceError) -> None:
     if isinstance(error, InvalidInput) and error.fields:
         for problem in error.fields:
@@ -49,22 +59,19 @@ def _apply_problems(parsed: forms.ParsedForm, error: ServiceError) -> None:
 
 
 @router.get("/catalogue/trailer-types")
-def catalogue(request: Request, saved: str = "", history: int = 0, user: User = Depends(current_user),
+def catalogue(request: Request, saved: str = "", history: str = "", user: User = Depends(current_user),
               db: Session = Depends(get_session, scope="function")):
     if user.role != "admin":
         return _forbidden(request, user)
-    trailer_types = trailer_service.list_trailer_types(db, include_superseded=bool(history))
+    with_history = history not in ("", "0")
+    trailer_types = trailer_service.list_trailer_types(db, include_superseded=with_history)
     flash = None
-    if saved.isdigit():
-        try:
-            stored = trailer_service.get_trailer_type(db, int(saved))
-        except NotFound:
-            stored = None
-        if stored is not None:
-            flash = (f"Saved {stored.name} as version {stored.version}. Assessments made earlier "
-                     "keep the figures they were made with.")
+    stored = _stored_trailer_type(db, saved)
+    if stored is not None:
+        flash = (f"Saved {stored.name} as version {stored.version}. Assessments made earlier "
+                 "keep the figures they were made with.")
     return render(request, "pages/trailer_list.html", user=user, section="catalogue",
-                  trailer_types=trailer_types, flash=flash, history=bool(history))
+                  trailer_types=trailer_types, flash=flash, history=with_history)
 
 
 @router.get("/catalogue/trailer-types/new")
@@ -95,41 +102,39 @@ def create_trailer_type(request: Request, user: User = Depends(current_user),
 
 
 @router.get("/catalogue/trailer-types/{trailer_type_id}/edit")
-def edit_trailer_type(request: Request, trailer_type_id: int, user: User = Depends(current_user),
+def edit_trailer_type(request: Request, trailer_type_id: str, user: User = Depends(current_user),
                       db: Session = Depends(get_session, scope="function")):
     if user.role != "admin":
         return _forbidden(request, user)
-    try:
-        trailer = trailer_service.get_trailer_type(db, trailer_type_id)
-    except NotFound:
+    trailer = _stored_trailer_type(db, trailer_type_id)
+    if trailer is None:
         return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
-                      message=f"Trailer type {trailer_type_id} does not exist.",
+                      message=f"Trailer type {trailer_type_id[:40]} does not exist.",
                       back_url="/catalogue/trailer-types")
     return _form_page(request, user, raw=forms.trailer_form_values(trailer), errors={}, trailer=trailer)
 
 
 @router.post("/catalogue/trailer-types/{trailer_type_id}/edit")
-def update_trailer_type(request: Request, trailer_type_id: int, user: User = Depends(current_user),
+def update_trailer_type(request: Request, trailer_type_id: str, user: User = Depends(current_user),
                         db: Session = Depends(get_session, scope="function"),
                         form: FormData = Depends(forms.submitted_form)):
     if user.role != "admin":
         return _forbidden(request, user)
-    try:
-        trailer = trailer_service.get_trailer_type(db, trailer_type_id)
-    except NotFound:
+    trailer = _stored_trailer_type(db, trailer_type_id)
+    if trailer is None:
         return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
-                      message=f"Trailer type {trailer_type_id} does not exist.",
+                      message=f"Trailer type {trailer_type_id[:40]} does not exist.",
                       back_url="/catalogue/trailer-types")
     parsed = forms.parse_trailer_form(form)
     if parsed.ok:
         try:
             updated = trailer_service.update_trailer_type(
-                db, trailer_type_id, values=parsed.values, actor=actor_of(user)
+                db, trailer.id, values=parsed.values, actor=actor_of(user)
             )
         except ServiceError as error:
             db.rollback()
             _apply_problems(parsed, error)
-            trailer = trailer_service.get_trailer_type(db, trailer_type_id)
+            trailer = trailer_service.get_trailer_type(db, trailer.id)
         else:
             return RedirectResponse(f"/catalogue/trailer-types?saved={updated.id}", status_code=303)
     return _form_page(request, user, raw=parsed.raw, errors=parsed.errors, trailer=trailer,

@@ -1,8 +1,8 @@
 """The pages' forms: each field's label, unit, help text and limits, and parsing of a post.
 
-The limits here are what a form can sensibly accept (no 5 km long cargo); whether the
-figures are physically possible is decided by the service layer and the physics core,
-whose messages are shown next to the field they name.
+The limits are the service's own (``app.limits``), shown in the form's unit in each field's
+help text; whether the figures are physically possible together is decided by the service
+layer and the physics core, whose messages are shown next to the field they name.
 """
 
 from __future__ import annotations
@@ -15,15 +15,18 @@ from typing import Any
 from fastapi import Request
 from starlette.datastructures import FormData
 
+from app import limits
+from app.limits import Limit
+
 
 @dataclass(frozen=True)
 class NumberField:
     name: str
     label: str
     unit: str
-    help: str
-    minimum: float
-    maximum: float
+    description: str
+    # The service's range, in the service's unit.
+    limit: Limit
     step: str = "any"
     required: bool = True
     # The service's field name and the factor from the form's unit to the service's unit.
@@ -33,6 +36,23 @@ class NumberField:
     @property
     def service_name(self) -> str:
         return self.target or self.name
+
+    @property
+    def minimum(self) -> float:
+        """The smallest value in the form's unit."""
+        return self.limit.minimum / self.factor
+
+    @property
+    def maximum(self) -> float:
+        return self.limit.maximum / self.factor
+
+    @property
+    def limits_text(self) -> str:
+        return self.limit.described(self.unit, self.factor)
+
+    @property
+    def help(self) -> str:
+        return f"{self.description} Limits: {self.limits_text}."
 
     def to_form(self, service_value: Any) -> str:
         """A stored value shown in the form's unit, without float noise."""
@@ -65,6 +85,19 @@ class ParsedForm:
         return not self.errors
 
 
+def whole_number(text: str) -> int | None:
+    """A whole number typed in a URL or a form (ASCII digits only), or None."""
+    if not (text.isascii() and text.isdigit()) or len(text) > 30:
+        return None
+    return int(text)
+
+
+def record_id(text: str) -> int | None:
+    """A record id from a URL or a form; None for anything that cannot name a record."""
+    value = whole_number(text)
+    return value if value is not None and limits.is_record_id(value) else None
+
+
 def _parse_number(spec: NumberField, text: str, parsed: ParsedForm) -> None:
     text = text.strip().replace(",", ".")
     if not text:
@@ -81,18 +114,17 @@ def _parse_number(spec: NumberField, text: str, parsed: ParsedForm) -> None:
     if not math.isfinite(value):
         parsed.errors[spec.name] = "Enter a finite number."
         return
-    if value < spec.minimum or value > spec.maximum:
-        parsed.errors[spec.name] = (
-            f"Must be between {spec.minimum:g} and {spec.maximum:g}"
-            + (f" {spec.unit}" if spec.unit else "")
-            + "."
-        )
+    if not spec.limit.contains(value * spec.factor):
+        parsed.errors[spec.name] = f"Must be within {spec.limits_text}."
         return
     parsed.values[spec.service_name] = value * spec.factor
 
 
 def _parse_text(spec: TextField, text: str, parsed: ParsedForm) -> None:
     text = text.strip()
+    if limits.has_control_characters(text):
+        parsed.errors[spec.name] = "Remove the control characters (such as NUL) from this text."
+        return
     if spec.required and not text:
         parsed.errors[spec.name] = "Enter a value."
         return
@@ -117,46 +149,47 @@ def parse(specs, form: Mapping[str, Any], parsed: ParsedForm | None = None) -> P
 
 CARGO_TEXT_FIELDS = (
     TextField("description", "Cargo description",
-              "What the cargo is, as on the booking (e.g. 'Generator set, 2 MW').", 2000,
+              "What the cargo is, as on the booking (e.g. 'Generator set, 2 MW').", limits.CARGO_DESCRIPTION_LENGTH,
               required=True, multiline=True),
-    TextField("booking_ref", "Booking reference", "Optional; lets you find the assessment later.", 64),
+    TextField("booking_ref", "Booking reference", "Optional; lets you find the assessment later.",
+              limits.BOOKING_REF_LENGTH),
 )
 
 CARGO_NUMBER_FIELDS = (
-    NumberField("mass_t", "Mass", "t", "Cargo mass without the trailer.", 0.01, 1000, step="0.1",
+    NumberField("mass_t", "Mass", "t", "Cargo mass without the trailer.", limits.CARGO["mass_kg"], step="0.1",
                 target="mass_kg", factor=1000.0),
-    NumberField("length_m", "Length", "m", "Along the trailer.", 0.05, 40, step="0.01"),
-    NumberField("width_m", "Width", "m", "Across the trailer.", 0.05, 8, step="0.01"),
-    NumberField("height_m", "Height", "m", "From the deck surface to the cargo's top.", 0.05, 10,
+    NumberField("length_m", "Length", "m", "Along the trailer.", limits.CARGO["length_m"], step="0.01"),
+    NumberField("width_m", "Width", "m", "Across the trailer.", limits.CARGO["width_m"], step="0.01"),
+    NumberField("height_m", "Height", "m", "From the deck surface to the cargo's top.", limits.CARGO["height_m"],
                 step="0.01"),
     NumberField("cg_from_rear_m", "CG from rear end", "m",
-                "Centre of gravity measured forward from the trailer's rear end.", 0.0, 40,
+                "Centre of gravity measured forward from the trailer's rear end.", limits.CARGO["cg_from_rear_m"],
                 step="0.01"),
     NumberField("cg_lateral_offset_m", "CG lateral offset", "m",
                 "From the centreline, + to the right looking forward. Keep it at 0 where possible.",
-                -4, 4, step="0.01"),
+                limits.CARGO["cg_lateral_offset_m"], step="0.01"),
     NumberField("cg_height_above_deck_m", "CG height above deck", "m",
-                "Centre of gravity above the deck surface, from the cargo's documents.", 0.0, 10,
+                "Centre of gravity above the deck surface, from the cargo's documents.", limits.CARGO["cg_height_above_deck_m"],
                 step="0.01"),
 )
 
 CARGO_INERTIA_FIELDS = (
     NumberField("inertia_xx_kgm2", "Ixx (roll)", "kg·m²",
                 "About the lateral axis through the cargo's CG. Leave all three empty for a uniform box.",
-                0.0, 1e9, required=False),
+                limits.CARGO["inertia_kgm2"], required=False),
     NumberField("inertia_yy_kgm2", "Iyy (pitch)", "kg·m²",
-                "About the longitudinal axis through the cargo's CG.", 0.0, 1e9, required=False),
+                "About the longitudinal axis through the cargo's CG.", limits.CARGO["inertia_kgm2"], required=False),
     NumberField("inertia_zz_kgm2", "Izz (yaw)", "kg·m²",
-                "About the vertical axis through the cargo's CG.", 0.0, 1e9, required=False),
+                "About the vertical axis through the cargo's CG.", limits.CARGO["inertia_kgm2"], required=False),
 )
 
 CONDITION_FIELDS = (
     NumberField("design_bump_height_m", "Design bump height", "m",
                 "The edge or dip the unit must survive, e.g. a ramp lip. Site setting by default.",
-                0.001, 1.0, step="0.005"),
+                limits.CONDITIONS["design_bump_height_m"], step="0.005"),
     NumberField("safety_margin_deg", "Safety margin", "°",
                 "Tilt margin below which the result is 'critical'. Site setting by default.",
-                0.0, 45.0, step="0.5"),
+                limits.CONDITIONS["safety_margin_deg"], step="0.5"),
 )
 
 ASSESSMENT_FIELD_NAMES = (
@@ -202,10 +235,11 @@ def parse_assessment_form(form: Mapping[str, Any]) -> ParsedForm:
     trailer_text = form.get("trailer_type_id", "")
     trailer_text = trailer_text.strip() if isinstance(trailer_text, str) else ""
     parsed.raw["trailer_type_id"] = trailer_text
-    if not trailer_text.isdigit():
+    trailer_type_id = whole_number(trailer_text)
+    if trailer_type_id is None:
         parsed.errors["trailer_type_id"] = "Choose a trailer type."
     else:
-        parsed.values["trailer_type_id"] = int(trailer_text)
+        parsed.values["trailer_type_id"] = trailer_type_id
     parse(CARGO_TEXT_FIELDS + CARGO_NUMBER_FIELDS + CARGO_INERTIA_FIELDS + CONDITION_FIELDS, form, parsed)
     inertia = [parsed.values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS]
     given = [value is not None for value in inertia]
@@ -235,42 +269,43 @@ def assessment_request(parsed: ParsedForm) -> dict[str, Any]:
 
 
 TRAILER_TEXT_FIELDS = (
-    TextField("name", "Type name", "As the manufacturer designates it.", 200, required=True),
+    TextField("name", "Type name", "As the manufacturer designates it.", limits.TRAILER_NAME_LENGTH,
+              required=True),
 )
 
 TRAILER_NUMBER_FIELDS = (
-    NumberField("platform_length_m", "Platform length", "m", "Deck length, rear end to gooseneck.", 1, 40),
-    NumberField("platform_width_m", "Platform width", "m", "Deck width.", 0.5, 6),
-    NumberField("deck_height_m", "Deck height", "m", "Deck surface above ground.", 0.1, 3),
+    NumberField("platform_length_m", "Platform length", "m", "Deck length, rear end to gooseneck.", limits.TRAILER_TYPE["platform_length_m"]),
+    NumberField("platform_width_m", "Platform width", "m", "Deck width.", limits.TRAILER_TYPE["platform_width_m"]),
+    NumberField("deck_height_m", "Deck height", "m", "Deck surface above ground.", limits.TRAILER_TYPE["deck_height_m"]),
     NumberField("pivot_track_m", "Pivot track w", "m",
-                "Lateral distance between the running-gear pivots A and B.", 0.1, 6),
+                "Lateral distance between the running-gear pivots A and B.", limits.TRAILER_TYPE["pivot_track_m"]),
     NumberField("pivot_height_m", "Pivot height", "m",
-                "Running-gear pivot (oscillation axis) above ground.", 0.01, 2),
+                "Running-gear pivot (oscillation axis) above ground.", limits.TRAILER_TYPE["pivot_height_m"]),
     NumberField("pivot_from_rear_m", "Pivot line from rear end", "m",
-                "Distance of the pivot line from the trailer's rear end.", 0, 20),
+                "Distance of the pivot line from the trailer's rear end.", limits.TRAILER_TYPE["pivot_from_rear_m"]),
     NumberField("coupling_ahead_of_pivots_m", "Coupling ahead of pivots rC_y", "m",
-                "Gooseneck coupling C ahead of the pivot line.", 0.5, 40),
+                "Gooseneck coupling C ahead of the pivot line.", limits.TRAILER_TYPE["coupling_ahead_of_pivots_m"]),
     NumberField("coupling_height_above_pivots_m", "Coupling height rC_z", "m",
-                "Coupling height relative to the pivots (0 is conservative).", -3, 5),
-    NumberField("tare_t", "Tare mass", "t", "Empty trailer including the running gear.", 0.1, 100,
+                "Coupling height relative to the pivots (0 is conservative).", limits.TRAILER_TYPE["coupling_height_above_pivots_m"]),
+    NumberField("tare_t", "Tare mass", "t", "Empty trailer including the running gear.", limits.TRAILER_TYPE["tare_mass_kg"],
                 target="tare_mass_kg", factor=1000.0),
     NumberField("running_gear_set_t", "Running-gear set mass (each)", "t",
-                "Mass of one of the two running-gear sets.", 0, 20,
+                "Mass of one of the two running-gear sets.", limits.TRAILER_TYPE["running_gear_set_mass_kg"],
                 target="running_gear_set_mass_kg", factor=1000.0),
-    NumberField("swl_t", "Safe working load", "t", "SWL from the trailer's plate.", 0.1, 1000,
+    NumberField("swl_t", "Safe working load", "t", "SWL from the trailer's plate.", limits.TRAILER_TYPE["swl_kg"],
                 target="swl_kg", factor=1000.0),
     NumberField("axle_oscillation_limit_deg", "Axle oscillation limit", "°",
-                "Largest running-gear oscillation about its pivot.", 0.1, 90),
+                "Largest running-gear oscillation about its pivot.", limits.TRAILER_TYPE["axle_oscillation_limit_deg"]),
     NumberField("tyre_stiffness_n_per_m", "Tyre stiffness per set", "N/m",
-                "Vertical stiffness of one running-gear set (for simulation).", 1e3, 1e10),
+                "Vertical stiffness of one running-gear set (for simulation).", limits.TRAILER_TYPE["tyre_stiffness_n_per_m"]),
     NumberField("tyre_damping_ns_per_m", "Tyre damping per set", "N·s/m",
-                "Damping of one running-gear set (for simulation).", 0, 1e9),
+                "Damping of one running-gear set (for simulation).", limits.TRAILER_TYPE["tyre_damping_ns_per_m"]),
 )
 
 TRAILER_SOURCE_FIELD = TextField(
     "data_source", "Data source",
     "Where these figures come from: drawing number and revision, or 'representative estimate'.",
-    2000, required=True, multiline=True,
+    limits.DATA_SOURCE_LENGTH, required=True, multiline=True,
 )
 
 TRAILER_FIELDS = TRAILER_TEXT_FIELDS + TRAILER_NUMBER_FIELDS + (TRAILER_SOURCE_FIELD,)

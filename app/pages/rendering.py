@@ -12,6 +12,7 @@ from jinja2 import Environment, FileSystemLoader, StrictUndefined, select_autoes
 from markupsafe import Markup
 from starlette.requests import Request
 
+from app.limits import DECISION_COMMENT_LENGTH
 from app.reports import actor_name
 from app.web_security import CSRF_FORM_FIELD, csp_nonce, csrf_token
 
@@ -81,6 +82,7 @@ def _environment() -> Environment:
         ROLE_WORDS=ROLE_WORDS,
         SIDE_WORDS=SIDE_WORDS,
         CSRF_FORM_FIELD=CSRF_FORM_FIELD,
+        DECISION_COMMENT_LENGTH=DECISION_COMMENT_LENGTH,
         actor_name=actor_name,
     )
     return environment

@@ -20,6 +20,7 @@ from sqlalchemy import func, select, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
+from app import limits
 from app.db import insert_record
 from app.models import Assessment, Cargo, TrailerType, utcnow
 from app.schemas import CargoIn
@@ -27,14 +28,21 @@ from app.services import cargo as cargo_service
 from app.services import trailers as trailer_service
 from app.services.actors import Actor
 from app.services.audit import record_event
-from app.services.errors import Conflict, FieldProblem, IdempotencyKeyReused, InvalidInput, NotFound, PermissionDenied
+from app.services.errors import (
+    Conflict,
+    FieldProblem,
+    IdempotencyKeyReused,
+    InvalidInput,
+    NotFound,
+    PermissionDenied,
+    ServiceError,
+    UnsafeCannotBeApproved,
+)
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid
 from app.services.trailers import TrailerTypeRecord
 
 Formulation = Literal["exact", "thesis"]
 CATEGORY_RANK = {"safe": 0, "critical": 1, "unsafe": 2}
-# The critical bump height is searched up to 1 m; a design bump beyond that is not a bump.
-MAX_DESIGN_BUMP_HEIGHT_M = 1.0
 
 
 def software_version() -> str:
@@ -81,13 +89,11 @@ class TrailerOptions:
 def _check_site_parameters(design_bump_height_m: float, safety_margin_deg: float, formulation: str) -> None:
     problems = []
     for name, value in (("design_bump_height_m", design_bump_height_m), ("safety_margin_deg", safety_margin_deg)):
+        limit = limits.CONDITIONS[name]
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             problems.append((name, "must be a finite number"))
-    if not problems:
-        if not 0.0 < design_bump_height_m <= MAX_DESIGN_BUMP_HEIGHT_M:
-            problems.append(("design_bump_height_m", f"must be above 0 and at most {MAX_DESIGN_BUMP_HEIGHT_M:g} m"))
-        if not 0.0 <= safety_margin_deg < 90.0:
-            problems.append(("safety_margin_deg", "must be at least 0 and below 90 degrees"))
+        elif not limit.contains(value):
+            problems.append((name, f"must be between {limit.minimum:g} and {limit.maximum:g}"))
     if formulation not in ("exact", "thesis"):
         problems.append(("formulation", "must be 'exact' or 'thesis'"))
     if problems:
@@ -101,11 +107,7 @@ def _resolve_cargo(
         raise InvalidInput.one("cargo", "give either the cargo values or a cargo_id, not both or neither")
     if cargo_id is not None:
         record = cargo_service.get_cargo(session, cargo_id)
-        try:
-            core = cargo_service.to_core(record)
-        except InputError as error:
-            raise input_error_to_invalid(error) from None
-        return _ResolvedCargo(record=record, values=None, core=core)
+        return _ResolvedCargo(record=record, values=None, core=cargo_service.stored_to_core(record))
     values, core = cargo_service.validate_cargo(cargo, field_prefix="cargo")
     return _ResolvedCargo(record=None, values=values, core=core)
 
@@ -337,7 +339,7 @@ def create_assessment_once(
 
 
 def get_assessment(session: Session, assessment_id: int) -> Assessment:
-    assessment = session.get(Assessment, assessment_id)
+    assessment = session.get(Assessment, assessment_id) if limits.is_record_id(assessment_id) else None
     if assessment is None:
         raise NotFound(f"assessment {assessment_id} does not exist")
     return assessment
@@ -355,6 +357,7 @@ def list_assessments(
 ) -> tuple[list[Assessment], int]:
     """Newest first. ``trailer_type_id`` matches every version of that trailer type, so
     assessments made before a catalogue edit are still found."""
+    check_filter_text("booking_ref", booking_ref)
     conditions = []
     if category is not None:
         conditions.append(Assessment.category == category)
@@ -363,6 +366,8 @@ def list_assessments(
     if booking_ref is not None:
         conditions.append(Assessment.booking_ref == booking_ref)
     if trailer_type_id is not None:
+        if not limits.is_record_id(trailer_type_id):
+            return [], 0
         type_key = session.scalar(select(TrailerType.type_key).where(TrailerType.id == trailer_type_id))
         if type_key is None:
             return [], 0
@@ -379,25 +384,100 @@ def list_assessments(
     return list(items), int(total or 0)
 
 
+def check_filter_text(field: str, value: str | None) -> None:
+    """A list filter's text: refused with the field named when it holds control characters."""
+    if value is not None and limits.has_control_characters(value):
+        raise InvalidInput.one(field, limits.CONTROL_CHARACTERS_REASON)
+
+
+# --- Decisions -------------------------------------------------------------------------
+# The rules, once, for the API and the pages: only approvers decide; nobody decides an
+# assessment they created (admins neither, API keys neither); an unsafe assessment can only
+# be rejected; approving a critical one needs a comment that states the measures taken.
+
+
+@dataclass(frozen=True)
+class Refusal:
+    """Why a decision is not allowed: ``rule`` is one of "role", "decided", "own", "unsafe"."""
+
+    rule: str
+    error: ServiceError
+
+
+def _refusal_to_decide(actor: Actor, assessment: Assessment, decision: Literal["approved", "rejected"]) -> Refusal | None:
+    """Why this actor may not make this decision on this assessment, or None if they may."""
+    verb = "Approving" if decision == "approved" else "Rejecting"
+    if not actor.has_role("approver"):
+        return Refusal("role", PermissionDenied(
+            f"{verb} an assessment needs the approver role; {actor.label} has the {actor.role} role"
+        ))
+    if assessment.status != "pending":
+        return Refusal("decided", Conflict(
+            f"assessment {assessment.id} was already {assessment.status} by {assessment.decided_by}; "
+            "a decided assessment cannot change"
+        ))
+    if assessment.created_by == actor.label:
+        return Refusal("own", PermissionDenied(
+            f"assessment {assessment.id} was created by {actor.label}; someone else must approve or reject it"
+        ))
+    if decision == "approved" and assessment.category == "unsafe":
+        return Refusal("unsafe", UnsafeCannotBeApproved(
+            f"assessment {assessment.id} is unsafe, and an unsafe assessment cannot be approved. "
+            "Reject it, and assess the cargo on another trailer type or under other conditions "
+            "(for example a lower or centred centre of gravity, or a site with a lower design bump)"
+        ))
+    return None
+
+
+def approval_needs_comment(assessment: Assessment) -> bool:
+    """A critical assessment is approved only with its conditions: the measures taken."""
+    return assessment.category == "critical"
+
+
+@dataclass(frozen=True)
+class DecisionRights:
+    """What an actor may decide on an assessment and, if not, which rule says no."""
+
+    can_approve: bool
+    can_reject: bool
+    approve_refused_by: str | None
+    reject_refused_by: str | None
+    approval_needs_comment: bool
+
+
+def decision_rights(actor: Actor, assessment: Assessment) -> DecisionRights:
+    approve = _refusal_to_decide(actor, assessment, "approved")
+    reject = _refusal_to_decide(actor, assessment, "rejected")
+    return DecisionRights(
+        can_approve=approve is None,
+        can_reject=reject is None,
+        approve_refused_by=approve.rule if approve else None,
+        reject_refused_by=reject.rule if reject else None,
+        approval_needs_comment=approval_needs_comment(assessment),
+    )
+
+
 def _decide(
     session: Session, assessment_id: int, *, actor: Actor, comment: str, decision: Literal["approved", "rejected"]
 ) -> Assessment:
     verb = "Approving" if decision == "approved" else "Rejecting"
     actor.require_role("approver", f"{verb} an assessment")
     comment = (comment or "").strip()
+    if limits.has_control_characters(comment):
+        raise InvalidInput.one("comment", limits.CONTROL_CHARACTERS_REASON)
+    if len(comment) > limits.DECISION_COMMENT_LENGTH:
+        raise InvalidInput.one("comment", f"must be at most {limits.DECISION_COMMENT_LENGTH} characters")
+    assessment = get_assessment(session, assessment_id)
+    refusal = _refusal_to_decide(actor, assessment, decision)
+    if refusal is not None:
+        raise refusal.error
     if decision == "rejected" and not comment:
         raise InvalidInput.one("comment", "say why the assessment is rejected")
-    if len(comment) > 4000:
-        raise InvalidInput.one("comment", "must be at most 4000 characters")
-    assessment = get_assessment(session, assessment_id)
-    if assessment.status != "pending":
-        raise Conflict(
-            f"assessment {assessment_id} was already {assessment.status} by {assessment.decided_by}; "
-            "a decided assessment cannot change"
-        )
-    if decision == "approved" and actor.kind == "user" and assessment.created_by == actor.label:
-        raise PermissionDenied(
-            f"assessment {assessment_id} was created by {actor.label}; another approver must approve it"
+    if decision == "approved" and not comment and approval_needs_comment(assessment):
+        raise InvalidInput.one(
+            "comment",
+            "a critical assessment is approved only with its conditions: state the measures taken "
+            "(they are printed on the report under 'Conditions of approval')",
         )
     now = utcnow()
     # Conditional on still being pending, so two simultaneous decisions cannot both win.
@@ -428,13 +508,13 @@ def _decide(
 
 
 def approve_assessment(session: Session, assessment_id: int, *, actor: Actor, comment: str = "") -> Assessment:
-    """Approve a pending assessment. Needs the approver role (admins have it too); a user
-    cannot approve an assessment they created."""
+    """Approve a pending assessment that is not unsafe, by an approver who did not create it;
+    a critical one needs a comment with the conditions of approval."""
     return _decide(session, assessment_id, actor=actor, comment=comment, decision="approved")
 
 
 def reject_assessment(session: Session, assessment_id: int, *, actor: Actor, comment: str) -> Assessment:
-    """Reject a pending assessment with a reason. Needs the approver role."""
+    """Reject a pending assessment with a reason, by an approver who did not create it."""
     return _decide(session, assessment_id, actor=actor, comment=comment, decision="rejected")
 
 

@@ -11,12 +11,15 @@ from rollover_core.unit import Cargo as CoreCargo
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
+from pydantic import ValidationError
+
+from app import limits
 from app.db import insert_record
 from app.models import Cargo
-from app.schemas import CargoIn
+from app.schemas import CargoFigures, CargoIn
 from app.services.actors import Actor
 from app.services.audit import record_event
-from app.services.errors import NotFound
+from app.services.errors import FieldProblem, InvalidInput, NotFound
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid, parse_values
 
 _SCALAR_FIGURES = tuple(field for field in CARGO_FIGURE_FIELDS if field != "inertia_kgm2")
@@ -37,6 +40,24 @@ def validate_cargo(values: Mapping[str, Any] | CargoIn, *, field_prefix: str = "
 
 def to_core(cargo: Cargo) -> CoreCargo:
     return CoreCargo(**{field: getattr(cargo, field) for field in _SCALAR_FIGURES}, inertia_kgm2=inertia_of(cargo))
+
+
+def stored_to_core(cargo: Cargo) -> CoreCargo:
+    """A stored cargo for assessment, checked against today's limits: a record stored
+    before they existed is refused with the reason, not assessed."""
+    figures = {field: getattr(cargo, field) for field in _SCALAR_FIGURES}
+    figures["inertia_kgm2"] = inertia_of(cargo)
+    try:
+        CargoFigures.model_validate(figures)
+        return to_core(cargo)
+    except ValidationError as error:
+        problems = [
+            FieldProblem("cargo_id", f"cargo {cargo.id}'s {'.'.join(map(str, item['loc']))}: {item['msg']}")
+            for item in error.errors()
+        ]
+    except InputError as error:
+        problems = [FieldProblem("cargo_id", f"cargo {cargo.id}'s {error.field}: {error.reason}")]
+    raise InvalidInput(problems)
 
 
 def inertia_of(cargo: Cargo) -> tuple[float, float, float] | None:
@@ -103,7 +124,7 @@ def create_cargo(
 
 
 def get_cargo(session: Session, cargo_id: int) -> Cargo:
-    cargo = session.get(Cargo, cargo_id)
+    cargo = session.get(Cargo, cargo_id) if limits.is_record_id(cargo_id) else None
     if cargo is None:
         raise NotFound(f"cargo {cargo_id} does not exist")
     return cargo
@@ -112,6 +133,8 @@ def get_cargo(session: Session, cargo_id: int) -> Cargo:
 def list_cargo(
     session: Session, *, booking_ref: str | None = None, limit: int = 50, offset: int = 0
 ) -> tuple[list[Cargo], int]:
+    if booking_ref is not None and limits.has_control_characters(booking_ref):
+        raise InvalidInput.one("booking_ref", limits.CONTROL_CHARACTERS_REASON)
     conditions = [] if booking_ref is None else [Cargo.booking_ref == booking_ref]
     total = session.scalar(select(func.count()).select_from(Cargo).where(*conditions))
     items = session.scalars(

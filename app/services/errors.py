@@ -11,6 +11,21 @@ class FieldProblem:
     reason: str
 
 
+_INERTIA_AXES = ("Ixx", "Iyy", "Izz")
+
+
+def field_path(location) -> str:
+    """A validation error's location as the request's field name: ``cargo.inertia_kgm2.Iyy``.
+
+    The inertia is a list in the request; its entries are named by axis, as the physics
+    core names them, rather than by position."""
+    parts = [str(part) for part in location]
+    for index, part in enumerate(parts[:-1]):
+        if part == "inertia_kgm2" and parts[index + 1] in ("0", "1", "2"):
+            parts[index + 1] = _INERTIA_AXES[int(parts[index + 1])]
+    return ".".join(parts)
+
+
 class ServiceError(Exception):
     status = 400
     code = "bad_request"
@@ -55,6 +70,12 @@ class NotFound(ServiceError):
 class Conflict(ServiceError):
     status = 409
     code = "conflict"
+
+
+class UnsafeCannotBeApproved(Conflict):
+    """An unsafe assessment is never approved: it can only be rejected."""
+
+    code = "unsafe_cannot_be_approved"
 
 
 class IdempotencyKeyReused(ServiceError):

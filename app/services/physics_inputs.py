@@ -11,7 +11,8 @@ from rollover_core.errors import InputError
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
 
-from app.services.errors import FieldProblem, InvalidInput
+from app import limits
+from app.services.errors import FieldProblem, InvalidInput, field_path
 
 TRAILER_FIGURE_FIELDS: tuple[str, ...] = tuple(
     f.name for f in dataclasses.fields(CoreTrailerType) if f.name != "name"
@@ -30,15 +31,19 @@ def input_error_to_invalid(error: InputError, *, cargo_prefix: str = "cargo", tr
         field = _prefixed(cargo_prefix, error.field)
     elif root in TRAILER_FIGURE_FIELDS or root == "name":
         field = _prefixed(trailer_prefix, error.field)
-    else:
+    elif root in limits.CONDITIONS or root == "formulation":
         field = error.field
+    else:
+        # A quantity the core derives (the unit's inertia, say): the request has no such
+        # field, so the problem is the cargo as a whole.
+        field = cargo_prefix or "cargo"
     return InvalidInput.one(field, error.reason)
 
 
 def validation_error_to_invalid(error: ValidationError, *, prefix: str = "") -> InvalidInput:
     problems = []
     for item in error.errors():
-        location = ".".join(str(part) for part in item["loc"])
+        location = field_path(item["loc"])
         problems.append(FieldProblem(_prefixed(prefix, location) if location else prefix or "body", item["msg"]))
     return InvalidInput(problems)
 

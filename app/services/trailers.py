@@ -11,6 +11,7 @@ from rollover_core.unit import TrailerType as CoreTrailerType
 from sqlalchemy import Row, bindparam, select
 from sqlalchemy.orm import Session
 
+from app import limits
 from app.db import insert_record
 from app.models import TrailerType
 from app.schemas import TrailerTypeIn
@@ -66,7 +67,7 @@ def list_trailer_types(session: Session, *, include_superseded: bool = False) ->
 
 
 def get_trailer_type(session: Session, trailer_type_id: int) -> TrailerType:
-    trailer = session.get(TrailerType, trailer_type_id)
+    trailer = session.get(TrailerType, trailer_type_id) if limits.is_record_id(trailer_type_id) else None
     if trailer is None:
         raise NotFound(f"trailer type {trailer_type_id} does not exist")
     return trailer
@@ -84,7 +85,9 @@ def get_current_trailer_type(session: Session, trailer_type_id: int) -> Row:
     assessment reads one, and loading it through the ORM costs four times as much. For the
     same reason the query goes straight to the transaction's connection.
     """
-    trailer = session.connection().execute(_SELECT_TRAILER_TYPE_ROW, {"trailer_type_id": trailer_type_id}).one_or_none()
+    trailer = None
+    if limits.is_record_id(trailer_type_id):
+        trailer = session.connection().execute(_SELECT_TRAILER_TYPE_ROW, {"trailer_type_id": trailer_type_id}).one_or_none()
     if trailer is None:
         raise NotFound(f"trailer type {trailer_type_id} does not exist")
     if not trailer.is_current:
@@ -150,6 +153,8 @@ def update_trailer_type(
     """Store the edited figures as the type's next version; the edited row stays as it was."""
     actor.require_role("admin", "Editing a trailer type")
     parsed = _validated(values)
+    if not limits.is_record_id(trailer_type_id):
+        raise NotFound(f"trailer type {trailer_type_id} does not exist")
     previous = session.scalars(
         select(TrailerType).where(TrailerType.id == trailer_type_id).with_for_update()
     ).one_or_none()

@@ -43,7 +43,7 @@ def test_unknown_cargo_is_404(client, booking):
         ({"mass_kg": 0.0}, "mass_kg"),
         ({"length_m": 0.0}, "length_m"),
         ({"inertia_kgm2": [1.0, -1.0, 1.0]}, "inertia_kgm2.Iyy"),
-        ({"inertia_kgm2": [1.0, 1.0]}, "inertia_kgm2.2"),  # the third value is missing
+        ({"inertia_kgm2": [1.0, 1.0]}, "inertia_kgm2.Izz"),  # the third value is missing
         ({"booking_ref": ""}, "booking_ref"),
         ({"booking_ref": "x" * 65}, "booking_ref"),
     ],

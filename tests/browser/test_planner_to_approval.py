@@ -145,6 +145,6 @@ def test_an_approver_cannot_approve_their_own_assessment(new_page):
     approver.click("button[value=save]")
     approver.wait_for_url(re.compile(r".*/assessments/\d+\?saved=1$"))
     decision = approver.locator("section[aria-labelledby=decision-heading]").inner_text()
-    assert "another approver must approve it" in decision
+    assert "another approver must approve or reject it" in decision
     assert approver.locator("button:has-text('Approve')").count() == 0
-    assert approver.locator("button:has-text('Reject')").count() == 1
+    assert approver.locator("button:has-text('Reject')").count() == 0

@@ -114,7 +114,7 @@ def test_a_malformed_number_is_reported_next_to_its_field(planner_client, db):
 def test_a_value_outside_the_forms_limits_is_reported(planner_client):
     response = planner_client.post_form("/assessments/new", {**form(width_m="-1"), "action": "check"})
     assert response.status_code == 422
-    assert field_error(response.text, "width_m").startswith("Must be between 0.05 and 8 m")
+    assert field_error(response.text, "width_m") == "Must be within 0.05–6 m."
     assert _category(response.text) is None
 
 

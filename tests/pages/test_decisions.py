@@ -63,11 +63,11 @@ def test_planners_see_no_decision_buttons_and_cannot_decide(planner_client, logi
 def test_an_approver_cannot_approve_their_own_assessment(approver_client, db):
     assessment_id = saved_assessment_id(approver_client)
     html = approver_client.get(f"/assessments/{assessment_id}").text
-    assert "another approver must approve it" in html
+    assert "another approver must approve or reject it" in html
     assert "Approve" not in _buttons(html)
     response = approver_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": "mine"})
     assert response.status_code == 403
-    assert "another approver must approve it" in response.text
+    assert "another approver must approve or reject it" in response.text
     assert _assessment(db, assessment_id).status == "pending"
     assert _decision_events(db, assessment_id) == []
 
@@ -92,11 +92,14 @@ def test_another_approver_approves_with_a_comment(planner_client, approver_clien
     assert "Lashing as per plan L-7." in html
 
 
-def test_an_approver_may_reject_their_own_assessment(approver_client, db):
+def test_an_approver_cannot_reject_their_own_assessment_either(approver_client, db):
     assessment_id = saved_assessment_id(approver_client)
+    assert "Reject" not in _buttons(approver_client.get(f"/assessments/{assessment_id}").text)
     response = approver_client.post_form(f"/assessments/{assessment_id}/reject", {"comment": "Wrong CG height"})
-    assert response.status_code == 303
-    assert _assessment(db, assessment_id).status == "rejected"
+    assert response.status_code == 403
+    assert "someone else must approve or reject it" in response.text
+    assert _assessment(db, assessment_id).status == "pending"
+    assert _decision_events(db, assessment_id) == []
 
 
 def test_admins_approve_too(planner_client, admin_client, db):

@@ -88,7 +88,8 @@ def test_the_list_pages(planner_client):
     assert "← Newer" in second
 
 
-def test_a_malformed_page_number_shows_the_first_page(planner_client, three_assessments):
+def test_a_malformed_page_number_is_a_422_page(planner_client, three_assessments):
     response = planner_client.get("/assessments?page=last")
-    assert response.status_code == 200
-    assert len(_listed_ids(response.text)) == 3
+    assert response.status_code == 422
+    assert "text/html" in response.headers["content-type"]
+    assert "The page number must be a whole number from 1." in response.text

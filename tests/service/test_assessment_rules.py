@@ -46,17 +46,21 @@ def test_a_planner_creates_but_cannot_decide(session):
         reject_assessment(session, assessment.id, actor=PLANNER, comment="no")
 
 
-def test_an_approver_cannot_approve_their_own_assessment(session):
+def test_nobody_decides_an_assessment_they_created(session):
     own = _create(session, APPROVER)
-    with pytest.raises(PermissionDenied, match="another approver"):
+    with pytest.raises(PermissionDenied, match="someone else must approve or reject it"):
         approve_assessment(session, own.id, actor=APPROVER, comment="")
+    with pytest.raises(PermissionDenied, match="someone else"):
+        reject_assessment(session, own.id, actor=APPROVER, comment="wrong cargo")
+    # Not even as an admin.
     with pytest.raises(PermissionDenied):
         approve_assessment(session, own.id, actor=Actor(kind="user", name="alex", role="admin"), comment="")
-    # Another approver (or an admin) can; so can the author reject (withdraw) it.
+    by_admin = _create(session, ADMIN)
+    with pytest.raises(PermissionDenied):
+        approve_assessment(session, by_admin.id, actor=ADMIN, comment="")
+    # Another approver (or an admin) can.
     approved = approve_assessment(session, own.id, actor=ADMIN, comment="checked")
     assert (approved.status, approved.decided_by) == ("approved", "user:ada")
-    withdrawn = _create(session, APPROVER)
-    assert reject_assessment(session, withdrawn.id, actor=APPROVER, comment="wrong cargo").status == "rejected"
 
 
 def test_an_api_key_and_a_user_of_the_same_name_are_different_actors(session):

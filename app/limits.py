@@ -1,0 +1,105 @@
+"""The one set of input limits: every figure the service accepts, with its range.
+
+The API schemas (OpenAPI ``minimum``/``maximum``), the service checks and the pages' forms
+all read these, so a value the form refuses is refused over the API too. The ranges are
+what a rolltrailer and its high-and-heavy cargo can realistically be; they keep a mistyped
+figure (a mass in grams, a length in millimetres) from being assessed as if it were real.
+Whether figures fit together (the centre of gravity inside the cargo, the cargo on the
+deck) is decided afterwards by the physics core.
+
+Values are in the service's SI units; a form may show them in its own unit (tonnes).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Limit:
+    """An inclusive range of one input [in the field's own unit]."""
+
+    minimum: float
+    maximum: float
+
+    def contains(self, value: float) -> bool:
+        return self.minimum <= value <= self.maximum
+
+    def described(self, unit: str = "", factor: float = 1.0) -> str:
+        """The range as people read it, in a display unit: '0.01–1000 t'."""
+        text = f"{self.minimum / factor:g}–{self.maximum / factor:g}"
+        if not unit:
+            return text
+        return f"{text}{unit}" if unit == "°" else f"{text} {unit}"
+
+
+CARGO = {
+    # From a crate on a trailer to the heaviest single lifts rolled on board; above a
+    # trailer's SWL the answer is "unsafe" anyway.
+    "mass_kg": Limit(10.0, 1_000_000.0),
+    # The longest rolltrailers are about 24 m (80 ft), the widest decks about 6 m, and ro-ro
+    # decks seldom give more than 8 m of headroom.
+    "length_m": Limit(0.05, 30.0),
+    "width_m": Limit(0.05, 6.0),
+    "height_m": Limit(0.05, 8.0),
+    "cg_from_rear_m": Limit(0.0, 30.0),
+    "cg_lateral_offset_m": Limit(-3.0, 3.0),
+    "cg_height_above_deck_m": Limit(0.0, 8.0),
+    # Each of Ixx, Iyy, Izz; a uniform 1000 t box of 30 × 6 × 8 m has about 8·10⁷ kg·m².
+    "inertia_kgm2": Limit(0.0, 1.0e9),
+}
+
+TRAILER_TYPE = {
+    "platform_length_m": Limit(2.0, 30.0),
+    "platform_width_m": Limit(1.0, 6.0),
+    "deck_height_m": Limit(0.2, 2.0),
+    "pivot_track_m": Limit(0.2, 6.0),
+    "pivot_height_m": Limit(0.05, 1.5),
+    "pivot_from_rear_m": Limit(0.0, 25.0),
+    "coupling_ahead_of_pivots_m": Limit(0.5, 30.0),
+    "coupling_height_above_pivots_m": Limit(-2.0, 3.0),
+    "tare_mass_kg": Limit(500.0, 100_000.0),
+    "running_gear_set_mass_kg": Limit(0.0, 20_000.0),
+    "swl_kg": Limit(1_000.0, 1_000_000.0),
+    "axle_oscillation_limit_deg": Limit(0.1, 45.0),
+    "tyre_stiffness_n_per_m": Limit(1.0e3, 1.0e10),
+    "tyre_damping_ns_per_m": Limit(0.0, 1.0e9),
+}
+
+CONDITIONS = {
+    # The physics searches the critical bump height up to 1 m.
+    "design_bump_height_m": Limit(0.001, 1.0),
+    "safety_margin_deg": Limit(0.0, 45.0),
+}
+
+# Texts: lengths in characters.
+CARGO_DESCRIPTION_LENGTH = 2000
+BOOKING_REF_LENGTH = 64
+TRAILER_NAME_LENGTH = 200
+DATA_SOURCE_LENGTH = 2000
+DECISION_COMMENT_LENGTH = 4000
+
+# Record ids are the databases' 32-bit INTEGER keys: a larger number names no record.
+MAX_RECORD_ID = 2**31 - 1
+
+
+def is_record_id(value: int) -> bool:
+    """Whether a number can name a stored record at all (larger ones are simply unknown)."""
+    return 1 <= value <= MAX_RECORD_ID
+
+
+# The page and offset of a list: far beyond any list, and still a small integer to SQL.
+MAX_OFFSET = 2**31 - 1
+
+# Largest request body on any route [bytes]: an assessment is about 1 kB.
+DEFAULT_MAX_BODY_BYTES = 1024 * 1024
+
+# Control characters other than tab and line breaks, and lone surrogates: no person types
+# them, PostgreSQL cannot store NUL in text, and a surrogate is not encodable.
+_FORBIDDEN_CHARACTERS = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f\ud800-\udfff]")
+CONTROL_CHARACTERS_REASON = "must not contain control characters (such as NUL)"
+
+
+def has_control_characters(text: str) -> bool:
+    return _FORBIDDEN_CHARACTERS.search(text) is not None
