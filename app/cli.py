@@ -29,11 +29,19 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
     from app.main import create_app
     from app.migrate import upgrade_database
+    from app.server import UnsafeToServe, check_safe_to_serve, uvicorn_options
 
     settings = get_settings()
+    try:
+        check_safe_to_serve(settings, args.host)
+    except UnsafeToServe as error:
+        print(f"rollover: {error}", file=sys.stderr)
+        return 2
     # Migrating also seeds: the trailer catalogue is a data migration.
     upgrade_database(settings.database_url)
-    uvicorn.run(create_app(settings), host=args.host, port=args.port, log_level=args.log_level)
+    uvicorn.run(
+        create_app(settings), host=args.host, port=args.port, log_level=args.log_level, **uvicorn_options(settings)
+    )
     return 0
 
 
@@ -99,6 +107,33 @@ def cmd_user_create(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_user_password(args: argparse.Namespace) -> int:
+    from app.services.auth import change_password
+
+    password = _read_password(args)
+    engine, session_factory = _session_factory()
+    try:
+        with session_factory.begin() as session:
+            change_password(session, username=args.name, password=password, actor=_cli_actor())
+    finally:
+        engine.dispose()
+    print(f"Changed the password of {args.name!r}; their sessions have ended.")
+    return 0
+
+
+def cmd_user_disable(args: argparse.Namespace) -> int:
+    from app.services.auth import disable_user
+
+    engine, session_factory = _session_factory()
+    try:
+        with session_factory.begin() as session:
+            disable_user(session, username=args.name, actor=_cli_actor())
+    finally:
+        engine.dispose()
+    print(f"Disabled user {args.name!r}; their sessions have ended.")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rollover", description="Rollover assessment service")
     commands = parser.add_subparsers(dest="command", required=True)
@@ -133,6 +168,15 @@ def build_parser() -> argparse.ArgumentParser:
     source.add_argument("--password-stdin", action="store_true", help="read the password from standard input")
     source.add_argument("--password", help="the password (visible to other users of this machine)")
     create_user.set_defaults(handler=cmd_user_create)
+    password = user.add_parser("password", help="set a new password; ends the user's sessions")
+    password.add_argument("name")
+    source = password.add_mutually_exclusive_group()
+    source.add_argument("--password-stdin", action="store_true", help="read the password from standard input")
+    source.add_argument("--password", help="the password (visible to other users of this machine)")
+    password.set_defaults(handler=cmd_user_password)
+    disable = user.add_parser("disable", help="disable a user: no more logins, and their sessions end")
+    disable.add_argument("name")
+    disable.set_defaults(handler=cmd_user_disable)
     return parser
 
 

@@ -15,6 +15,7 @@ from fastapi.responses import JSONResponse
 from sqlalchemy.exc import IntegrityError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from app.http_rules import allowed_methods
 from app.services.errors import FieldProblem, ServiceError, field_path
 
 logger = logging.getLogger(__name__)
@@ -83,7 +84,14 @@ async def _service_error(request: Request, exc: ServiceError) -> JSONResponse:
 
 async def _http_exception(request: Request, exc: StarletteHTTPException) -> JSONResponse:
     message = exc.detail if isinstance(exc.detail, str) else str(exc.detail)
-    return error_response(exc.status_code, message, headers=getattr(exc, "headers", None))
+    headers = dict(getattr(exc, "headers", None) or {})
+    if exc.status_code == 405:
+        # Starlette names only the methods of the first route that matched the path; a
+        # path is often served by several (GET and POST /assessments).
+        allowed = allowed_methods(request.app, request.scope)
+        headers["Allow"] = ", ".join(allowed)
+        message = f"{request.method} is not allowed here; allowed: {', '.join(allowed)}"
+    return error_response(exc.status_code, message, headers=headers or None)
 
 
 async def _integrity_error(request: Request, exc: IntegrityError) -> JSONResponse:

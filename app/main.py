@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from contextlib import asynccontextmanager
 
 from anyio import to_thread
@@ -12,9 +13,13 @@ from app.api import health
 from app.api.routing import api_lane
 from app.db import create_db_engine, create_session_factory
 from app.errors import install_error_handlers
+from app.http_rules import HttpRulesMiddleware
+from app.reports import RenderGate
 from app.services.assessments import software_version
 from app.services.auth import VerifiedKeyCache
 from app.settings import Settings, get_settings
+
+logger = logging.getLogger(__name__)
 
 DESCRIPTION = """
 Rollover assessment for ro-ro rolltrailers carrying high-and-heavy cargo: a trailer type
@@ -47,6 +52,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.engine = engine
     app.state.session_factory = create_session_factory(engine)
     app.state.verified_api_keys = VerifiedKeyCache(ttl_s=settings.api_key_cache_seconds)
+    app.state.pdf_renders = RenderGate(concurrent=settings.pdf_renders, queued=settings.pdf_render_queue)
 
     install_error_handlers(app)
     app.include_router(api_router)
@@ -55,6 +61,13 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     from app.pages import install as install_pages
 
     install_pages(app)
+    # Outermost: a body is refused before any other middleware (CSRF reads forms) reads it.
+    app.add_middleware(HttpRulesMiddleware, max_body_bytes=settings.max_body_bytes)
+    if settings.uses_development_secret:
+        logger.warning(
+            "ROLLOVER_SECRET_KEY is the development value: anyone can forge a session with it. "
+            "Serve only on this machine; set a private random value before serving anyone else."
+        )
     return app
 
 

@@ -226,6 +226,38 @@ class User(Base):
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
 
 
+class UserSession(Base):
+    """A signed-in browser. The cookie carries a random token; only its hash is stored, and
+    a session ends on the server (logout, password change, disabled user), not only in the
+    browser."""
+
+    __tablename__ = "user_sessions"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    token_hash: Mapped[str] = mapped_column(String(64), unique=True)
+    user_id: Mapped[int] = mapped_column(ForeignKey("users.id"), index=True)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    expires_at: Mapped[datetime] = mapped_column()
+    revoked_at: Mapped[datetime | None] = mapped_column()
+
+
+LOGIN_FAILURE_SCOPES = ("username", "address")
+
+
+class LoginFailure(Base):
+    """Failed logins in a row for one user name or one client address, and until when
+    further attempts are refused."""
+
+    __tablename__ = "login_failures"
+    __table_args__ = (CheckConstraint(_in("scope", LOGIN_FAILURE_SCOPES), name="scope_known"),)
+
+    scope: Mapped[str] = mapped_column(String(16), primary_key=True)
+    key: Mapped[str] = mapped_column(String(200), primary_key=True)
+    failures: Mapped[int] = mapped_column(Integer)
+    last_failure_at: Mapped[datetime] = mapped_column()
+    blocked_until: Mapped[datetime | None] = mapped_column()
+
+
 class AuditEvent(Base):
     __tablename__ = "audit_events"
 

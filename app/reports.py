@@ -7,6 +7,9 @@ The pictures are drawn from that snapshot too.
 
 from __future__ import annotations
 
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from typing import Any
@@ -51,6 +54,36 @@ CATEGORY_RULES = (
     "Critical: tilt margin 90° − ϕ2 at the design bump below the safety margin.",
     "Safe: otherwise.",
 )
+
+
+class RenderQueueFull(Exception):
+    """Every render slot is busy and the queue for them is full."""
+
+
+class RenderGate:
+    """At most ``concurrent`` PDF renders at once in this process, and ``queued`` waiting.
+
+    A render takes seconds of CPU in Python; unbounded, eight at once slowed every other
+    request. The bound is per server process: with several worker processes, the machine
+    renders at most workers × concurrent at once.
+    """
+
+    RETRY_AFTER_S = 10
+
+    def __init__(self, *, concurrent: int, queued: int) -> None:
+        self._slots = threading.Semaphore(concurrent)
+        self._admitted = threading.Semaphore(concurrent + queued)
+
+    @contextmanager
+    def slot(self) -> Iterator[None]:
+        """Wait for a render slot; RenderQueueFull at once if the queue is full."""
+        if not self._admitted.acquire(blocking=False):
+            raise RenderQueueFull()
+        try:
+            with self._slots:
+                yield
+        finally:
+            self._admitted.release()
 
 
 class Values(dict):

@@ -8,7 +8,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
-from app.limits import CONDITIONS
+from app.limits import CONDITIONS, DEFAULT_MAX_BODY_BYTES
 
 _SAFETY_MARGIN = CONDITIONS["safety_margin_deg"]
 _DESIGN_BUMP = CONDITIONS["design_bump_height_m"]
@@ -29,7 +29,25 @@ class Settings(BaseSettings):
     design_bump_height_m: float = Field(
         default=0.05, ge=_DESIGN_BUMP.minimum, le=_DESIGN_BUMP.maximum, allow_inf_nan=False
     )
-    session_cookie_secure: bool = False
+    # HTTPS-only session cookie; by default on everywhere but in development.
+    session_cookie_secure: bool | None = None
+    # Page sessions end after this long, and at logout [s].
+    session_lifetime_seconds: float = Field(default=12 * 3600, gt=0, allow_inf_nan=False)
+    # Failed logins in a row before attempts are refused for a while (app/services/login_throttle.py).
+    login_failures_per_user: int = Field(default=5, ge=1)
+    login_failures_per_address: int = Field(default=20, ge=1)
+    login_throttle_seconds: float = Field(default=30.0, gt=0, allow_inf_nan=False)
+    login_throttle_max_seconds: float = Field(default=900.0, gt=0, allow_inf_nan=False)
+    # Largest request body on any route; larger ones get 413 [bytes].
+    max_body_bytes: int = Field(default=DEFAULT_MAX_BODY_BYTES, ge=1024)
+    # A connection's request headers must be complete this soon after it opens (or after
+    # the request's first byte); an idle keep-alive connection closes after the second [s].
+    header_timeout_seconds: float = Field(default=10.0, gt=0, allow_inf_nan=False)
+    keep_alive_timeout_seconds: int = Field(default=5, ge=1)
+    # PDF reports rendered at once in one server process, and how many more may wait;
+    # beyond that a request gets 503 with Retry-After.
+    pdf_renders: int = Field(default=1, ge=1, le=64)
+    pdf_render_queue: int = Field(default=4, ge=0, le=1000)
     sqlite_busy_timeout_ms: int = Field(default=5000, ge=0)
     # How long a running server trusts an API key it has verified; a revoked key stops
     # working within this time. 0 checks the database on every request.
@@ -50,6 +68,17 @@ class Settings(BaseSettings):
                 f"ROLLOVER_ENVIRONMENT is {self.environment!r}"
             )
         return self
+
+    @property
+    def cookie_secure(self) -> bool:
+        """Whether cookies are sent over HTTPS only: yes unless set, outside development."""
+        if self.session_cookie_secure is not None:
+            return self.session_cookie_secure
+        return self.environment != "development"
+
+    @property
+    def uses_development_secret(self) -> bool:
+        return self.secret_key == DEVELOPMENT_SECRET_KEY
 
 
 @lru_cache

@@ -16,8 +16,6 @@ from starlette.middleware.sessions import SessionMiddleware
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 SESSION_COOKIE_NAME = "rollover_session"
-SESSION_MAX_AGE_S = 12 * 3600
-"""A session outlives one shift of planning, and no more [s]."""
 
 CSRF_COOKIE_NAME = "csrftoken"
 CSRF_FORM_FIELD = "csrftoken"
@@ -149,13 +147,13 @@ class CSRFMiddleware:
         await self.app(scope, receive, send)
 
 
-def add_browser_security(app, *, secret_key: str, cookie_secure: bool) -> None:
+def add_browser_security(app, *, secret_key: str, cookie_secure: bool, session_lifetime_s: float) -> None:
     """Session cookie innermost, then CSRF, then headers outermost (so error pages get them)."""
     app.add_middleware(
         SessionMiddleware,
         secret_key=secret_key,
         session_cookie=SESSION_COOKIE_NAME,
-        max_age=SESSION_MAX_AGE_S,
+        max_age=int(session_lifetime_s),
         same_site="lax",
         https_only=cookie_secure,
     )

@@ -8,11 +8,14 @@ from app.schemas import ErrorOut
 _ERRORS = {
     status: {"model": ErrorOut, "description": description}
     for status, description in (
+        (400, "Malformed request (e.g. a Content-Length that is not a number)"),
         (401, "Missing or invalid API key"),
         (403, "The API key's role does not allow this"),
         (404, "No such record"),
-        (409, "Conflicts with the record's state"),
-        (422, "Malformed or physically impossible input; the fields are named"),
+        (409, "Conflicts with the record's state (`unsafe_cannot_be_approved`: an unsafe assessment cannot be approved)"),
+        (413, "The request body is larger than the limit (1 MiB by default)"),
+        (415, "The body is not application/json"),
+        (422, "Malformed, out-of-range or physically impossible input; every wrong field is named"),
     )
 }
 

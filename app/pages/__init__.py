@@ -21,7 +21,8 @@ def install(app: FastAPI) -> None:
     add_browser_security(
         app,
         secret_key=settings.secret_key,
-        cookie_secure=settings.session_cookie_secure,
+        cookie_secure=settings.cookie_secure,
+        session_lifetime_s=settings.session_lifetime_seconds,
     )
 
 

@@ -17,7 +17,7 @@ from app.models import ASSESSMENT_STATUSES, CATEGORIES, User
 from app.pages import forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import CATEGORY_WORDS, environment, page_context, render
-from app.reports import Values, assessment_view, pictures_for, report_context, report_filename, report_pdf
+from app.reports import RenderGate, RenderQueueFull, Values, assessment_view, pictures_for, report_context, report_filename, report_pdf
 from app.services import assessments as assessment_service
 from app.services import audit as audit_service
 from app.services import trailers as trailer_service
@@ -354,8 +354,17 @@ def report_download(request: Request, assessment_id: str, user: User = Depends(c
     html = environment.get_template("report/report.html").render(
         page_context(request, user, **report_context(record, for_pdf=True))
     )
+    try:
+        with request.app.state.pdf_renders.slot():
+            pdf = report_pdf(html)
+    except RenderQueueFull:
+        response = _error_page(request, user, 503, "Busy rendering reports",
+                               f"Too many PDF reports are being made right now. Try again in "
+                               f"{RenderGate.RETRY_AFTER_S} seconds, or print the report page instead.")
+        response.headers["Retry-After"] = str(RenderGate.RETRY_AFTER_S)
+        return response
     return Response(
-        report_pdf(html),
+        pdf,
         media_type="application/pdf",
         headers={
             "Content-Disposition": f'attachment; filename="{report_filename(record)}"',

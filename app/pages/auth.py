@@ -1,11 +1,15 @@
 """Logging in and out, and who is signed in on a page request.
 
-The signed session cookie holds only the user's id; the user's role is read from the
-database on every request, so a changed role or a deactivated account takes effect at once.
+The signed session cookie holds only a random session token; the session, its user and
+the user's role are read from the database on every request, so logging out, a password
+change, a disabled account or a changed role take effect at once, in every worker process.
+Failed logins are throttled per user name and per client address
+(app/services/login_throttle.py).
 """
 
 from __future__ import annotations
 
+import math
 from urllib.parse import quote, urlsplit
 
 from fastapi import APIRouter, Depends, Request
@@ -17,12 +21,15 @@ from app.db import CommittingRoute, get_session
 from app.models import User
 from app.pages.forms import submitted_form
 from app.pages.rendering import render
+from app.limits import has_control_characters
 from app.services import auth as auth_service
+from app.services import login_throttle
+from app.services import sessions as session_service
 from app.services.actors import Actor
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
-SESSION_USER_KEY = "user_id"
+SESSION_TOKEN_KEY = "session"
 
 
 class LoginRequired(Exception):
@@ -30,14 +37,37 @@ class LoginRequired(Exception):
 
 
 def _session_user(request: Request, db: Session) -> User | None:
-    user_id = request.session.get(SESSION_USER_KEY)
-    if not isinstance(user_id, int):
+    token = request.session.get(SESSION_TOKEN_KEY)
+    if token is None:
         return None
-    user = auth_service.get_user(db, user_id)
-    if user is None or not user.active:
+    user = session_service.user_of_session(db, token)
+    if user is None:
         request.session.clear()
-        return None
     return user
+
+
+def _throttle_policy(request: Request) -> login_throttle.ThrottlePolicy:
+    settings = request.app.state.settings
+    return login_throttle.ThrottlePolicy(
+        failures_per_user=settings.login_failures_per_user,
+        failures_per_address=settings.login_failures_per_address,
+        first_block_s=settings.login_throttle_seconds,
+        longest_block_s=settings.login_throttle_max_seconds,
+        forget_after_s=settings.login_throttle_max_seconds,
+    )
+
+
+def _login_refused(request: Request, *, status_code: int, next_url: str, username: str, error: str,
+                   retry_after_s: int | None = None):
+    response = render(request, "pages/login.html", status_code=status_code, next_url=next_url,
+                      username=username, error=error)
+    if retry_after_s is not None:
+        response.headers["Retry-After"] = str(retry_after_s)
+    return response
+
+
+def _wait_words(seconds: int) -> str:
+    return f"{seconds} seconds" if seconds < 120 else f"{math.ceil(seconds / 60)} minutes"
 
 
 def current_user(request: Request, db: Session = Depends(get_session, scope="function")) -> User:
@@ -82,23 +112,40 @@ def login_page(request: Request, next: str = "/", db: Session = Depends(get_sess
 @router.post("/login")
 def login(request: Request, db: Session = Depends(get_session, scope="function"),
           form: FormData = Depends(submitted_form)):
-    username = str(form.get("username", ""))[:200]
-    password = str(form.get("password", ""))[:1000]
+    username = form.get("username", "")
+    password = form.get("password", "")
+    username = username[:200] if isinstance(username, str) else ""
+    password = password[:1000] if isinstance(password, str) else ""
     next_url = safe_next_url(str(form.get("next", "/")))
+    for field, label, value in (("username", "User name", username), ("password", "Password", password)):
+        if has_control_characters(value):
+            return _login_refused(request, status_code=422, next_url=next_url,
+                                  username="" if field == "username" else username,
+                                  error=f"{label}: remove the control characters (such as NUL).")
+    address = request.client.host if request.client else "unknown"
+    wait_s = login_throttle.retry_after_s(db, username=username, address=address)
+    if wait_s is not None:
+        return _login_refused(request, status_code=429, next_url=next_url, username=username,
+                              error=f"Too many failed logins. Try again in {_wait_words(wait_s)}.",
+                              retry_after_s=wait_s)
     user = auth_service.authenticate_user(db, username, password)
     if user is None:
-        return render(
-            request, "pages/login.html", status_code=401, next_url=next_url, username=username,
-            error="Wrong user name or password.",
-        )
+        login_throttle.record_failure(db, username=username, address=address, policy=_throttle_policy(request))
+        return _login_refused(request, status_code=401, next_url=next_url, username=username,
+                              error="Wrong user name or password.")
+    login_throttle.record_success(db, username=username)
     # A fresh session on every login, so nothing from before it carries over.
+    session_service.end_session(db, request.session.get(SESSION_TOKEN_KEY))
     request.session.clear()
-    request.session[SESSION_USER_KEY] = user.id
+    request.session[SESSION_TOKEN_KEY] = session_service.start_session(
+        db, user, lifetime_s=request.app.state.settings.session_lifetime_seconds
+    )
     return RedirectResponse(next_url, status_code=303)
 
 
 @router.post("/logout")
-def logout(request: Request):
+def logout(request: Request, db: Session = Depends(get_session, scope="function")):
+    session_service.end_session(db, request.session.get(SESSION_TOKEN_KEY))
     request.session.clear()
     return RedirectResponse("/login", status_code=303)
 

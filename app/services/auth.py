@@ -22,10 +22,12 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from app.db import insert_record
+from app.limits import CONTROL_CHARACTERS_REASON, has_control_characters
 from app.models import API_KEY_ROLES, USER_ROLES, ApiKey, User, utcnow
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import Conflict, InvalidInput, NotAuthenticated, NotFound
+from app.services.sessions import end_sessions_of
 
 API_KEY_MARKER = "rk_"
 API_KEY_PREFIX_LENGTH = 12
@@ -59,6 +61,8 @@ def _check_name(field: str, name: str) -> str:
     name = (name or "").strip()
     if not name or len(name) > 100:
         raise InvalidInput.one(field, "must be 1 to 100 characters")
+    if has_control_characters(name):
+        raise InvalidInput.one(field, CONTROL_CHARACTERS_REASON)
     return name
 
 
@@ -150,8 +154,7 @@ def create_user(session: Session, *, username: str, role: str, password: str, ac
     username = _check_name("username", username)
     if role not in USER_ROLES:
         raise InvalidInput.one("role", f"must be one of {', '.join(USER_ROLES)}")
-    if len(password or "") < MINIMUM_PASSWORD_LENGTH:
-        raise InvalidInput.one("password", f"must be at least {MINIMUM_PASSWORD_LENGTH} characters")
+    _check_password(password)
     if session.scalar(select(User.id).where(User.username == username)) is not None:
         raise Conflict(f"a user named {username!r} already exists")
     user = User(username=username, role=role, password_hash=_password_hash.hash(password), active=True)
@@ -178,5 +181,40 @@ def authenticate_user(session: Session, username: str, password: str) -> User | 
     return user
 
 
-def get_user(session: Session, user_id: int) -> User | None:
-    return session.get(User, user_id)
+def _user_named(session: Session, username: str) -> User:
+    user = session.scalars(select(User).where(User.username == (username or "").strip())).one_or_none()
+    if user is None:
+        raise NotFound(f"there is no user named {username!r}")
+    return user
+
+
+def _check_password(password: str) -> None:
+    if len(password or "") < MINIMUM_PASSWORD_LENGTH:
+        raise InvalidInput.one("password", f"must be at least {MINIMUM_PASSWORD_LENGTH} characters")
+    if has_control_characters(password):
+        raise InvalidInput.one("password", CONTROL_CHARACTERS_REASON)
+
+
+def change_password(session: Session, *, username: str, password: str, actor: Actor) -> User:
+    """Set a new password; every session the user has ends with the old one."""
+    user = _user_named(session, username)
+    _check_password(password)
+    user.password_hash = _password_hash.hash(password)
+    ended = end_sessions_of(session, user.id)
+    record_event(
+        session, action="user.password_changed", entity="user", entity_id=user.id, actor=actor,
+        details={"username": user.username, "sessions_ended": ended},
+    )
+    return user
+
+
+def disable_user(session: Session, *, username: str, actor: Actor) -> User:
+    """Disable an account: it can no longer log in, and its sessions end at once."""
+    user = _user_named(session, username)
+    user.active = False
+    ended = end_sessions_of(session, user.id)
+    record_event(
+        session, action="user.disabled", entity="user", entity_id=user.id, actor=actor,
+        details={"username": user.username, "sessions_ended": ended},
+    )
+    return user

@@ -65,6 +65,8 @@ def live_server(tmp_path_factory):
         "ROLLOVER_DATABASE_URL": f"sqlite:///{directory / 'rollover.db'}",
         "ROLLOVER_SECRET_KEY": "browser-tests-secret-key-0123456789abcdef",
         "ROLLOVER_ENVIRONMENT": "test",
+        # The test server speaks plain HTTP on loopback.
+        "ROLLOVER_SESSION_COOKIE_SECURE": "false",
     }
     _run(["db", "upgrade"], env)
     for name, (role, password) in USERS.items():

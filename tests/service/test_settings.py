@@ -20,7 +20,14 @@ def test_defaults(clean_environment):
     assert settings.environment == "development"
     assert settings.safety_margin_deg == 5.0
     assert settings.design_bump_height_m == 0.05
-    assert settings.session_cookie_secure is False
+    assert settings.cookie_secure is False
+
+
+def test_cookies_are_https_only_by_default_outside_development(clean_environment):
+    for environment in ("test", "staging", "production"):
+        settings = Settings(environment=environment, secret_key="a-private-value-0123456789")
+        assert settings.cookie_secure is True
+    assert Settings(environment="production", secret_key="x" * 20, session_cookie_secure=False).cookie_secure is False
 
 
 def test_values_come_from_rollover_prefixed_environment_variables(clean_environment):
