@@ -94,7 +94,7 @@ def test_a_405_lists_every_allowed_method(client, booking):
     assert response.headers["allow"] == "GET, HEAD, POST"
     response = client.put("/api/v1/assessments/1/approve", headers=booking)
     assert response.headers["allow"] == "POST"
-    assert client.delete("/login").headers["allow"] == "GET, HEAD, POST"
+    assert client.delete("/assessments/new").headers["allow"] == "GET, HEAD, POST"
     assert client.post("/healthz").headers["allow"] == "GET, HEAD"
 
 
