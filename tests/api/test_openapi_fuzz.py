@@ -1,7 +1,6 @@
-"""Requests generated from the OpenAPI document: none may fail with a 5xx, and every error
-answer has the one error shape."""
+"""Requests generated from the OpenAPI document, on SQLite and on PostgreSQL: none may fail
+with a 5xx, and every error answer has the one error shape."""
 
-import shutil
 from dataclasses import dataclass
 
 import pytest
@@ -17,18 +16,10 @@ class FuzzTarget:
     headers: dict
 
 
-@pytest.fixture(scope="module")
-def fuzz_target(sqlite_template, tmp_path_factory) -> FuzzTarget:
-    from app.services.actors import Actor
-    from app.services.auth import create_api_key
-    from app.settings import Settings
-
-    path = tmp_path_factory.mktemp("fuzz") / "rollover.db"
-    shutil.copyfile(sqlite_template, path)
-    app = create_app(Settings(database_url=f"sqlite:///{path}", environment="test", secret_key="fuzz-tests-key"))
-    with app.state.session_factory.begin() as session:
-        key = create_api_key(session, name="fuzz", role="admin", actor=Actor.system("tests")).key
-    return FuzzTarget(app=app, headers={"Authorization": f"Bearer {key}"})
+@pytest.fixture
+def fuzz_target(database_url, settings_for, new_api_key) -> FuzzTarget:
+    app = create_app(settings_for(database_url))
+    return FuzzTarget(app=app, headers=new_api_key(app, "fuzz", "admin"))
 
 
 def _operations(app) -> list:
