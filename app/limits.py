@@ -27,11 +27,25 @@ class Limit:
         return self.minimum <= value <= self.maximum
 
     def described(self, unit: str = "", factor: float = 1.0) -> str:
-        """The range as people read it, in a display unit: '0.01–1000 t'."""
-        text = f"{self.minimum / factor:g}–{self.maximum / factor:g}"
+        """The range as people read it, in a display unit: '0.01–1000 t', '−3 to 3 m'."""
+        low, high = _readable(self.minimum / factor), _readable(self.maximum / factor)
+        text = f"{low} to {high}" if self.minimum < 0 else f"{low}–{high}"
         if not unit:
             return text
         return f"{text}{unit}" if unit == "°" else f"{text} {unit}"
+
+
+_SUPERSCRIPTS = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+
+
+def _readable(value: float) -> str:
+    """1000 → '1000', 1e9 → '10⁹', 1.5e7 → '1.5·10⁷', -3 → '−3'."""
+    if abs(value) < 1e5:
+        return f"{value:g}".replace("-", "−")
+    mantissa, exponent = f"{value:e}".split("e")
+    mantissa = mantissa.rstrip("0").rstrip(".")
+    power = "10" + str(int(exponent)).translate(_SUPERSCRIPTS)
+    return power if mantissa == "1" else f"{mantissa}·{power}"
 
 
 CARGO = {
