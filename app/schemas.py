@@ -13,7 +13,7 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 from pydantic_core import PydanticCustomError
 
 from app import limits
-from app.limits import MAX_OFFSET, MAX_RECORD_ID, Limit
+from app.limits import MAX_RECORD_ID, Limit
 
 # JSON allows NaN and Infinity through Python's parser; no physical input is either.
 # Strict: a JSON number only, so that true or "60 t" is refused instead of read as 1.0 or
