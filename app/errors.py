@@ -15,7 +15,8 @@ from fastapi.responses import JSONResponse
 from sqlalchemy.exc import IntegrityError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from app.services.errors import FieldProblem, ServiceError
+from app.http_rules import allowed_methods
+from app.services.errors import FieldProblem, ServiceError, field_path
 
 logger = logging.getLogger(__name__)
 
@@ -59,7 +60,7 @@ def _field_name(location: tuple[Any, ...] | list[Any]) -> str:
     # parameters keep their place so that "query.limit" is not mistaken for a body field.
     if parts and parts[0] == "body":
         parts = parts[1:]
-    return ".".join(parts) or "body"
+    return field_path(parts) or "body"
 
 
 def _reason(error: dict[str, Any]) -> str:
@@ -83,7 +84,14 @@ async def _service_error(request: Request, exc: ServiceError) -> JSONResponse:
 
 async def _http_exception(request: Request, exc: StarletteHTTPException) -> JSONResponse:
     message = exc.detail if isinstance(exc.detail, str) else str(exc.detail)
-    return error_response(exc.status_code, message, headers=getattr(exc, "headers", None))
+    headers = dict(getattr(exc, "headers", None) or {})
+    if exc.status_code == 405:
+        # Starlette names only the methods of the first route that matched the path; a
+        # path is often served by several (GET and POST /assessments).
+        allowed = allowed_methods(request.app, request.scope)
+        headers["Allow"] = ", ".join(allowed)
+        message = f"{request.method} is not allowed here; allowed: {', '.join(allowed)}"
+    return error_response(exc.status_code, message, headers=headers or None)
 
 
 async def _integrity_error(request: Request, exc: IntegrityError) -> JSONResponse:
