@@ -312,24 +312,18 @@ def run_uncertainty(args) -> int:
     return 0
 
 
-def _sample_count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError("must be at least 1")
-    return value
+def _whole_number(minimum: int):
+    """An argparse type: a whole number of at least ``minimum``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}")
+        return value
 
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError("must be at least 0")
-    return value
+    return parse
 
 
 def _margin_degrees(text: str) -> float:
@@ -482,8 +476,8 @@ def build_parser() -> argparse.ArgumentParser:
     uncertainty.add_argument("assignments", nargs="*", metavar="NAME=VALUE",
                              help="thesis and condition variables, and tol_rG_z=, tol_Gdisp_x=, tol_rG_y= [m], "
                                   "tol_load_m_frac= [-]")
-    uncertainty.add_argument("--samples", type=_sample_count, default=DEFAULT_SAMPLES, metavar="N")
-    uncertainty.add_argument("--seed", type=_seed, default=DEFAULT_SEED, metavar="S")
+    uncertainty.add_argument("--samples", type=_whole_number(1), default=DEFAULT_SAMPLES, metavar="N")
+    uncertainty.add_argument("--seed", type=_whole_number(0), default=DEFAULT_SEED, metavar="S")
     uncertainty.add_argument("--safety-margin-deg", type=_margin_degrees, default=5.0, metavar="M")
     uncertainty.set_defaults(run=run_uncertainty)
 

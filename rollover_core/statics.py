@@ -96,6 +96,14 @@ def damping_for_ratio(zeta_eff: float, stiffness_n_per_m: float, normal_force_b_
     return zeta_eff * 2.0 * math.sqrt(stiffness_n_per_m * normal_force_b_n / GRAVITY)
 
 
+def whole_unit_cg(unit: RigidUnit) -> tuple[float, float, float]:
+    """The combined centre of gravity of platform, cargo and the running-gear sets [m]."""
+    masses = (unit.mass_G_kg, unit.mass_A_kg, unit.mass_B_kg)
+    points = (unit.r_G_m, (0.0, 0.0, 0.0), unit.r_B_m)
+    total = sum(masses)
+    return tuple(sum(m * p[i] for m, p in zip(masses, points)) / total for i in range(3))
+
+
 def stable_at_rest(unit: RigidUnit, field: tuple[float, float, float] | None = None) -> bool:
     """Whether the unit stands on A, B and C (sec. 2.4): N_A, N_B and N_C all positive.
 
@@ -116,10 +124,7 @@ def static_tilt_angles(unit: RigidUnit) -> tuple[float, float]:
     (± sin β, 0, −cos β); the unit tips where the centre of gravity lies in the plane of
     the tipping axis and gravity, i.e. where gravity has no moment about the axis.
     """
-    masses = (unit.mass_G_kg, unit.mass_A_kg, unit.mass_B_kg)
-    points = (unit.r_G_m, (0.0, 0.0, 0.0), unit.r_B_m)
-    total = sum(masses)
-    cg = [sum(m * p[i] for m, p in zip(masses, points)) / total for i in range(3)]
+    cg = whole_unit_cg(unit)
     angles = []
     for pivot, downhill in (((0.0, 0.0, 0.0), -1.0), (unit.r_B_m, 1.0)):
         axis = [c - p for c, p in zip(unit.r_C_m, pivot)]
@@ -153,10 +158,7 @@ def remaining_lateral_thresholds_g(unit: RigidUnit, field: tuple[float, float, f
     where the moment of the total field about the tipping axis, through the combined
     centre of gravity, changes sign; the moment is linear in the added acceleration.
     """
-    masses = (unit.mass_G_kg, unit.mass_A_kg, unit.mass_B_kg)
-    points = (unit.r_G_m, (0.0, 0.0, 0.0), unit.r_B_m)
-    total = sum(masses)
-    cg = [sum(m * p[i] for m, p in zip(masses, points)) / total for i in range(3)]
+    cg = whole_unit_cg(unit)
     thresholds = []
     for pivot, toward in (((0.0, 0.0, 0.0), -1.0), (unit.r_B_m, 1.0)):
         axis = [c - p for c, p in zip(unit.r_C_m, pivot)]
