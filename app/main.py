@@ -5,13 +5,15 @@ from __future__ import annotations
 from contextlib import asynccontextmanager
 
 from anyio import to_thread
-from fastapi import FastAPI
+from fastapi import Depends, FastAPI
 
 from app.api import api_router
 from app.api import health
 from app.api.routing import api_lane
 from app.db import create_db_engine, create_session_factory
 from app.errors import install_error_handlers
+from app.metrics import count_database_errors, metrics_endpoint
+from app.observability import RequestObservation, note_route
 from app.services.assessments import software_version
 from app.services.auth import VerifiedKeyCache
 from app.settings import Settings, get_settings
@@ -29,6 +31,7 @@ Authenticate with `Authorization: Bearer <API key>`. Errors have one shape:
 def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
     engine = create_db_engine(settings.database_url, sqlite_busy_timeout_ms=settings.sqlite_busy_timeout_ms)
+    count_database_errors(engine)
 
     @asynccontextmanager
     async def lifespan(_app: FastAPI):
@@ -42,6 +45,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         version=software_version(),
         description=DESCRIPTION,
         lifespan=lifespan,
+        dependencies=[Depends(note_route)],
     )
     app.state.settings = settings
     app.state.engine = engine
@@ -55,6 +59,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     from app.pages import install as install_pages
 
     install_pages(app)
+    app.add_api_route("/metrics", metrics_endpoint, include_in_schema=False)
+    # Outermost, so that its duration and status cover everything, error pages included.
+    app.add_middleware(RequestObservation)
     return app
 
 

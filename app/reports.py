@@ -14,6 +14,7 @@ from typing import Any
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
 
+from app.metrics import pdf_render_timer
 from app.pictures import PRINT_SIZES, assessment_pictures
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
 
@@ -161,7 +162,8 @@ def report_pdf(html: str) -> bytes:
     """
     from weasyprint import HTML
 
-    return HTML(string=html, base_url=None, url_fetcher=_refuse_fetch).write_pdf()
+    with pdf_render_timer():
+        return HTML(string=html, base_url=None, url_fetcher=_refuse_fetch).write_pdf()
 
 
 def _refuse_fetch(url: str, *args, **kwargs):

@@ -32,6 +32,26 @@ class Settings(BaseSettings):
     # more wait their turn. Raise it when the database is far away, so that requests
     # waiting on the network do not hold up the others.
     api_threads: int = Field(default=1, ge=1, le=1000)
+    # Worker processes of `rollover serve` (uvicorn's process manager). More than one
+    # wants PostgreSQL; SQLite allows it with one writer at a time.
+    workers: int = Field(default=1, ge=1, le=64)
+    # One log event per request, as JSON lines for a log collector or as text for people.
+    log_format: Literal["json", "text"] = "text"
+    # GET /metrics answers loopback clients only, unless a token is set: then it answers
+    # whoever sends `Authorization: Bearer <token>`, and nobody else.
+    metrics_token: str | None = Field(default=None, min_length=16)
+    # Decision webhooks: `rollover serve` runs the sender unless this is false (then run
+    # `rollover webhooks run` separately).
+    webhook_sender: bool = True
+    # How often the sender looks for due deliveries [s].
+    webhook_poll_seconds: float = Field(default=1.0, gt=0.0, le=3600.0, allow_inf_nan=False)
+    # The first retry waits this long, each further one twice as long, up to the cap [s].
+    webhook_retry_base_seconds: float = Field(default=10.0, gt=0.0, le=86400.0, allow_inf_nan=False)
+    webhook_retry_max_seconds: float = Field(default=3600.0, gt=0.0, le=86400.0, allow_inf_nan=False)
+    # Attempts before a delivery is given up as failed.
+    webhook_max_attempts: int = Field(default=15, ge=1, le=100)
+    # How long the receiver has to answer one attempt [s].
+    webhook_timeout_seconds: float = Field(default=10.0, gt=0.0, le=300.0, allow_inf_nan=False)
 
     @model_validator(mode="after")
     def _refuse_default_secret_outside_development(self) -> "Settings":

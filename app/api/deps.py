@@ -11,6 +11,7 @@ from sqlalchemy.orm import Session
 from starlette.concurrency import run_in_threadpool
 
 from app.db import get_session
+from app.observability import set_actor
 from app.services.actors import Actor
 from app.services.auth import VerifiedKeyCache, authenticate_api_key
 from app.schemas import MAX_RECORD_ID
@@ -45,6 +46,7 @@ async def _current_actor(
     if actor is None:
         actor = await run_in_threadpool(authenticate_api_key, session, presented_key)
         cache.put(presented_key, actor)
+    set_actor(request, actor.label)
     return actor
 
 

@@ -15,6 +15,7 @@ from starlette.datastructures import FormData
 
 from app.db import CommittingRoute, get_session
 from app.models import User
+from app.observability import set_actor
 from app.pages.forms import submitted_form
 from app.pages.rendering import render
 from app.services import auth as auth_service
@@ -44,6 +45,7 @@ def current_user(request: Request, db: Session = Depends(get_session, scope="fun
     user = _session_user(request, db)
     if user is None:
         raise LoginRequired()
+    set_actor(request, actor_of(user).label)
     return user
 
 
