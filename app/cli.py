@@ -4,10 +4,25 @@ from __future__ import annotations
 
 import argparse
 import getpass
+import os
+import signal
 import sys
+import tempfile
+import threading
+from contextlib import contextmanager
 
 from app.services.errors import ServiceError
 from app.settings import get_settings
+
+
+LOG_LEVELS = ["critical", "error", "warning", "info", "debug"]
+
+
+def _worker_count(text: str) -> int:
+    count = int(text)
+    if count < 1:
+        raise argparse.ArgumentTypeError("must be at least 1")
+    return count
 
 
 def _session_factory():
@@ -24,16 +39,66 @@ def _cli_actor():
     return Actor.system(f"cli:{getpass.getuser()}")
 
 
+@contextmanager
+def _metrics_directory():
+    """Where the worker processes keep their metrics for /metrics to add up.
+
+    prometheus-client's multiprocess mode reads the variable when it is first imported, so
+    it is set here, before anything imports the app, and the worker processes inherit it.
+    A directory given by the deployment is kept; one made here is removed at the end.
+    """
+    if os.environ.get("PROMETHEUS_MULTIPROC_DIR"):
+        yield
+        return
+    with tempfile.TemporaryDirectory(prefix="rollover-metrics-") as directory:
+        os.environ["PROMETHEUS_MULTIPROC_DIR"] = directory
+        try:
+            yield
+        finally:
+            del os.environ["PROMETHEUS_MULTIPROC_DIR"]
+
+
 def cmd_serve(args: argparse.Namespace) -> int:
     import uvicorn
 
-    from app.main import create_app
+    from app.logs import logging_config
     from app.migrate import upgrade_database
 
     settings = get_settings()
+    workers = args.workers or settings.workers
     # Migrating also seeds: the trailer catalogue is a data migration.
     upgrade_database(settings.database_url)
-    uvicorn.run(create_app(settings), host=args.host, port=args.port, log_level=args.log_level)
+    with _metrics_directory():
+        from app.webhook_sender import SenderThread
+
+        sender = SenderThread(settings).start() if settings.webhook_sender else None
+        try:
+            # An import string, so that each worker process builds its own app (and engine).
+            uvicorn.run(
+                "app.main:create_app", factory=True, host=args.host, port=args.port, workers=workers,
+                log_config=logging_config(settings.log_format, args.log_level), log_level=args.log_level,
+                access_log=False,
+            )
+        finally:
+            if sender is not None:
+                sender.stop()
+    return 0
+
+
+def cmd_webhooks_run(args: argparse.Namespace) -> int:
+    from app.logs import configure_process_logging
+    from app.webhook_sender import sender_for
+
+    settings = get_settings()
+    configure_process_logging(settings.log_format, args.log_level)
+    sender, dispose = sender_for(settings)
+    stop = threading.Event()
+    for signal_number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signal_number, lambda *_: stop.set())
+    try:
+        sender.run(stop, settings.webhook_poll_seconds)
+    finally:
+        dispose()
     return 0
 
 
@@ -106,8 +171,21 @@ def build_parser() -> argparse.ArgumentParser:
     serve = commands.add_parser("serve", help="migrate and seed the database, then serve HTTP")
     serve.add_argument("--host", default="127.0.0.1")
     serve.add_argument("--port", type=int, default=8000)
-    serve.add_argument("--log-level", default="info", choices=["critical", "error", "warning", "info", "debug"])
+    serve.add_argument("--log-level", default="info", choices=LOG_LEVELS)
+    serve.add_argument(
+        "--workers", type=_worker_count, default=None, metavar="N",
+        help="worker processes (default: ROLLOVER_WORKERS, else 1); more than one wants PostgreSQL",
+    )
     serve.set_defaults(handler=cmd_serve)
+
+    webhooks = commands.add_parser("webhooks", help="decision webhooks").add_subparsers(
+        dest="webhooks_command", required=True
+    )
+    run_sender = webhooks.add_parser(
+        "run", help="run the webhook sender on its own (with ROLLOVER_WEBHOOK_SENDER=false for the servers)"
+    )
+    run_sender.add_argument("--log-level", default="info", choices=LOG_LEVELS)
+    run_sender.set_defaults(handler=cmd_webhooks_run)
 
     db = commands.add_parser("db", help="database maintenance").add_subparsers(dest="db_command", required=True)
     upgrade = db.add_parser("upgrade", help="apply the migrations (and the seed data)")

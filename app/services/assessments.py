@@ -21,6 +21,7 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from app.db import insert_record
+from app.metrics import timed_physics
 from app.models import Assessment, Cargo, TrailerType, utcnow
 from app.schemas import CargoIn
 from app.services import cargo as cargo_service
@@ -30,6 +31,10 @@ from app.services.audit import record_event
 from app.services.errors import Conflict, FieldProblem, IdempotencyKeyReused, InvalidInput, NotFound, PermissionDenied
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid
 from app.services.trailers import TrailerTypeRecord
+from app.services.webhooks import publish_assessment_event
+
+# Every call of the physics core is timed for the metrics.
+assess = timed_physics(assess)
 
 Formulation = Literal["exact", "thesis"]
 CATEGORY_RANK = {"safe": 0, "critical": 1, "unsafe": 2}
@@ -243,6 +248,7 @@ def create_assessment(
             "booking_ref": record.booking_ref,
         },
     )
+    publish_assessment_event(session, "assessment.created", assessment)
     return assessment
 
 
@@ -424,6 +430,7 @@ def _decide(
         actor=actor,
         details={"comment": comment, "category": assessment.category},
     )
+    publish_assessment_event(session, f"assessment.{decision}", assessment)
     return assessment
 
 

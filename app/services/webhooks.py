@@ -1,0 +1,215 @@
+"""Decision webhooks: endpoints an admin registers, and the outbox their events go through.
+
+An event (an assessment created, approved or rejected) is written to the outbox in the
+same transaction as the change itself, once per endpoint that wants it: if the change
+commits, its deliveries exist; if it rolls back, they do not. The sender
+(``app.webhook_sender``) sends them afterwards, signed, and retries with exponential
+backoff; every attempt is kept for the admin.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import hmac
+import uuid
+from collections.abc import Sequence
+from dataclasses import dataclass
+from datetime import datetime
+from typing import Any
+from urllib.parse import urlsplit
+
+from sqlalchemy import insert, select
+from sqlalchemy.orm import Session
+
+from app.db import insert_record
+from app.metrics import count_assessment_event_on_commit
+from app.models import WEBHOOK_EVENTS, Assessment, WebhookAttempt, WebhookDelivery, WebhookEndpoint
+from app.services.actors import Actor
+from app.services.audit import record_event
+from app.services.errors import FieldProblem, InvalidInput, NotFound
+
+URL_MAX_LENGTH = 2000
+SECRET_MIN_LENGTH = 16
+SECRET_MAX_LENGTH = 200
+DESCRIPTION_MAX_LENGTH = 200
+
+SIGNATURE_HEADER = "Rollover-Signature"
+TIMESTAMP_HEADER = "Rollover-Timestamp"
+EVENT_ID_HEADER = "Rollover-Event-Id"
+EVENT_TYPE_HEADER = "Rollover-Event-Type"
+SIGNATURE_VERSION = "v1"
+
+_INSERT_DELIVERY = insert(WebhookDelivery.__table__)
+
+
+@dataclass(frozen=True)
+class EndpointValues:
+    url: str
+    events: tuple[str, ...]
+    secret: str
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class DeliveryView:
+    delivery: WebhookDelivery
+    attempts: list[WebhookAttempt]
+
+
+def _checked(values: EndpointValues) -> EndpointValues:
+    problems = []
+    url = (values.url or "").strip()
+    parts = urlsplit(url)
+    if not url or len(url) > URL_MAX_LENGTH:
+        problems.append(FieldProblem("url", f"must be 1 to {URL_MAX_LENGTH} characters"))
+    elif parts.scheme not in ("http", "https") or not parts.hostname:
+        problems.append(FieldProblem("url", "must be an http:// or https:// address with a host"))
+    elif parts.username or parts.password:
+        problems.append(FieldProblem("url", "must not contain a user name or password; the secret signs each delivery"))
+    events = tuple(dict.fromkeys(values.events or ()))
+    if not events:
+        problems.append(FieldProblem("events", f"choose at least one of {', '.join(WEBHOOK_EVENTS)}"))
+    elif unknown := [event for event in events if event not in WEBHOOK_EVENTS]:
+        problems.append(FieldProblem("events", f"unknown event {unknown[0]!r}; choose from {', '.join(WEBHOOK_EVENTS)}"))
+    secret = values.secret or ""
+    if not SECRET_MIN_LENGTH <= len(secret) <= SECRET_MAX_LENGTH:
+        problems.append(FieldProblem("secret", f"must be {SECRET_MIN_LENGTH} to {SECRET_MAX_LENGTH} characters"))
+    description = (values.description or "").strip()
+    if len(description) > DESCRIPTION_MAX_LENGTH:
+        problems.append(FieldProblem("description", f"must be at most {DESCRIPTION_MAX_LENGTH} characters"))
+    if problems:
+        raise InvalidInput(problems)
+    return EndpointValues(url=url, events=events, secret=secret, description=description)
+
+
+def register_endpoint(session: Session, *, values: EndpointValues, actor: Actor) -> WebhookEndpoint:
+    """Admin: add an endpoint. It gets the events that happen from now on."""
+    actor.require_role("admin", "Registering a webhook endpoint")
+    values = _checked(values)
+    endpoint = WebhookEndpoint(
+        url=values.url, events=list(values.events), secret=values.secret, description=values.description,
+        active=True, created_by=actor.label,
+    )
+    insert_record(session, endpoint)
+    record_event(
+        session, action="webhook_endpoint.created", entity="webhook_endpoint", entity_id=endpoint.id, actor=actor,
+        details={"url": endpoint.url, "events": endpoint.events},
+    )
+    return endpoint
+
+
+def set_endpoint_active(session: Session, endpoint_id: int, *, active: bool, actor: Actor) -> WebhookEndpoint:
+    """Admin: pause an endpoint (its deliveries wait) or resume it."""
+    actor.require_role("admin", "Changing a webhook endpoint")
+    endpoint = get_endpoint(session, endpoint_id)
+    if endpoint.active != active:
+        endpoint.active = active
+        record_event(
+            session, action="webhook_endpoint.resumed" if active else "webhook_endpoint.paused",
+            entity="webhook_endpoint", entity_id=endpoint.id, actor=actor, details={"url": endpoint.url},
+        )
+    return endpoint
+
+
+def get_endpoint(session: Session, endpoint_id: int) -> WebhookEndpoint:
+    endpoint = session.get(WebhookEndpoint, endpoint_id)
+    if endpoint is None:
+        raise NotFound(f"webhook endpoint {endpoint_id} does not exist")
+    return endpoint
+
+
+def list_endpoints(session: Session) -> list[WebhookEndpoint]:
+    return list(session.scalars(select(WebhookEndpoint).order_by(WebhookEndpoint.id)).all())
+
+
+def list_deliveries(session: Session, endpoint_id: int, *, limit: int = 50) -> list[DeliveryView]:
+    """An endpoint's deliveries, newest first, each with its attempts in order."""
+    get_endpoint(session, endpoint_id)
+    deliveries = session.scalars(
+        select(WebhookDelivery)
+        .where(WebhookDelivery.endpoint_id == endpoint_id)
+        .order_by(WebhookDelivery.id.desc())
+        .limit(limit)
+    ).all()
+    attempts: dict[int, list[WebhookAttempt]] = {delivery.id: [] for delivery in deliveries}
+    if attempts:
+        for attempt in session.scalars(
+            select(WebhookAttempt)
+            .where(WebhookAttempt.delivery_id.in_(attempts))
+            .order_by(WebhookAttempt.delivery_id, WebhookAttempt.number)
+        ):
+            attempts[attempt.delivery_id].append(attempt)
+    return [DeliveryView(delivery=delivery, attempts=attempts[delivery.id]) for delivery in deliveries]
+
+
+def _timestamp(value: datetime | None) -> str | None:
+    return None if value is None else value.isoformat().replace("+00:00", "Z")
+
+
+def assessment_payload(event_id: str, event_type: str, assessment: Assessment) -> dict[str, Any]:
+    """What a receiver gets: the event, and the assessment as it was at that moment."""
+    results = assessment.results or {}
+    return {
+        "id": event_id,
+        "type": event_type,
+        "occurred_at": _timestamp(assessment.decided_at if event_type != "assessment.created" else assessment.created_at),
+        "assessment": {
+            "id": assessment.id,
+            "href": f"/api/v1/assessments/{assessment.id}",
+            "status": assessment.status,
+            "category": assessment.category,
+            "rule": assessment.rule,
+            "reason": results.get("reason"),
+            "tilt_margin_deg": assessment.tilt_margin_deg,
+            "critical_bump_height_m": results.get("critical_bump_height_m"),
+            "booking_ref": assessment.booking_ref,
+            "trailer_type_id": assessment.trailer_type_id,
+            "cargo_id": assessment.cargo_id,
+            "created_by": assessment.created_by,
+            "created_at": _timestamp(assessment.created_at),
+            "decided_by": assessment.decided_by,
+            "decided_at": _timestamp(assessment.decided_at),
+            "decision_comment": assessment.decision_comment,
+        },
+    }
+
+
+def publish_assessment_event(session: Session, event_type: str, assessment: Assessment) -> None:
+    """Write the event to the outbox for every active endpoint that wants it, in the
+    caller's transaction, and count it in the metrics once that commits."""
+    count_assessment_event_on_commit(session, event_type.removeprefix("assessment."), assessment.category)
+    endpoint_ids = [
+        endpoint_id
+        for endpoint_id, events in session.connection().execute(
+            select(WebhookEndpoint.id, WebhookEndpoint.events).where(WebhookEndpoint.active)
+        )
+        if event_type in events
+    ]
+    if not endpoint_ids:
+        return
+    event_id = str(uuid.uuid4())
+    payload = assessment_payload(event_id, event_type, assessment)
+    session.connection().execute(
+        _INSERT_DELIVERY,
+        [
+            {"endpoint_id": endpoint_id, "event_id": event_id, "event_type": event_type, "payload": payload}
+            for endpoint_id in endpoint_ids
+        ],
+    )
+
+
+def signature(secret: str, timestamp: int, body: bytes) -> str:
+    """The ``Rollover-Signature`` header's value: HMAC-SHA256 of ``"{timestamp}." + body``."""
+    digest = hmac.new(secret.encode(), f"{timestamp}.".encode() + body, hashlib.sha256).hexdigest()
+    return f"{SIGNATURE_VERSION}={digest}"
+
+
+def retry_delay_s(attempts_made: int, *, base_s: float, max_s: float) -> float:
+    """How long to wait after the ``attempts_made``-th failed attempt [s]: base, 2·base,
+    4·base, ..., never more than ``max_s``."""
+    return min(max_s, base_s * 2.0 ** (attempts_made - 1))
+
+
+def retry_schedule_s(max_attempts: int, *, base_s: float, max_s: float) -> Sequence[float]:
+    """The waits between the attempts of a delivery that always fails [s]."""
+    return [retry_delay_s(n, base_s=base_s, max_s=max_s) for n in range(1, max_attempts)]
