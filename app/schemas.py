@@ -7,6 +7,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from app.models import WEBHOOK_EVENTS
+from app.services import webhooks as webhook_limits
+
 # JSON allows NaN and Infinity through Python's parser; no physical input is either.
 # Strict: a JSON number only, so that true or "60 t" is refused instead of read as 1.0 or
 # parsed from text.
@@ -249,6 +252,54 @@ class HealthOut(BaseModel):
     version: str
 
 
+class WebhookEndpointIn(_Input):
+    url: str = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
+                     description="Where to POST the events: an http:// or https:// address")
+    events: list[Literal[WEBHOOK_EVENTS]] = Field(min_length=1, description="The events this endpoint wants")
+    secret: str = Field(
+        min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
+        description="Shared with the receiver, which checks each delivery's signature with it; never shown again",
+    )
+    description: str = Field(default="", max_length=webhook_limits.DESCRIPTION_MAX_LENGTH)
+
+
+class WebhookEndpointChange(_Input):
+    active: bool = Field(description="false pauses the endpoint (its deliveries wait); true resumes it")
+
+
+class WebhookEndpointOut(BaseModel):
+    id: int
+    url: str
+    events: list[str]
+    description: str
+    active: bool
+    created_by: str
+    created_at: datetime
+
+
+class WebhookAttemptOut(BaseModel):
+    number: int
+    at: datetime
+    duration_ms: float
+    status_code: int | None = Field(description="The receiver's HTTP status; null when it did not answer")
+    succeeded: bool
+    error: str | None
+
+
+class WebhookDeliveryOut(BaseModel):
+    id: int
+    event_id: str
+    event_type: str
+    status: Literal["pending", "delivered", "failed"]
+    attempts: int
+    next_attempt_at: datetime | None = Field(description="When a pending delivery is tried next")
+    delivered_at: datetime | None
+    last_error: str | None
+    created_at: datetime
+    payload: dict[str, Any]
+    attempt_log: list[WebhookAttemptOut]
+
+
 class ErrorField(BaseModel):
     field: str
     reason: str
@@ -345,3 +396,26 @@ def cargo_out(cargo) -> CargoOut:
 
 def trailer_type_out(trailer) -> TrailerTypeOut:
     return TrailerTypeOut.model_validate(trailer, from_attributes=True)
+
+
+def webhook_endpoint_out(endpoint) -> WebhookEndpointOut:
+    return WebhookEndpointOut(
+        id=endpoint.id, url=endpoint.url, events=list(endpoint.events), description=endpoint.description,
+        active=endpoint.active, created_by=endpoint.created_by, created_at=endpoint.created_at,
+    )
+
+
+def webhook_delivery_out(view) -> WebhookDeliveryOut:
+    delivery = view.delivery
+    return WebhookDeliveryOut(
+        id=delivery.id, event_id=delivery.event_id, event_type=delivery.event_type, status=delivery.status,
+        attempts=delivery.attempts,
+        next_attempt_at=delivery.next_attempt_at if delivery.status == "pending" else None,
+        delivered_at=delivery.delivered_at, last_error=delivery.last_error, created_at=delivery.created_at,
+        payload=delivery.payload,
+        attempt_log=[
+            WebhookAttemptOut(number=a.number, at=a.at, duration_ms=a.duration_ms, status_code=a.status_code,
+                              succeeded=a.succeeded, error=a.error)
+            for a in view.attempts
+        ],
+    )

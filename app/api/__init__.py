@@ -2,7 +2,7 @@
 
 from fastapi import APIRouter
 
-from app.api import assessments, cargo, evaluate, health, trailer_types
+from app.api import assessments, cargo, evaluate, health, trailer_types, webhooks
 from app.schemas import ErrorOut
 
 _ERRORS = {
@@ -21,4 +21,5 @@ api_router.include_router(trailer_types.router)
 api_router.include_router(cargo.router)
 api_router.include_router(assessments.router)
 api_router.include_router(evaluate.router)
+api_router.include_router(webhooks.router)
 api_router.include_router(health.router)

@@ -1,0 +1,109 @@
+"""Decision webhooks for admins: register endpoints, pause them, and see every delivery."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, Depends, Request
+from fastapi.responses import RedirectResponse
+from sqlalchemy.orm import Session
+from starlette.datastructures import FormData
+
+from app.db import CommittingRoute, get_session
+from app.models import WEBHOOK_EVENTS, User
+from app.pages import forms
+from app.pages.auth import actor_of, current_user
+from app.pages.rendering import render
+from app.services import webhooks
+from app.services.errors import InvalidInput, NotFound
+
+router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
+
+EVENT_WORDS = {
+    "assessment.created": "Assessment created",
+    "assessment.approved": "Assessment approved",
+    "assessment.rejected": "Assessment rejected",
+}
+
+
+def _forbidden(request: Request, user: User):
+    return render(
+        request, "pages/error.html", status_code=403, user=user, heading="Admins only",
+        message="Webhook endpoints are kept by admins.",
+    )
+
+
+def _list_page(request: Request, db: Session, user: User, *, raw=None, errors=None, flash=None, status_code=200):
+    return render(
+        request, "pages/webhook_list.html", status_code=status_code, user=user, section="webhooks",
+        endpoints=webhooks.list_endpoints(db), raw=raw or {"events": list(WEBHOOK_EVENTS)}, errors=errors or {},
+        flash=flash, event_words=EVENT_WORDS, limits=webhooks,
+    )
+
+
+@router.get("/catalogue/webhooks")
+def endpoint_list(request: Request, saved: str = "", user: User = Depends(current_user),
+                  db: Session = Depends(get_session, scope="function")):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    flash = "Endpoint registered. It gets the chosen events from now on." if saved else None
+    return _list_page(request, db, user, flash=flash)
+
+
+@router.post("/catalogue/webhooks")
+def register(request: Request, user: User = Depends(current_user),
+             db: Session = Depends(get_session, scope="function"),
+             form: FormData = Depends(forms.submitted_form)):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    raw = {
+        "url": str(form.get("url", "")),
+        "events": [str(event) for event in form.getlist("events")],
+        "description": str(form.get("description", "")),
+    }
+    try:
+        webhooks.register_endpoint(
+            db,
+            values=webhooks.EndpointValues(url=raw["url"], events=tuple(raw["events"]),
+                                           secret=str(form.get("secret", "")), description=raw["description"]),
+            actor=actor_of(user),
+        )
+    except InvalidInput as error:
+        db.rollback()
+        errors = {}
+        for problem in error.fields:
+            errors.setdefault(problem.field, problem.reason[:1].upper() + problem.reason[1:] + ".")
+        # The secret is not sent back into the page.
+        return _list_page(request, db, user, raw=raw, errors=errors, status_code=422)
+    return RedirectResponse("/catalogue/webhooks?saved=1", status_code=303)
+
+
+def _endpoint_or_404(request: Request, db: Session, user: User, endpoint_id: int):
+    try:
+        return webhooks.get_endpoint(db, endpoint_id), None
+    except NotFound:
+        return None, render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
+                            message=f"Webhook endpoint {endpoint_id} does not exist.", back_url="/catalogue/webhooks")
+
+
+@router.get("/catalogue/webhooks/{endpoint_id}")
+def endpoint_detail(request: Request, endpoint_id: int, user: User = Depends(current_user),
+                    db: Session = Depends(get_session, scope="function")):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
+    if missing is not None:
+        return missing
+    return render(request, "pages/webhook_detail.html", user=user, section="webhooks", endpoint=endpoint,
+                  deliveries=webhooks.list_deliveries(db, endpoint_id), event_words=EVENT_WORDS)
+
+
+@router.post("/catalogue/webhooks/{endpoint_id}/active")
+def change_active(request: Request, endpoint_id: int, user: User = Depends(current_user),
+                  db: Session = Depends(get_session, scope="function"),
+                  form: FormData = Depends(forms.submitted_form)):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
+    if missing is not None:
+        return missing
+    webhooks.set_endpoint_active(db, endpoint_id, active=form.get("active") == "true", actor=actor_of(user))
+    return RedirectResponse(f"/catalogue/webhooks/{endpoint_id}", status_code=303)
