@@ -1,6 +1,8 @@
 # The rollover assessment service. Build: docker build -t rollover .
 # Run:   docker run -p 8000:8000 -e ROLLOVER_SECRET_KEY=... -v rollover-data:/srv/rollover/var rollover
-# The container migrates and seeds its database on start (rollover serve).
+# A site with PostgreSQL and several workers: compose.yaml.
+# The container migrates and seeds its database on start (rollover serve), and runs
+# ROLLOVER_WORKERS worker processes (1 on the built-in SQLite database).
 FROM python:3.11-slim
 
 ENV PYTHONDONTWRITEBYTECODE=1 \
@@ -31,7 +33,9 @@ RUN pip install . \
 # dependencies and the rollover command).
 ENV PYTHONPATH=/srv/rollover \
     ROLLOVER_ENVIRONMENT=production \
-    ROLLOVER_DATABASE_URL=sqlite:////srv/rollover/var/rollover.db
+    ROLLOVER_DATABASE_URL=sqlite:////srv/rollover/var/rollover.db \
+    ROLLOVER_WORKERS=1 \
+    ROLLOVER_LOG_FORMAT=json
 
 USER rollover
 VOLUME ["/srv/rollover/var"]
@@ -40,4 +44,5 @@ EXPOSE 8000
 HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \
     CMD ["python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=4).status == 200 else 1)"]
 
+# The number of workers comes from ROLLOVER_WORKERS.
 CMD ["rollover", "serve", "--host", "0.0.0.0", "--port", "8000"]
