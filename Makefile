@@ -1,12 +1,16 @@
 # make run   - create .venv if needed, install, migrate and seed, serve at http://127.0.0.1:8000
 # make test  - create .venv if needed, install, run the whole test suite
-# make bench - throughput of POST /api/v1/assessments against GET /healthz
+# make bench - throughput of POST /api/v1/assessments against GET /healthz, for 1 and 2
+#              workers on SQLite and PostgreSQL (BENCH_WORKERS, BENCH_DATABASES)
 
 PYTHON_FOR_VENV ?= python3
 VENV := .venv
 PYTHON := $(VENV)/bin/python
 # Reinstall only when the package definition changes; the source is installed editable.
 INSTALLED := $(VENV)/.installed
+BENCH_WORKERS ?= 1 2
+# 'sqlite' is a temporary file; a PostgreSQL URL names the server the bench makes a temporary database on.
+BENCH_DATABASES ?= sqlite postgresql+psycopg://postgres@127.0.0.1:5432/test
 
 .PHONY: install run test bench
 
@@ -26,4 +30,4 @@ test: $(INSTALLED)
 	$(PYTHON) -m pytest
 
 bench: $(INSTALLED)
-	$(PYTHON) bench/bench_service.py
+	$(PYTHON) bench/bench_service.py --workers $(BENCH_WORKERS) $(addprefix --database-url ,$(BENCH_DATABASES))

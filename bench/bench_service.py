@@ -1,13 +1,16 @@
 """Throughput and latency of the real server: POST /api/v1/assessments against GET /healthz.
 
-Starts ``rollover serve`` on a free loopback port with a temporary SQLite database, creates
-an API key with the CLI, then runs, with 8 concurrent clients, a health-check phase, the
-assessment phase (2000 POSTs, each with slightly different cargo) and a second health-check
-phase. It prints requests/s, p50 and p99 latency, error counts, and how many health checks
-one assessment costs (by throughput, by median latency, and by the server's CPU time per
-request). The target is at most 3, by throughput.
+For every database and worker count asked for, starts ``rollover serve --workers N`` on a
+free loopback port with a fresh database (a temporary SQLite file, or a temporary database
+on the PostgreSQL server given), creates an API key with the CLI, then runs, with 8
+concurrent clients, a health-check phase, the assessment phase (2000 POSTs, each with
+slightly different cargo) and a second health-check phase. It prints requests/s, p50 and
+p99 latency, error counts, and how many health checks one assessment costs (by
+throughput, by median latency, and by the server's CPU time per request; the target is at
+most 3, by throughput), then one summary table of all runs.
 
-    .venv/bin/python bench/bench_service.py [--requests 2000] [--clients 8]
+    .venv/bin/python bench/bench_service.py [--workers 1 2] [--database-url sqlite]
+        [--database-url postgresql+psycopg://postgres@127.0.0.1:5432/test] [--requests 2000] [--clients 8]
 """
 
 from __future__ import annotations
@@ -22,6 +25,8 @@ import sys
 import tempfile
 import threading
 import time
+import uuid
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -130,9 +135,25 @@ def _run_phase(name: str, base_url: str, headers: dict, clients: int, total: int
 
 
 def _cpu_seconds(pid: int) -> float:
-    """CPU time (user + system, all threads) a process has used so far [s]; Linux /proc."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    """CPU time (user + system, all threads) a process and its descendants have used so far
+    [s]; Linux /proc. The workers of ``rollover serve --workers N`` are its children."""
+    parents: dict[int, int] = {}
+    times: dict[int, float] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue  # the process ended meanwhile
+        process = int(stat.parent.name)
+        parents[process] = int(fields[1])
+        times[process] = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    tree, frontier = {pid}, [pid]
+    while frontier:
+        parent = frontier.pop()
+        children = [process for process, ppid in parents.items() if ppid == parent and process not in tree]
+        tree.update(children)
+        frontier.extend(children)
+    return sum(times.get(process, 0.0) for process in tree)
 
 
 def _physics_cost_ms(calls: int = 300) -> float:
@@ -156,54 +177,85 @@ def _physics_cost_ms(calls: int = 300) -> float:
     return (time.perf_counter() - started) / calls * 1000
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--requests", type=int, default=2000, help="POST /api/v1/assessments requests")
-    parser.add_argument("--health-requests", type=int, default=2000, help="GET /healthz requests per phase")
-    parser.add_argument("--clients", type=int, default=8)
-    args = parser.parse_args()
+@dataclass
+class Run:
+    database: str
+    workers: int
+    health: PhaseResult
+    assessments: PhaseResult
+    assessment_cpu_ms: float
+    health_cpu_ms: float
 
-    with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
-        environment = {
-            **os.environ,
-            "ROLLOVER_DATABASE_URL": f"sqlite:///{Path(directory) / 'bench.db'}",
-            "ROLLOVER_ENVIRONMENT": "development",
-        }
-        port = _free_port()
-        base_url = f"http://127.0.0.1:{port}"
-        server = subprocess.Popen(
-            [ROLLOVER, "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning"],
-            env=environment,
-        )
+    @property
+    def ratio(self) -> float:
+        return self.health.requests_per_s / self.assessments.requests_per_s
+
+
+@contextmanager
+def _database(spec: str, directory: str):
+    """A fresh database for one run: a SQLite file, or a new database on a PostgreSQL server."""
+    if spec == "sqlite":
+        yield f"sqlite:///{Path(directory) / f'bench-{uuid.uuid4().hex[:8]}.db'}"
+        return
+    from sqlalchemy import create_engine, text
+    from sqlalchemy.engine import make_url
+
+    name = f"rollover_bench_{uuid.uuid4().hex[:10]}"
+    admin = create_engine(spec, isolation_level="AUTOCOMMIT")
+    try:
+        with admin.connect() as connection:
+            connection.execute(text(f'CREATE DATABASE "{name}"'))
         try:
-            _wait_for(base_url, server)
-            created = subprocess.run(
-                [ROLLOVER, "api-key", "create", "bench", "--role", "booking"],
-                env=environment, capture_output=True, text=True, check=True,
-            )
-            headers = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
-            trailer_ids = [t["id"] for t in httpx.get(f"{base_url}/api/v1/trailer-types", headers=headers).json()]
-
-            def health(client, rng):
-                return client.get("/healthz")
-
-            def assessment(client, rng):
-                return client.post("/api/v1/assessments", json=_assessment_body(rng, rng.choice(trailer_ids)))
-
-            # Warm-up: imports, connection pool, first physics calls.
-            _run_phase("warm-up", base_url, headers, args.clients, 200, health)
-            _run_phase("warm-up", base_url, headers, args.clients, 100, assessment)
-
-            cpu = [_cpu_seconds(server.pid)]
-            health_before = _run_phase("GET /healthz (before)", base_url, headers, args.clients, args.health_requests, health)
-            cpu.append(_cpu_seconds(server.pid))
-            assessments = _run_phase("POST /api/v1/assessments", base_url, headers, args.clients, args.requests, assessment)
-            cpu.append(_cpu_seconds(server.pid))
-            health_after = _run_phase("GET /healthz (after)", base_url, headers, args.clients, args.health_requests, health)
-            cpu.append(_cpu_seconds(server.pid))
+            yield make_url(spec).set(database=name).render_as_string(hide_password=False)
         finally:
-            server.terminate()
-            server.wait(timeout=30)
+            with admin.connect() as connection:
+                connection.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+    finally:
+        admin.dispose()
+
+
+def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) -> Run:
+    environment = {
+        **os.environ,
+        "ROLLOVER_DATABASE_URL": database_url,
+        "ROLLOVER_ENVIRONMENT": "development",
+    }
+    port = _free_port()
+    base_url = f"http://127.0.0.1:{port}"
+    server = subprocess.Popen(
+        [ROLLOVER, "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning",
+         "--workers", str(workers)],
+        env=environment,
+    )
+    try:
+        _wait_for(base_url, server)
+        created = subprocess.run(
+            [ROLLOVER, "api-key", "create", "bench", "--role", "booking"],
+            env=environment, capture_output=True, text=True, check=True,
+        )
+        headers = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
+        trailer_ids = [t["id"] for t in httpx.get(f"{base_url}/api/v1/trailer-types", headers=headers).json()]
+
+        def health(client, rng):
+            return client.get("/healthz")
+
+        def assessment(client, rng):
+            return client.post("/api/v1/assessments", json=_assessment_body(rng, rng.choice(trailer_ids)))
+
+        # Warm-up: imports, connection pools, first physics calls, in every worker.
+        _run_phase("warm-up", base_url, headers, args.clients, 200 * workers, health)
+        _run_phase("warm-up", base_url, headers, args.clients, 100 * workers, assessment)
+
+        cpu = [_cpu_seconds(server.pid)]
+        health_before = _run_phase("GET /healthz (before)", base_url, headers, args.clients, args.health_requests, health)
+        cpu.append(_cpu_seconds(server.pid))
+        assessments = _run_phase("POST /api/v1/assessments", base_url, headers, args.clients, args.requests, assessment)
+        cpu.append(_cpu_seconds(server.pid))
+        health_after = _run_phase("GET /healthz (after)", base_url, headers, args.clients, args.health_requests, health)
+        cpu.append(_cpu_seconds(server.pid))
+    finally:
+        server.terminate()
+        server.wait(timeout=30)
 
     baseline = PhaseResult(
         "GET /healthz (both)",
@@ -211,28 +263,60 @@ def main() -> int:
         health_before.errors + health_after.errors,
         health_before.wall_s + health_after.wall_s,
     )
-    print(f"{args.clients} concurrent clients, server: rollover serve on SQLite (one uvicorn worker)")
+    print(f"\n{args.clients} concurrent clients, rollover serve --workers {workers} on {label}")
     for phase in (health_before, assessments, health_after, baseline):
         print(phase.line())
-    throughput_ratio = baseline.requests_per_s / assessments.requests_per_s
-    latency_ratio = assessments.percentile_ms(50) / baseline.percentile_ms(50)
-    mean_ratio = statistics.fmean(assessments.latencies_s) / statistics.fmean(baseline.latencies_s)
-    print(f"cost of an assessment in health checks: {throughput_ratio:.2f} by throughput, "
-          f"{latency_ratio:.2f} by p50 latency, {mean_ratio:.2f} by mean latency (target <= {TARGET_RATIO:g})")
-    physics_ms = _physics_cost_ms()
-    assessment_ms = 1000 / assessments.requests_per_s
-    print(f"physics: rollover_core assess() costs {physics_ms:.2f} ms per call in-process; an assessment "
-          f"costs the server {assessment_ms:.2f} ms and a health check {1000 / baseline.requests_per_s:.2f} ms")
     # The clients share the machine with the server, so throughput also depends on them;
     # the server's own CPU time per request is the cost without them.
     health_cpu_ms = 1000 * (cpu[1] - cpu[0] + cpu[3] - cpu[2]) / (2 * args.health_requests)
     assessment_cpu_ms = 1000 * (cpu[2] - cpu[1]) / args.requests
+    run = Run(label, workers, baseline, assessments, assessment_cpu_ms, health_cpu_ms)
+    latency_ratio = assessments.percentile_ms(50) / baseline.percentile_ms(50)
+    mean_ratio = statistics.fmean(assessments.latencies_s) / statistics.fmean(baseline.latencies_s)
+    print(f"cost of an assessment in health checks: {run.ratio:.2f} by throughput, "
+          f"{latency_ratio:.2f} by p50 latency, {mean_ratio:.2f} by mean latency (target <= {TARGET_RATIO:g})")
     print(f"server CPU per request: assessment {assessment_cpu_ms:.2f} ms, health check {health_cpu_ms:.2f} ms, "
           f"ratio {assessment_cpu_ms / health_cpu_ms:.2f}")
-    errors = assessments.errors + baseline.errors
-    verdict = "met" if throughput_ratio <= TARGET_RATIO and errors == 0 else "NOT met"
-    print(f"target {verdict}: ratio {throughput_ratio:.2f}, errors {errors}")
-    return 0
+    return run
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--requests", type=int, default=2000, help="POST /api/v1/assessments requests")
+    parser.add_argument("--health-requests", type=int, default=2000, help="GET /healthz requests per phase")
+    parser.add_argument("--clients", type=int, default=8)
+    parser.add_argument("--workers", type=int, nargs="+", default=[1], help="worker counts to run, e.g. 1 2")
+    parser.add_argument(
+        "--database-url", action="append", dest="databases",
+        help="'sqlite' (a temporary file) or a PostgreSQL server URL, on which a temporary database is "
+        "made; repeat for several (default: sqlite)",
+    )
+    args = parser.parse_args()
+    databases = args.databases or ["sqlite"]
+
+    runs: list[Run] = []
+    with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
+        for spec in databases:
+            label = "SQLite" if spec == "sqlite" else "PostgreSQL"
+            for workers in args.workers:
+                with _database(spec, directory) as database_url:
+                    runs.append(_run(database_url, label, workers, args))
+
+    print(f"\nSummary: {args.clients} clients on this machine's {os.cpu_count()} cores, shared with the server")
+    print(f"{'database':<11} {'workers':>7} | {'POST /api/v1/assessments':^33} | {'GET /healthz':^33} | "
+          f"{'ratio':>5} {'errors':>6}")
+    print(f"{'':<11} {'':>7} | {'req/s':>9} {'p50 ms':>11} {'p99 ms':>11} | {'req/s':>9} {'p50 ms':>11} "
+          f"{'p99 ms':>11} |")
+    for run in runs:
+        print(f"{run.database:<11} {run.workers:>7} | {run.assessments.requests_per_s:>9.1f} "
+              f"{run.assessments.percentile_ms(50):>11.2f} {run.assessments.percentile_ms(99):>11.2f} | "
+              f"{run.health.requests_per_s:>9.1f} {run.health.percentile_ms(50):>11.2f} "
+              f"{run.health.percentile_ms(99):>11.2f} | {run.ratio:>5.2f} "
+              f"{run.assessments.errors + run.health.errors:>6}")
+    physics_ms = _physics_cost_ms()
+    print(f"physics: rollover_core assess() costs {physics_ms:.2f} ms per call in-process")
+    errors = sum(run.assessments.errors + run.health.errors for run in runs)
+    return 1 if errors else 0
 
 
 if __name__ == "__main__":
