@@ -83,6 +83,8 @@ def logging_config(log_format: str, level: str = "info") -> dict[str, Any]:
             "uvicorn.error": {"handlers": [], "level": level, "propagate": True},
             # Our request events replace uvicorn's access log.
             "uvicorn.access": {"handlers": [], "level": "WARNING", "propagate": False},
+            # The webhook sender logs each delivery itself; httpx would add a line per request.
+            "httpx": {"handlers": [], "level": "WARNING", "propagate": True},
         },
     }
 
