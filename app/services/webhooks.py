@@ -12,7 +12,6 @@ from __future__ import annotations
 import hashlib
 import hmac
 import uuid
-from collections.abc import Sequence
 from dataclasses import dataclass
 from datetime import datetime
 from typing import Any
@@ -209,7 +208,3 @@ def retry_delay_s(attempts_made: int, *, base_s: float, max_s: float) -> float:
     4·base, ..., never more than ``max_s``."""
     return min(max_s, base_s * 2.0 ** (attempts_made - 1))
 
-
-def retry_schedule_s(max_attempts: int, *, base_s: float, max_s: float) -> Sequence[float]:
-    """The waits between the attempts of a delivery that always fails [s]."""
-    return [retry_delay_s(n, base_s=base_s, max_s=max_s) for n in range(1, max_attempts)]

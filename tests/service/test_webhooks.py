@@ -193,7 +193,8 @@ def test_only_admins_see_and_register_endpoints(client, booking, approver):
 
 
 def test_retry_schedule_doubles_up_to_the_cap():
-    assert webhooks.retry_schedule_s(15, base_s=10, max_s=3600) == [
+    # The waits after attempts 1 to 14 of the default 15, as docs/webhooks.md lists them.
+    assert [webhooks.retry_delay_s(n, base_s=10, max_s=3600) for n in range(1, 15)] == [
         10, 20, 40, 80, 160, 320, 640, 1280, 2560, 3600, 3600, 3600, 3600, 3600,
     ]
 
