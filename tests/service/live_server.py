@@ -74,6 +74,16 @@ class LiveServer:
                     events.append(event)
         return events
 
+    def request_events_once(self, count: int, *, where=lambda event: True, timeout_s: float = 30.0) -> list[dict]:
+        """The request events that match ``where``, once there are ``count`` of them: a worker
+        writes its event just after the answer, so the last ones may still be on their way."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            events = [event for event in self.request_events() if where(event)]
+            if len(events) >= count or time.monotonic() > deadline:
+                return events
+            time.sleep(0.05)
+
     def kill(self) -> None:
         """Kill the server and its workers at once, as a crash or `kill -9` would."""
         try:

@@ -52,21 +52,29 @@ def _metric_total(base_url: str, name: str, **labels: str) -> float:
 def test_two_workers_store_every_assessment_and_add_up_their_metrics(database_url, tmp_path):
     booking = create_key(database_url, "booking-system", "booking")
     with running_server(server_environment(database_url), tmp_path / "server.log") as server:
-        with ThreadPoolExecutor(max_workers=8) as pool:
-            statuses = list(pool.map(lambda n: _post_assessment(server.base_url, booking, f"BK-{n}"), range(80)))
-        assert statuses == [201] * 80
-        assert _count(database_url, Assessment) == 80
-
-        posts = [e for e in server.request_events() if e["route"] == "/api/v1/assessments"]
-        assert len(posts) == 80
-        assert len({event["pid"] for event in posts}) == 2, "both workers answer"
+        sent = 0
+        # In rounds, until both workers have stored some (the kernel chooses who accepts).
+        for _ in range(5):
+            with ThreadPoolExecutor(max_workers=8) as pool:
+                statuses = list(pool.map(lambda n: _post_assessment(server.base_url, booking, f"BK-{n}"),
+                                         range(sent, sent + 40)))
+            assert statuses == [201] * 40
+            sent += 40
+            posts = [e for e in server.request_events() if e["route"] == "/api/v1/assessments"]
+            if len({event["pid"] for event in posts}) == 2:
+                break
+        else:
+            pytest.fail("one worker answered every request")
+        assert _count(database_url, Assessment) == sent
+        posts = server.request_events_once(sent, where=lambda event: event["route"] == "/api/v1/assessments")
+        assert len(posts) == sent
         assert {event["actor"] for event in posts} == {"api-key:booking-system"}
 
         # Whichever worker answers /metrics (from loopback: no token needed) counts both.
         assert _metric_total(server.base_url, "rollover_http_requests_total", route="/api/v1/assessments",
-                             status="201") == 80
-        assert _metric_total(server.base_url, "rollover_assessments_total", event="created") == 80
-        assert _metric_total(server.base_url, "rollover_physics_duration_seconds_count") == 80
+                             status="201") == sent
+        assert _metric_total(server.base_url, "rollover_assessments_total", event="created") == sent
+        assert _metric_total(server.base_url, "rollover_physics_duration_seconds_count") == sent
 
 
 def test_a_revoked_key_is_refused_by_every_worker_once_the_cache_time_has_passed(database_url, tmp_path):
@@ -89,11 +97,14 @@ def test_a_revoked_key_is_refused_by_every_worker_once_the_cache_time_has_passed
         revoked = rollover(environment, "api-key", "revoke", "booking-system")
         assert f"within {cache_seconds:g} s" in revoked.stdout
         time.sleep(cache_seconds + 0.2)
-        already_seen = len(server.request_events())
-        with ThreadPoolExecutor(max_workers=8) as pool:
-            assert set(pool.map(trailer_types, range(40))) == {401}
-        refusals = server.request_events()[already_seen:]
-        assert len({event["pid"] for event in refusals}) == 2, "both workers refuse"
+        for round_number in range(1, 6):
+            with ThreadPoolExecutor(max_workers=8) as pool:
+                assert set(pool.map(trailer_types, range(40))) == {401}
+            refusals = server.request_events_once(40 * round_number, where=lambda event: event["status"] == 401)
+            if len({event["pid"] for event in refusals}) == 2:
+                break
+        else:
+            pytest.fail("one worker answered every request after the revocation")
 
 
 def _register_and_decide(base_url: str, database_url: str, receiver_url: str) -> int:
