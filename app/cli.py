@@ -66,9 +66,9 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
     settings = get_settings()
     workers = args.workers or settings.workers
-    # Migrating also seeds: the trailer catalogue is a data migration.
-    upgrade_database(settings.database_url)
     with _metrics_directory():
+        # Migrating also seeds: the trailer catalogue is a data migration.
+        upgrade_database(settings.database_url)
         from app.webhook_sender import SenderThread
 
         sender = SenderThread(settings).start() if settings.webhook_sender else None
