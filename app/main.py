@@ -6,7 +6,7 @@ import logging
 from contextlib import asynccontextmanager
 
 from anyio import to_thread
-from fastapi import FastAPI
+from fastapi import Depends, FastAPI
 
 from app.api import api_router
 from app.api import health
@@ -15,6 +15,8 @@ from app.db import create_db_engine, create_session_factory
 from app.errors import install_error_handlers
 from app.http_rules import HttpRulesMiddleware
 from app.reports import RenderGate
+from app.metrics import count_database_errors, metrics_endpoint
+from app.observability import RequestObservation, note_route
 from app.services.assessments import software_version
 from app.services.auth import VerifiedKeyCache
 from app.settings import Settings, get_settings
@@ -39,6 +41,7 @@ README's walkthrough of every endpoint.
 def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
     engine = create_db_engine(settings.database_url, sqlite_busy_timeout_ms=settings.sqlite_busy_timeout_ms)
+    count_database_errors(engine)
 
     @asynccontextmanager
     async def lifespan(_app: FastAPI):
@@ -52,6 +55,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         version=software_version(),
         description=DESCRIPTION,
         lifespan=lifespan,
+        dependencies=[Depends(note_route)],
     )
     app.state.settings = settings
     app.state.engine = engine
@@ -66,8 +70,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     from app.pages import install as install_pages
 
     install_pages(app)
-    # Outermost: a body is refused before any other middleware (CSRF reads forms) reads it.
+    app.add_api_route("/metrics", metrics_endpoint, include_in_schema=False)
+    # A body is refused before any other middleware (CSRF reads forms) reads it.
     app.add_middleware(HttpRulesMiddleware, max_body_bytes=settings.max_body_bytes)
+    # Outermost, so that its duration and status cover everything, refusals and error pages included.
+    app.add_middleware(RequestObservation)
     if settings.uses_development_secret:
         logger.warning(
             "ROLLOVER_SECRET_KEY is the development value: anyone can forge a session with it. "

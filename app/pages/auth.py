@@ -19,10 +19,12 @@ from starlette.datastructures import FormData
 
 from app.db import CommittingRoute, get_session
 from app.models import User
+from app.observability import set_actor
 from app.pages.forms import submitted_form
 from app.pages.rendering import render
 from app.limits import has_control_characters
 from app.services import auth as auth_service
+from app.metrics import record_throttled_login
 from app.services import login_throttle
 from app.services import sessions as session_service
 from app.services.actors import Actor
@@ -74,6 +76,7 @@ def current_user(request: Request, db: Session = Depends(get_session, scope="fun
     user = _session_user(request, db)
     if user is None:
         raise LoginRequired()
+    set_actor(request, actor_of(user).label)
     return user
 
 
@@ -130,6 +133,7 @@ def login(request: Request, db: Session = Depends(get_session, scope="function")
     address = request.client.host if request.client else "unknown"
     wait_s = login_throttle.retry_after_s(db, username=username, address=address)
     if wait_s is not None:
+        record_throttled_login()
         return _login_refused(request, status_code=429, next_url=next_url, username=username,
                               error=f"Too many failed logins. Try again in {_wait_words(wait_s)}.",
                               retry_after_s=wait_s)

@@ -23,6 +23,7 @@ from sqlalchemy.orm import Session
 
 from app import limits
 from app.db import insert_record
+from app.metrics import timed_physics
 from app.models import Assessment, Cargo, TrailerType, utcnow
 from app.schemas import CargoIn, Formulation
 from app.services import cargo as cargo_service
@@ -41,6 +42,10 @@ from app.services.errors import (
 )
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid
 from app.services.trailers import TrailerTypeRecord
+from app.services.webhooks import publish_assessment_event
+
+# Every call of the physics core is timed for the metrics.
+assess = timed_physics(assess)
 
 CATEGORY_RANK = {"safe": 0, "critical": 1, "unsafe": 2}
 
@@ -245,6 +250,7 @@ def create_assessment(
             "booking_ref": record.booking_ref,
         },
     )
+    publish_assessment_event(session, "assessment.created", assessment)
     return assessment
 
 
@@ -504,6 +510,7 @@ def _decide(
         actor=actor,
         details={"comment": comment, "category": assessment.category},
     )
+    publish_assessment_event(session, f"assessment.{decision}", assessment)
     return assessment
 
 

@@ -205,8 +205,8 @@ def test_an_admin_sets_overhang_limits_and_capacities_with_their_source(admin_cl
 
 
 @pytest.mark.parametrize("field, value, message", [
-    ("side_overhang_limit_m", "4", "Must be between 0 and 3 m."),
-    ("running_gear_set_capacity_t", "0", "Must be between 0.1 and 1000 t."),
+    ("side_overhang_limit_m", "4", "Must be within 0–3 m."),
+    ("running_gear_set_capacity_t", "0", "Must be within 0.1–1000 t."),
     ("limits_data_source", "", "Enter a value."),
 ])
 def test_bad_limits_get_their_message_next_to_the_field(admin_client, db, field, value, message):
