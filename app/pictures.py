@@ -547,9 +547,11 @@ def tilt_curve_svg(
     # Legend, below the axis label so it never covers the curve.
     legend_y = height - 8
     drawn = _drawn_side(result)
-    entries = [(CURVE, None, f"bump under the {drawn} side" + (" (both alike)" if result.worse_side == "either"
-                                                                else " (worse)")),
-               (OTHER_SIDE, "6 4", f"bump under the {'left' if drawn == 'right' else 'right'} side")]
+    if result.worse_side == "either":
+        entries = [(CURVE, None, "bump under either side (both alike)")]
+    else:
+        entries = [(CURVE, None, f"bump under the {drawn} side (worse)"),
+                   (OTHER_SIDE, "6 4", f"bump under the {'left' if drawn == 'right' else 'right'} side")]
     if simulation_curve is not None:
         entries.append((SIMULATION, "2 3", "multibody simulation"))
     x = left

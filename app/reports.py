@@ -56,11 +56,10 @@ MODEL_NOTES = {
 }
 
 CATEGORY_RULES = (
-    "Unsafe: rollover at the design bump, unstable at rest, cargo over the SWL, or a running-gear "
-    "set or the gooseneck coupling loaded over its capacity.",
-    "Critical: the cargo or the platform touches the ground on the tipping side before the unit comes "
-    "to rest (the ground there taken at the dropped level), or the tilt margin 90° − ϕ2 at the design "
-    "bump below the safety margin.",
+    "Unsafe: rollover at the design bump, unstable at rest, over the SWL, or a running-gear set or "
+    "the coupling over its capacity.",
+    "Critical: cargo or platform touches the ground before the unit comes to rest, or the tilt "
+    "margin 90° − ϕ2 is below the safety margin.",
     "Safe: otherwise.",
 )
 

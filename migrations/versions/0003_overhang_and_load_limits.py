@@ -32,9 +32,8 @@ branch_labels: str | Sequence[str] | None = None
 depends_on: str | Sequence[str] | None = None
 
 LIMITS_DATA_SOURCE = (
-    "representative — verify against the manufacturer's load diagram: running-gear set and "
-    "coupling capacities for the SWL spread evenly over the deck plus 10 %; overhang limits "
-    "1.0 m each side, 1.0 m rear, 0.5 m front"
+    "representative — verify against the manufacturer's load diagram (capacities: the SWL "
+    "spread over the deck, plus 10 %)"
 )
 NOT_STATED = "not stated: no overhang allowed, capacities not checked"
 SIDE_OVERHANG_M, REAR_OVERHANG_M, FRONT_OVERHANG_M = 1.0, 1.0, 0.5

@@ -20,7 +20,7 @@ def _figure(html: str, name: str) -> str:
 def test_the_boat_shows_its_overhang_clearance_and_loads_on_the_form(planner_client):
     html = planner_client.post_form("/assessments/new", {**BOAT_FORM, "action": "check"}).text
     assert _figure(html, "overhang") == "0.70 / 0.70 / 0.00 / 0.00 m"
-    assert re.fullmatch(r"0\.\d\d m left at ϕ2 \(platform\)", _figure(html, "clearance-right"))
+    assert re.fullmatch(r"0\.\d\d m at ϕ2 \(platform\)", _figure(html, "clearance-right"))
     assert _figure(html, "load-running_gear_a").endswith("/ 45.0 t")
     assert _figure(html, "load-coupling").endswith("/ 60.0 t")
     assert _figure(html, "worse-side") == "Either (both alike)"
@@ -31,14 +31,17 @@ def test_the_boat_shows_its_overhang_clearance_and_loads_on_the_form(planner_cli
 def test_the_boats_report_has_the_checks_and_the_limits_source(planner_client):
     assessment_id = saved_assessment_id(planner_client, **BOAT_FORM)
     html = planner_client.get(f"/assessments/{assessment_id}/report").text
-    for text in ("Overhang left / right / rear / front", "Ground clearance, bump under B (right)",
-                 "Running gear A (left): load / capacity", "Gooseneck coupling: load / capacity",
-                 "Static rollover threshold on its tyres", "Rigid unit: threshold / tilt angles",
-                 "Overhang limits: each side / rear / front", "verify against the manufacturer&#39;s load diagram",
+    for text in ("Overhang L / R / rear / front", "Ground clearance, bump under B",
+                 "Running gear A load / capacity", "Coupling load / capacity",
+                 "Static rollover threshold on its tyres / rigid", "Static tilt angle L / R on its tyres",
+                 "Static tilt angle L / R, rigid",
+                 "Overhang limit side / rear / front", "verify against the manufacturer&#39;s load diagram",
                  "The cargo overhangs the deck by 0.70 m on the left, 0.70 m on the right.",
-                 "touches the ground on the tipping side"):
+                 "Critical: cargo or platform touches the ground before the unit comes to rest"):
         assert text in html, text
-    assert html.index("Static rollover threshold on its tyres") < html.index("Rigid unit: threshold")
+    # The figure on the tyres first, the rigid one after it.
+    threshold = re.search(r"threshold</th><td class=\"num\">0\.(\d\d)\u00a0g · rigid 0\.(\d\d)\u00a0g", html)
+    assert threshold and int(threshold.group(1)) < int(threshold.group(2))
 
 
 def test_an_overloaded_running_gear_is_unsafe_and_says_by_how_much(planner_client):

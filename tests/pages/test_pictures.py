@@ -82,12 +82,13 @@ def test_the_cases_cover_each_category():
     assert assess(HOUCON_40FT, CASES["left_worse"]).worse_side == "left"
 
 
-@pytest.mark.parametrize("name, side", [("unsafe_rollover", "right"), ("left_worse", "left"), ("critical", None)])
+@pytest.mark.parametrize("name, side", [("unsafe_rollover", "right"), ("left_worse", "left"), ("critical", "either")])
 def test_rear_view_turns_the_unit_about_the_bump_side_pivot_by_phi2_minus_phi0(name, side):
     load = CASES[name]
     result = assess(HOUCON_40FT, load)
-    side = side or result.worse_side
     assert result.worse_side == side
+    # Both sides alike: the drop under B, the thesis' case, is drawn.
+    side = "right" if side == "either" else side
     root = _parse(pictures.rear_view_svg(HOUCON_40FT, load, assemble_unit(HOUCON_40FT, load), result))
     pivot_label = "pivot-B" if side == "right" else "pivot-A"
     pivot = _circle_centre(root, pivot_label)
@@ -213,3 +214,11 @@ def test_text_in_pictures_is_escaped():
 def test_non_finite_coordinates_are_refused():
     with pytest.raises(ValueError):
         pictures._fmt(float("nan"))
+
+
+def test_a_rollover_is_drawn_as_rolling_over_not_as_a_zero_margin():
+    load = CASES["unsafe_rollover"]
+    result = assess(HOUCON_40FT, load)
+    texts = " ".join(t.text or "" for t in _parse(pictures.rear_view_svg(
+        HOUCON_40FT, load, assemble_unit(HOUCON_40FT, load), result)).iter(f"{SVG}text"))
+    assert "rolls over" in texts and "tilt margin" not in texts
