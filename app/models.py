@@ -154,6 +154,69 @@ class Cargo(Base):
     inertia_xx_kgm2: Mapped[float | None] = mapped_column(Float)
     inertia_yy_kgm2: Mapped[float | None] = mapped_column(Float)
     inertia_zz_kgm2: Mapped[float | None] = mapped_column(Float)
+    # ± on the declared CG and mass; NULL: the site's default tolerance applies.
+    tol_cg_height_m: Mapped[float | None] = mapped_column(Float)
+    tol_cg_lateral_m: Mapped[float | None] = mapped_column(Float)
+    tol_cg_along_m: Mapped[float | None] = mapped_column(Float)
+    tol_mass_fraction: Mapped[float | None] = mapped_column(Float)
+    created_by: Mapped[str] = mapped_column(String(200))
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class SiteProfile(Base):
+    """One version of a site profile: where the unit is towed, and in what conditions.
+    Editing a profile adds a version, as for trailer types; assessments keep theirs."""
+
+    __tablename__ = "site_profiles"
+    __table_args__ = (
+        UniqueConstraint("site_key", "version"),
+        Index(
+            "uq_site_profiles_current_site_key",
+            "site_key",
+            unique=True,
+            sqlite_where=text("is_current"),
+            postgresql_where=text("is_current"),
+        ),
+        Index(
+            "uq_site_profiles_current_name",
+            "name",
+            unique=True,
+            sqlite_where=text("is_current"),
+            postgresql_where=text("is_current"),
+        ),
+        # One default site among the current versions.
+        Index(
+            "uq_site_profiles_current_default",
+            "is_default",
+            unique=True,
+            sqlite_where=text("is_current AND is_default"),
+            postgresql_where=text("is_current AND is_default"),
+        ),
+        CheckConstraint("version >= 1", name="version_positive"),
+    )
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    site_key: Mapped[str] = mapped_column(String(80), index=True)
+    version: Mapped[int] = mapped_column(Integer)
+    is_current: Mapped[bool] = mapped_column(Boolean)
+    is_default: Mapped[bool] = mapped_column(Boolean)
+    name: Mapped[str] = mapped_column(String(200))
+    design_bump_height_m: Mapped[float] = mapped_column(Float)
+    safety_margin_deg: Mapped[float] = mapped_column(Float)
+    heel_deg: Mapped[float] = mapped_column(Float)
+    slope_deg: Mapped[float] = mapped_column(Float)
+    # NULL: towed straight ahead.
+    turn_radius_m: Mapped[float | None] = mapped_column(Float)
+    towing_speed_kmh: Mapped[float] = mapped_column(Float)
+    wind_speed_ms: Mapped[float] = mapped_column(Float)
+    tol_cg_height_m: Mapped[float] = mapped_column(Float)
+    tol_cg_lateral_m: Mapped[float] = mapped_column(Float)
+    tol_cg_along_m: Mapped[float] = mapped_column(Float)
+    tol_mass_fraction: Mapped[float] = mapped_column(Float)
+    # The route's level changes in order: [{position_m, height_change_m, side}, ...].
+    route: Mapped[list[Any]] = mapped_column(JSON)
+    note: Mapped[str] = mapped_column(Text)
+    data_source: Mapped[str] = mapped_column(Text)
     created_by: Mapped[str] = mapped_column(String(200))
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
 

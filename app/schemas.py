@@ -8,6 +8,8 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 from rollover_core.bump import DEFAULT_FORMULATION
 
+from app.condition_limits import CONDITION_LIMITS, MAX_ROUTE_CHANGES, ROUTE_LIMITS, SITE_LIMITS, TOLERANCE_LIMITS, field_bounds
+
 Formulation = Literal["impulse", "exact", "thesis"]
 FORMULATION_HELP = (
     "How the impact at the landing running gear keeps energy: 'impulse' (default) conserves the "
@@ -50,9 +52,129 @@ class CargoFigures(_Input):
     )
 
 
-class CargoIn(CargoFigures):
+def _limited(limits, name: str, description: str, **extra):
+    limit = limits[name]
+    return Field(description=f"{description}; {limit.words()}", **field_bounds(limit), **extra)
+
+
+class CargoTolerances(_Input):
+    """± on the declared CG and mass; a field left out takes the site's default."""
+
+    tol_cg_height_m: FiniteFloat | None = _limited(TOLERANCE_LIMITS, "tol_cg_height_m", "± on the CG height [m]", default=None)
+    tol_cg_lateral_m: FiniteFloat | None = _limited(
+        TOLERANCE_LIMITS, "tol_cg_lateral_m", "± on the CG's lateral offset [m]", default=None
+    )
+    tol_cg_along_m: FiniteFloat | None = _limited(
+        TOLERANCE_LIMITS, "tol_cg_along_m", "± on the CG's position along the trailer [m]", default=None
+    )
+    tol_mass_fraction: FiniteFloat | None = _limited(
+        TOLERANCE_LIMITS, "tol_mass_fraction", "± on the cargo mass as a fraction of it (0.03: ±3 %) [-]", default=None
+    )
+
+
+TOLERANCE_FIELDS: tuple[str, ...] = tuple(CargoTolerances.model_fields)
+
+
+class CargoIn(CargoFigures, CargoTolerances):
     description: str = Field(default="", max_length=2000)
     booking_ref: str | None = Field(default=None, min_length=1, max_length=64)
+
+
+class ConditionsIn(_Input):
+    """Overrides of the site's operating conditions; a field left out keeps the site's value.
+    Heel, the turn and the wind are magnitudes: each side is assessed with them pushing
+    toward it."""
+
+    heel_deg: FiniteFloat | None = _limited(CONDITION_LIMITS, "heel_deg", "Heel or cross-fall [deg]", default=None)
+    slope_deg: FiniteFloat | None = _limited(
+        CONDITION_LIMITS, "slope_deg", "Longitudinal slope, + when the front is higher [deg]", default=None
+    )
+    turn_radius_m: FiniteFloat | None = _limited(
+        CONDITION_LIMITS, "turn_radius_m", "Radius of the turn; null: straight ahead [m]", default=None
+    )
+    towing_speed_kmh: FiniteFloat | None = _limited(CONDITION_LIMITS, "towing_speed_kmh", "Towing speed [km/h]", default=None)
+    wind_speed_ms: FiniteFloat | None = _limited(CONDITION_LIMITS, "wind_speed_ms", "Wind speed across the unit [m/s]", default=None)
+    wind_drag_coefficient: FiniteFloat | None = _limited(
+        CONDITION_LIMITS, "wind_drag_coefficient", "Drag coefficient C_d of the cargo's side [-]; 1.2 if absent", default=None
+    )
+    wind_area_m2: FiniteFloat | None = _limited(
+        CONDITION_LIMITS, "wind_area_m2", "Side area the wind acts on [m²]; the cargo's length × height if absent", default=None
+    )
+    wind_centre_height_above_deck_m: FiniteFloat | None = _limited(
+        CONDITION_LIMITS, "wind_centre_height_above_deck_m",
+        "Centre of pressure above the deck [m]; the cargo's mid-height if absent", default=None,
+    )
+
+
+class RouteChangeIn(_Input):
+    position_m: FiniteFloat = _limited(ROUTE_LIMITS, "position_m", "Distance along the route [m]")
+    height_change_m: FiniteFloat = _limited(ROUTE_LIMITS, "height_change_m", "Change of the ground level, + a rise [m]")
+    side: Literal["left", "right", "both"] = Field(description="Under which running gear: left (A), right (B) or both")
+
+
+class SiteIn(_Input):
+    name: str = Field(min_length=1, max_length=200)
+    design_bump_height_m: FiniteFloat = _limited(SITE_LIMITS, "design_bump_height_m", "Design bump (edge) height [m]")
+    safety_margin_deg: FiniteFloat = _limited(SITE_LIMITS, "safety_margin_deg", "Required tilt margin [deg]")
+    heel_deg: FiniteFloat = _limited(CONDITION_LIMITS, "heel_deg", "Heel or cross-fall [deg]", default=0.0)
+    slope_deg: FiniteFloat = _limited(
+        CONDITION_LIMITS, "slope_deg", "Longitudinal slope, + when the front is higher [deg]", default=0.0
+    )
+    turn_radius_m: FiniteFloat | None = _limited(
+        CONDITION_LIMITS, "turn_radius_m", "Radius of the turn; null: straight ahead [m]", default=None
+    )
+    towing_speed_kmh: FiniteFloat = _limited(CONDITION_LIMITS, "towing_speed_kmh", "Towing speed [km/h]", default=0.0)
+    wind_speed_ms: FiniteFloat = _limited(CONDITION_LIMITS, "wind_speed_ms", "Wind speed across the unit [m/s]", default=0.0)
+    tol_cg_height_m: FiniteFloat = _limited(TOLERANCE_LIMITS, "tol_cg_height_m", "Default ± on the CG height [m]", default=0.0)
+    tol_cg_lateral_m: FiniteFloat = _limited(
+        TOLERANCE_LIMITS, "tol_cg_lateral_m", "Default ± on the CG's lateral offset [m]", default=0.0
+    )
+    tol_cg_along_m: FiniteFloat = _limited(
+        TOLERANCE_LIMITS, "tol_cg_along_m", "Default ± on the CG's position along the trailer [m]", default=0.0
+    )
+    tol_mass_fraction: FiniteFloat = _limited(
+        TOLERANCE_LIMITS, "tol_mass_fraction", "Default ± on the cargo mass as a fraction [-]", default=0.0
+    )
+    route: list[RouteChangeIn] = Field(
+        default_factory=list, max_length=MAX_ROUTE_CHANGES,
+        description="The route's level changes in the order the unit meets them; empty: no route",
+    )
+    note: str = Field(default="", max_length=4000)
+    data_source: str = Field(
+        min_length=1, max_length=2000, description="Where the figures come from, e.g. the ramp drawing"
+    )
+    is_default: bool = Field(default=False, description="The site of a request that names none")
+
+
+class SiteOut(BaseModel):
+    id: int
+    site_key: str
+    version: int
+    is_current: bool
+    is_default: bool
+    name: str
+    design_bump_height_m: float
+    safety_margin_deg: float
+    heel_deg: float
+    slope_deg: float
+    turn_radius_m: float | None
+    towing_speed_kmh: float
+    wind_speed_ms: float
+    tol_cg_height_m: float
+    tol_cg_lateral_m: float
+    tol_cg_along_m: float
+    tol_mass_fraction: float
+    route: list[dict[str, Any]]
+    note: str
+    data_source: str
+    created_by: str
+    created_at: datetime
+
+
+class SiteRef(BaseModel):
+    id: int
+    version: int
+    name: str
 
 
 class CargoOut(BaseModel):
@@ -67,6 +189,10 @@ class CargoOut(BaseModel):
     cg_from_rear_m: float
     cg_height_above_deck_m: float
     inertia_kgm2: tuple[float, float, float] | None
+    tol_cg_height_m: float | None = None
+    tol_cg_lateral_m: float | None = None
+    tol_cg_along_m: float | None = None
+    tol_mass_fraction: float | None = None
     created_by: str
     created_at: datetime
 
@@ -176,11 +302,13 @@ class AssessmentRequest(_Input):
         default=None, description="The cargo inline; it is stored as a cargo record"
     )
     cargo_id: RecordId | None = Field(default=None, description="A stored cargo record instead")
+    site_id: RecordId | None = Field(default=None, description="The site profile; the default site if absent")
+    conditions: ConditionsIn | None = Field(default=None, description="Overrides of the site's conditions")
     design_bump_height_m: FiniteFloat | None = Field(
-        default=None, description="Design bump (edge) height [m]; the site setting if absent"
+        default=None, description="Design bump (edge) height [m]; the site's if absent"
     )
     safety_margin_deg: FiniteFloat | None = Field(
-        default=None, description="Required tilt margin [deg]; the site setting if absent"
+        default=None, description="Required tilt margin [deg]; the site's if absent"
     )
     formulation: Formulation = Field(default=DEFAULT_FORMULATION, description=FORMULATION_HELP)
 
@@ -188,6 +316,13 @@ class AssessmentRequest(_Input):
 class TrailerOptionsRequest(_Input):
     cargo: CargoIn | None = None
     cargo_id: RecordId | None = None
+    site_id: RecordId | None = Field(default=None, description="The site profile; the default site if absent")
+    conditions: ConditionsIn | None = Field(default=None, description="Overrides of the site's conditions")
+    include_towing: bool = Field(
+        default=False,
+        description="Also tow each trailer over the site's route (50–150 ms per trailer); without it "
+        "the options are ranked on the bump, the conditions and the tolerances alone",
+    )
     design_bump_height_m: FiniteFloat | None = None
     safety_margin_deg: FiniteFloat | None = None
     formulation: Formulation = Field(default=DEFAULT_FORMULATION, description=FORMULATION_HELP)
@@ -273,6 +408,30 @@ class EvaluationOut(BaseModel):
     inputs: dict[str, Any] = Field(
         description="The trailer and cargo values exactly as they were assessed"
     )
+    site: SiteRef | None = Field(default=None, description="The site profile version assessed on")
+    conditions: dict[str, Any] | None = Field(
+        default=None,
+        description="The operating conditions as resolved for this unit, with lateral_accel_g and wind_accel_g",
+    )
+    envelope: dict[str, Any] | None = Field(
+        default=None,
+        description="max_heel_deg, max_towing_speed_kmh, max_wind_speed_ms at which the unit stays safe, "
+        "each {value, bounded_by: 'safe_limit' | 'range'}",
+    )
+    envelope_words: str | None = Field(default=None, description="The envelope in words")
+    uncertainty: dict[str, Any] | None = Field(
+        default=None,
+        description="The worst case within the CG tolerances (which decides the category), p_rollover, "
+        "p_below_margin, samples and seed; null without tolerances",
+    )
+    nominal: dict[str, Any] | None = Field(
+        default=None, description="The declared cargo's own result when the worst case within the tolerances decided"
+    )
+    towing: dict[str, Any] | None = Field(
+        default=None,
+        description="Towing over the site's route: phi_max_deg, rollover, t_peak_s at the site's speed, "
+        "critical_speed_kmh over 1–20 km/h, roll_period_s; null without a route",
+    )
 
 
 class AssessmentOut(EvaluationOut):
@@ -314,10 +473,15 @@ class TrailerOptionOut(BaseModel):
     phi2_deg: float | None
     worse_side: str | None
     static_rollover_threshold_g: float | None
+    towing_assessed: bool = Field(
+        default=False, description="The towing over the site's route is part of this option's category"
+    )
 
 
 class TrailerOptionsOut(BaseModel):
     cargo: dict[str, Any]
+    site: SiteRef
+    conditions: dict[str, Any] = Field(description="The conditions as requested (site values and overrides)")
     design_bump_height_m: float
     safety_margin_deg: float
     formulation: str
@@ -389,7 +553,21 @@ def _evaluation_fields(results: dict[str, Any], inputs: dict[str, Any], software
         "trailer_type_id": inputs["trailer_type"]["id"],
         "cargo_id": inputs["cargo"]["id"],
         "booking_ref": inputs["cargo"]["booking_ref"],
+        "site": _site_ref(inputs.get("site")),
+        "conditions": results.get("conditions"),
+        "envelope": results.get("envelope"),
+        "envelope_words": results.get("envelope_words"),
+        "uncertainty": results.get("uncertainty"),
+        "nominal": results.get("nominal"),
+        "towing": results.get("towing"),
     }
+
+
+def _site_ref(site: dict[str, Any] | None) -> dict[str, Any] | None:
+    # Assessments made before site profiles have none.
+    if site is None:
+        return None
+    return {"id": site["id"], "version": site["version"], "name": site["name"]}
 
 
 def evaluation_out(evaluation) -> EvaluationOut:
@@ -428,6 +606,7 @@ def cargo_out(cargo) -> CargoOut:
         cg_from_rear_m=cargo.cg_from_rear_m,
         cg_height_above_deck_m=cargo.cg_height_above_deck_m,
         inertia_kgm2=inertia,
+        **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         created_by=cargo.created_by,
         created_at=cargo.created_at,
     )
@@ -435,3 +614,7 @@ def cargo_out(cargo) -> CargoOut:
 
 def trailer_type_out(trailer) -> TrailerTypeOut:
     return TrailerTypeOut.model_validate(trailer, from_attributes=True)
+
+
+def site_out(site) -> SiteOut:
+    return SiteOut.model_validate(site, from_attributes=True)

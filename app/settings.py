@@ -18,8 +18,6 @@ class Settings(BaseSettings):
     database_url: str = "sqlite:///./var/rollover.db"
     secret_key: str = DEVELOPMENT_SECRET_KEY
     environment: Literal["development", "test", "staging", "production"] = "development"
-    safety_margin_deg: float = Field(default=5.0, ge=0.0, lt=90.0, allow_inf_nan=False)
-    design_bump_height_m: float = Field(default=0.05, gt=0.0, le=1.0, allow_inf_nan=False)
     session_cookie_secure: bool = False
     sqlite_busy_timeout_ms: int = Field(default=5000, ge=0)
     # How long a running server trusts an API key it has verified; a revoked key stops

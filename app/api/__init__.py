@@ -2,7 +2,7 @@
 
 from fastapi import APIRouter
 
-from app.api import assessments, cargo, evaluate, health, trailer_types
+from app.api import assessments, cargo, evaluate, health, sites, trailer_types
 from app.schemas import ErrorOut
 
 _ERRORS = {
@@ -18,6 +18,7 @@ _ERRORS = {
 
 api_router = APIRouter(prefix="/api/v1", responses=_ERRORS)
 api_router.include_router(trailer_types.router)
+api_router.include_router(sites.router)
 api_router.include_router(cargo.router)
 api_router.include_router(assessments.router)
 api_router.include_router(evaluate.router)

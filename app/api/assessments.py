@@ -2,7 +2,8 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Header, Query, Response, status
 
-from app.api.deps import PathId, ApproverActor, BookingActor, SessionDep, SettingsDep
+from app.api.deps import PathId, ApproverActor, BookingActor, SessionDep
+from app.api.evaluate import site_request
 from app.api.routing import ApiRoute
 from app.schemas import MAX_RECORD_ID, AssessmentList, AssessmentOut, AssessmentRequest, DecisionIn, assessment_out
 from app.services import assessments
@@ -17,6 +18,8 @@ router = APIRouter(prefix="/assessments", tags=["assessments"], route_class=ApiR
     summary="Assess a trailer and cargo, and store the result as pending",
     description=(
         "Inline `cargo` is stored as a cargo record; or name a stored one with `cargo_id`. "
+        "The unit is assessed on the site profile `site_id` (the default site if absent) with "
+        "any `conditions` overrides; the cargo's own CG tolerances, where given, replace the site's. "
         "With an `Idempotency-Key` header, repeating the same request returns the first "
         "assessment (200, header `Idempotent-Replayed: true`) instead of storing another; "
         "the same key with a different body is refused with 422 `idempotency_key_reused`. "
@@ -27,7 +30,6 @@ router = APIRouter(prefix="/assessments", tags=["assessments"], route_class=ApiR
 def create_assessment(
     body: AssessmentRequest,
     session: SessionDep,
-    settings: SettingsDep,
     actor: BookingActor,
     response: Response,
     idempotency_key: Annotated[str | None, Header(max_length=255)] = None,
@@ -36,10 +38,7 @@ def create_assessment(
         "trailer_type_id": body.trailer_type_id,
         "cargo": body.cargo,
         "cargo_id": body.cargo_id,
-        "design_bump_height_m": settings.design_bump_height_m
-        if body.design_bump_height_m is None
-        else body.design_bump_height_m,
-        "safety_margin_deg": settings.safety_margin_deg if body.safety_margin_deg is None else body.safety_margin_deg,
+        "site": site_request(body),
         "formulation": body.formulation,
     }
     if idempotency_key is None:

@@ -13,12 +13,13 @@ from starlette.datastructures import FormData
 
 from app.db import CommittingRoute, get_session
 from app.models import ASSESSMENT_STATUSES, CATEGORIES, User
-from app.pages import forms
+from app.pages import forms, site_forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import CATEGORY_WORDS, environment, page_context, render
 from app.reports import Values, assessment_view, pictures_for, report_context, report_filename, report_pdf
 from app.services import assessments as assessment_service
 from app.services import audit as audit_service
+from app.services import sites as site_service
 from app.services import trailers as trailer_service
 from app.services.errors import InvalidInput, NotFound, ServiceError
 
@@ -33,23 +34,39 @@ def _form_specs() -> dict[str, Any]:
         "cargo_number_fields": forms.CARGO_NUMBER_FIELDS,
         "cargo_inertia_fields": forms.CARGO_INERTIA_FIELDS,
         "condition_fields": forms.CONDITION_FIELDS,
+        "override_fields": site_forms.OVERRIDE_FIELDS,
+        "tolerance_fields": site_forms.CARGO_TOLERANCE_FIELDS,
     }
 
 
-def _site_defaults(request: Request) -> dict[str, Any]:
-    settings = request.app.state.settings
-    return {
-        "site_design_bump_height_m": settings.design_bump_height_m,
-        "site_safety_margin_deg": settings.safety_margin_deg,
-    }
+def _parse(form) -> forms.ParsedForm:
+    parsed = forms.parse_assessment_form(form)
+    site_forms.parse_site_choice(form, parsed)
+    return parsed
 
 
-def _default_raw(request: Request) -> dict[str, str]:
-    settings = request.app.state.settings
-    return {
-        "design_bump_height_m": f"{settings.design_bump_height_m:g}",
-        "safety_margin_deg": f"{settings.safety_margin_deg:g}",
-    }
+def _service_request(parsed: forms.ParsedForm) -> dict[str, Any]:
+    """The service's request from a valid form: the trailer, the cargo with its tolerances,
+    and the site with the overrides entered."""
+    body = forms.assessment_request(parsed)
+    body["cargo"].update(site_forms.cargo_tolerances(parsed))
+    values = parsed.values
+    body["site"] = assessment_service.SiteRequest(
+        site_id=values.get("site_id"),
+        conditions=site_forms.condition_overrides(parsed),
+        design_bump_height_m=values.get("design_bump_height_m"),
+        safety_margin_deg=values.get("safety_margin_deg"),
+    )
+    return body
+
+
+def _selected_site(db: Session, parsed: forms.ParsedForm):
+    site_id = parsed.values.get("site_id")
+    try:
+        return site_service.get_current_site(db, site_id) if site_id else site_service.default_site(db)
+    except ServiceError:
+        parsed.errors["site_id"] = "This site profile is not current; choose another."
+        return None
 
 
 def _selected_trailer(db: Session, parsed: forms.ParsedForm):
@@ -65,7 +82,7 @@ def _selected_trailer(db: Session, parsed: forms.ParsedForm):
 
 def _apply_service_problems(parsed: forms.ParsedForm, error: InvalidInput) -> None:
     for problem in error.fields:
-        name = forms.form_field_for(problem.field)
+        name = site_forms.SERVICE_TO_FORM.get(problem.field) or forms.form_field_for(problem.field)
         message = problem.reason[:1].upper() + problem.reason[1:]
         if not message.endswith("."):
             message += "."
@@ -77,7 +94,7 @@ def _evaluate(db: Session, parsed: forms.ParsedForm):
     if not parsed.ok:
         return None
     try:
-        return assessment_service.evaluate(db, **forms.assessment_request(parsed))
+        return assessment_service.evaluate(db, **_service_request(parsed))
     except InvalidInput as error:
         _apply_service_problems(parsed, error)
     except ServiceError as error:
@@ -89,19 +106,17 @@ def _trailer_options(db: Session, parsed: forms.ParsedForm, evaluation) -> list[
     """The same cargo on every current trailer type, best first: "which trailer should carry this?"."""
     if evaluation is None:
         return []
-    body = forms.assessment_request(parsed)
-    return assessment_service.trailer_options(
-        db, cargo=body["cargo"], design_bump_height_m=body["design_bump_height_m"],
-        safety_margin_deg=body["safety_margin_deg"],
-    ).options
+    body = _service_request(parsed)
+    return assessment_service.trailer_options(db, cargo=body["cargo"], site=body["site"]).options
 
 
 def _result_context(db: Session, parsed: forms.ParsedForm, evaluation) -> dict[str, Any]:
     if evaluation is None:
-        return {"result": None, "pictures": None, "options": [], "chosen_trailer_id": None,
+        return {"result": None, "inputs": {}, "pictures": None, "options": [], "chosen_trailer_id": None,
                 "cargo_mass_kg": None}
     return {
         "result": Values(evaluation.results),
+        "inputs": evaluation.inputs,
         "cargo_mass_kg": evaluation.inputs["cargo"]["mass_kg"],
         "pictures": pictures_for(evaluation.inputs, evaluation.results),
         "options": _trailer_options(db, parsed, evaluation),
@@ -115,8 +130,10 @@ MISSING_MESSAGES = {"Enter a value.", "Choose a trailer type."}
 def _field_labels(errors: dict[str, str]) -> dict[str, list[str]]:
     """Labels of the fields still empty and of those to correct, for the result panel."""
     labels = {spec.name: spec.label for spec in forms.CARGO_TEXT_FIELDS + forms.CARGO_NUMBER_FIELDS
-              + forms.CARGO_INERTIA_FIELDS + forms.CONDITION_FIELDS}
+              + forms.CARGO_INERTIA_FIELDS + forms.CONDITION_FIELDS + site_forms.OVERRIDE_FIELDS
+              + site_forms.CARGO_TOLERANCE_FIELDS}
     labels["trailer_type_id"] = "Trailer type"
+    labels["site_id"] = "Site"
     named = [(name, message) for name, message in errors.items() if name in labels]
     return {
         "missing_labels": [labels[name] for name, message in named if message in MISSING_MESSAGES],
@@ -126,21 +143,24 @@ def _field_labels(errors: dict[str, str]) -> dict[str, list[str]]:
 
 def _form_page(request: Request, db: Session, user: User, parsed: forms.ParsedForm, evaluation,
                status_code: int = 200):
+    site = _selected_site(db, parsed)
     return render(
         request, "pages/assessment_form.html", status_code=status_code, user=user, section="new",
         trailer_types=trailer_service.list_trailer_types(db),
+        sites=site_service.list_sites(db), selected_site=site,
+        site_placeholders=site_forms.site_placeholders(site),
         selected_trailer=_selected_trailer(db, parsed) if parsed.raw.get("trailer_type_id") else None,
         raw=parsed.raw, errors=parsed.errors, form_error=parsed.errors.get("__all__"),
         **_field_labels(parsed.errors),
         inertia_open=any(parsed.raw.get(spec.name) for spec in forms.CARGO_INERTIA_FIELDS),
-        **_result_context(db, parsed, evaluation), **_form_specs(), **_site_defaults(request),
+        **_result_context(db, parsed, evaluation), **_form_specs(),
     )
 
 
 @router.get("/assessments/new")
 def new_assessment(request: Request, trailer_type_id: str = "", user: User = Depends(current_user),
                    db: Session = Depends(get_session, scope="function")):
-    parsed = forms.ParsedForm(raw={**_default_raw(request), "trailer_type_id": trailer_type_id})
+    parsed = forms.ParsedForm(raw={"trailer_type_id": trailer_type_id})
     if trailer_type_id.isdigit():
         parsed.values["trailer_type_id"] = int(trailer_type_id)
     return _form_page(request, db, user, parsed, None)
@@ -150,12 +170,12 @@ def new_assessment(request: Request, trailer_type_id: str = "", user: User = Dep
 def submit_assessment(request: Request, user: User = Depends(current_user),
                       db: Session = Depends(get_session, scope="function"),
                       form: FormData = Depends(forms.submitted_form)):
-    parsed = forms.parse_assessment_form(form)
+    parsed = _parse(form)
     _selected_trailer(db, parsed)
     if form.get("action") == "save" and parsed.ok:
         try:
             assessment = assessment_service.create_assessment(
-                db, **forms.assessment_request(parsed), actor=actor_of(user)
+                db, **_service_request(parsed), actor=actor_of(user)
             )
         except InvalidInput as error:
             db.rollback()
@@ -175,15 +195,17 @@ def preview(request: Request, user: User = Depends(current_user),
             db: Session = Depends(get_session, scope="function"),
             form: FormData = Depends(forms.submitted_form)):
     """The live preview: the result panel and the trailer panel as HTML, and field messages."""
-    parsed = forms.parse_assessment_form(form)
+    parsed = _parse(form)
     selected = _selected_trailer(db, parsed)
+    site = _selected_site(db, parsed)
     evaluation = _evaluate(db, parsed)
     context = page_context(
-        request, user, raw=parsed.raw, errors=parsed.errors, selected_trailer=selected,
+        request, user, raw=parsed.raw, errors=parsed.errors, selected_trailer=selected, selected_site=site,
         **_field_labels(parsed.errors), **_result_context(db, parsed, evaluation),
     )
     result_html = environment.get_template("pages/_result.html").render(context)
     trailer_html = environment.get_template("pages/_trailer_panel.html").render(context)
+    site_html = environment.get_template("pages/_site_panel.html").render(context)
     category = evaluation.results["category"] if evaluation is not None else None
     return JSONResponse(
         {
@@ -192,6 +214,8 @@ def preview(request: Request, user: User = Depends(current_user),
             "errors": {name: message for name, message in parsed.errors.items()},
             "result_html": result_html,
             "trailer_html": trailer_html,
+            "site_html": site_html,
+            "site_placeholders": site_forms.site_placeholders(site),
         },
         headers={"Cache-Control": "no-store"},
     )

@@ -152,11 +152,11 @@ CARGO_INERTIA_FIELDS = (
 
 CONDITION_FIELDS = (
     NumberField("design_bump_height_m", "Design bump height", "m",
-                "The edge or dip the unit must survive, e.g. a ramp lip. Site setting by default.",
-                0.001, 1.0, step="0.005"),
+                "The edge or dip the unit must survive, e.g. a ramp lip. Empty: the site's value.",
+                0.001, 1.0, step="0.005", required=False),
     NumberField("safety_margin_deg", "Safety margin", "°",
-                "Tilt margin below which the result is 'critical'. Site setting by default.",
-                0.0, 45.0, step="0.5"),
+                "Tilt margin below which the result is 'critical'. Empty: the site's value.",
+                0.0, 45.0, step="0.5", required=False),
 )
 
 ASSESSMENT_FIELD_NAMES = (
@@ -226,12 +226,7 @@ def assessment_request(parsed: ParsedForm) -> dict[str, Any]:
     }
     inertia = [values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS]
     cargo["inertia_kgm2"] = tuple(inertia) if all(v is not None for v in inertia) else None
-    return {
-        "trailer_type_id": values["trailer_type_id"],
-        "cargo": cargo,
-        "design_bump_height_m": values["design_bump_height_m"],
-        "safety_margin_deg": values["safety_margin_deg"],
-    }
+    return {"trailer_type_id": values["trailer_type_id"], "cargo": cargo}
 
 
 TRAILER_TEXT_FIELDS = (

@@ -2,9 +2,10 @@
 
 from fastapi import APIRouter
 
-from app.pages import assessment_pages, auth, catalogue
+from app.pages import assessment_pages, auth, catalogue, site_catalogue
 
 router = APIRouter(include_in_schema=False)
 router.include_router(auth.router)
 router.include_router(catalogue.router)
+router.include_router(site_catalogue.router)
 router.include_router(assessment_pages.router)

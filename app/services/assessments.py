@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import rollover_core
-from rollover_core.assessment import assess
+from rollover_core.assessment import assess, envelope_words
 from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS
 from rollover_core.errors import InputError
 from sqlalchemy import func, select, update
@@ -23,13 +23,15 @@ from sqlalchemy.orm import Session
 
 from app.db import insert_record
 from app.models import Assessment, Cargo, TrailerType, utcnow
-from app.schemas import CargoIn, Formulation
+from app.schemas import TOLERANCE_FIELDS, CargoIn, ConditionsIn, Formulation
 from app.services import cargo as cargo_service
+from app.services import sites as site_service
 from app.services import trailers as trailer_service
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import Conflict, FieldProblem, IdempotencyKeyReused, InvalidInput, NotFound, PermissionDenied
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid
+from app.services.sites import SiteSettings
 from app.services.trailers import TrailerTypeRecord
 
 CATEGORY_RANK = {"safe": 0, "critical": 1, "unsafe": 2}
@@ -61,6 +63,11 @@ class _ResolvedCargo:
     def snapshot(self) -> dict[str, Any]:
         return cargo_service.snapshot(self.record, self.values)
 
+    @property
+    def tolerances(self) -> dict[str, float | None]:
+        source = self.record if self.record is not None else self.values
+        return {name: getattr(source, name) for name in TOLERANCE_FIELDS}
+
 
 @dataclass(frozen=True)
 class IdempotentCreation:
@@ -71,27 +78,13 @@ class IdempotentCreation:
 @dataclass(frozen=True)
 class TrailerOptions:
     cargo: dict[str, Any]
+    site: dict[str, Any]
+    conditions: dict[str, Any]
     design_bump_height_m: float
     safety_margin_deg: float
     formulation: str
     software_version: str
     options: list[dict[str, Any]] = field(default_factory=list)
-
-
-def _check_site_parameters(design_bump_height_m: float, safety_margin_deg: float, formulation: str) -> None:
-    problems = []
-    for name, value in (("design_bump_height_m", design_bump_height_m), ("safety_margin_deg", safety_margin_deg)):
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            problems.append((name, "must be a finite number"))
-    if not problems:
-        if not 0.0 < design_bump_height_m <= MAX_DESIGN_BUMP_HEIGHT_M:
-            problems.append(("design_bump_height_m", f"must be above 0 and at most {MAX_DESIGN_BUMP_HEIGHT_M:g} m"))
-        if not 0.0 <= safety_margin_deg < 90.0:
-            problems.append(("safety_margin_deg", "must be at least 0 and below 90 degrees"))
-    if formulation not in FORMULATIONS:
-        problems.append(("formulation", f"must be one of {', '.join(FORMULATIONS)}"))
-    if problems:
-        raise InvalidInput([FieldProblem(name, reason) for name, reason in problems])
 
 
 def _resolve_cargo(
@@ -110,31 +103,68 @@ def _resolve_cargo(
     return _ResolvedCargo(record=None, values=values, core=core)
 
 
-def _run_physics(
-    trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_height_m: float, safety_margin_deg: float, formulation: str
-):
+def _run_physics(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSettings, formulation: str,
+                 *, with_route: bool = True):
     try:
         return assess(
             trailer_service.to_core(trailer),
             cargo.core,
-            design_bump_height_m=design_bump_height_m,
-            safety_margin_deg=safety_margin_deg,
+            design_bump_height_m=site.design_bump_height_m,
+            safety_margin_deg=site.safety_margin_deg,
             formulation=formulation,
+            conditions=site.conditions,
+            tolerances=site.tolerances,
+            route=site.route if with_route else None,
         )
     except InputError as error:
         raise input_error_to_invalid(error) from None
 
 
-def _inputs_snapshot(
-    trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_height_m: float, safety_margin_deg: float, formulation: str
-) -> dict[str, Any]:
+def _results(result, site: SiteSettings) -> dict[str, Any]:
+    results = result.to_dict()
+    results["envelope_words"] = envelope_words(result.envelope, site.conditions)
+    return results
+
+
+def _inputs_snapshot(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSettings, formulation: str,
+                     result) -> dict[str, Any]:
     return {
         "trailer_type": trailer_service.snapshot(trailer),
         "cargo": cargo.snapshot(),
-        "design_bump_height_m": design_bump_height_m,
-        "safety_margin_deg": safety_margin_deg,
+        "design_bump_height_m": site.design_bump_height_m,
+        "safety_margin_deg": site.safety_margin_deg,
         "formulation": formulation,
+        **site.snapshot(),
+        "conditions": dict(result.conditions),
     }
+
+
+@dataclass(frozen=True)
+class SiteRequest:
+    """What a request says about where it is assessed: the site (None: the default site),
+    overrides of its conditions, and of its design bump and required margin."""
+
+    site_id: int | None = None
+    conditions: Mapping[str, Any] | ConditionsIn | None = None
+    design_bump_height_m: float | None = None
+    safety_margin_deg: float | None = None
+
+    def settings(self, session: Session) -> SiteSettings:
+        return site_service.site_settings(
+            session, site_id=self.site_id, conditions=self.conditions,
+            design_bump_height_m=self.design_bump_height_m, safety_margin_deg=self.safety_margin_deg,
+        )
+
+    def fingerprint(self) -> dict[str, Any]:
+        conditions = self.conditions
+        if isinstance(conditions, ConditionsIn):
+            conditions = conditions.model_dump(exclude_unset=True)
+        return {
+            "site_id": self.site_id,
+            "conditions": dict(conditions) if conditions is not None else None,
+            "design_bump_height_m": self.design_bump_height_m,
+            "safety_margin_deg": self.safety_margin_deg,
+        }
 
 
 def _assess_request(
@@ -142,15 +172,17 @@ def _assess_request(
     trailer_type_id: int,
     cargo: Mapping[str, Any] | CargoIn | None,
     cargo_id: int | None,
-    design_bump_height_m: float,
-    safety_margin_deg: float,
+    site_request: SiteRequest,
     formulation: str,
 ):
-    """Check the request, load its trailer type and cargo, and run the physics."""
-    _check_site_parameters(design_bump_height_m, safety_margin_deg, formulation)
+    """Check the request, load its trailer type, cargo and site, and run the physics."""
+    if formulation not in FORMULATIONS:
+        raise InvalidInput.one("formulation", f"must be one of {', '.join(FORMULATIONS)}")
+    site = site_request.settings(session)
     trailer = trailer_service.get_current_trailer_type(session, trailer_type_id)
     resolved = _resolve_cargo(session, cargo, cargo_id)
-    return trailer, resolved, _run_physics(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation)
+    site = site.with_cargo_tolerances(resolved.tolerances)
+    return trailer, resolved, site, _run_physics(trailer, resolved, site, formulation)
 
 
 def evaluate(
@@ -159,19 +191,16 @@ def evaluate(
     trailer_type_id: int,
     cargo: Mapping[str, Any] | CargoIn | None = None,
     cargo_id: int | None = None,
-    design_bump_height_m: float,
-    safety_margin_deg: float,
+    site: SiteRequest = SiteRequest(),
     formulation: Formulation = DEFAULT_FORMULATION,
 ) -> Evaluation:
     """Assess without storing anything: for what-ifs and live previews."""
-    trailer, resolved, result = _assess_request(
-        session, trailer_type_id, cargo, cargo_id, design_bump_height_m, safety_margin_deg, formulation
-    )
+    trailer, resolved, settings, result = _assess_request(session, trailer_type_id, cargo, cargo_id, site, formulation)
     return Evaluation(
         trailer=trailer,
         cargo=resolved.record,
-        inputs=_inputs_snapshot(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation),
-        results=result.to_dict(),
+        inputs=_inputs_snapshot(trailer, resolved, settings, formulation, result),
+        results=_results(result, settings),
         software_version=software_version(),
     )
 
@@ -182,8 +211,7 @@ def create_assessment(
     trailer_type_id: int,
     cargo: Mapping[str, Any] | CargoIn | None = None,
     cargo_id: int | None = None,
-    design_bump_height_m: float,
-    safety_margin_deg: float,
+    site: SiteRequest = SiteRequest(),
     formulation: Formulation = DEFAULT_FORMULATION,
     actor: Actor,
     _idempotency: tuple[str, str] | None = None,
@@ -193,9 +221,7 @@ def create_assessment(
     Everything is checked before anything is written, and the caller's transaction makes
     the cargo, the assessment and its audit event one unit."""
     actor.require_role("booking", "Creating an assessment")
-    trailer, resolved, result = _assess_request(
-        session, trailer_type_id, cargo, cargo_id, design_bump_height_m, safety_margin_deg, formulation
-    )
+    trailer, resolved, settings, result = _assess_request(session, trailer_type_id, cargo, cargo_id, site, formulation)
 
     record = resolved.record
     new_cargo = record is None
@@ -216,10 +242,10 @@ def create_assessment(
         model=result.model,
         formulation=result.formulation,
         software_version=software_version(),
-        safety_margin_deg=float(safety_margin_deg),
-        design_bump_height_m=float(design_bump_height_m),
-        inputs=_inputs_snapshot(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation),
-        results=result.to_dict(),
+        safety_margin_deg=settings.safety_margin_deg,
+        design_bump_height_m=settings.design_bump_height_m,
+        inputs=_inputs_snapshot(trailer, resolved, settings, formulation, result),
+        results=_results(result, settings),
         created_by=actor.label,
         created_at=now,
         updated_at=now,
@@ -241,6 +267,7 @@ def create_assessment(
             "cargo_id": record.id,
             "cargo_created": new_cargo,
             "booking_ref": record.booking_ref,
+            "site_id": settings.site.id,
         },
     )
     return assessment
@@ -251,8 +278,7 @@ def request_fingerprint(
     trailer_type_id: int,
     cargo: Mapping[str, Any] | CargoIn | None,
     cargo_id: int | None,
-    design_bump_height_m: float,
-    safety_margin_deg: float,
+    site: SiteRequest,
     formulation: str,
 ) -> str:
     if isinstance(cargo, CargoIn):
@@ -262,8 +288,7 @@ def request_fingerprint(
             "trailer_type_id": trailer_type_id,
             "cargo": dict(cargo) if cargo is not None else None,
             "cargo_id": cargo_id,
-            "design_bump_height_m": design_bump_height_m,
-            "safety_margin_deg": safety_margin_deg,
+            **site.fingerprint(),
             "formulation": formulation,
         },
         sort_keys=True,
@@ -287,8 +312,7 @@ def create_assessment_once(
     trailer_type_id: int,
     cargo: Mapping[str, Any] | CargoIn | None = None,
     cargo_id: int | None = None,
-    design_bump_height_m: float,
-    safety_margin_deg: float,
+    site: SiteRequest = SiteRequest(),
     formulation: Formulation = DEFAULT_FORMULATION,
     actor: Actor,
 ) -> IdempotentCreation:
@@ -303,8 +327,7 @@ def create_assessment_once(
         trailer_type_id=trailer_type_id,
         cargo=cargo,
         cargo_id=cargo_id,
-        design_bump_height_m=design_bump_height_m,
-        safety_margin_deg=safety_margin_deg,
+        site=site,
         formulation=formulation,
     )
     stored = _stored_for_key(session, actor, idempotency_key)
@@ -321,8 +344,7 @@ def create_assessment_once(
             trailer_type_id=trailer_type_id,
             cargo=cargo,
             cargo_id=cargo_id,
-            design_bump_height_m=design_bump_height_m,
-            safety_margin_deg=safety_margin_deg,
+            site=site,
             formulation=formulation,
             actor=actor,
             _idempotency=(idempotency_key, fingerprint),
@@ -438,15 +460,20 @@ def reject_assessment(session: Session, assessment_id: int, *, actor: Actor, com
     return _decide(session, assessment_id, actor=actor, comment=comment, decision="rejected")
 
 
-def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_height_m, safety_margin_deg, formulation) -> dict[str, Any]:
+def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSettings, formulation: str,
+                include_towing: bool) -> dict[str, Any]:
     base = {"trailer_type_id": trailer.id, "trailer_type_name": trailer.name}
+    towing_assessed = include_towing and site.route is not None
     try:
         result = assess(
             trailer_service.to_core(trailer),
             cargo.core,
-            design_bump_height_m=design_bump_height_m,
-            safety_margin_deg=safety_margin_deg,
+            design_bump_height_m=site.design_bump_height_m,
+            safety_margin_deg=site.safety_margin_deg,
             formulation=formulation,
+            conditions=site.conditions,
+            tolerances=site.tolerances,
+            route=site.route if towing_assessed else None,
         )
     except InputError as error:
         if error.field.split(".", 1)[0] not in CARGO_FIGURE_FIELDS:
@@ -465,6 +492,7 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_h
             "phi2_deg": None,
             "worse_side": None,
             "static_rollover_threshold_g": None,
+            "towing_assessed": False,
         }
     return {
         **base,
@@ -481,6 +509,7 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, design_bump_h
         "phi2_deg": float(result.phi2_deg),
         "worse_side": result.worse_side,
         "static_rollover_threshold_g": float(result.statics.static_rollover_threshold_g),
+        "towing_assessed": towing_assessed,
     }
 
 
@@ -497,23 +526,32 @@ def trailer_options(
     *,
     cargo: Mapping[str, Any] | CargoIn | None = None,
     cargo_id: int | None = None,
-    design_bump_height_m: float,
-    safety_margin_deg: float,
+    site: SiteRequest = SiteRequest(),
     formulation: Formulation = DEFAULT_FORMULATION,
+    include_towing: bool = False,
 ) -> TrailerOptions:
     """Assess one cargo on every current trailer type, best first: safe before critical
-    before unsafe, each by larger tilt margin; types the cargo does not fit come last."""
-    _check_site_parameters(design_bump_height_m, safety_margin_deg, formulation)
+    before unsafe, each by larger tilt margin; types the cargo does not fit come last.
+
+    The towing over the site's route costs 50–150 ms per trailer type, so it is run only
+    with ``include_towing``; without it each option is decided by the bump under the
+    site's conditions and tolerances alone, and says so (``towing_assessed``)."""
+    if formulation not in FORMULATIONS:
+        raise InvalidInput.one("formulation", f"must be one of {', '.join(FORMULATIONS)}")
+    settings = site.settings(session)
     resolved = _resolve_cargo(session, cargo, cargo_id)
+    settings = settings.with_cargo_tolerances(resolved.tolerances)
     options = [
-        _option_for(trailer, resolved, design_bump_height_m, safety_margin_deg, formulation)
+        _option_for(trailer, resolved, settings, formulation, include_towing)
         for trailer in trailer_service.list_trailer_types(session)
     ]
     options.sort(key=_option_order)
     return TrailerOptions(
         cargo=resolved.snapshot(),
-        design_bump_height_m=design_bump_height_m,
-        safety_margin_deg=safety_margin_deg,
+        site={"id": settings.site.id, "version": settings.site.version, "name": settings.site.name},
+        conditions=settings.requested,
+        design_bump_height_m=settings.design_bump_height_m,
+        safety_margin_deg=settings.safety_margin_deg,
         formulation=formulation,
         software_version=software_version(),
         options=options,

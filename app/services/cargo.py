@@ -13,7 +13,7 @@ from sqlalchemy.orm import Session
 
 from app.db import insert_record
 from app.models import Cargo
-from app.schemas import CargoIn
+from app.schemas import TOLERANCE_FIELDS, CargoIn
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import NotFound
@@ -54,6 +54,7 @@ def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, An
             "booking_ref": cargo.booking_ref,
             **{field: getattr(cargo, field) for field in _SCALAR_FIGURES},
             "inertia_kgm2": list(inertia_of(cargo)) if cargo.inertia_xx_kgm2 is not None else None,
+            **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         }
     assert values is not None
     data = values.model_dump()
@@ -63,6 +64,7 @@ def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, An
         "booking_ref": data["booking_ref"],
         **{field: data[field] for field in _SCALAR_FIGURES},
         "inertia_kgm2": list(data["inertia_kgm2"]) if data["inertia_kgm2"] is not None else None,
+        **{name: data[name] for name in TOLERANCE_FIELDS},
     }
 
 
@@ -76,6 +78,7 @@ def new_cargo_record(values: CargoIn, actor: Actor) -> Cargo:
         inertia_xx_kgm2=inertia[0] if inertia else None,
         inertia_yy_kgm2=inertia[1] if inertia else None,
         inertia_zz_kgm2=inertia[2] if inertia else None,
+        **{name: getattr(values, name) for name in TOLERANCE_FIELDS},
         created_by=actor.label,
     )
 

@@ -5,6 +5,7 @@
   if (!form || !window.fetch) { return; }
   var result = document.getElementById("result");
   var trailerPanel = document.getElementById("trailer-figures");
+  var sitePanel = document.getElementById("site-conditions");
   var state = document.getElementById("preview-state");
   var token = form.querySelector("input[name='{{ CSRF_FORM_FIELD }}']").value;
   var touched = {};
@@ -43,6 +44,13 @@
     }).then(function (data) {
       if (mine !== sequence) { return; }
       trailerPanel.innerHTML = data.trailer_html;
+      sitePanel.innerHTML = data.site_html;
+      // An empty condition or tolerance field shows the chosen site's value.
+      var placeholders = data.site_placeholders || {};
+      Object.keys(placeholders).forEach(function (name) {
+        var input = form.elements[name];
+        if (input) { input.placeholder = placeholders[name]; }
+      });
       if (data.result_html !== null) { result.innerHTML = data.result_html; }
       showErrors(data.errors || {});
       // One short announcement instead of re-reading the whole result panel.

@@ -103,15 +103,17 @@ def test_site_defaults_and_per_request_margins(client, booking, app):
     assert body["inputs"]["safety_margin_deg"] == 12.0
 
 
-def test_site_settings_change_the_defaults(client, booking, settings_for, database_url):
-    from fastapi.testclient import TestClient
-
-    from app.main import create_app
-
-    site_app = create_app(settings_for(database_url, safety_margin_deg=7.5, design_bump_height_m=0.03))
-    with TestClient(site_app) as site_client:
-        body = site_client.post("/api/v1/assessments", json=assessment_body(), headers=booking).json()
+def test_the_default_sites_figures_are_the_defaults(client, booking, admin):
+    default = client.get("/api/v1/sites", headers=booking).json()[0]
+    assert default["is_default"]
+    edited = {key: default[key] for key in ("name", "heel_deg", "slope_deg", "turn_radius_m", "towing_speed_kmh",
+                                             "wind_speed_ms", "route", "note", "data_source", "is_default")}
+    new = client.put(f"/api/v1/sites/{default['id']}", headers=admin,
+                     json={**edited, "safety_margin_deg": 7.5, "design_bump_height_m": 0.03})
+    assert new.status_code == 200, new.text
+    body = client.post("/api/v1/assessments", json=assessment_body(), headers=booking).json()
     assert (body["safety_margin_deg"], body["design_bump_height_m"]) == (7.5, 0.03)
+    assert body["site"] == {"id": new.json()["id"], "version": 2, "name": default["name"]}
 
 
 @pytest.mark.parametrize(

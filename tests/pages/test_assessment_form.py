@@ -47,15 +47,12 @@ def test_cargo_fields_show_units_help_and_limits(planner_client):
     assert float(by_id(html, "cg_lateral_offset_m").attrs["min"]) < 0
 
 
-def test_conditions_default_to_the_site_settings(sqlite_database_url, users):
-    from app.main import create_app
-
-    site_app = create_app(make_page_settings(sqlite_database_url, design_bump_height_m=0.08, safety_margin_deg=7.5))
-    client = PageClient(site_app)
-    client.login("pia")
-    html = client.get("/assessments/new").text
-    assert by_id(html, "design_bump_height_m").attrs["value"] == "0.08"
-    assert by_id(html, "safety_margin_deg").attrs["value"] == "7.5"
+def test_conditions_show_the_default_sites_values(planner_client):
+    html = planner_client.get("/assessments/new").text
+    assert re.search(r'<option value="1" selected>Level quay, still air \(default\)', html)
+    assert by_id(html, "design_bump_height_m").attrs["placeholder"] == "0.05"
+    assert by_id(html, "safety_margin_deg").attrs["placeholder"] == "5"
+    assert by_id(html, "design_bump_height_m").attrs.get("value", "") == ""
 
 
 def test_choosing_a_trailer_shows_its_figures_and_source(planner_client):

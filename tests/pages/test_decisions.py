@@ -164,14 +164,14 @@ def test_markup_in_description_and_comment_is_shown_as_text(planner_client, appr
 
 def test_an_assessment_from_the_booking_system_is_shown_and_approved_on_the_pages(page_app, approver_client, db):
     from app.services.actors import Actor
-    from app.services.assessments import create_assessment
+    from app.services.assessments import SiteRequest, create_assessment
     from app.services.auth import create_api_key
 
     with page_app.state.session_factory.begin() as session:
         key = create_api_key(session, name="booking-system", role="booking", actor=Actor.system("tests"))
         actor = Actor(kind="api_key", name=key.record.name, role="booking")
         stored = create_assessment(
-            session, trailer_type_id=2, design_bump_height_m=0.05, safety_margin_deg=5.0, actor=actor,
+            session, trailer_type_id=2, site=SiteRequest(design_bump_height_m=0.05, safety_margin_deg=5.0), actor=actor,
             cargo={"description": "Boat on cradle", "booking_ref": "BK-API-1", "mass_kg": 30000.0,
                    "length_m": 8.0, "width_m": 2.4, "height_m": 3.5, "cg_lateral_offset_m": 0.0,
                    "cg_from_rear_m": 5.0, "cg_height_above_deck_m": 1.4},

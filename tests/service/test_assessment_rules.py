@@ -4,7 +4,7 @@ import pytest
 
 from app.models import Assessment
 from app.services.actors import Actor
-from app.services.assessments import approve_assessment, create_assessment, get_assessment, reject_assessment
+from app.services.assessments import SiteRequest, approve_assessment, create_assessment, get_assessment, reject_assessment
 from app.services.errors import Conflict, PermissionDenied
 
 GENERATOR = {
@@ -33,7 +33,7 @@ def session(app):
 
 def _create(session, actor) -> Assessment:
     return create_assessment(
-        session, trailer_type_id=2, cargo=GENERATOR, design_bump_height_m=0.05, safety_margin_deg=5.0, actor=actor
+        session, trailer_type_id=2, cargo=GENERATOR, site=SiteRequest(design_bump_height_m=0.05, safety_margin_deg=5.0), actor=actor
     )
 
 

@@ -240,13 +240,12 @@ def test_an_assessment_s_results_read_back_bit_for_bit(app, db_session):
 
     from app.models import Assessment
     from app.services.actors import Actor
-    from app.services.assessments import create_assessment
+    from app.services.assessments import SiteRequest, create_assessment
 
     cargo = {"description": "JSON", "booking_ref": "JSON-1", "mass_kg": 41234.5678, "length_m": 6.0,
              "width_m": 2.4, "height_m": 3.0, "cg_lateral_offset_m": 0.0123, "cg_from_rear_m": 5.0,
              "cg_height_above_deck_m": 1.3}
-    created = create_assessment(db_session, trailer_type_id=1, cargo=cargo, design_bump_height_m=0.05,
-                                safety_margin_deg=5.0, actor=Actor.system("test"))
+    created = create_assessment(db_session, trailer_type_id=1, cargo=cargo, site=SiteRequest(design_bump_height_m=0.05, safety_margin_deg=5.0), actor=Actor.system("test"))
     db_session.commit()
     db_session.expunge_all()
     stored = db_session.scalars(select(Assessment).where(Assessment.id == created.id)).one()

@@ -18,21 +18,17 @@ def test_defaults(clean_environment):
     settings = Settings()
     assert settings.database_url == "sqlite:///./var/rollover.db"
     assert settings.environment == "development"
-    assert settings.safety_margin_deg == 5.0
-    assert settings.design_bump_height_m == 0.05
     assert settings.session_cookie_secure is False
+    # The design bump and the safety margin are the site profile's, not global settings.
+    assert not hasattr(settings, "safety_margin_deg") and not hasattr(settings, "design_bump_height_m")
 
 
 def test_values_come_from_rollover_prefixed_environment_variables(clean_environment):
     clean_environment.setenv("ROLLOVER_DATABASE_URL", "postgresql+psycopg://u@db/rollover")
-    clean_environment.setenv("ROLLOVER_SAFETY_MARGIN_DEG", "7.5")
-    clean_environment.setenv("ROLLOVER_DESIGN_BUMP_HEIGHT_M", "0.08")
     clean_environment.setenv("ROLLOVER_SESSION_COOKIE_SECURE", "true")
-    clean_environment.setenv("SAFETY_MARGIN_DEG", "99")  # no prefix: ignored
+    clean_environment.setenv("SESSION_COOKIE_SECURE", "false")  # no prefix: ignored
     settings = get_settings()
     assert settings.database_url == "postgresql+psycopg://u@db/rollover"
-    assert settings.safety_margin_deg == 7.5
-    assert settings.design_bump_height_m == 0.08
     assert settings.session_cookie_secure is True
     assert get_settings() is settings
 
@@ -44,10 +40,3 @@ def test_the_default_secret_key_is_refused_outside_development(clean_environment
         Settings()
     clean_environment.setenv("ROLLOVER_SECRET_KEY", "a-long-random-production-secret")
     assert Settings().secret_key == "a-long-random-production-secret"
-
-
-def test_impossible_site_margins_are_refused(clean_environment):
-    with pytest.raises(ValidationError):
-        Settings(safety_margin_deg=-1)
-    with pytest.raises(ValidationError):
-        Settings(design_bump_height_m=0)
