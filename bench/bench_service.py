@@ -55,6 +55,14 @@ class PhaseResult:
         )
 
 
+# The targets for an assessment on a site: tolerances, and towing over a route.
+TARGET_TOLERANCES_RATIO = 5.0
+TARGET_ROUTE_P95_MS = 300.0
+SITE_FIELDS = ("name", "design_bump_height_m", "safety_margin_deg", "heel_deg", "slope_deg", "turn_radius_m",
+               "towing_speed_kmh", "wind_speed_ms", "tol_cg_height_m", "tol_cg_lateral_m", "tol_cg_along_m",
+               "tol_mass_fraction", "route", "note", "data_source")
+
+
 def _free_port() -> int:
     with socket.socket() as probe:
         probe.bind(("127.0.0.1", 0))
@@ -162,6 +170,9 @@ def main() -> int:
     parser.add_argument("--requests", type=int, default=2000, help="POST /api/v1/assessments requests")
     parser.add_argument("--health-requests", type=int, default=2000, help="GET /healthz requests per phase")
     parser.add_argument("--clients", type=int, default=8)
+    parser.add_argument("--site-requests", type=int, default=400,
+                        help="POSTs on the stern-ramp conditions with CG tolerances, without the route")
+    parser.add_argument("--route-requests", type=int, default=150, help="POSTs on the stern ramp with its route")
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
@@ -183,6 +194,16 @@ def main() -> int:
                 env=environment, capture_output=True, text=True, check=True,
             )
             headers = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
+            admin = subprocess.run(
+                [ROLLOVER, "api-key", "create", "bench-admin", "--role", "admin"],
+                env=environment, capture_output=True, text=True, check=True,
+            )
+            admin_headers = {"Authorization": f"Bearer {admin.stdout.splitlines()[-1]}"}
+            sites = httpx.get(f"{base_url}/api/v1/sites", headers=headers).json()
+            ramp = next(site for site in sites if site["name"] == "Stern ramp, loading")
+            without_route = {key: ramp[key] for key in SITE_FIELDS}
+            without_route.update(name="Stern ramp, loading, no route", route=[])
+            ramp_without_route = httpx.post(f"{base_url}/api/v1/sites", json=without_route, headers=admin_headers).json()
             trailer_ids = [t["id"] for t in httpx.get(f"{base_url}/api/v1/trailer-types", headers=headers).json()]
 
             def health(client, rng):
@@ -190,6 +211,12 @@ def main() -> int:
 
             def assessment(client, rng):
                 return client.post("/api/v1/assessments", json=_assessment_body(rng, rng.choice(trailer_ids)))
+
+            def on_site(site_id):
+                def request(client, rng):
+                    body = {**_assessment_body(rng, rng.choice(trailer_ids)), "site_id": site_id}
+                    return client.post("/api/v1/assessments", json=body)
+                return request
 
             # Warm-up: imports, connection pool, first physics calls.
             _run_phase("warm-up", base_url, headers, args.clients, 200, health)
@@ -201,6 +228,13 @@ def main() -> int:
             assessments = _run_phase("POST /api/v1/assessments", base_url, headers, args.clients, args.requests, assessment)
             cpu.append(_cpu_seconds(server.pid))
             health_after = _run_phase("GET /healthz (after)", base_url, headers, args.clients, args.health_requests, health)
+            cpu.append(_cpu_seconds(server.pid))
+            _run_phase("warm-up", base_url, headers, args.clients, 20, on_site(ramp["id"]))
+            tolerances = _run_phase("POST on the stern ramp, tolerances, no route", base_url, headers, args.clients,
+                                    args.site_requests, on_site(ramp_without_route["id"]))
+            cpu.append(_cpu_seconds(server.pid))
+            routed = _run_phase("POST on the stern ramp with its route", base_url, headers, args.clients,
+                                args.route_requests, on_site(ramp["id"]))
             cpu.append(_cpu_seconds(server.pid))
         finally:
             server.terminate()
@@ -230,7 +264,15 @@ def main() -> int:
     assessment_cpu_ms = 1000 * (cpu[2] - cpu[1]) / args.requests
     print(f"server CPU per request: assessment {assessment_cpu_ms:.2f} ms, health check {health_cpu_ms:.2f} ms, "
           f"ratio {assessment_cpu_ms / health_cpu_ms:.2f}")
-    errors = assessments.errors + baseline.errors
+    for phase, target in ((tolerances, TARGET_TOLERANCES_RATIO), (routed, None)):
+        print(phase.line())
+        print(f"  cost in health checks: {baseline.requests_per_s / phase.requests_per_s:.2f} by throughput, "
+              f"{phase.percentile_ms(50) / baseline.percentile_ms(50):.2f} by p50 latency"
+              + (f" (target <= {target:g})" if target else ""))
+    print(f"  with the route: p95 {routed.percentile_ms(95):.0f} ms with {args.clients} concurrent clients "
+          f"(target <= {TARGET_ROUTE_P95_MS:g} ms); server CPU "
+          f"{1000 * (cpu[5] - cpu[4]) / args.route_requests:.1f} ms per request")
+    errors = assessments.errors + baseline.errors + tolerances.errors + routed.errors
     verdict = "met" if throughput_ratio <= TARGET_RATIO and errors == 0 else "NOT met"
     print(f"target {verdict}: ratio {throughput_ratio:.2f}, errors {errors}")
     return 0
