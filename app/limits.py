@@ -18,13 +18,27 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class Limit:
-    """An inclusive range of one input [in the field's own unit]."""
+    """A range of one input [in the field's own unit], inclusive unless ``above_minimum``
+    (a wind area of 0 m² is no area)."""
 
     minimum: float
     maximum: float
+    unit: str = ""
+    above_minimum: bool = False
 
     def contains(self, value: float) -> bool:
-        return self.minimum <= value <= self.maximum
+        above = value > self.minimum if self.above_minimum else value >= self.minimum
+        return above and value <= self.maximum
+
+    def words(self) -> str:
+        """The range as an error message says it: 'must be at least 0 and at most 10 °'."""
+        low = f"above {self.minimum:g}" if self.above_minimum else f"at least {self.minimum:g}"
+        return f"must be {low} and at most {self.maximum:g}" + (f" {self.unit}" if self.unit else "")
+
+    def field_bounds(self) -> dict[str, float]:
+        """The range as pydantic Field keyword arguments."""
+        low = {"gt": self.minimum} if self.above_minimum else {"ge": self.minimum}
+        return {**low, "le": self.maximum}
 
     def described(self, unit: str = "", factor: float = 1.0) -> str:
         """The range as people read it, in a display unit: '0.01–1000 t', '−3 to 3 m'."""
@@ -94,6 +108,39 @@ CONDITIONS = {
     "design_bump_height_m": Limit(0.001, 1.0),
     "safety_margin_deg": Limit(0.0, 45.0),
 }
+
+# Operating conditions, CG tolerances and a site's route, in the API's units (degrees and
+# km/h at the edge): heel, turn and wind are magnitudes; slope is signed.
+CONDITION_LIMITS: dict[str, Limit] = {
+    "heel_deg": Limit(0.0, 10.0, "°"),
+    "slope_deg": Limit(-15.0, 15.0, "°"),
+    "turn_radius_m": Limit(5.0, 1000.0, "m"),
+    "towing_speed_kmh": Limit(0.0, 30.0, "km/h"),
+    "wind_speed_ms": Limit(0.0, 40.0, "m/s"),
+    "wind_drag_coefficient": Limit(0.5, 2.5, ""),
+    "wind_area_m2": Limit(0.0, 500.0, "m²", above_minimum=True),
+    "wind_centre_height_above_deck_m": Limit(0.0, 20.0, "m"),
+}
+
+TOLERANCE_LIMITS: dict[str, Limit] = {
+    "tol_cg_height_m": Limit(0.0, 1.0, "m"),
+    "tol_cg_lateral_m": Limit(0.0, 0.5, "m"),
+    "tol_cg_along_m": Limit(0.0, 2.0, "m"),
+    "tol_mass_fraction": Limit(0.0, 0.2, ""),
+}
+
+ROUTE_LIMITS: dict[str, Limit] = {
+    "position_m": Limit(0.0, 500.0, "m"),
+    "height_change_m": Limit(-0.5, 0.5, "m"),
+}
+MAX_ROUTE_CHANGES = 20
+
+# The design bump and required margin of a site (and of a request's overrides).
+SITE_LIMITS: dict[str, Limit] = {
+    "design_bump_height_m": Limit(0.0, 1.0, "m", above_minimum=True),
+    "safety_margin_deg": Limit(0.0, 45.0, "°"),
+}
+
 
 # Texts: lengths in characters.
 CARGO_DESCRIPTION_LENGTH = 2000

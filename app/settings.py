@@ -23,12 +23,6 @@ class Settings(BaseSettings):
     database_url: str = "sqlite:///./var/rollover.db"
     secret_key: str = DEVELOPMENT_SECRET_KEY
     environment: Literal["development", "test", "staging", "production"] = "development"
-    safety_margin_deg: float = Field(
-        default=5.0, ge=_SAFETY_MARGIN.minimum, le=_SAFETY_MARGIN.maximum, allow_inf_nan=False
-    )
-    design_bump_height_m: float = Field(
-        default=0.05, ge=_DESIGN_BUMP.minimum, le=_DESIGN_BUMP.maximum, allow_inf_nan=False
-    )
     # HTTPS-only session cookie; by default on everywhere but in development.
     session_cookie_secure: bool | None = None
     # Page sessions end after this long, and at logout [s].

@@ -60,6 +60,14 @@ class PhaseResult:
         )
 
 
+# The targets for an assessment on a site: tolerances, and towing over a route.
+TARGET_TOLERANCES_RATIO = 5.0
+TARGET_ROUTE_P95_MS = 300.0
+SITE_FIELDS = ("name", "design_bump_height_m", "safety_margin_deg", "heel_deg", "slope_deg", "turn_radius_m",
+               "towing_speed_kmh", "wind_speed_ms", "tol_cg_height_m", "tol_cg_lateral_m", "tol_cg_along_m",
+               "tol_mass_fraction", "route", "note", "data_source")
+
+
 def _free_port() -> int:
     with socket.socket() as probe:
         probe.bind(("127.0.0.1", 0))

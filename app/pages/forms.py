@@ -185,11 +185,11 @@ CARGO_INERTIA_FIELDS = (
 
 CONDITION_FIELDS = (
     NumberField("design_bump_height_m", "Design drop height d", "m",
-                "The drop the unit must survive, e.g. off a ramp's edge. Site setting by default.",
-                limits.CONDITIONS["design_bump_height_m"], step="0.005"),
+                "The drop the unit must survive, e.g. off a ramp's edge. Empty: the site's value.",
+                limits.CONDITIONS["design_bump_height_m"], step="0.005", required=False),
     NumberField("safety_margin_deg", "Safety margin", "°",
-                "Tilt margin below which the result is 'critical'. Site setting by default.",
-                limits.CONDITIONS["safety_margin_deg"], step="0.5"),
+                "Tilt margin below which the result is 'critical'. Empty: the site's value.",
+                limits.CONDITIONS["safety_margin_deg"], step="0.5", required=False),
 )
 
 ASSESSMENT_FIELD_NAMES = (
@@ -260,12 +260,7 @@ def assessment_request(parsed: ParsedForm) -> dict[str, Any]:
     }
     inertia = [values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS]
     cargo["inertia_kgm2"] = tuple(inertia) if all(v is not None for v in inertia) else None
-    return {
-        "trailer_type_id": values["trailer_type_id"],
-        "cargo": cargo,
-        "design_bump_height_m": values["design_bump_height_m"],
-        "safety_margin_deg": values["safety_margin_deg"],
-    }
+    return {"trailer_type_id": values["trailer_type_id"], "cargo": cargo}
 
 
 TRAILER_TEXT_FIELDS = (

@@ -5,6 +5,7 @@
   if (!form || !window.fetch) { return; }
   var result = document.getElementById("result");
   var trailerPanel = document.getElementById("trailer-figures");
+  var sitePanel = document.getElementById("site-conditions");
   var state = document.getElementById("preview-state");
   var resultBar = document.getElementById("result-bar");
   var token = form.querySelector("input[name='{{ CSRF_FORM_FIELD }}']").value;
@@ -44,6 +45,13 @@
     }).then(function (data) {
       if (mine !== sequence) { return; }
       trailerPanel.innerHTML = data.trailer_html;
+      sitePanel.innerHTML = data.site_html;
+      // An empty condition or tolerance field shows the chosen site's value.
+      var placeholders = data.site_placeholders || {};
+      Object.keys(placeholders).forEach(function (name) {
+        var input = form.elements[name];
+        if (input) { input.placeholder = placeholders[name]; }
+      });
       if (data.result_html !== null) { result.innerHTML = data.result_html; }
       resultBar.innerHTML = data.result_bar_html;
       showErrors(data.errors || {});
