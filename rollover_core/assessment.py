@@ -470,14 +470,14 @@ wind speed [m/s]."""
 def _shortfall(units, d, formulation, fields, safety_margin_deg) -> np.ndarray:
     """How far the tilt criterion is from being met under each of K fields (3, K) [°]: the
     required margin less the smaller of the two sides' tilt margins; +inf where either
-    side rolls over or the unit does not stand. Zero or more means not safe."""
-    worst = np.full(fields.shape[1], -np.inf)
-    for oriented in units:
-        standing = np.logical_and.reduce([force > 0.0 for force in normal_forces(oriented, tuple(fields))])
-        out = bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation, field=fields)
-        short = safety_margin_deg - (90.0 - np.degrees(out["phi2"]))
-        worst = np.maximum(worst, np.where(out["rollover"] | ~standing, np.inf, short))
-    return worst
+    side rolls over or the unit does not stand. Zero or more means not safe. Both sides
+    are one batch of (2, K) scenarios."""
+    standing = np.logical_and.reduce([force > 0.0 for oriented in units
+                                      for force in normal_forces(oriented, tuple(fields))])
+    both = {name: value[..., None] for name, value in _stacked(units[0]).items()}
+    out = bump_arrays(**both, d=d, formulation=formulation, field=fields[:, None, :])
+    short = np.where(out["rollover"], np.inf, safety_margin_deg - (90.0 - np.degrees(out["phi2"])))
+    return np.where(standing, short.max(axis=0), np.inf)
 
 
 ENVELOPE_GRID = 32
