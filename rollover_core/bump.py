@@ -97,7 +97,7 @@ def tilt_in_field(r_axis, r_cg, r_inner, field=None) -> float:
     the effective field in the unit's frame [m/s²].
     """
     if field is not None:
-        (r_axis, r_cg, r_inner), _, _, _ = _in_field_frame((r_axis, r_cg, r_inner), None, field, SCALAR)
+        (r_axis, r_cg, r_inner), _, _ = _in_field_frame((r_axis, r_cg, r_inner), field, SCALAR)
     return _tilt(*r_axis, *r_cg, r_inner[0], r_inner[1], SCALAR)
 
 
@@ -131,13 +131,12 @@ def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, field=None):
     return vectors, inertia, [np.asarray(v, dtype=float) for v in scalars], field, ARRAY
 
 
-def _in_field_frame(vectors, inertia, field, xp):
-    """Vectors (and an inertia tensor, unless None) in a frame whose z is the effective up
-    ê = −f/|f|.
+def _in_field_frame(vectors, field, xp):
+    """Vectors in a frame whose z is the effective up ê = −f/|f|.
 
     There the model of level ground holds unchanged, except that the ground, and with it
-    the drop, is tilted: returns the turned vectors and inertia, the ground normal in the
-    new frame, and |f| [m/s²]. x stays as close to the model's x as ê allows.
+    the drop, is tilted: returns the turned vectors, the ground normal in the new frame,
+    and |f| [m/s²]. x stays as close to the model's x as ê allows.
     """
     fx, fy, fz = field
     strength = xp.sqrt(fx * fx + fy * fy + fz * fz)
@@ -147,9 +146,7 @@ def _in_field_frame(vectors, inertia, field, xp):
     y_axis = (ey * x_axis[2] - ez * x_axis[1], ez * x_axis[0] - ex * x_axis[2], ex * x_axis[1] - ey * x_axis[0])
     axes = (x_axis, y_axis, (ex, ey, ez))
     turned = [tuple(q[0] * v[0] + q[1] * v[1] + q[2] * v[2] for q in axes) for v in vectors]
-    turned_inertia = None if inertia is None else tuple(
-        tuple(_quadratic_form(inertia, *q_i, *q_j) for q_j in axes) for q_i in axes)
-    return turned, turned_inertia, (x_axis[2], y_axis[2], ez), strength
+    return turned, (x_axis[2], y_axis[2], ez), strength
 
 
 def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION, field=None):
@@ -212,7 +209,8 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=N
     # The axis of rotation 0–1 (eq. 14) and the moment of inertia about it (eq. 15–16).
     length_AC = xp.sqrt(cx * cx + cy * cy + cz * cz)
     ux, uy, uz = cx / length_AC, cy / length_AC, cz / length_AC
-    inertia_AC = _quadratic_form(inertia, ux, uy, uz, ux, uy, uz)
+    iux, iuy, iuz = _times(inertia, ux, uy, uz)
+    inertia_AC = ux * iux + uy * iuy + uz * iuz
     lever_G_sq = gx * gx + gy * gy + gz * gz
     lever_B_sq = bx * bx + by * by + bz * bz
     if formulation != "thesis":
@@ -231,9 +229,9 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=N
         s_sq = sx * sx + sy * sy + sz * sz
         v_s = vx * sx + vy * sy + vz * sz
         v_c = vx * cx + vy * cy + vz * cz
-        coupling = _quadratic_form(inertia, vx, vy, vz, ux, uy, uz) + m_G * (
-            s_sq * cos_axes - (ux * sx + uy * sy + uz * sz) * v_s)
-        about_BC = (_quadratic_form(inertia, vx, vy, vz, vx, vy, vz) + m_G * (s_sq - v_s * v_s)
+        ivx, ivy, ivz = _times(inertia, vx, vy, vz)
+        coupling = vx * iux + vy * iuy + vz * iuz + m_G * (s_sq * cos_axes - (ux * sx + uy * sy + uz * sz) * v_s)
+        about_BC = (vx * ivx + vy * ivy + vz * ivz + m_G * (s_sq - v_s * v_s)
                     + m_A * (cx * cx + cy * cy + cz * cz - v_c * v_c))
         kept_inertia = coupling * coupling / about_BC
     else:
@@ -247,8 +245,8 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=N
 
     ground_normal, strength = None, GRAVITY
     if field is not None:
-        (r_B, r_C, r_G, (ux, uy, uz)), _, ground_normal, strength = _in_field_frame(
-            (r_B, r_C, r_G, (ux, uy, uz)), None, field, xp)
+        (r_B, r_C, r_G, (ux, uy, uz)), ground_normal, strength = _in_field_frame((r_B, r_C, r_G, (ux, uy, uz)),
+                                                                                 field, xp)
         bx, by, bz = r_B
         cx, cy, cz = r_C
         gx, gy, gz = r_G
@@ -260,11 +258,11 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=N
             inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, kept_inertia, ground_normal, strength, xp)
 
 
-def _quadratic_form(inertia, ax, ay, az, bx, by, bz):
-    """a · I · b for an inertia tensor I in components [kg·m²]."""
-    return (ax * (inertia[0][0] * bx + inertia[0][1] * by + inertia[0][2] * bz)
-            + ay * (inertia[1][0] * bx + inertia[1][1] * by + inertia[1][2] * bz)
-            + az * (inertia[2][0] * bx + inertia[2][1] * by + inertia[2][2] * bz))
+def _times(inertia, bx, by, bz):
+    """I · b for an inertia tensor I in components [kg·m² · b's unit]."""
+    return (inertia[0][0] * bx + inertia[0][1] * by + inertia[0][2] * bz,
+            inertia[1][0] * bx + inertia[1][1] * by + inertia[1][2] * bz,
+            inertia[2][0] * bx + inertia[2][1] * by + inertia[2][2] * bz)
 
 
 def _impact(before_drop, d):
