@@ -302,7 +302,7 @@ WHY_NOT_APPROVE = {
     "own": "You created this assessment, so another approver must approve or reject it.",
     "unsafe": "This assessment is unsafe, so it cannot be approved. Reject it, and assess the cargo "
               "on another trailer type or under other conditions (a lower or centred centre of "
-              "gravity, or a site with a lower design bump).",
+              "gravity, or a site with a lower design drop).",
 }
 
 

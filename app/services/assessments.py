@@ -454,7 +454,7 @@ def _refusal_to_decide(actor: Actor, assessment: Assessment, decision: Literal["
         return Refusal("unsafe", UnsafeCannotBeApproved(
             f"assessment {assessment.id} is unsafe, and an unsafe assessment cannot be approved. "
             "Reject it, and assess the cargo on another trailer type or under other conditions "
-            "(for example a lower or centred centre of gravity, or a site with a lower design bump)"
+            "(for example a lower or centred centre of gravity, or a site with a lower design drop)"
         ))
     return None
 
