@@ -556,7 +556,7 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
         "max_wind_speed_ms": lambda speed: fields(conditions.heel_rad, lateral + speed ** 2 * wind_per_speed_sq),
     }
     found = _last_safe(searches, ENVELOPE_RANGES, shortfall)
-    return {name: {"value": float(value), "bounded_by": bound} for name, (value, bound) in found.items()}
+    return {name: {"value": float(found[name][0]), "bounded_by": found[name][1]} for name in searches}
 
 
 def envelope_words(values: dict, conditions: Conditions) -> str:
