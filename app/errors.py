@@ -17,6 +17,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from app.http_rules import allowed_methods
 from app.services.errors import FieldProblem, ServiceError, field_path
+from app.services.physics_inputs import with_consistency
 
 logger = logging.getLogger(__name__)
 
@@ -73,6 +74,13 @@ def _reason(error: dict[str, Any]) -> str:
 
 async def _request_validation_error(request: Request, exc: RequestValidationError) -> JSONResponse:
     fields = [FieldProblem(_field_name(e.get("loc", ())), _reason(e)) for e in exc.errors()]
+    body = exc.body if isinstance(exc.body, dict) else {}
+    # A cargo's problems between its figures, beside the figures' own: in an assessment's
+    # body, or a cargo record's.
+    if isinstance(body.get("cargo"), dict):
+        fields = with_consistency(fields, body["cargo"], "cargo")
+    elif "cg_height_above_deck_m" in body:
+        fields = with_consistency(fields, body, "")
     message = "; ".join(f"{p.field}: {p.reason}" for p in fields) or "invalid request"
     return error_response(422, message, fields=fields)
 

@@ -9,6 +9,7 @@ has its origin at pivot A (left), x to the right, y forward, z up from pivot hei
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -159,22 +160,16 @@ class Cargo:
         for field_name in ("mass_kg", "length_m", "width_m", "height_m", "cg_from_rear_m", "cg_height_above_deck_m"):
             checked_number(field_name, getattr(self, field_name), minimum=0.0)
         checked_number("cg_lateral_offset_m", self.cg_lateral_offset_m)
-        if self.cg_height_above_deck_m > self.height_m:
-            raise InputError(
-                "cg_height_above_deck_m", "the centre of gravity must lie inside the cargo, not above its top"
-            )
         if self.inertia_kgm2 is not None:
             inertia = tuple(self.inertia_kgm2)
             if len(inertia) != 3:
                 raise InputError("inertia_kgm2", "must give three values (Ixx, Iyy, Izz)")
             for axis, value in zip(("Ixx", "Iyy", "Izz"), inertia):
                 checked_number(f"inertia_kgm2.{axis}", value, minimum=0.0)
-            i_xx, i_yy, i_zz = inertia
-            if i_xx + i_yy < i_zz or i_yy + i_zz < i_xx or i_zz + i_xx < i_yy:
-                raise InputError(
-                    "inertia_kgm2", "no rigid body has these inertias (each must not exceed the sum of the others)"
-                )
             object.__setattr__(self, "inertia_kgm2", tuple(float(v) for v in inertia))
+        problems = cargo_consistency_problems(self.height_m, self.cg_height_above_deck_m, self.inertia_kgm2)
+        if problems:
+            raise problems[0]
 
     def principal_inertia(self) -> tuple[float, float, float]:
         """Inertia about the cargo's centre of gravity (Ixx, Iyy, Izz), model axes [kg·m²]:
@@ -182,6 +177,37 @@ class Cargo:
         if self.inertia_kgm2 is not None:
             return self.inertia_kgm2
         return box_principal_inertia(self.mass_kg, self.width_m, self.length_m, self.height_m)
+
+
+def cargo_consistency_problems(height_m, cg_height_above_deck_m, inertia_kgm2=None) -> list[InputError]:
+    """The rules that tie a cargo's figures together, each checked where its figures are
+    numbers (so that a caller can report them beside other problems with the same input):
+    the centre of gravity inside the cargo, and an inertia some rigid body has.
+
+    Parameters
+    ----------
+    height_m, cg_height_above_deck_m : float or anything
+        Cargo height and CG height above the deck [m]; not a finite number: not checked.
+    inertia_kgm2 : (Ixx, Iyy, Izz) or None
+        Measured principal inertia [kg·m²].
+    """
+    def number(value):
+        return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+    problems = []
+    if number(height_m) and number(cg_height_above_deck_m) and cg_height_above_deck_m > height_m:
+        problems.append(InputError("cg_height_above_deck_m",
+                                   "the centre of gravity must lie inside the cargo, not above its top"))
+    try:
+        inertia = tuple(inertia_kgm2) if inertia_kgm2 is not None else ()
+    except TypeError:
+        inertia = ()
+    if len(inertia) == 3 and all(number(v) for v in inertia):
+        i_xx, i_yy, i_zz = inertia
+        if i_xx + i_yy < i_zz or i_yy + i_zz < i_xx or i_zz + i_xx < i_yy:
+            problems.append(InputError(
+                "inertia_kgm2", "no rigid body has these inertias (each must not exceed the sum of the others)"))
+    return problems
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ from fastapi import Request
 from starlette.datastructures import FormData
 
 from app import limits
+from app.services.physics_inputs import cargo_consistency
 from app.limits import Limit
 
 
@@ -247,6 +248,11 @@ def parse_assessment_form(form: Mapping[str, Any]) -> ParsedForm:
         for spec, present in zip(CARGO_INERTIA_FIELDS, given):
             if not present:
                 parsed.errors[spec.name] = "Give all three inertias, or none for a uniform box."
+    # The figures' own problems and those between them, all at once.
+    values = {**parsed.values, "inertia_kgm2": inertia if all(given) else None}
+    for problem in cargo_consistency(values, prefix=""):
+        name = form_field_for(problem.field)
+        parsed.errors.setdefault(name, problem.reason[0].upper() + problem.reason[1:] + ".")
     return parsed
 
 

@@ -10,6 +10,7 @@ from pydantic import BaseModel, ValidationError
 from rollover_core.errors import InputError
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
+from rollover_core.unit import cargo_consistency_problems
 
 from app import limits
 from app.services.errors import FieldProblem, InvalidInput, field_path
@@ -48,8 +49,24 @@ def validation_error_to_invalid(error: ValidationError, *, prefix: str = "") -> 
     return InvalidInput(problems)
 
 
+def cargo_consistency(values: Any, prefix: str = "cargo") -> list[FieldProblem]:
+    """The cargo's cross-field problems (its CG above its top, an impossible inertia) in
+    request fields, from raw values, so that they are reported beside the fields' own."""
+    if not isinstance(values, Mapping):
+        return []
+    return [FieldProblem(_prefixed(prefix, problem.field), problem.reason) for problem in cargo_consistency_problems(
+        values.get("height_m"), values.get("cg_height_above_deck_m"), values.get("inertia_kgm2"))]
+
+
+def with_consistency(problems: list[FieldProblem], cargo_values: Any, prefix: str = "cargo") -> list[FieldProblem]:
+    """``problems`` and the cargo's cross-field ones that name a field not named yet."""
+    named = {problem.field for problem in problems}
+    return problems + [p for p in cargo_consistency(cargo_values, prefix) if p.field not in named]
+
+
 def parse_values(schema: type[BaseModel], values: Mapping[str, Any] | BaseModel, *, prefix: str = "") -> BaseModel:
-    """Validate plain values (an API body, a submitted form) against a schema."""
+    """Validate plain values (an API body, a submitted form) against a schema; a cargo's
+    cross-field problems are reported with the others."""
     if isinstance(values, schema):
         return values
     if isinstance(values, BaseModel):
@@ -57,4 +74,7 @@ def parse_values(schema: type[BaseModel], values: Mapping[str, Any] | BaseModel,
     try:
         return schema.model_validate(dict(values))
     except ValidationError as error:
-        raise validation_error_to_invalid(error, prefix=prefix) from None
+        invalid = validation_error_to_invalid(error, prefix=prefix)
+        if "cg_height_above_deck_m" in schema.model_fields:
+            invalid = InvalidInput(with_consistency(list(invalid.fields), values, prefix))
+        raise invalid from None

@@ -50,7 +50,7 @@ LEVEL_QUAY = {
     "tol_mass_fraction": 0.0,
     "route": [],
     "note": "Level, still ground, straight ahead, the declared CG taken as exact: the thesis' case.",
-    "data_source": "the service's former global settings (0.05 m design bump, 5° safety margin)",
+    "data_source": "the service's former global settings (0.05 m design drop, 5° safety margin)",
 }
 STERN_RAMP = {
     "site_key": "stern-ramp-loading",

@@ -83,9 +83,27 @@ def test_every_wrong_field_is_reported_at_once(client, booking):
     body["design_bump_height_m"] = 5.0
     response = client.post("/api/v1/assessments", json=body, headers=booking)
     error = assert_error(response, 422, "validation_error")
+    # The CG 1.5 m above the deck of a 0 m high cargo is above its top: said at once too.
     assert {item["field"] for item in error["fields"]} == {
         "cargo.mass_kg", "cargo.height_m", "cargo.cg_lateral_offset_m", "design_bump_height_m",
+        "cargo.cg_height_above_deck_m",
     }
+
+
+def test_problems_between_figures_are_reported_with_the_figures_own(client, booking, db_session):
+    # A negative mass and a CG above the cargo's top, an impossible inertia: all three named.
+    body = assessment_body(mass_kg=-5.0, height_m=3.0, cg_height_above_deck_m=3.5,
+                           inertia_kgm2=[1.0, 1.0, 5.0])
+    error = assert_error(client.post("/api/v1/assessments", json=body, headers=booking), 422, "validation_error")
+    reasons = {item["field"]: item["reason"] for item in error["fields"]}
+    assert set(reasons) == {"cargo.mass_kg", "cargo.cg_height_above_deck_m", "cargo.inertia_kgm2"}
+    assert "inside the cargo" in reasons["cargo.cg_height_above_deck_m"]
+    assert "no rigid body" in reasons["cargo.inertia_kgm2"]
+    standalone = assert_error(client.post("/api/v1/cargo", json=cargo(mass_kg=-5.0, height_m=3.0,
+                                                                      cg_height_above_deck_m=3.5), headers=booking),
+                              422, "validation_error")
+    assert {item["field"] for item in standalone["fields"]} == {"mass_kg", "cg_height_above_deck_m"}
+    assert db_session.query(Cargo).count() == 0
 
 
 def test_trailer_type_figures_have_limits(client, admin):

@@ -318,3 +318,10 @@ def test_trailer_choices_do_not_repeat_their_safe_working_load(planner_client):
     names = [o.text for o in options if o.attrs.get("value")]
     assert "ROKO ROLLTRAILER 40 f SWL 100 t" in names
     assert not any("(SWL" in name for name in names)
+
+
+def test_a_wrong_mass_and_a_cg_above_the_top_are_both_shown(planner_client):
+    response = planner_client.post_form("/assessments/new", {**form(mass_t="-5", height_m="3.0",
+                                                                    cg_height_above_deck_m="3.5"), "action": "check"})
+    assert field_error(response.text, "mass_t").startswith("Must be")
+    assert "inside the cargo" in field_error(response.text, "cg_height_above_deck_m")
