@@ -44,7 +44,11 @@ def test_evaluate_never_fails_unexpectedly(evaluate_client, mass_kg, values):
     if response.status_code == 200:
         body = response.json()
         assert body["category"] in ("safe", "critical", "unsafe")
-        assert body["tilt_margin_deg"] == pytest.approx(90.0 - body["phi2_deg"])
+        if body["rollover"]:
+            # No margin to state: the unit rolls over.
+            assert body["tilt_margin_deg"] is None and body["category"] == "unsafe"
+        else:
+            assert body["tilt_margin_deg"] == pytest.approx(90.0 - body["phi2_deg"])
         if body["category"] == "safe":
             assert body["tilt_margin_deg"] >= 5.0 and mass_kg <= 120000.0
     else:

@@ -57,8 +57,7 @@ def test_an_unsafe_assessment_shows_no_approve_button_and_says_why(planner_clien
 
 def test_a_critical_assessment_is_approved_with_conditions_printed_on_the_report(users, approver_client, page_app):
     with page_app.state.session_factory.begin() as session:
-        assessment_id = create_assessment(session, trailer_type_id=HOUCON_30FT, cargo=CARGO, design_bump_height_m=0.05,
-                                          safety_margin_deg=5.0, actor=PIA).id
+        assessment_id = create_assessment(session, trailer_type_id=HOUCON_30FT, cargo=CARGO, actor=PIA).id
     html = approver_client.get(f"/assessments/{assessment_id}").text
     assert 'data-category="critical"' in html
     assert "Conditions of approval" in html and "state the measures taken" in by_id(html, "comment-help").text
@@ -78,8 +77,9 @@ def test_a_critical_assessment_is_approved_with_conditions_printed_on_the_report
 def test_the_form_shows_each_fields_limits_from_the_one_set(planner_client):
     html = planner_client.get("/assessments/new").text
     assert "Limits: 0.01–1000 t." in by_id(html, "mass_t-help").text
-    mass = by_id(html, "mass_t")
-    assert (mass.attrs["min"], mass.attrs["max"]) == ("0.01", "1000")
+    # A text field for decimals (a number input sends nothing for "4e"); the range is the
+    # server's, stated in the help.
+    assert by_id(html, "mass_t").attrs.get("inputmode") == "decimal"
     assert "Limits: 0.001–1 m." in by_id(html, "design_bump_height_m-help").text
 
 

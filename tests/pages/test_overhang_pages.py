@@ -31,7 +31,7 @@ def test_the_boat_shows_its_overhang_clearance_and_loads_on_the_form(planner_cli
 def test_the_boats_report_has_the_checks_and_the_limits_source(planner_client):
     assessment_id = saved_assessment_id(planner_client, **BOAT_FORM)
     html = planner_client.get(f"/assessments/{assessment_id}/report").text
-    for text in ("Overhang L / R / rear / front", "Ground clearance, bump under B",
+    for text in ("Overhang L / R / rear / front", "Ground clearance, drop under B",
                  "Running gear A load / capacity", "Coupling load / capacity",
                  "Static rollover threshold on its tyres / rigid", "Static tilt angle L / R on its tyres",
                  "Static tilt angle L / R, rigid",

@@ -21,7 +21,7 @@ def test_choosing_the_stern_ramp_shows_its_conditions_and_source(planner_client)
     assert by_id(html, "turn_radius_m").attrs["placeholder"] == "15"
     assert by_id(html, "tol_cg_height_m").attrs["placeholder"] == "0.2"
     assert by_id(html, "tol_mass_pct").attrs["placeholder"] == "3"
-    assert "0 to 10 °" in by_id(html, "heel_deg-help").text
+    assert "Limits: 0–10°." in by_id(html, "heel_deg-help").text
     # The result shows the conditions, the envelope, the worst case beside the declared CG, and the towing.
     result = html[html.index('id="result"'):]
     assert "Site: Stern ramp, loading" in result
@@ -47,8 +47,8 @@ def test_an_override_and_the_cargos_tolerances_are_saved_with_the_assessment(pla
 def test_an_override_out_of_its_limits_is_shown_next_to_the_field(planner_client, db):
     response = planner_client.post_form("/assessments/new", {**form(heel_deg="12", wind_speed_ms="50"), "action": "save"})
     assert response.status_code == 422
-    assert field_error(response.text, "heel_deg") == "Must be between 0 and 10 °."
-    assert field_error(response.text, "wind_speed_ms") == "Must be between 0 and 40 m/s."
+    assert field_error(response.text, "heel_deg") == "Must be within 0–10°."
+    assert field_error(response.text, "wind_speed_ms") == "Must be within 0–40 m/s."
     assert db.query(Assessment).count() == 0
 
 

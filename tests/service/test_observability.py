@@ -82,8 +82,7 @@ def test_an_assessment_that_is_rolled_back_is_not_counted(metrics_client, metric
 
     before = _samples(metrics_client)
     with metrics_app.state.session_factory() as session:
-        created = create_assessment(session, trailer_type_id=HOUCON_40FT, cargo=cargo(), design_bump_height_m=0.05,
-                                    safety_margin_deg=5.0, actor=Actor(kind="api_key", name="b", role="booking"))
+        created = create_assessment(session, trailer_type_id=HOUCON_40FT, cargo=cargo(), actor=Actor(kind="api_key", name="b", role="booking"))
         session.rollback()
     after = _samples(metrics_client)
     key = ("rollover_assessments_total", tuple(sorted({"event": "created", "category": created.category}.items())))

@@ -148,8 +148,7 @@ def test_a_paused_endpoint_keeps_its_deliveries_until_resumed(client, admin, boo
 def test_the_outbox_row_is_part_of_the_assessments_transaction(client, admin, app, receiver):
     _register(client, admin, receiver.url)
     with app.state.session_factory() as session:
-        create_assessment(session, trailer_type_id=HOUCON_40FT, cargo=cargo(), design_bump_height_m=0.05,
-                          safety_margin_deg=5.0, actor=Actor(kind="api_key", name="booking", role="booking"))
+        create_assessment(session, trailer_type_id=HOUCON_40FT, cargo=cargo(), actor=Actor(kind="api_key", name="booking", role="booking"))
         assert session.scalar(select(func.count()).select_from(WebhookDelivery)) == 1
         session.rollback()
     assert _outbox_count(app) == 0
