@@ -25,6 +25,7 @@ import numpy as np
 from .conditions import (
     LEVEL,
     LEVEL_FIELD,
+    MAX_ANGLE_RAD as MAX_HEEL_RAD,
     MAX_LATERAL_ACCEL_M_PER_S2,
     Conditions,
     ResolvedConditions,
@@ -461,6 +462,26 @@ def _conditions_record(conditions: Conditions, resolved: ResolvedConditions) -> 
     }
 
 
+def conditions_from_record(record: dict) -> Conditions:
+    """The conditions an assessment's ``conditions`` record (``Assessment.to_dict()``) was
+    made under, with its wind area and centre of pressure as resolved then."""
+    return Conditions(
+        heel_rad=math.radians(record["heel_deg"]),
+        slope_rad=math.radians(record["slope_deg"]),
+        turn_radius_m=record["turn_radius_m"],
+        towing_speed_m_per_s=record["towing_speed_kmh"] / KMH_PER_M_PER_S,
+        wind_speed_m_per_s=record["wind_speed_ms"],
+        wind_drag_coefficient=record["wind_drag_coefficient"],
+        wind_area_m2=record["wind_area_m2"],
+        wind_centre_height_above_deck_m=record["wind_centre_height_above_deck_m"],
+    )
+
+
+def resolved_conditions(trailer: TrailerType, cargo: Cargo, conditions: Conditions) -> ResolvedConditions:
+    """The conditions as accelerations for this trailer with this cargo."""
+    return _resolved(conditions, trailer, cargo, assemble_unit(trailer, cargo))
+
+
 KMH_PER_M_PER_S = 3.6
 ENVELOPE_RANGES = {"max_heel_deg": 10.0, "max_towing_speed_kmh": 30.0, "max_wind_speed_ms": 40.0}
 """The ranges the envelope searches, from 0: heel [°], towing speed on the turn [km/h],
@@ -806,13 +827,17 @@ def _nominal_record(nominal: _Evaluation, d: float) -> dict:
     }
 
 
-def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: str = DEFAULT_FORMULATION) -> dict:
+def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: str = DEFAULT_FORMULATION,
+               conditions: Conditions = LEVEL) -> dict:
     """ϕ2 against bump height on both sides, for drawing the curve.
 
     Parameters
     ----------
     bump_heights_m : array_like
         Drops of the ground [m], each at least 0.
+    conditions : Conditions
+        Heel, slope, turn and wind, pushing toward each side as it is assessed
+        (as :func:`side_results` takes them).
 
     Returns
     -------
@@ -822,14 +847,55 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: 
     """
     check_formulation(formulation)
     heights = check_bump_heights(bump_heights_m)
-    both = _stacked(assemble_unit(trailer, cargo))
-    both = {name: value[..., None] for name, value in both.items()}
-    phi2 = np.degrees(bump_arrays(**both, d=heights[None, :], formulation=formulation)["phi2"])
+    unit = assemble_unit(trailer, cargo)
+    field = _field_of(_resolved(conditions, trailer, cargo, unit))
+    both = {name: value[..., None] for name, value in _stacked(unit).items()}
+    phi2 = np.degrees(bump_arrays(**both, d=heights[None, :], formulation=formulation, field=field)["phi2"])
     return {
         "bump_height_m": heights.tolist(),
         "phi2_left_deg": phi2[0].tolist(),
         "phi2_right_deg": phi2[1].tolist(),
     }
+
+
+def phi2_against(trailer: TrailerType, cargo: Cargo, conditions: Conditions, design_bump_height_m: float,
+                 formulation: str = DEFAULT_FORMULATION, *, heel_deg=None, speed_kmh=None) -> np.ndarray:
+    """ϕ2 at the design bump on the worse side against heel or against towing speed on the
+    conditions' turn, the other conditions held at their values (as :func:`envelope` scans) [°].
+
+    Give exactly one of ``heel_deg`` (heel toward the side assessed [°], 0–30) and
+    ``speed_kmh`` (towing speed [km/h], at least 0; on a straight course the speed adds no
+    lateral acceleration). Returns one ϕ2 per value, 90 where either side rolls over.
+    """
+    if (heel_deg is None) == (speed_kmh is None):
+        raise InputError("heel_deg", "give exactly one of heel_deg and speed_kmh")
+    check_formulation(formulation)
+    d = check_bump_height(design_bump_height_m, "design_bump_height_m", maximum=MAX_BUMP_HEIGHT_M)
+    unit = assemble_unit(trailer, cargo)
+    resolved = _resolved(conditions, trailer, cargo, unit)
+    wind = resolved.wind_accel_m_per_s2
+    if heel_deg is not None:
+        name, values = "heel_deg", np.asarray(heel_deg, dtype=float)
+        heel = np.radians(values)
+        lateral = np.full(values.shape, resolved.lateral_accel_m_per_s2 + wind)
+    else:
+        name, values = "speed_kmh", np.asarray(speed_kmh, dtype=float)
+        if not np.all(values >= 0.0):
+            raise InputError(name, "must be at least 0")
+        heel = np.full(values.shape, conditions.heel_rad)
+        per_speed_sq = 0.0 if conditions.turn_radius_m is None else 1.0 / conditions.turn_radius_m
+        lateral = (values / KMH_PER_M_PER_S) ** 2 * per_speed_sq + wind
+    if values.ndim != 1 or not np.all(np.isfinite(values)):
+        raise InputError(name, "must be a list of finite numbers")
+    if not np.all(np.abs(heel) <= MAX_HEEL_RAD):
+        raise InputError(name, "must be within 0–30°")
+    fields = effective_field_arrays(heel, np.full(values.shape, conditions.slope_rad),
+                                    np.minimum(lateral, MAX_LATERAL_ACCEL_M_PER_S2))
+    worst = np.full(values.shape, -np.inf)
+    for oriented in (unit, unit.mirrored()):
+        worst = np.maximum(worst, bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation,
+                                              field=fields)["phi2"])
+    return np.degrees(worst)
 
 
 CARGO_LIMIT_FIELDS = ("cg_height_above_deck_m", "cg_lateral_offset_m", "cg_from_rear_m", "mass_kg")

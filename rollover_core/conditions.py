@@ -234,6 +234,14 @@ class ResolvedConditions:
         return self.field_toward_b == LEVEL_FIELD
 
     @property
+    def effective_vertical(self) -> tuple[float, float, float]:
+        """ê = −f/|f|, the effective vertical in the unit's frame with the conditions pushing
+        toward B: the direction heights and the tilt are measured along [-]."""
+        fx, fy, fz = self.field_toward_b
+        norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+        return (-fx / norm, -fy / norm, -fz / norm)
+
+    @property
     def lateral_accel_g(self) -> float:
         return self.lateral_accel_m_per_s2 / GRAVITY
 

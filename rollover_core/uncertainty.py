@@ -38,6 +38,8 @@ VARIABLES = ("cg_height", "cg_lateral", "cg_along", "mass_fraction")
 
 DEFAULT_SAMPLES = 10_000
 DEFAULT_SEED = 20130601
+HISTOGRAM_BINS = 30
+"""Bins of the sampled ϕ2's histogram."""
 TRUNCATION_SIGMA = 3.0
 """Samples are normal with the tolerance as 2σ, redrawn beyond ±3σ."""
 
@@ -114,6 +116,9 @@ class UncertaintyResult:
     samples: int
     seed: int
     safety_margin_deg: float
+    phi2_histogram: dict
+    """The sampled ϕ2 on the worse side at the design bump, binned: ``edges_deg`` (bins + 1
+    edges [°]) and ``counts`` (samples per bin); a rollover counts as 90°."""
 
     def to_dict(self) -> dict:
         return dict(vars(self))
@@ -190,11 +195,13 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
         rolls = np.asarray(sampled.rollover, dtype=bool)
         below = rolls | (np.asarray(sampled.tilt_margin_deg) < margin_required)
         p_rollover, p_below = float(rolls.mean()), float(below.mean())
+        sampled_phi2 = np.where(rolls, 90.0, np.asarray(sampled.phi2_deg, dtype=float))
     else:
         # Without tolerances every sample is the declared cargo: the probabilities are 0 or 1.
         rolls = bool(at_points.rollover[0])
         p_rollover = float(rolls)
         p_below = float(rolls or at_points.tilt_margin_deg[0] < margin_required)
+        sampled_phi2 = np.full(samples, 90.0 if rolls else float(at_points.phi2_deg[0]))
     return UncertaintyResult(
         worst_offsets=tuple(float(v) for v in points[:, worst]),
         worst_phi2_deg=float(at_points.phi2_deg[worst]),
@@ -206,7 +213,18 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
         samples=samples,
         seed=int(seed),
         safety_margin_deg=margin_required,
+        phi2_histogram=phi2_histogram(sampled_phi2),
     )
+
+
+def phi2_histogram(phi2_deg: np.ndarray, bins: int = HISTOGRAM_BINS) -> dict:
+    """Sampled ϕ2 [°] as ``{"edges_deg": [...], "counts": [...]}`` over their own range
+    (a range of 1° about the value when they are all alike)."""
+    low, high = float(np.min(phi2_deg)), float(np.max(phi2_deg))
+    if high - low < 1e-9:
+        low, high = low - 0.5, high + 0.5
+    counts, edges = np.histogram(phi2_deg, bins=bins, range=(low, high))
+    return {"edges_deg": [float(e) for e in edges], "counts": [int(c) for c in counts]}
 
 
 def thesis_uncertainty(variables: dict, tolerances: Tolerances, safety_margin_deg: float = 5.0,
