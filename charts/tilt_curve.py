@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Sequence
 
 from charts import style
+from charts.bands import TOP_DEG, tilt_bands, tilt_bottom
 from charts.drawing import mark, new_figure, render
 from charts.style import PRINT, SCREEN, Size, label_axes
 
@@ -36,6 +36,16 @@ class TiltCurve:
     simulation_phi2_deg: Sequence[float] | None = None
     sides_alike: bool = False
     """Both sides give the same ϕ2 (a symmetric unit): ``worse_side`` is then the one drawn."""
+    level_phi2_worse_deg: Sequence[float] | None = None
+    level_phi2_other_deg: Sequence[float] | None = None
+    """ϕ2 on level, still ground on the same drop heights [°], when the curves above are
+    under operating conditions; drawn fainter beside them."""
+    conditions_words: str = ""
+    """The conditions the curves are under, as a planner says them ("with 1.0° heel ...")."""
+
+    @property
+    def has_level(self) -> bool:
+        return self.level_phi2_worse_deg is not None
 
     @property
     def worse_words(self) -> str:
@@ -50,8 +60,6 @@ class TiltCurve:
         return self.simulation_phi2_deg is not None
 
 
-TOP_DEG = 95.0
-"""The axis ends a little above 90°, where the unit rolls over [°]."""
 
 
 def _clipped(values: Sequence[float]) -> list[float]:
@@ -70,6 +78,8 @@ def _description(curve: TiltCurve) -> str:
         if curve.critical_drop_height_m is not None
         else "It does not roll over for any drop up to 1 m.",
     ]
+    if curve.has_level:
+        parts.insert(1, f"The curves are {curve.conditions_words}; fainter curves show level, still ground.")
     if curve.has_simulation:
         parts.append("A second curve shows the multibody simulation for the drop under the worse side.")
     return " ".join(parts)
@@ -78,9 +88,9 @@ def _description(curve: TiltCurve) -> str:
 def tilt_curve_chart(curve: TiltCurve, size: Size = SCREEN) -> str:
     """The tilt curve as inline SVG: category bands, both sides, design drop, critical point."""
     heights = [float(d) for d in curve.drop_heights_m]
-    threshold = 90.0 - curve.safety_margin_deg
-    values = list(curve.phi2_worse_deg) + list(curve.phi2_other_deg) + list(curve.simulation_phi2_deg or [])
-    bottom = 5.0 * math.floor((min(values + [threshold]) - 3.0) / 5.0)
+    values = (list(curve.phi2_worse_deg) + list(curve.phi2_other_deg) + list(curve.simulation_phi2_deg or [])
+              + list(curve.level_phi2_worse_deg or []) + list(curve.level_phi2_other_deg or []))
+    bottom = tilt_bottom(values, curve.safety_margin_deg)
     with new_figure(size) as figure:
         from matplotlib.ticker import MaxNLocator
 
@@ -88,23 +98,19 @@ def tilt_curve_chart(curve: TiltCurve, size: Size = SCREEN) -> str:
         axes.set_xlim(0.0, heights[-1])
         axes.set_ylim(bottom, TOP_DEG)
         axes.yaxis.set_major_locator(MaxNLocator(nbins=7, steps=[1, 2, 5, 10], integer=True))
-        for low, high, colour in ((bottom, threshold, style.SAFE_BAND),
-                                  (threshold, 90.0, style.CRITICAL_BAND),
-                                  (90.0, TOP_DEG, style.UNSAFE_BAND)):
-            if high > low:
-                axes.axhspan(low, high, color=colour, linewidth=0, zorder=0)
-        band_words = axes.get_yaxis_transform()
-        note = dict(transform=band_words, ha="right", va="bottom", fontsize=style.SMALLEST_TEXT_PT)
-        axes.text(0.99, 90.3, "rollover", color=style.ALARM, **note)
-        axes.text(0.99, threshold + 0.3, f"critical (margin < {curve.safety_margin_deg:g}°)",
-                  color=style.CRITICAL_WORDS, **note)
-        axes.text(0.99, bottom + 0.4, "safe", color=style.SAFE_WORDS, **note)
+        tilt_bands(axes, bottom, curve.safety_margin_deg)
 
         mark(axes.plot(heights, _clipped(curve.phi2_worse_deg), color=style.CURVE, linewidth=2.2, zorder=3,
                        label=f"drop under the {curve.worse_side} side ({curve.worse_words})")[0], "curve-worse-side")
         mark(axes.plot(heights, _clipped(curve.phi2_other_deg), color=style.OTHER_CURVE,
                        linestyle=(0, (6, 4)), linewidth=1.5,
                        label=f"drop under the {curve.other_side} side")[0], "curve-other-side")
+        if curve.has_level:
+            mark(axes.plot(heights, _clipped(curve.level_phi2_worse_deg), color=style.CURVE, alpha=0.35,
+                           linewidth=1.4, label=f"{curve.worse_side} side, level and still")[0], "curve-level-worse-side")
+            mark(axes.plot(heights, _clipped(curve.level_phi2_other_deg), color=style.OTHER_CURVE, alpha=0.45,
+                           linestyle=(0, (6, 4)), linewidth=1.1,
+                           label=f"{curve.other_side} side, level and still")[0], "curve-level-other-side")
         if curve.has_simulation:
             mark(axes.plot(list(curve.simulation_drop_heights_m), _clipped(curve.simulation_phi2_deg),
                            color=style.SIMULATION, linestyle=(0, (1.5, 2.5)), linewidth=1.8, marker="o",
@@ -131,4 +137,7 @@ def tilt_curve_chart(curve: TiltCurve, size: Size = SCREEN) -> str:
         label_axes(axes, x=("drop height d", "m"), y=("tilt after the drop ϕ2", "°"))
         # Below the plot, so that it never covers a curve and the layout keeps it whole.
         figure.legend(loc="outside lower center", ncols=2)
+        if curve.has_level:
+            axes.set_title(curve.conditions_words[:1].upper() + curve.conditions_words[1:], loc="left",
+                           fontsize=style.SMALLEST_TEXT_PT, color=style.MUTED)
         return render(figure, "Tilt after the drop against the drop height", _description(curve))
