@@ -160,6 +160,23 @@ class _Frame:
         return (self.x0 + self.scale * u, self.y0 + self.scale * v)
 
 
+@dataclass(frozen=True)
+class _TurnedFrame:
+    """A frame that first turns the model about ``centre`` by ``angle_rad`` (the heel, so
+    that the heeled ground is drawn heeled), then maps it onto the picture."""
+
+    base: _Frame
+    centre: tuple[float, float]
+    angle_rad: float
+
+    @property
+    def scale(self) -> float:
+        return self.base.scale
+
+    def __call__(self, u: float, v: float) -> tuple[float, float]:
+        return self.base(*_rotate_about((u, v), self.centre, self.angle_rad))
+
+
 def _fit(bounds: tuple[float, float, float, float], width, height, pad, flip_vertical=True):
     """The frame that fits the model-space box (u_min, u_max, v_min, v_max) into the picture."""
     u_min, u_max, v_min, v_max = bounds
@@ -196,15 +213,15 @@ def _cargo_box_longitudinal(trailer, cargo) -> tuple[float, float]:
     return centre - cargo.length_m / 2.0, centre + cargo.length_m / 2.0
 
 
-def _margin_arc(svg: _Svg, pivot, g, margin_deg: float) -> None:
-    """The arc between the line pivot→G and the 90° line, labelled with the tilt margin."""
+def _margin_arc(svg: _Svg, pivot, g, margin_deg: float, vertical: float = math.pi / 2) -> None:
+    """The arc between the line pivot→G and the 90° line (at ``vertical``, counter-clockwise
+    from the picture's x axis [rad]), labelled with the tilt margin."""
     if margin_deg < 0.5:
         return
     distance = math.dist(pivot, g)
     radius = 0.45 * distance
     # Picture y points down; angles here are the usual counter-clockwise ones.
     towards_g = math.atan2(pivot[1] - g[1], g[0] - pivot[0])
-    vertical = math.pi / 2
     start, end = sorted((towards_g, vertical))
 
     def point(angle, r=radius):
@@ -221,13 +238,47 @@ def _margin_arc(svg: _Svg, pivot, g, margin_deg: float) -> None:
              anchor="end" if math.cos(middle) < 0 else "start")
 
 
+def _standing(trailer, cargo, result, drop_on_right: bool):
+    """The operating conditions as the rear view draws them, None on level, still ground (or
+    for an assessment stored before conditions existed): the heel turning the picture
+    [rad, counter-clockwise], the effective vertical ê in the rear view's plane (x toward
+    B, z up from the ground, pushing toward the drop side) and the conditions in words."""
+    from rollover_core.assessment import conditions_from_record, conditions_words, resolved_conditions
+
+    record = getattr(result, "conditions", None)
+    if not record:
+        return None
+    conditions = conditions_from_record(record)
+    resolved = resolved_conditions(trailer, cargo, conditions)
+    if resolved.is_level:
+        return None
+    x, _, z = resolved.effective_vertical
+    norm = math.hypot(x, z)
+    toward = 1.0 if drop_on_right else -1.0
+    words = conditions_words(conditions)
+    return (-toward * conditions.heel_rad, (toward * x / norm, z / norm), words[:1].upper() + words[1:])
+
+
+def _caption_lines(words: str, width: float) -> list[str]:
+    """A caption in at most two lines that fit the picture (about 6 px a character at 11 px)."""
+    fits = int((width - 24) / 6.0)
+    if len(words) <= fits:
+        return [words]
+    cut = max(words.rfind(", ", 0, fits), words.rfind(" and ", 0, fits))
+    if cut <= 0:
+        return [words]
+    return [words[:cut + 1].rstrip(), words[cut + 1:].strip()]
+
+
 def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 360) -> str:
     """Rear view (looking forward): pivots A and B, deck, cargo box, G, the pose at ϕ2.
 
     The rest pose is drawn dashed. The tilted pose turns the drawing about the pivot on the
     drop side by ϕ2 − ϕ0 and lowers it by the drop height, so that the wheel on that side
-    stands on the dropped ground. The vertical line through that pivot is the 90° line:
-    the unit rolls over when G reaches it.
+    stands on the dropped ground. The line through that pivot along the effective vertical
+    is the 90° line: the unit rolls over when G reaches it. Under operating conditions the
+    ground is drawn heeled by the heel toward the drop side, the effective vertical ê
+    (gravity with the turn and the wind) is drawn through G, and a caption names them.
     """
     w = unit.pivot_track_m
     ground = -trailer.pivot_height_m
@@ -258,13 +309,26 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     tilted_g = pose(g)
     tilted_pivot = pose(pivot)
 
+    standing = _standing(trailer, cargo, result, drop_on_right)
+    heel_turn, vertical, conditions_caption = standing or (0.0, (0.0, 1.0), "")
+    turn_centre = (centreline, ground)
+
     all_points = deck + cargo_box + [g, (0.0, ground), (w, ground)]
     tilted_points = [pose(p) for p in all_points]
     u_values = [p[0] for p in all_points + tilted_points]
     v_values = [p[1] for p in all_points + tilted_points] + [ground - drop - 0.25]
     v_top = max(v_values) + 0.35
     bounds = (min(u_values) - 0.5, max(u_values) + 0.5, min(v_values), v_top)
-    frame = _fit(bounds, width, height - 44, 16)
+    # The 90° line runs along ê from the tipping pivot up to the top of the picture.
+    ninety_length = (v_top - 0.1 - tilted_pivot[1]) / vertical[1]
+    ninety_top = (tilted_pivot[0] + ninety_length * vertical[0], tilted_pivot[1] + ninety_length * vertical[1])
+    corners = [(u, v) for u in bounds[:2] for v in bounds[2:]] + [ninety_top]
+    turned = [_rotate_about(p, turn_centre, heel_turn) for p in corners]
+    display_bounds = (min(p[0] for p in turned), max(p[0] for p in turned),
+                      min(p[1] for p in turned), max(p[1] for p in turned))
+    top_room = 14 * len(_caption_lines(conditions_caption, width)) + 4 if standing else 0
+    base = _fit(display_bounds, width, height - 44 - top_room, 16)
+    frame = _TurnedFrame(_Frame(base.scale, base.x0, base.y0 + top_room), turn_centre, heel_turn)
 
     svg = _Svg(
         width, height,
@@ -274,10 +338,13 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
             f"deck; the centre of gravity G. Dashed: at rest. Solid: tilted to "
             f"phi2 = {result.phi2_deg:.1f} degrees after a {drop:.3f} m drop on the "
             f"{_drawn_side(result)} side."
+            + (f" {conditions_caption}: the ground is drawn heeled, and the dotted line through G is the "
+               f"effective vertical of gravity with the turn and the wind." if standing else "")
         ),
     )
-    # Ground: level, then dropped by the drop height on the drop side of the centreline.
-    left_edge, right_edge = bounds[0], bounds[1]
+    # Ground: level, then dropped by the drop height on the drop side of the centreline;
+    # wide enough to fill the picture however the heel turns it.
+    left_edge, right_edge = bounds[0] - 8.0, bounds[1] + 8.0
     if drop_on_right:
         ground_line = [(left_edge, ground), (centreline, ground),
                        (centreline, ground - drop), (right_edge, ground - drop)]
@@ -285,10 +352,10 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
         ground_line = [(left_edge, ground - drop), (centreline, ground - drop),
                        (centreline, ground), (right_edge, ground)]
     svg.polygon(
-        [frame(*p) for p in ground_line] + [frame(right_edge, bounds[2]), frame(left_edge, bounds[2])],
+        [frame(*p) for p in ground_line] + [frame(right_edge, bounds[2] - 2.0), frame(left_edge, bounds[2] - 2.0)],
         fill="#e4e7eb", stroke="none", width=0,
     )
-    svg.polyline([frame(*p) for p in ground_line], stroke=INK, width=2)
+    svg.polyline([frame(*p) for p in ground_line], stroke=INK, width=2, role="ground-line")
 
     # Rest pose, dashed.
     for shape in (deck, cargo_box):
@@ -309,13 +376,24 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     svg.polygon([frame(*pose(p)) for p in cargo_box], fill=CARGO_FILL, stroke=CARGO_EDGE,
                 width=1.5, opacity=0.9)
 
-    # The 90° line through the tipping axis, and the line from it to G.
-    top = frame(tilted_pivot[0], v_top - 0.1)
-    svg.line(frame(*tilted_pivot), top, stroke=AXIS, width=1.5, dash="7 4", class_="ninety-degree-line")
+    # The 90° line through the tipping axis along the effective vertical, and the line from it to G.
+    top = frame(*ninety_top)
+    pivot_at = frame(*tilted_pivot)
+    svg.line(pivot_at, top, stroke=AXIS, width=1.5, dash="7 4", class_="ninety-degree-line")
     svg.text((top[0] + (-6 if drop_on_right else 6), top[1] + 12), "90° line: rollover",
              size=11, anchor="end" if drop_on_right else "start", fill=AXIS)
-    svg.line(frame(*tilted_pivot), frame(*tilted_g), stroke=INK, width=1, dash="2 3")
-    _margin_arc(svg, frame(*tilted_pivot), frame(*tilted_g), 90.0 - result.phi2_deg)
+    svg.line(pivot_at, frame(*tilted_g), stroke=INK, width=1, dash="2 3")
+    _margin_arc(svg, pivot_at, frame(*tilted_g), 90.0 - result.phi2_deg,
+                vertical=math.atan2(pivot_at[1] - top[1], top[0] - pivot_at[0]))
+    if standing:
+        # ê through G: the effective field pulls G along −ê.
+        reach = 0.35 * (cargo_top - deck_bottom)
+        upper = (tilted_g[0] + reach * vertical[0], tilted_g[1] + reach * vertical[1])
+        lower = (tilted_g[0] - reach * vertical[0], tilted_g[1] - reach * vertical[1])
+        svg.line(frame(*upper), frame(*lower), stroke=style.SIMULATION, width=1.5, dash="4 2",
+                 class_="effective-vertical")
+        svg.text((frame(*lower)[0] + 6, frame(*lower)[1]), "ê: effective vertical", size=11,
+                 fill=style.SIMULATION)
     svg.add("circle", cx=_fmt(frame(*g)[0]), cy=_fmt(frame(*g)[1]), r="3", fill=GHOST,
             class_="cg-at-rest")
     svg.cg_symbol(frame(*tilted_g), role="cg-tilted")
@@ -331,7 +409,12 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
              f"a {drop * 1000:.0f} mm drop under {'B' if drop_on_right else 'A'}", size=12)
     svg.text((12, height - 8), "rolls over: G passes over the tipping axis" if result.rollover
              else f"tilt margin 90° − ϕ2 = {90.0 - result.phi2_deg:.1f}°", size=12)
-    svg.text((width - 12, 18), "dashed: at rest", size=11, anchor="end", fill=MUTED)
+    svg.text((width - 12, 18 + top_room), "dashed: at rest", size=11, anchor="end", fill=MUTED)
+    if standing:
+        svg.raw('<g class="conditions-caption">')
+        for row, words in enumerate(_caption_lines(conditions_caption, width)):
+            svg.text((12, 16 + 14 * row), words, size=11)
+        svg.raw("</g>")
     return svg.render()
 
 
@@ -463,11 +546,14 @@ def curve_drop_heights(result, samples: int = 121) -> list[float]:
     return [upper * i / (samples - 1) for i in range(samples)]
 
 
-def tilt_curve_svg(curve: dict, result, simulation_curve: dict | None = None, size=None) -> str:
+def tilt_curve_svg(curve: dict, result, simulation_curve: dict | None = None, size=None,
+                   level_curve: dict | None = None, conditions_words: str = "") -> str:
     """ϕ2 against drop height for both sides, with the design drop and the critical point.
 
     ``curve`` is what ``rollover_core.assessment.tilt_curve`` returns; ``simulation_curve``
-    ({"bump_height_m": [...], "phi2_deg": [...]}) adds the multibody simulation's curve.
+    ({"bump_height_m": [...], "phi2_deg": [...]}) adds the multibody simulation's curve;
+    ``level_curve``, the same on level, still ground when ``curve`` is under the operating
+    conditions ``conditions_words``, is drawn fainter beside it.
     The chart itself is the charts package's, in the one style of all data charts.
     """
     from charts.tilt_curve import SCREEN, TiltCurve, tilt_curve_chart
@@ -488,6 +574,9 @@ def tilt_curve_svg(curve: dict, result, simulation_curve: dict | None = None, si
             safety_margin_deg=result.safety_margin_deg,
             simulation_drop_heights_m=None if simulation_curve is None else list(simulation_curve["bump_height_m"]),
             simulation_phi2_deg=None if simulation_curve is None else list(simulation_curve["phi2_deg"]),
+            level_phi2_worse_deg=None if level_curve is None else list(level_curve[f"phi2_{drawn}_deg"]),
+            level_phi2_other_deg=None if level_curve is None else list(level_curve[f"phi2_{other_side}_deg"]),
+            conditions_words=conditions_words,
         ),
         size or SCREEN,
     )
@@ -503,9 +592,74 @@ SCREEN_SIZES = {"rear_view": (560, 360), "plan_view": (720, 260)}
 PRINT_SIZES = {"rear_view": (400, 300), "plan_view": (560, 210)}
 
 
+HEEL_SCAN_DEG = [0.25 * i for i in range(41)]
+"""The envelope picture's heel axis, 0–10° as the envelope searches it [°]."""
+SPEED_SCAN_KMH = [0.5 * i for i in range(61)]
+"""The envelope picture's towing speed axis on the turn, 0–30 km/h [km/h]."""
+
+
+def envelope_svg(trailer, cargo, result, conditions, formulation: str, size) -> str:
+    """ϕ2 at the design drop against heel, and against towing speed on the site's turn,
+    from rollover_core, with the site's values and the envelope's limits marked."""
+    from charts.envelope import Envelope, Scan, envelope_chart
+    from rollover_core.assessment import phi2_against
+
+    record, limits = result.conditions, result.envelope
+    d = result.design_bump_height_m
+
+    def scan(quantity, unit, values, site_value, name, **axis):
+        phi2 = phi2_against(trailer, cargo, conditions, d, formulation, **axis)
+        limit = limits[name]
+        return Scan(quantity, unit, values, [float(v) for v in phi2], site_value, limit["value"],
+                    limit["bounded_by"] == "range")
+
+    heel = scan("heel", "°", HEEL_SCAN_DEG, record["heel_deg"], "max_heel_deg", heel_deg=HEEL_SCAN_DEG)
+    speed = None
+    if record["turn_radius_m"] is not None:
+        speed = scan("towing speed", "km/h", SPEED_SCAN_KMH, record["towing_speed_kmh"], "max_towing_speed_kmh",
+                     speed_kmh=SPEED_SCAN_KMH)
+    return envelope_chart(Envelope(heel=heel, speed=speed, safety_margin_deg=result.safety_margin_deg,
+                                   design_drop_height_m=d,
+                                   turn_words="" if speed is None else f"on a {record['turn_radius_m']:g} m turn"),
+                          size)
+
+
+def phi2_histogram_svg(result, size) -> str:
+    """The Monte Carlo's ϕ2 histogram of the stored ``uncertainty``, bands and margin marked."""
+    from charts.uncertainty import Phi2Spread, phi2_histogram_chart
+
+    found = result.uncertainty
+    nominal = result.nominal["phi2_deg"] if getattr(result, "nominal", None) else result.phi2_deg
+    return phi2_histogram_chart(Phi2Spread(
+        edges_deg=found["phi2_histogram"]["edges_deg"], counts=found["phi2_histogram"]["counts"],
+        safety_margin_deg=found["safety_margin_deg"], nominal_phi2_deg=nominal,
+        worst_phi2_deg=found["worst_phi2_deg"], p_rollover=found["p_rollover"],
+        p_below_margin=found["p_below_margin"], samples=found["samples"]), size)
+
+
+def towing_svgs(result, route_words: str, size) -> dict[str, str]:
+    """The stored ``towing``: the largest tilt against speed, and the tilt against time at
+    the site's speed when it was run."""
+    from charts.towing import SpeedSweep, TiltRun, speed_sweep_chart, tilt_run_chart
+
+    towing = result.towing
+    drawn = {"towing_speeds": speed_sweep_chart(SpeedSweep(
+        speeds_kmh=towing["speeds_kmh"], phi_max_deg=towing["phi_max_by_speed_deg"],
+        site_speed_kmh=towing["speed_kmh"], critical_speed_kmh=towing["critical_speed_kmh"],
+        safety_margin_deg=result.safety_margin_deg, route_words=route_words), size)}
+    if towing.get("time_s"):
+        drawn["towing_run"] = tilt_run_chart(TiltRun(
+            time_s=towing["time_s"], phi_deg=towing["phi_deg"], speed_kmh=towing["speed_kmh"],
+            phi_max_deg=towing["phi_max_deg"], t_peak_s=towing["t_peak_s"], rollover=towing["rollover"],
+            safety_margin_deg=result.safety_margin_deg), size)
+    return drawn
+
+
 def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMULATION,
                         simulate: bool = False, for_print: bool = False) -> dict[str, str]:
-    """All three pictures of one assessment, keyed rear_view, plan_view, tilt_curve.
+    """The pictures of one assessment, keyed rear_view, plan_view, tilt_curve, and each of
+    envelope, phi2_histogram, towing_speeds and towing_run when the result has its data
+    (assessments stored before the conditions, the tolerances or routes existed lack it).
 
     ``trailer`` and ``cargo`` are rollover_core's TrailerType and Cargo; ``result`` is the
     Assessment that ``assess`` returned for them (or its stored dict as attributes).
@@ -516,19 +670,46 @@ def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMU
     from charts.tilt_curve import PRINT, SCREEN
     from rollover_core.unit import assemble_unit
 
+    from rollover_core.assessment import conditions_from_record, conditions_words, resolved_conditions
+    from rollover_core.conditions import LEVEL
+
     sizes = PRINT_SIZES if for_print else SCREEN_SIZES
+    chart_size = PRINT if for_print else SCREEN
     unit = assemble_unit(trailer, cargo)
+    record = getattr(result, "conditions", None)
+    conditions = conditions_from_record(record) if record else LEVEL
+    level = resolved_conditions(trailer, cargo, conditions).is_level
     heights = curve_drop_heights(result)
-    curve = tilt_curve(trailer, cargo, heights, formulation=formulation)
+    curve = tilt_curve(trailer, cargo, heights, formulation=formulation, conditions=conditions)
+    level_curve = None if level else tilt_curve(trailer, cargo, heights, formulation=formulation)
     simulated = None
     if simulate:
+        # The simulation's curve is on level, still ground, beside the analytic level curve.
         coarse = curve_drop_heights(result, samples=SIMULATION_SAMPLES)
         simulated = simulated_tilt_curve(trailer, cargo, coarse, side=_drawn_side(result))
-    return {
+    drawn = {
         "rear_view": rear_view_svg(trailer, cargo, unit, result, *sizes["rear_view"]),
         "plan_view": plan_view_svg(trailer, cargo, unit, result, *sizes["plan_view"]),
-        "tilt_curve": tilt_curve_svg(curve, result, simulated, PRINT if for_print else SCREEN),
+        "tilt_curve": tilt_curve_svg(curve, result, simulated, chart_size, level_curve,
+                                     conditions_words(conditions)),
     }
+    if record and getattr(result, "envelope", None):
+        drawn["envelope"] = envelope_svg(trailer, cargo, result, conditions, formulation, chart_size)
+    uncertainty = getattr(result, "uncertainty", None)
+    if uncertainty and uncertainty.get("phi2_histogram"):
+        drawn["phi2_histogram"] = phi2_histogram_svg(result, chart_size)
+    if getattr(result, "towing", None):
+        drawn.update(towing_svgs(result, _route_words(result.towing.get("route")), chart_size))
+    return drawn
+
+
+def _route_words(route) -> str:
+    """The stored route as its level changes in order, in the core's own words."""
+    if not route:
+        return ""
+    from rollover_core.simulation import Route
+
+    return Route.from_list(route).words()
 
 
 __all__: Sequence[str] = (

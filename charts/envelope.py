@@ -72,8 +72,11 @@ def _panel(axes, scan: Scan, bottom: float, safety_margin_deg: float, role: str,
                   textcoords="offset points", fontsize=style.SMALLEST_TEXT_PT)
     if scan.limit is not None and not scan.limit_bounded_by_range:
         mark(axes.axvline(scan.limit, color=style.ALARM, linewidth=1.2), f"limit-{role}")
-        axes.annotate(f"safe up to {scan.limit:.1f} {scan.unit}", (scan.limit, TOP_DEG), xytext=(-4, -14),
-                      textcoords="offset points", ha="right", color=style.ALARM, fontsize=style.SMALLEST_TEXT_PT)
+        # Beside the line, on the side with room for the words.
+        left_half = scan.limit < (values[0] + values[-1]) / 2.0
+        axes.annotate(f"safe up to {scan.limit:.1f} {scan.unit}", (scan.limit, TOP_DEG),
+                      xytext=(4 if left_half else -4, -14), textcoords="offset points",
+                      ha="left" if left_half else "right", color=style.ALARM, fontsize=style.SMALLEST_TEXT_PT)
     label_axes(axes, x=(x_words, scan.unit), y=("ϕ2", "°"))
 
 

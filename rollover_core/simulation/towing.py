@@ -177,6 +177,12 @@ class Route:
                  for c in self.changes]
         return ", then ".join(parts)
 
+    @classmethod
+    def from_list(cls, changes: list[dict]) -> "Route":
+        """The route of :meth:`to_list`, as an assessment stores it."""
+        return cls(tuple(LevelChange(position_m=c["position_m"], height_change_m=c["height_change_m"], side=c["side"])
+                         for c in changes))
+
     def to_list(self) -> list[dict]:
         return [{"position_m": c.position_m, "height_change_m": c.height_change_m, "side": c.side}
                 for c in self.changes]

@@ -61,7 +61,7 @@ def _circle_centre(root: ET.Element, name: str) -> tuple[float, float]:
 def test_all_pictures_are_well_formed_svg_for_every_kind_of_result(name):
     result = assess(HOUCON_40FT, CASES[name])
     drawn = pictures.assessment_pictures(HOUCON_40FT, CASES[name], result)
-    assert set(drawn) == {"rear_view", "plan_view", "tilt_curve"}
+    assert set(drawn) == {"rear_view", "plan_view", "tilt_curve", "envelope"}
     for svg in drawn.values():
         root = _parse(svg)
         for element in root.iter():
@@ -233,3 +233,101 @@ def test_text_in_pictures_is_escaped():
 def test_non_finite_coordinates_are_refused():
     with pytest.raises(ValueError):
         pictures._fmt(float("nan"))
+
+
+# --- Operating conditions, CG tolerances and the route ---------------------------------
+
+from rollover_core.conditions import Conditions  # noqa: E402
+from rollover_core.simulation import Route  # noqa: E402
+from rollover_core.simulation.towing import LevelChange  # noqa: E402
+from rollover_core.uncertainty import Tolerances  # noqa: E402
+
+from app.reports import Values  # noqa: E402
+
+RAMP = Conditions(heel_rad=math.radians(2.0), slope_rad=math.radians(7.0), turn_radius_m=15.0,
+                  towing_speed_m_per_s=5.0 / 3.6, wind_speed_m_per_s=15.0)
+ROUTE = Route((LevelChange(0.0, -0.03, "right"), LevelChange(1.8, -0.02, "right")))
+
+
+def _stored(result) -> Values:
+    """An assessment's results as the database gives them back."""
+    import json
+
+    return Values(json.loads(json.dumps(result.to_dict())))
+
+
+def _ground_angle_deg(root, drop_on_right: bool = True) -> float:
+    """The angle of the ground line's undropped part; picture y points down, so a positive
+    angle is its right end lower [°]."""
+    [ground] = _with_class(root, "ground-line")
+    points = [tuple(map(float, p.split(","))) for p in ground.get("points").split()]
+    (x0, y0), (x1, y1) = points[:2] if drop_on_right else points[2:]
+    return math.degrees(math.atan2(y1 - y0, x1 - x0))
+
+
+@pytest.mark.parametrize("offset, side_sign", [(0.05, 1.0), (-0.05, -1.0)])
+def test_the_rear_view_stands_on_the_heeled_ground_toward_the_worse_side(offset, side_sign):
+    loaded = cargo(cg_lateral_offset_m=offset)
+    result = assess(HOUCON_40FT, loaded, conditions=RAMP)
+    assert result.worse_side == ("right" if side_sign > 0 else "left")
+    root = _parse(pictures.rear_view_svg(HOUCON_40FT, loaded, assemble_unit(HOUCON_40FT, loaded), _stored(result)))
+    # Heeled toward the drop side: that side lower, by the heel.
+    assert _ground_angle_deg(root, side_sign > 0) == pytest.approx(side_sign * 2.0, abs=1e-2)
+    caption = "".join(_with_class(root, "conditions-caption")[0].itertext())
+    assert "2.0° heel" in caption and "15 m turn at 5 km/h" in caption and "15 m/s wind" in caption
+
+
+def test_the_effective_vertical_leans_by_the_turn_and_the_wind_not_by_the_heel():
+    loaded = cargo(cg_lateral_offset_m=0.05)
+    result = assess(HOUCON_40FT, loaded, conditions=RAMP)
+    root = _parse(pictures.rear_view_svg(HOUCON_40FT, loaded, assemble_unit(HOUCON_40FT, loaded), _stored(result)))
+    [line] = _with_class(root, "effective-vertical")
+    x1, y1, x2, y2 = (float(line.get(k)) for k in ("x1", "y1", "x2", "y2"))
+    lean = math.degrees(math.atan2(x2 - x1, y2 - y1))  # from the picture's vertical, toward B positive
+    conditions = result.conditions
+    # Drawn on the heeled ground, true gravity is the picture's vertical: ê leans by the
+    # lateral accelerations alone (the slope only shortens its projection).
+    expected = math.degrees(math.atan2(conditions["lateral_accel_g"] + conditions["wind_accel_g"],
+                                       math.cos(math.radians(7.0))))
+    assert lean == pytest.approx(expected, abs=0.05)
+    [ninety] = _with_class(root, "ninety-degree-line")
+    x1, y1, x2, y2 = (float(ninety.get(k)) for k in ("x1", "y1", "x2", "y2"))
+    assert math.degrees(math.atan2(x2 - x1, y1 - y2)) == pytest.approx(-expected, abs=0.05)
+
+
+def test_a_level_assessment_and_an_old_one_draw_no_conditions():
+    loaded = CASES["safe"]
+    result = assess(HOUCON_40FT, loaded)
+    old = {k: v for k, v in result.to_dict().items()
+           if k not in ("conditions", "envelope", "uncertainty", "nominal", "towing")}
+    for stored in (_stored(result), Values(old)):
+        root = _parse(pictures.rear_view_svg(HOUCON_40FT, loaded, assemble_unit(HOUCON_40FT, loaded), stored))
+        assert not _with_class(root, "effective-vertical") and not _with_class(root, "conditions-caption")
+        assert _ground_angle_deg(root) == pytest.approx(0.0, abs=1e-9)
+    assert set(pictures.assessment_pictures(HOUCON_40FT, loaded, Values(old))) == {"rear_view", "plan_view",
+                                                                                 "tilt_curve"}
+
+
+def test_every_picture_of_an_assessment_with_conditions_tolerances_and_a_route():
+    loaded = cargo(cg_lateral_offset_m=0.05)
+    result = assess(HOUCON_40FT, loaded, conditions=RAMP, tolerances=Tolerances(0.2, 0.05, 0.25, 0.03),
+                    route=ROUTE, samples=2000)
+    drawn = pictures.assessment_pictures(HOUCON_40FT, loaded, _stored(result))
+    assert set(drawn) == {"rear_view", "plan_view", "tilt_curve", "envelope", "phi2_histogram",
+                          "towing_speeds", "towing_run"}
+    for svg in drawn.values():
+        _assert_self_contained(_parse(svg), svg)
+    tilt = _parse(drawn["tilt_curve"])
+    assert _with_class(tilt, "curve-level-worse-side") and _with_class(tilt, "curve-worse-side")
+    envelope = _parse(drawn["envelope"])
+    assert _with_class(envelope, "site-heel") and _with_class(envelope, "site-speed")
+    histogram = _parse(drawn["phi2_histogram"])
+    assert len(_with_class(histogram, "histogram-bar")) == len(result.uncertainty["phi2_histogram"]["counts"])
+    assert _with_class(_parse(drawn["towing_speeds"]), "site-speed")
+    assert "cm drop at 1.8 m under the right side" in _parse(drawn["towing_speeds"]).find(f"{SVG}desc").text
+
+
+def test_without_a_turn_the_envelope_has_no_speed_panel():
+    result = assess(HOUCON_40FT, CASES["safe"], conditions=Conditions(heel_rad=math.radians(1.0)))
+    envelope = _parse(pictures.assessment_pictures(HOUCON_40FT, CASES["safe"], _stored(result))["envelope"])
+    assert _with_class(envelope, "curve-heel") and not _with_class(envelope, "curve-speed")
