@@ -186,8 +186,26 @@ def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
     )
 
 
+def condition_words(inputs: dict[str, Any], results: dict[str, Any]) -> tuple[str, str]:
+    """The envelope and the worst case within the CG tolerances in words, "" where the
+    assessment has none (stored before they existed)."""
+    from rollover_core.assessment import conditions_from_record, envelope_words, uncertainty_words
+
+    envelope = ""
+    if results.get("envelope") and results.get("conditions"):
+        envelope = envelope_words(results["envelope"], conditions_from_record(results["conditions"]))
+    worst = ""
+    uncertainty = results.get("uncertainty")
+    if uncertainty:
+        offsets = uncertainty["worst_offsets"]
+        worst = uncertainty_words((offsets["cg_height_m"], offsets["cg_lateral_m"], offsets["cg_along_m"],
+                                   offsets["mass_fraction"]), core_cargo(inputs["cargo"]))
+    return envelope, worst
+
+
 def report_context(record, *, for_pdf: bool) -> dict[str, Any]:
     view = assessment_view(record, for_print=True)
+    envelope, worst = condition_words(record.inputs, record.results)
     return {
         "view": view,
         "record": record,
@@ -199,6 +217,8 @@ def report_context(record, *, for_pdf: bool) -> dict[str, Any]:
         "category_rules": CATEGORY_RULES,
         "model_note": MODEL_NOTES.get(record.model, record.model),
         "formulation_note": FORMULATION_NOTES.get(record.formulation, record.formulation),
+        "envelope_words": envelope,
+        "worst_case_words": worst,
         "printed_at": datetime.now(timezone.utc),
         "for_pdf": for_pdf,
     }

@@ -41,7 +41,22 @@ def test_report_has_every_part_of_the_approval(planner_client, approved_id):
         "Prepared by", "Approved by anna", "Lashing as per plan L-7.", "date and signature",
     ):
         assert text in html, text
-    assert html.count("<svg") == 3
+    # The rear and plan views, the tilt curve and the envelope.
+    assert html.count("<svg") == 4
+
+
+def test_report_names_the_conditions_and_the_envelope(planner_client, approved_id):
+    html = planner_client.get(f"/assessments/{approved_id}/report").text
+    for text in ("Heel (toward either side)", "Slope (+ front higher)", "Turn radius / towing speed",
+                 "<strong>Envelope:</strong> stays safe up to", "Operating conditions</strong> are quasi-static",
+                 "C<sub>d</sub> = 1.20", 'class="site-heel"'):
+        assert text in html, text
+
+
+def test_an_assessment_stored_before_conditions_has_no_condition_words():
+    from app.reports import condition_words
+
+    assert condition_words({"cargo": {}}, {"phi2_deg": 80.0}) == ("", "")
 
 
 def test_report_prints_on_a4(planner_client, approved_id):
@@ -86,7 +101,8 @@ def _pdf(client, assessment_id: int) -> bytes:
 
 def test_pdf_first_page_is_a_printed_a4_page_not_a_blank_one(planner_client, approved_id):
     document = pypdfium2.PdfDocument(_pdf(planner_client, approved_id))
-    assert 1 <= len(document) <= 3
+    # The pictures of the conditions (envelope, histogram, route) add a page.
+    assert 1 <= len(document) <= 4
     page = document[0]
     width_pt, height_pt = page.get_size()
     assert (round(width_pt), round(height_pt)) == (595, 842)  # A4 in points
