@@ -658,8 +658,9 @@ def towing_svgs(result, route_words: str, size) -> dict[str, str]:
 def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMULATION,
                         simulate: bool = False, for_print: bool = False) -> dict[str, str]:
     """The pictures of one assessment, keyed rear_view, plan_view, tilt_curve, and each of
-    envelope, phi2_histogram, towing_speeds and towing_run when the result has its data
-    (assessments stored before the conditions, the tolerances or routes existed lack it).
+    envelope (under conditions that are not level), phi2_histogram, towing_speeds and
+    towing_run when the result has its data (assessments stored before the conditions,
+    the tolerances or routes existed lack it).
 
     ``trailer`` and ``cargo`` are rollover_core's TrailerType and Cargo; ``result`` is the
     Assessment that ``assess`` returned for them (or its stored dict as attributes).
@@ -693,7 +694,8 @@ def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMU
         "tilt_curve": tilt_curve_svg(curve, result, simulated, chart_size, level_curve,
                                      conditions_words(conditions)),
     }
-    if record and getattr(result, "envelope", None):
+    # On level, still ground the envelope's words say enough; its picture is for a site's conditions.
+    if not level and getattr(result, "envelope", None):
         drawn["envelope"] = envelope_svg(trailer, cargo, result, conditions, formulation, chart_size)
     uncertainty = getattr(result, "uncertainty", None)
     if uncertainty and uncertainty.get("phi2_histogram"):

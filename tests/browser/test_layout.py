@@ -199,7 +199,7 @@ def _check_layout_without_pictures(page) -> None:
 def test_the_assessment_detail(page_at, approved_assessment, width):
     page = page_at(width)
     page.goto(approved_assessment)
-    assert page.locator("svg.picture").count() == 4  # rear, plan, tilt curve, envelope
+    assert page.locator("svg.picture").count() == 3
     _check_layout(page, SCREEN_TEXT_PX)
     # The saved assessment draws the simulation beside the analytic curve.
     assert page.locator("svg .curve-simulation").count() == 1
@@ -212,7 +212,7 @@ def test_the_assessment_detail(page_at, approved_assessment, width):
 def test_the_report_on_screen(page_at, approved_assessment, width):
     page = page_at(width)
     page.goto(f"{approved_assessment}/report")
-    assert page.locator("article.sheet svg.picture").count() == 4
+    assert page.locator("article.sheet svg.picture").count() == 3
     _check_layout(page, SCREEN_TEXT_PX)
     screenshot(page, f"report-{width}")
     if width == DESKTOP:

@@ -61,7 +61,7 @@ def _circle_centre(root: ET.Element, name: str) -> tuple[float, float]:
 def test_all_pictures_are_well_formed_svg_for_every_kind_of_result(name):
     result = assess(HOUCON_40FT, CASES[name])
     drawn = pictures.assessment_pictures(HOUCON_40FT, CASES[name], result)
-    assert set(drawn) == {"rear_view", "plan_view", "tilt_curve", "envelope"}
+    assert set(drawn) == {"rear_view", "plan_view", "tilt_curve"}
     for svg in drawn.values():
         root = _parse(svg)
         for element in root.iter():

@@ -41,15 +41,15 @@ def test_report_has_every_part_of_the_approval(planner_client, approved_id):
         "Prepared by", "Approved by anna", "Lashing as per plan L-7.", "date and signature",
     ):
         assert text in html, text
-    # The rear and plan views, the tilt curve and the envelope.
-    assert html.count("<svg") == 4
+    # Level, still ground: the rear and plan views and the tilt curve.
+    assert html.count("<svg") == 3
 
 
 def test_report_names_the_conditions_and_the_envelope(planner_client, approved_id):
     html = planner_client.get(f"/assessments/{approved_id}/report").text
     for text in ("Heel (toward either side)", "Slope (+ front higher)", "Turn radius / speed",
                  "<strong>Envelope:</strong> stays safe up to", "Operating conditions</strong> are quasi-static",
-                 "C<sub>d</sub> = 1.20", 'class="site-heel"'):
+                 "C<sub>d</sub> = 1.20"):
         assert text in html, text
 
 
@@ -101,8 +101,8 @@ def _pdf(client, assessment_id: int) -> bytes:
 
 def test_pdf_first_page_is_a_printed_a4_page_not_a_blank_one(planner_client, approved_id):
     document = pypdfium2.PdfDocument(_pdf(planner_client, approved_id))
-    # The operating conditions, the envelope and their pictures take pages of their own.
-    assert 1 <= len(document) <= 5
+    # The operating conditions and the envelope take a page of their own.
+    assert 1 <= len(document) <= 4
     page = document[0]
     width_pt, height_pt = page.get_size()
     assert (round(width_pt), round(height_pt)) == (595, 842)  # A4 in points
