@@ -65,8 +65,8 @@ def test_the_live_preview_shows_the_category_and_the_pictures_while_typing(new_p
     banner.wait_for()
     assert banner.get_attribute("data-category") == "safe"
     assert banner.locator(".word").inner_text().strip().lower() == "safe"
-    # Rear view, plan view, tilt curve and the envelope of the site's conditions.
-    assert page.locator("#result svg.picture").count() == 4
+    # Rear view, plan view and tilt curve; the envelope's picture is for a site's conditions.
+    assert page.locator("#result svg.picture").count() == 3
     assert "Houcon RR-GC-40ft/120t" in page.locator("#trailer-figures").inner_text()
     screenshot(page, "assessment-result")
     # Raising the centre of gravity turns the preview critical without pressing anything.
@@ -91,8 +91,8 @@ def test_the_form_works_without_javascript(new_page):
     page.click("button[value=check]")
     banner = page.locator("#result .banner")
     assert banner.get_attribute("data-category") == "safe"
-    # Rear view, plan view, tilt curve and the envelope of the site's conditions.
-    assert page.locator("#result svg.picture").count() == 4
+    # Rear view, plan view and tilt curve; the envelope's picture is for a site's conditions.
+    assert page.locator("#result svg.picture").count() == 3
 
 
 def test_save_then_another_approver_approves_and_the_report_opens(new_page):
@@ -127,7 +127,7 @@ def test_save_then_another_approver_approves_and_the_report_opens(new_page):
     assert "Loading approval" in text
     assert "Approved by anna" in text
     assert "Lashing as per plan L-7" in text
-    assert approver.locator("article.sheet svg").count() == 4
+    assert approver.locator("article.sheet svg").count() == 3
     assert approver.locator("#print-button").is_visible()
     screenshot(approver, "report")
     with approver.expect_download() as download_info:
