@@ -2,7 +2,8 @@
 
 Prints scenarios per second for the scalar path (one bump_response per scenario, the
 baseline) and the batch path with the default formulation (impulse), their ratio, the
-batch path with each other formulation against impulse, and the time for critical bump
+batch path with each other formulation against impulse, the batch path under operating
+conditions (heel, slope and lateral acceleration drawn per scenario) against level ground, and the time for critical bump
 heights of 100,000 setups in batch against the scalar critical solver.
 
     .venv/bin/python bench/bench_core.py [--scenarios 1000000]
@@ -65,6 +66,11 @@ def main() -> None:
         for formulation in FORMULATIONS
     }
     batch_rate = batch_rates[DEFAULT_FORMULATION]
+    rng = np.random.default_rng(11)
+    conditions = {"heel_deg": rng.uniform(-3.0, 3.0, args.scenarios), "slope_deg": rng.uniform(-7.0, 7.0, args.scenarios),
+                  "lat_g": rng.uniform(-0.05, 0.05, args.scenarios)}
+    arrays_under_conditions = thesis_arrays(**setups, **conditions)
+    conditions_rate = args.scenarios / best_of(3, lambda: bump_batch(**arrays_under_conditions))
 
     critical_arrays = {k: v[..., : args.critical_setups] for k, v in arrays.items() if k != "d"}
     critical_batch_time = best_of(3, lambda: critical_bump_heights(**critical_arrays))
@@ -78,6 +84,8 @@ def main() -> None:
     for formulation, rate in batch_rates.items():
         if formulation != DEFAULT_FORMULATION:
             print(f"batch {formulation:<8} / {DEFAULT_FORMULATION:<8}  {rate / batch_rate:14,.2f} x  ({rate:,.0f} scenarios/s)")
+    print(f"batch with conditions / level {conditions_rate / batch_rate:12,.2f} x  ({conditions_rate:,.0f} scenarios/s;"
+          f" heel, slope, lat_g per scenario)")
     print(f"critical heights, batch     {critical_batch_time:14.3f} s for {args.critical_setups:,} setups")
     print(f"critical heights, scalar    {critical_scalar_time * args.critical_setups:14.3f} s for {args.critical_setups:,}"
           f" setups (extrapolated from {len(few)})")
