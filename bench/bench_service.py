@@ -9,6 +9,12 @@ p99 latency, error counts, and how many health checks one assessment costs (by
 throughput, by median latency, and by the server's CPU time per request; the target is at
 most 3, by throughput), then one summary table of all runs.
 
+Then, on the same server, three site phases, each against its own health-check phase:
+assessments on a site with the seeded stern ramp's conditions only (heel, slope, turn,
+wind: the envelope under conditions; target at most 4 health checks), the same with its
+CG tolerances (the Monte Carlo; target at most 5), and on the seeded stern ramp itself,
+whose route is towed at 20 speeds (target: 95 % within 300 ms).
+
     .venv/bin/python bench/bench_service.py [--workers 1 2] [--database-url sqlite]
         [--database-url postgresql+psycopg://postgres@127.0.0.1:5432/test] [--requests 2000] [--clients 8]
 """
@@ -61,6 +67,7 @@ class PhaseResult:
 
 
 # The issue's targets for an assessment on a site: tolerances, and towing over a route.
+TARGET_CONDITIONS_RATIO = 4.0
 TARGET_TOLERANCES_RATIO = 5.0
 TARGET_ROUTE_P95_MS = 300.0
 SITE_FIELDS = ("name", "design_bump_height_m", "safety_margin_deg", "heel_deg", "slope_deg", "turn_radius_m",
@@ -187,6 +194,21 @@ def _physics_cost_ms(calls: int = 300) -> float:
 
 
 @dataclass
+class SitePhase:
+    """Assessments on one site against a health-check phase run just before them."""
+
+    name: str
+    health: PhaseResult
+    assessments: PhaseResult
+    assessment_cpu_ms: float
+    health_cpu_ms: float
+
+    @property
+    def ratio(self) -> float:
+        return self.health.requests_per_s / self.assessments.requests_per_s
+
+
+@dataclass
 class Run:
     database: str
     workers: int
@@ -194,6 +216,7 @@ class Run:
     assessments: PhaseResult
     assessment_cpu_ms: float
     health_cpu_ms: float
+    sites: list[SitePhase] = field(default_factory=list)
 
     @property
     def ratio(self) -> float:
@@ -262,6 +285,7 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
         cpu.append(_cpu_seconds(server.pid))
         health_after = _run_phase("GET /healthz (after)", base_url, headers, args.clients, args.health_requests, health)
         cpu.append(_cpu_seconds(server.pid))
+        site_phases = _site_phases(base_url, environment, headers, trailer_ids, server.pid, args)
     finally:
         server.terminate()
         server.wait(timeout=30)
@@ -279,14 +303,68 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
     # the server's own CPU time per request is the cost without them.
     health_cpu_ms = 1000 * (cpu[1] - cpu[0] + cpu[3] - cpu[2]) / (2 * args.health_requests)
     assessment_cpu_ms = 1000 * (cpu[2] - cpu[1]) / args.requests
-    run = Run(label, workers, baseline, assessments, assessment_cpu_ms, health_cpu_ms)
+    run = Run(label, workers, baseline, assessments, assessment_cpu_ms, health_cpu_ms, site_phases)
     latency_ratio = assessments.percentile_ms(50) / baseline.percentile_ms(50)
     mean_ratio = statistics.fmean(assessments.latencies_s) / statistics.fmean(baseline.latencies_s)
     print(f"cost of an assessment in health checks: {run.ratio:.2f} by throughput, "
           f"{latency_ratio:.2f} by p50 latency, {mean_ratio:.2f} by mean latency (target <= {TARGET_RATIO:g})")
     print(f"server CPU per request: assessment {assessment_cpu_ms:.2f} ms, health check {health_cpu_ms:.2f} ms, "
           f"ratio {assessment_cpu_ms / health_cpu_ms:.2f}")
+    for phase in site_phases:
+        print(f"\n{phase.name}")
+        print(phase.health.line())
+        print(phase.assessments.line())
+        print(f"cost in health checks: {phase.ratio:.2f} by throughput, server CPU {phase.assessment_cpu_ms:.2f} ms "
+              f"against {phase.health_cpu_ms:.2f} ms (ratio {phase.assessment_cpu_ms / phase.health_cpu_ms:.2f}); "
+              f"p95 {phase.assessments.percentile_ms(95):.1f} ms")
     return run
+
+
+def _site_phases(base_url: str, environment: dict, headers: dict, trailer_ids: list[int], pid: int,
+                 args: argparse.Namespace) -> list[SitePhase]:
+    """The three site phases: conditions, conditions with tolerances, and the seeded route."""
+    created = subprocess.run([ROLLOVER, "api-key", "create", "bench-admin", "--role", "admin"],
+                             env=environment, capture_output=True, text=True, check=True)
+    admin = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
+    sites = httpx.get(f"{base_url}/api/v1/sites", headers=admin).json()
+    sites = sites["items"] if isinstance(sites, dict) else sites
+    ramp = next(site for site in sites if site["route"])
+    base = {name: ramp[name] for name in SITE_FIELDS}
+
+    def new_site(name: str, **changes) -> int:
+        response = httpx.post(f"{base_url}/api/v1/sites", headers=admin, json={**base, "name": name, **changes})
+        response.raise_for_status()
+        return response.json()["id"]
+
+    no_tolerances = {"tol_cg_height_m": 0.0, "tol_cg_lateral_m": 0.0, "tol_cg_along_m": 0.0, "tol_mass_fraction": 0.0}
+    plans = [
+        (f"site with conditions (target <= {TARGET_CONDITIONS_RATIO:g} health checks)",
+         new_site("Bench: conditions", route=[], **no_tolerances), args.requests),
+        (f"site with conditions and CG tolerances (target <= {TARGET_TOLERANCES_RATIO:g} health checks)",
+         new_site("Bench: tolerances", route=[]), max(1, args.requests // 4)),
+        (f"seeded site with its route (target p95 <= {TARGET_ROUTE_P95_MS:g} ms)", ramp["id"],
+         max(1, args.requests // 10)),
+    ]
+
+    def health(client, rng):
+        return client.get("/healthz")
+
+    phases = []
+    for name, site_id, requests in plans:
+        def assessment(client, rng, site_id=site_id):
+            return client.post("/api/v1/assessments",
+                               json={**_assessment_body(rng, rng.choice(trailer_ids)), "site_id": site_id})
+
+        _run_phase("warm-up", base_url, headers, args.clients, 2 * args.clients, assessment)
+        cpu = [_cpu_seconds(pid)]
+        health_phase = _run_phase("GET /healthz", base_url, headers, args.clients, args.health_requests, health)
+        cpu.append(_cpu_seconds(pid))
+        assessments = _run_phase(f"POST /api/v1/assessments ({requests})", base_url, headers, args.clients,
+                                 requests, assessment)
+        cpu.append(_cpu_seconds(pid))
+        phases.append(SitePhase(name, health_phase, assessments, 1000 * (cpu[2] - cpu[1]) / requests,
+                                1000 * (cpu[1] - cpu[0]) / args.health_requests))
+    return phases
 
 
 def main() -> int:
@@ -322,9 +400,15 @@ def main() -> int:
               f"{run.health.requests_per_s:>9.1f} {run.health.percentile_ms(50):>11.2f} "
               f"{run.health.percentile_ms(99):>11.2f} | {run.ratio:>5.2f} "
               f"{run.assessments.errors + run.health.errors:>6}")
+    print(f"\n{'database':<11} {'workers':>7} | {'site phase':<72} | {'ratio':>5} {'p95 ms':>8} {'errors':>6}")
+    for run in runs:
+        for phase in run.sites:
+            print(f"{run.database:<11} {run.workers:>7} | {phase.name:<72} | {phase.ratio:>5.2f} "
+                  f"{phase.assessments.percentile_ms(95):>8.1f} {phase.assessments.errors + phase.health.errors:>6}")
     physics_ms = _physics_cost_ms()
     print(f"physics: rollover_core assess() costs {physics_ms:.2f} ms per call in-process")
     errors = sum(run.assessments.errors + run.health.errors for run in runs)
+    errors += sum(phase.assessments.errors + phase.health.errors for run in runs for phase in run.sites)
     return 1 if errors else 0
 
 
