@@ -547,13 +547,14 @@ def curve_drop_heights(result, samples: int = 121) -> list[float]:
 
 
 def tilt_curve_svg(curve: dict, result, simulation_curve: dict | None = None, size=None,
-                   level_curve: dict | None = None, conditions_words: str = "") -> str:
+                   level_curve: dict | None = None, conditions_words: str = "", worst_case_words: str = "") -> str:
     """ϕ2 against drop height for both sides, with the design drop and the critical point.
 
     ``curve`` is what ``rollover_core.assessment.tilt_curve`` returns; ``simulation_curve``
     ({"bump_height_m": [...], "phi2_deg": [...]}) adds the multibody simulation's curve;
     ``level_curve``, the same on level, still ground when ``curve`` is under the operating
-    conditions ``conditions_words``, is drawn fainter beside it.
+    conditions ``conditions_words``, is drawn fainter beside it; ``worst_case_words`` says
+    how the cargo drawn differs from the declared one when the worst case decided.
     The chart itself is the charts package's, in the one style of all data charts.
     """
     from charts.tilt_curve import SCREEN, TiltCurve, tilt_curve_chart
@@ -577,6 +578,7 @@ def tilt_curve_svg(curve: dict, result, simulation_curve: dict | None = None, si
             level_phi2_worse_deg=None if level_curve is None else list(level_curve[f"phi2_{drawn}_deg"]),
             level_phi2_other_deg=None if level_curve is None else list(level_curve[f"phi2_{other_side}_deg"]),
             conditions_words=conditions_words,
+            worst_case_words=worst_case_words,
         ),
         size or SCREEN,
     )
@@ -598,9 +600,10 @@ SPEED_SCAN_KMH = [0.5 * i for i in range(61)]
 """The envelope picture's towing speed axis on the turn, 0–30 km/h [km/h]."""
 
 
-def envelope_svg(trailer, cargo, result, conditions, formulation: str, size) -> str:
+def envelope_svg(trailer, cargo, result, conditions, formulation: str, size, worst_case_words: str = "") -> str:
     """ϕ2 at the design drop against heel, and against towing speed on the site's turn,
-    from rollover_core, with the site's values and the envelope's limits marked."""
+    from rollover_core, with the site's values and the envelope's limits marked;
+    ``worst_case_words`` when ``cargo`` is the worst case within the CG tolerances."""
     from charts.envelope import Envelope, Scan, envelope_chart
     from rollover_core.assessment import phi2_against
 
@@ -620,7 +623,8 @@ def envelope_svg(trailer, cargo, result, conditions, formulation: str, size) -> 
                      speed_kmh=SPEED_SCAN_KMH)
     return envelope_chart(Envelope(heel=heel, speed=speed, safety_margin_deg=result.safety_margin_deg,
                                    design_drop_height_m=d,
-                                   turn_words="" if speed is None else f"on a {record['turn_radius_m']:g} m turn"),
+                                   turn_words="" if speed is None else f"on a {record['turn_radius_m']:g} m turn",
+                                   worst_case_words=worst_case_words),
                           size)
 
 
@@ -671,7 +675,13 @@ def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMU
     from charts.tilt_curve import PRINT, SCREEN
     from rollover_core.unit import assemble_unit
 
-    from rollover_core.assessment import conditions_from_record, conditions_words, resolved_conditions
+    from rollover_core.assessment import (
+        conditions_from_record,
+        conditions_words,
+        resolved_conditions,
+        uncertainty_words,
+        worst_case_inputs,
+    )
     from rollover_core.conditions import LEVEL
 
     sizes = PRINT_SIZES if for_print else SCREEN_SIZES
@@ -680,24 +690,32 @@ def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMU
     record = getattr(result, "conditions", None)
     conditions = conditions_from_record(record) if record else LEVEL
     level = resolved_conditions(trailer, cargo, conditions).is_level
+    # The curves are drawn for what decided: the worst case within the CG tolerances when it
+    # did (the result's figures are its), the declared cargo otherwise.
+    uncertainty = getattr(result, "uncertainty", None)
+    worst_words = ""
+    drawn_trailer, drawn_cargo = trailer, cargo
+    if uncertainty and getattr(result, "nominal", None):
+        drawn_trailer, drawn_cargo = worst_case_inputs(trailer, cargo, uncertainty["worst_offsets"])
+        worst_words = uncertainty_words(uncertainty["worst_offsets"], cargo)
     heights = curve_drop_heights(result)
-    curve = tilt_curve(trailer, cargo, heights, formulation=formulation, conditions=conditions)
-    level_curve = None if level else tilt_curve(trailer, cargo, heights, formulation=formulation)
+    curve = tilt_curve(drawn_trailer, drawn_cargo, heights, formulation=formulation, conditions=conditions)
+    level_curve = None if level else tilt_curve(drawn_trailer, drawn_cargo, heights, formulation=formulation)
     simulated = None
     if simulate:
-        # The simulation's curve is on level, still ground, beside the analytic level curve.
         coarse = curve_drop_heights(result, samples=SIMULATION_SAMPLES)
-        simulated = simulated_tilt_curve(trailer, cargo, coarse, side=_drawn_side(result))
+        simulated = simulated_tilt_curve(drawn_trailer, drawn_cargo, coarse, side=_drawn_side(result),
+                                         conditions=conditions)
     drawn = {
         "rear_view": rear_view_svg(trailer, cargo, unit, result, *sizes["rear_view"]),
         "plan_view": plan_view_svg(trailer, cargo, unit, result, *sizes["plan_view"]),
         "tilt_curve": tilt_curve_svg(curve, result, simulated, chart_size, level_curve,
-                                     conditions_words(conditions)),
+                                     conditions_words(conditions), worst_words),
     }
     # On level, still ground the envelope's words say enough; its picture is for a site's conditions.
     if not level and getattr(result, "envelope", None):
-        drawn["envelope"] = envelope_svg(trailer, cargo, result, conditions, formulation, chart_size)
-    uncertainty = getattr(result, "uncertainty", None)
+        drawn["envelope"] = envelope_svg(drawn_trailer, drawn_cargo, result, conditions, formulation, chart_size,
+                                         worst_words)
     if uncertainty and uncertainty.get("phi2_histogram"):
         drawn["phi2_histogram"] = phi2_histogram_svg(result, chart_size)
     if getattr(result, "towing", None):

@@ -196,9 +196,7 @@ def condition_words(inputs: dict[str, Any], results: dict[str, Any]) -> tuple[st
     worst = ""
     uncertainty = results.get("uncertainty")
     if uncertainty:
-        offsets = uncertainty["worst_offsets"]
-        worst = uncertainty_words((offsets["cg_height_m"], offsets["cg_lateral_m"], offsets["cg_along_m"],
-                                   offsets["mass_fraction"]), core_cargo(inputs["cargo"]))
+        worst = uncertainty_words(uncertainty["worst_offsets"], core_cargo(inputs["cargo"]))
     return envelope, worst
 
 

@@ -39,6 +39,9 @@ class Envelope:
     speed: Scan | None = None
     turn_words: str = ""
     """'on a 15 m turn', for the speed panel's axis."""
+    worst_case_words: str = ""
+    """When the worst case within the CG tolerances decided, how it differs from the declared
+    cargo: the scans are that case's."""
 
 
 def _description(envelope: Envelope) -> str:
@@ -48,6 +51,8 @@ def _description(envelope: Envelope) -> str:
         parts.append(f" and against towing speed {envelope.turn_words} from 0 to "
                      f"{envelope.speed.values[-1]:g} {envelope.speed.unit}")
     parts.append(", the other conditions held at the site's values. ")
+    if envelope.worst_case_words:
+        parts.append(f"The scans are those of the worst case within the CG tolerances, {envelope.worst_case_words}. ")
     for scan in (envelope.heel, envelope.speed):
         if scan is None:
             continue
@@ -91,4 +96,7 @@ def envelope_chart(envelope: Envelope, size: Size = SCREEN) -> str:
             _panel(panels[1], envelope.speed, bottom, envelope.safety_margin_deg, "speed",
                    f"towing speed {envelope.turn_words}")
             panels[1].set_ylabel("")
+        if envelope.worst_case_words:
+            panels[0].set_title("Worst case within the CG tolerances", loc="left", fontsize=style.SMALLEST_TEXT_PT,
+                                color=style.MUTED)
         return render(figure, "Tilt after the design drop against the operating conditions", _description(envelope))

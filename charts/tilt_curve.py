@@ -42,6 +42,9 @@ class TiltCurve:
     under operating conditions; drawn fainter beside them."""
     conditions_words: str = ""
     """The conditions the curves are under, as a planner says them ("with 1.0° heel ...")."""
+    worst_case_words: str = ""
+    """When the worst case within the CG tolerances decided, how it differs from the declared
+    cargo ("with the CG up to 0.20 m higher than declared"): the curves are that case's."""
 
     @property
     def has_level(self) -> bool:
@@ -80,6 +83,9 @@ def _description(curve: TiltCurve) -> str:
     ]
     if curve.has_level:
         parts.insert(1, f"The curves are {curve.conditions_words}; fainter curves show level, still ground.")
+    if curve.worst_case_words:
+        parts.insert(1, f"The curves are those of the worst case within the CG tolerances, "
+                        f"{curve.worst_case_words}.")
     if curve.has_simulation:
         parts.append("A second curve shows the multibody simulation for the drop under the worse side.")
     return " ".join(parts)
@@ -137,7 +143,10 @@ def tilt_curve_chart(curve: TiltCurve, size: Size = SCREEN) -> str:
         label_axes(axes, x=("drop height d", "m"), y=("tilt after the drop ϕ2", "°"))
         # Below the plot, so that it never covers a curve and the layout keeps it whole.
         figure.legend(loc="outside lower center", ncols=2)
-        if curve.has_level:
-            axes.set_title(curve.conditions_words[:1].upper() + curve.conditions_words[1:], loc="left",
+        heading = "; ".join(words for words in (
+            curve.conditions_words if curve.has_level else "",
+            "worst case within the CG tolerances" if curve.worst_case_words else "") if words)
+        if heading:
+            axes.set_title(heading[:1].upper() + heading[1:], loc="left",
                            fontsize=style.SMALLEST_TEXT_PT, color=style.MUTED)
         return render(figure, "Tilt after the drop against the drop height", _description(curve))

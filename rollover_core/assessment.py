@@ -625,10 +625,45 @@ def _bounded_offsets(trailer: TrailerType, cargo: Cargo, offsets) -> tuple[float
     return dh, dl, da, dm
 
 
+OFFSET_NAMES = ("cg_height_m", "cg_lateral_m", "cg_along_m", "mass_fraction")
+"""The worst case's deviations as the ``uncertainty`` record names them, in the order of
+:data:`rollover_core.uncertainty.VARIABLES`."""
+
+
+def _offset_values(offsets) -> tuple[float, float, float, float]:
+    """Offsets as a tuple in :data:`OFFSET_NAMES` order, from a tuple or a record's mapping
+    (a stored record's keys need not keep their order)."""
+    if isinstance(offsets, dict):
+        return tuple(float(offsets[name]) for name in OFFSET_NAMES)
+    return tuple(offsets)
+
+
+def worst_case_inputs(trailer: TrailerType, cargo: Cargo, worst_offsets) -> tuple[TrailerType, Cargo]:
+    """The trailer and cargo of the worst case within the CG tolerances, as the assessment
+    evaluates it, for drawing what decided.
+
+    ``worst_offsets``: the deviations from the declared cargo, (CG height [m], lateral
+    offset [m], position along [m], mass fraction [-]) or the ``uncertainty`` record's
+    ``worst_offsets`` mapping. The cargo has the shifted CG and the scaled mass (and
+    inertia); the box stays where it is declared, so the trailer returned does not check
+    the overhang again (the declared cargo's is the assessment's own).
+    """
+    dh, dl, da, dm = _bounded_offsets(trailer, cargo, _offset_values(worst_offsets))
+    worst_cargo = replace(cargo, mass_kg=cargo.mass_kg * (1.0 + dm),
+                          cg_height_above_deck_m=cargo.cg_height_above_deck_m + dh,
+                          cg_lateral_offset_m=cargo.cg_lateral_offset_m + dl,
+                          cg_from_rear_m=cargo.cg_from_rear_m + da,
+                          inertia_kgm2=None if cargo.inertia_kgm2 is None
+                          else tuple(v * (1.0 + dm) for v in cargo.inertia_kgm2))
+    unchecked = replace(trailer, side_overhang_limit_m=1e6, rear_overhang_limit_m=1e6, front_overhang_limit_m=1e6)
+    return unchecked, worst_cargo
+
+
 def uncertainty_words(offsets, cargo: Cargo) -> str:
     """The worst case's deviation as a planner reads it: "with the CG up to 0.20 m higher and
-    0.05 m further right than declared" ("" when it is the declared cargo)."""
-    dh, dl, da, dm = offsets
+    0.05 m further right than declared" ("" when it is the declared cargo). ``offsets`` as
+    :func:`worst_case_inputs` takes them."""
+    dh, dl, da, dm = _offset_values(offsets)
     parts = []
     if dh:
         parts.append(f"{abs(dh):.2f} m {'higher' if dh > 0 else 'lower'}")
@@ -738,22 +773,11 @@ def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.0
         evaluate, critical = _varied_evaluation(trailer, cargo, d, formulation, field)
         found = assess_uncertainty(evaluate, critical, tolerances, safety_margin_deg, samples=samples, seed=seed)
         offsets = _bounded_offsets(trailer, cargo, found.worst_offsets)
-        uncertainty = {**found.to_dict(), "worst_offsets": dict(zip(
-            ("cg_height_m", "cg_lateral_m", "cg_along_m", "mass_fraction"), offsets)),
-            "tolerances": dict(zip(("cg_height_m", "cg_lateral_m", "cg_along_m", "mass_fraction"),
-                                   tolerances.values))}
+        uncertainty = {**found.to_dict(), "worst_offsets": dict(zip(OFFSET_NAMES, offsets)),
+                       "tolerances": dict(zip(OFFSET_NAMES, tolerances.values))}
         if any(offsets):
-            dh, dl, da, dm = offsets
-            deciding_cargo = replace(cargo, mass_kg=cargo.mass_kg * (1.0 + dm),
-                                     cg_height_above_deck_m=cargo.cg_height_above_deck_m + dh,
-                                     cg_lateral_offset_m=cargo.cg_lateral_offset_m + dl,
-                                     cg_from_rear_m=cargo.cg_from_rear_m + da,
-                                     inertia_kgm2=None if cargo.inertia_kgm2 is None
-                                     else tuple(v * (1.0 + dm) for v in cargo.inertia_kgm2))
-            # The box stays where it is declared: only its CG and mass differ, so the
-            # overhang is not checked again for the worst case.
-            deciding_unit = assemble_unit(replace(trailer, side_overhang_limit_m=1e6, rear_overhang_limit_m=1e6,
-                                                  front_overhang_limit_m=1e6), deciding_cargo)
+            worst_trailer, deciding_cargo = worst_case_inputs(trailer, cargo, offsets)
+            deciding_unit = assemble_unit(worst_trailer, deciding_cargo)
             deciding = _evaluate(trailer, deciding_cargo, deciding_unit, d, safety_margin_deg, formulation, field)
     category, rule, reason = deciding.category, deciding.rule, deciding.reason
     towing = None

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 
 from ..bump import check_bump_heights
+from ..conditions import LEVEL, Conditions, mirrored_field
 from ..errors import InputError
 from ..unit import Cargo, TrailerType, assemble_unit
 from .run import ContactLaw, simulate_bump
@@ -18,7 +19,8 @@ def trailer_contact(trailer: TrailerType) -> ContactLaw:
                       damping_ns_per_m=trailer.tyre_damping_ns_per_m)
 
 
-def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, side: str = "right", **options) -> dict:
+def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, side: str = "right",
+               conditions: Conditions = LEVEL, **options) -> dict:
     """Largest simulated tilt against bump height, on the trailer's own tyres.
 
     The multibody counterpart of :func:`rollover_core.assessment.tilt_curve` for one side:
@@ -30,6 +32,9 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, side: str = "
         Drops of the ground [m], each at least 0.
     side : {"left", "right"}
         Where the ground drops: under A (left) or B (right).
+    conditions : Conditions
+        Heel, slope, turn and wind, pushing toward the side the ground drops under (as the
+        assessment takes them); the simulation's gravity is their effective field.
     **options
         Passed to :func:`rollover_core.simulation.simulate` (``run_length_s``, ``solver``).
 
@@ -44,6 +49,12 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, side: str = "
     heights = check_bump_heights(bump_heights_m)
     unit = assemble_unit(trailer, cargo)
     contact = trailer_contact(trailer)
+    from ..assessment import resolved_conditions
+
+    resolved = resolved_conditions(trailer, cargo, conditions)
+    if not resolved.is_level:
+        field = resolved.field_toward_b
+        options = {**options, "field": field if side == "right" else mirrored_field(field)}
     runs = [simulate_bump(unit, float(d), contact=contact, side=PIVOT_OF_SIDE[side], **options) for d in heights]
     return {
         "bump_height_m": heights.tolist(),

@@ -14,6 +14,8 @@ from rollover_core.assessment import (
     phi2_against,
     resolved_conditions,
     tilt_curve,
+    uncertainty_words,
+    worst_case_inputs,
 )
 from rollover_core.conditions import LEVEL, Conditions
 from rollover_core.errors import InputError
@@ -93,3 +95,29 @@ def test_the_histogram_counts_every_sample_and_spans_the_sampled_phi2():
     assert histogram["edges_deg"][0] <= result.nominal["phi2_deg"] <= histogram["edges_deg"][-1]
     # The worst corner lies beyond almost every sample (3σ = 1.5 tolerances is its limit).
     assert histogram["edges_deg"][-1] <= max(result.uncertainty["worst_phi2_deg"], 90.0)
+
+
+def test_the_worst_case_inputs_draw_what_decided():
+    result = assess(HOUCON_40FT, CARGO, conditions=RAMP, tolerances=Tolerances(0.2, 0.05, 0.25, 0.03),
+                    samples=500)
+    assert result.nominal is not None, "the worst case decides this cargo"
+    # A stored record's keys need not keep their order.
+    stored = dict(reversed(list(result.uncertainty["worst_offsets"].items())))
+    trailer, cargo = worst_case_inputs(HOUCON_40FT, CARGO, stored)
+    assert cargo.cg_height_above_deck_m == pytest.approx(CARGO.cg_height_above_deck_m
+                                                         + result.uncertainty["worst_offsets"]["cg_height_m"])
+    curve = tilt_curve(trailer, cargo, [0.0, result.design_bump_height_m], conditions=RAMP)
+    declared = tilt_curve(HOUCON_40FT, CARGO, [0.0, result.design_bump_height_m], conditions=RAMP)
+    side = "right" if result.worse_side == "either" else result.worse_side
+    assert curve[f"phi2_{side}_deg"][1] == pytest.approx(result.phi2_deg, abs=1e-9)
+    assert declared[f"phi2_{side}_deg"][1] == pytest.approx(result.nominal["phi2_deg"], abs=1e-9)
+    assert curve[f"phi2_{side}_deg"][1] > declared[f"phi2_{side}_deg"][1]
+    heel = phi2_against(trailer, cargo, RAMP, result.design_bump_height_m, heel_deg=[1.0])
+    assert heel[0] == pytest.approx(result.phi2_deg, abs=1e-9)
+
+
+def test_the_words_of_the_worst_case_take_the_record_or_the_tuple():
+    offsets = {"mass_fraction": 0.03, "cg_along_m": 0.0, "cg_lateral_m": 0.05, "cg_height_m": 0.2}
+    words = uncertainty_words(offsets, CARGO)
+    assert words == uncertainty_words((0.2, 0.05, 0.0, 0.03), CARGO)
+    assert words == "with the CG up to 0.20 m higher and 0.05 m further right than declared and the cargo 3 % heavier"

@@ -340,3 +340,23 @@ def test_without_a_turn_the_envelope_has_no_speed_panel():
     result = assess(HOUCON_40FT, CASES["safe"], conditions=Conditions(heel_rad=math.radians(1.0)))
     envelope = _parse(pictures.assessment_pictures(HOUCON_40FT, CASES["safe"], _stored(result))["envelope"])
     assert _with_class(envelope, "curve-heel") and not _with_class(envelope, "curve-speed")
+
+
+def test_when_the_worst_case_decides_the_curves_are_the_worst_cases():
+    loaded = cargo(cg_lateral_offset_m=0.05)
+    result = assess(HOUCON_40FT, loaded, conditions=RAMP, tolerances=Tolerances(0.2, 0.05, 0.25, 0.03),
+                    samples=500)
+    assert result.nominal is not None
+    drawn = pictures.assessment_pictures(HOUCON_40FT, loaded, _stored(result))
+    for name in ("tilt_curve", "envelope"):
+        root = _parse(drawn[name])
+        description = root.find(f"{SVG}desc").text
+        assert "worst case within the CG tolerances, with the CG up to 0.20 m higher" in description, name
+        assert "worst case within the cg tolerances" in "".join(root.itertext()).lower(), name
+    declared = _stored(assess(HOUCON_40FT, loaded, conditions=RAMP))
+    plain = pictures.assessment_pictures(HOUCON_40FT, loaded, declared)
+    assert "worst case" not in _parse(plain["tilt_curve"]).find(f"{SVG}desc").text
+    # The critical point is the worst case's, not the declared cargo's.
+    worst, declared_height = result.critical_bump_height_m, result.nominal["critical_bump_height_m"]
+    assert f"{worst:.3f}" != f"{declared_height:.3f}"
+    assert f"rolls over from a drop of {worst:.3f} m" in _parse(drawn["tilt_curve"]).find(f"{SVG}desc").text
