@@ -232,6 +232,8 @@ class Assessment(Base):
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     trailer_type_id: Mapped[int] = mapped_column(ForeignKey("trailer_types.id"), index=True)
+    # The site profile version assessed on; NULL for assessments made before site profiles.
+    site_id: Mapped[int | None] = mapped_column(ForeignKey("site_profiles.id"), index=True)
     cargo_id: Mapped[int] = mapped_column(ForeignKey("cargo.id"), index=True)
     booking_ref: Mapped[str | None] = mapped_column(String(64), index=True)
     category: Mapped[str] = mapped_column(String(16), index=True)

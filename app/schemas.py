@@ -432,6 +432,9 @@ class EvaluationOut(BaseModel):
     formulation: str
     software_version: str
     trailer_type_id: int
+    site_id: int | None = Field(
+        default=None, description="The site profile version assessed on; null for assessments made before site profiles"
+    )
     cargo_id: int | None
     booking_ref: str | None
     statics: dict[str, Any]
@@ -635,6 +638,7 @@ def _evaluation_fields(results: dict[str, Any], inputs: dict[str, Any], software
         "sides": results["sides"],
         "inputs": inputs,
         "trailer_type_id": inputs["trailer_type"]["id"],
+        "site_id": inputs["site"]["id"] if inputs.get("site") else None,
         "cargo_id": inputs["cargo"]["id"],
         "booking_ref": inputs["cargo"]["booking_ref"],
         "site": _site_ref(inputs.get("site")),

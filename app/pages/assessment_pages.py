@@ -235,7 +235,7 @@ def _filter_value(value: str, allowed: tuple[str, ...]) -> str | None:
 
 @router.get("/assessments")
 def list_assessments(request: Request, category: str = "", status: str = "", trailer_type_id: str = "",
-                     booking_ref: str = "", page: str = "1", user: User = Depends(current_user),
+                     site_id: str = "", booking_ref: str = "", page: str = "1", user: User = Depends(current_user),
                      db: Session = Depends(get_session, scope="function")):
     page_number = forms.whole_number(page) if page else 1
     if page_number is None or page_number < 1:
@@ -245,6 +245,7 @@ def list_assessments(request: Request, category: str = "", status: str = "", tra
         "category": _filter_value(category, CATEGORIES),
         "status": _filter_value(status, ASSESSMENT_STATUSES),
         "trailer_type_id": forms.whole_number(trailer_type_id),
+        "site_id": forms.whole_number(site_id),
         "booking_ref": booking_ref or None,
     }
     offset = (page_number - 1) * PAGE_SIZE
@@ -266,7 +267,7 @@ def list_assessments(request: Request, category: str = "", status: str = "", tra
         request, "pages/assessment_list.html", user=user, section="list",
         items=items, total=total, page=page, pages=pages, filters=filters,
         categories=CATEGORIES, statuses=ASSESSMENT_STATUSES,
-        trailer_types=trailer_service.list_trailer_types(db),
+        trailer_types=trailer_service.list_trailer_types(db), sites=site_service.list_sites(db),
         previous_url=f"/assessments?{urlencode({**query, 'page': page - 1})}" if page > 1 else None,
         next_url=f"/assessments?{urlencode({**query, 'page': page + 1})}" if page < pages else None,
     )

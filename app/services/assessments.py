@@ -24,7 +24,7 @@ from sqlalchemy.orm import Session
 from app import limits
 from app.db import insert_record
 from app.metrics import timed_physics
-from app.models import Assessment, Cargo, TrailerType, utcnow
+from app.models import Assessment, Cargo, SiteProfile, TrailerType, utcnow
 from app.schemas import TOLERANCE_FIELDS, CargoIn, ConditionsIn, Formulation
 from app.services import cargo as cargo_service
 from app.services import sites as site_service
@@ -242,6 +242,7 @@ def create_assessment(
     now = utcnow()
     assessment = Assessment(
         trailer_type_id=trailer.id,
+        site_id=settings.site.id,
         cargo_id=record.id,
         booking_ref=record.booking_ref,
         category=result.category,
@@ -381,12 +382,14 @@ def list_assessments(
     category: str | None = None,
     status: str | None = None,
     trailer_type_id: int | None = None,
+    site_id: int | None = None,
     booking_ref: str | None = None,
     limit: int = 50,
     offset: int = 0,
 ) -> tuple[list[Assessment], int]:
-    """Newest first. ``trailer_type_id`` matches every version of that trailer type, so
-    assessments made before a catalogue edit are still found."""
+    """Newest first. ``trailer_type_id`` matches every version of that trailer type, and
+    ``site_id`` every version of that site profile, so assessments made before a catalogue
+    edit are still found."""
     check_filter_text("booking_ref", booking_ref)
     conditions = []
     if category is not None:
@@ -395,14 +398,14 @@ def list_assessments(
         conditions.append(Assessment.status == status)
     if booking_ref is not None:
         conditions.append(Assessment.booking_ref == booking_ref)
-    if trailer_type_id is not None:
-        if not limits.is_record_id(trailer_type_id):
+    for column, key_column, record_id in ((Assessment.trailer_type_id, TrailerType.type_key, trailer_type_id),
+                                          (Assessment.site_id, SiteProfile.site_key, site_id)):
+        if record_id is None:
+            continue
+        versions = _every_version_of(session, key_column, record_id)
+        if versions is None:
             return [], 0
-        type_key = session.scalar(select(TrailerType.type_key).where(TrailerType.id == trailer_type_id))
-        if type_key is None:
-            return [], 0
-        versions = select(TrailerType.id).where(TrailerType.type_key == type_key)
-        conditions.append(Assessment.trailer_type_id.in_(versions))
+        conditions.append(column.in_(versions))
     total = session.scalar(select(func.count()).select_from(Assessment).where(*conditions))
     items = session.scalars(
         select(Assessment)
@@ -412,6 +415,19 @@ def list_assessments(
         .offset(offset)
     ).all()
     return list(items), int(total or 0)
+
+
+def _every_version_of(session: Session, key_column, record_id: int):
+    """The ids of every version of the catalogue entry that ``record_id`` is a version of,
+    as a subquery; None when there is no such record. ``key_column`` is the catalogue's
+    key that its versions share (a trailer type's type_key, a site's site_key)."""
+    if not limits.is_record_id(record_id):
+        return None
+    catalogue = key_column.class_
+    key = session.scalar(select(key_column).where(catalogue.id == record_id))
+    if key is None:
+        return None
+    return select(catalogue.id).where(key_column == key)
 
 
 def check_filter_text(field: str, value: str | None) -> None:

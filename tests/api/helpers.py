@@ -10,6 +10,9 @@ HOUCON_40FT = 2
 CIMIC_62FT = 3
 CIMIC_72FT = 4
 ROKO_40FT = 5
+# Site profile ids as seeded by migration 0006.
+LEVEL_QUAY = 1
+STERN_RAMP = 2
 
 # A generator on the Houcon 40 ft trailer: safe with the default margins.
 GENERATOR = {

@@ -2,11 +2,14 @@ import pytest
 from sqlalchemy import func, select
 
 from app.models import Assessment, AuditEvent, Cargo
+from app.schemas import SiteIn
 
 from .helpers import (
     CIMIC_72FT,
     HOUCON_30FT,
     HOUCON_40FT,
+    LEVEL_QUAY,
+    STERN_RAMP,
     assert_error,
     assessment_body,
     cargo,
@@ -17,7 +20,7 @@ RESULT_FIELDS = {
     "critical_bump_height_m", "bump_margin_m", "worse_side", "static_rollover_threshold_g",
     "normal_force_a_n", "normal_force_b_n", "normal_force_c_n", "safety_margin_deg", "design_bump_height_m",
     "model", "formulation", "software_version", "inputs", "status", "created_at", "updated_at",
-    "trailer_type_id", "cargo_id", "booking_ref",
+    "trailer_type_id", "site_id", "cargo_id", "booking_ref",
 }
 
 
@@ -57,6 +60,8 @@ def test_create_evaluates_stores_and_answers_with_everything(client, booking, db
     stored = db_session.get(Assessment, body["id"])
     assert stored.category == "safe" and stored.booking_ref == "BK-1001"
     assert stored.trailer_type_id == HOUCON_40FT
+    # No site named: the default site, in the column as in the answer.
+    assert stored.site_id == body["site_id"] == body["site"]["id"] == LEVEL_QUAY
     assert db_session.get(Cargo, body["cargo_id"]).description == "Diesel generator set"
     event = db_session.scalars(select(AuditEvent).where(AuditEvent.action == "assessment.created")).one()
     assert event.actor == "api-key:booking-system" and event.entity_id == str(body["id"])
@@ -225,6 +230,35 @@ def test_trailer_filter_finds_assessments_of_every_version(client, booking, admi
         listed = client.get(f"/api/v1/assessments?trailer_type_id={trailer_id}", headers=booking).json()
         assert [item["id"] for item in listed["items"]] == [second["id"], first["id"]]
     assert client.get("/api/v1/assessments?trailer_type_id=9999", headers=booking).json()["total"] == 0
+
+
+def test_site_filter_finds_assessments_of_every_version_of_that_site(client, booking, admin, db_session):
+    level = client.post("/api/v1/assessments", json=assessment_body(), headers=booking).json()
+    first = client.post("/api/v1/assessments", json={**assessment_body(), "site_id": STERN_RAMP}, headers=booking).json()
+    assert first["site_id"] == STERN_RAMP and db_session.get(Assessment, first["id"]).site_id == STERN_RAMP
+    ramp = client.get(f"/api/v1/sites/{STERN_RAMP}", headers=booking).json()
+    edited = {key: ramp[key] for key in SiteIn.model_fields}
+    new_id = client.put(f"/api/v1/sites/{STERN_RAMP}", json={**edited, "heel_deg": 0.5}, headers=admin).json()["id"]
+    second = client.post("/api/v1/assessments", json={**assessment_body(), "site_id": new_id}, headers=booking).json()
+    assert second["site_id"] == new_id and db_session.get(Assessment, second["id"]).site_id == new_id
+
+    def ids(query: str) -> list[int]:
+        response = client.get(f"/api/v1/assessments{query}", headers=booking)
+        assert response.status_code == 200, response.text
+        return [item["id"] for item in response.json()["items"]]
+
+    for site_id in (STERN_RAMP, new_id):
+        assert ids(f"?site_id={site_id}") == [second["id"], first["id"]]
+    assert ids(f"?site_id={LEVEL_QUAY}") == [level["id"]]
+    assert ids(f"?site_id={new_id}&trailer_type_id={HOUCON_30FT}") == []
+    assert ids(f"?site_id={STERN_RAMP}&trailer_type_id={HOUCON_40FT}") == [second["id"], first["id"]]
+    assert ids("?site_id=9999") == []
+
+
+@pytest.mark.parametrize("value", ["ramp", "0", "-1", "1.5", ""])
+def test_a_site_filter_that_is_no_id_is_a_422_naming_it(client, booking, value):
+    assert_error(client.get("/api/v1/assessments", params={"site_id": value}, headers=booking),
+                 422, "validation_error", field="query.site_id")
 
 
 def test_approve_records_who_when_and_why_and_then_nothing_changes(client, booking, approver, api_keys, db_session):

@@ -171,6 +171,8 @@ def test_ids_beyond_the_integer_keys_are_422_not_500(client, booking, too_large)
         assert error["fields"][0]["field"].startswith("path.")
     assert_error(client.get("/api/v1/assessments", params={"trailer_type_id": too_large}, headers=booking),
                  422, field="query.trailer_type_id")
+    assert_error(client.get("/api/v1/assessments", params={"site_id": too_large}, headers=booking),
+                 422, field="query.site_id")
     assert_error(client.post("/api/v1/assessments", json={**assessment_body(), "trailer_type_id": too_large},
                              headers=booking), 422, field="trailer_type_id")
     assert_error(client.post("/api/v1/assessments", json={"trailer_type_id": HOUCON_40FT, "cargo_id": too_large},
@@ -183,6 +185,8 @@ def test_the_largest_id_is_simply_unknown(client, booking):
         assert_error(client.get(path, headers=booking), 404, "not_found")
     body = client.get("/api/v1/assessments", params={"trailer_type_id": largest, "offset": largest}, headers=booking)
     assert body.status_code == 200 and body.json()["items"] == []
+    body = client.get("/api/v1/assessments", params={"site_id": largest}, headers=booking)
+    assert body.status_code == 200 and body.json()["total"] == 0
     response = client.post("/api/v1/assessments", json={"trailer_type_id": largest, "cargo": cargo()}, headers=booking)
     assert_error(response, 404, "not_found")
     assert client.post("/api/v1/assessments", json=assessment_body(CIMIC_62FT), headers=booking).status_code == 201

@@ -55,6 +55,42 @@ def test_filters(planner_client, three_assessments, query, expected):
     assert _listed_ids(html) == [three_assessments[name] for name in expected]
 
 
+LEVEL_QUAY, STERN_RAMP = 1, 2
+
+
+def _listed_sites(html: str) -> list[str]:
+    return re.findall(r'<td data-label="Site">([^<]*)</td>', html)
+
+
+def test_the_list_shows_each_assessments_site_and_filters_by_it(planner_client):
+    on_the_quay = saved_assessment_id(planner_client, booking_ref="BK-QUAY")
+    on_the_ramp = saved_assessment_id(planner_client, booking_ref="BK-RAMP", site_id=str(STERN_RAMP))
+    html = planner_client.get("/assessments").text
+    assert _listed_ids(html) == [on_the_ramp, on_the_quay]
+    assert _listed_sites(html) == ["Stern ramp, loading", "Level quay, still air"]
+
+    ramp_only = planner_client.get(f"/assessments?site_id={STERN_RAMP}").text
+    assert _listed_ids(ramp_only) == [on_the_ramp]
+    assert _listed_ids(planner_client.get(f"/assessments?site_id={LEVEL_QUAY}").text) == [on_the_quay]
+    assert _listed_ids(planner_client.get(f"/assessments?site_id={STERN_RAMP}&booking_ref=BK-QUAY").text) == []
+
+    options = [e for e in elements(ramp_only) if e.tag == "option" and e.attrs.get("value") in ("", "1", "2")]
+    site_select = by_id(ramp_only, "filter-site")
+    assert site_select is not None and site_select.attrs["name"] == "site_id"
+    assert [e.attrs["value"] for e in options if "selected" in e.attrs] == [str(STERN_RAMP)]
+    assert "filter-site" in {e.attrs.get("for") for e in elements(ramp_only) if e.tag == "label"}
+
+
+@pytest.mark.parametrize("site_id", ["9" * 30, "2147483648", "ramp", "-1"])
+def test_a_site_filter_that_names_no_site_lists_nothing_or_everything(planner_client, site_id):
+    saved_assessment_id(planner_client, site_id=str(STERN_RAMP))
+    response = planner_client.get("/assessments", params={"site_id": site_id})
+    assert response.status_code == 200
+    # A number that is no stored site matches nothing; text that is no number is ignored,
+    # as for the trailer type.
+    assert len(_listed_ids(response.text)) == (1 if not site_id.isdigit() else 0)
+
+
 def test_unknown_filter_values_are_ignored(planner_client, three_assessments):
     html = planner_client.get("/assessments?category=dangerous&status=lost").text
     assert len(_listed_ids(html)) == 3

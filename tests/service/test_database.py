@@ -290,3 +290,72 @@ def test_migration_0003_adds_the_limits_seeds_them_and_keeps_old_assessments(emp
             assert connection.execute(text("SELECT tilt_margin_deg FROM assessments")).scalar() == 0.0
     finally:
         engine.dispose()
+
+
+@pytest.mark.parametrize("empty_database_url", ["sqlite", "postgresql"], indirect=True)
+def test_migration_0007_fills_in_each_assessments_site_from_its_snapshot(empty_database_url):
+    import json
+
+    engine = create_engine(empty_database_url)
+    at = datetime.now(timezone.utc)
+    add_cargo = (
+        "INSERT INTO cargo (description, mass_kg, length_m, width_m, height_m, cg_lateral_offset_m, cg_from_rear_m, "
+        "cg_height_above_deck_m, created_by, created_at) VALUES ('', 1, 1, 1, 1, 0, 1, 0.5, 'x', :at)"
+    )
+    add_assessment = (
+        "INSERT INTO assessments (trailer_type_id, cargo_id, category, rule, tilt_margin_deg, status, model, "
+        "formulation, software_version, safety_margin_deg, design_bump_height_m, inputs, results, created_by, "
+        "created_at, updated_at) VALUES (1, 1, 'safe', 'within_margins', 10, 'pending', 'm', 'impulse', 'v', 5, "
+        "0.05, :inputs, '{}', 'x', :at, :at)"
+    )
+    # The stern ramp and the level quay as seeded by 0006; a snapshot from before site
+    # profiles; a null site; a site id that no stored profile has.
+    snapshots = [{"site": {"id": 2, "version": 1}}, {"cargo": {}}, {"site": None}, {"site": {"id": 1}},
+                 {"site": {"id": 77}}]
+    try:
+        upgrade_database(empty_database_url, "0006")
+        with engine.begin() as connection:
+            connection.execute(text(add_cargo), {"at": at})
+            for inputs in snapshots:
+                connection.execute(text(add_assessment), {"at": at, "inputs": json.dumps(inputs)})
+        upgrade_database(empty_database_url)
+        with engine.connect() as connection:
+            rows = connection.execute(text("SELECT site_id FROM assessments ORDER BY id")).scalars().all()
+        assert rows == [2, None, None, 1, None]
+        engine.dispose()
+        columns = {c["name"]: c for c in inspect(engine).get_columns("assessments")}
+        assert columns["site_id"]["nullable"]
+        assert "ix_assessments_site_id" in {i["name"] for i in inspect(engine).get_indexes("assessments")}
+        keys = {fk["name"]: fk for fk in inspect(engine).get_foreign_keys("assessments")}
+        assert keys["fk_assessments_site_id_site_profiles"]["referred_table"] == "site_profiles"
+        # The other constraints survive the rebuilt table.
+        assert {"ck_assessments_status_known", "ck_assessments_category_known"} <= {
+            c["name"] for c in inspect(engine).get_check_constraints("assessments")}
+
+        downgrade_database(empty_database_url, "0006")
+        engine.dispose()
+        assert "site_id" not in {c["name"] for c in inspect(engine).get_columns("assessments")}
+        with engine.connect() as connection:
+            assert connection.execute(text("SELECT count(*) FROM assessments")).scalar() == len(snapshots)
+    finally:
+        engine.dispose()
+
+
+def test_a_site_id_must_name_a_stored_site_profile(database_url):
+    engine = create_db_engine(database_url)
+    at = datetime.now(timezone.utc)
+    try:
+        with engine.begin() as connection:
+            connection.execute(text(
+                "INSERT INTO cargo (description, mass_kg, length_m, width_m, height_m, cg_lateral_offset_m, "
+                "cg_from_rear_m, cg_height_above_deck_m, created_by, created_at) "
+                "VALUES ('', 1, 1, 1, 1, 0, 1, 0.5, 'x', :at)"), {"at": at})
+        with pytest.raises(IntegrityError):
+            with engine.begin() as connection:
+                connection.execute(text(
+                    "INSERT INTO assessments (trailer_type_id, site_id, cargo_id, category, rule, status, model, "
+                    "formulation, software_version, safety_margin_deg, design_bump_height_m, inputs, results, "
+                    "created_by, created_at, updated_at) VALUES (1, 999, (SELECT max(id) FROM cargo), 'safe', 'r', "
+                    "'pending', 'm', 'impulse', 'v', 5, 0.05, '{}', '{}', 'x', :at, :at)"), {"at": at})
+    finally:
+        engine.dispose()
