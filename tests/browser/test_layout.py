@@ -183,6 +183,25 @@ def test_the_form_with_its_result(page_at, width):
 
 
 @pytest.mark.parametrize("width", [PHONE, DESKTOP])
+def test_the_form_on_the_stern_ramp(page_at, width):
+    page = page_at(width, "pia")
+    page.goto("/assessments/new")
+    _fill_cargo(page)
+    page.locator("#result .banner[data-category=safe]").wait_for()
+    page.select_option("#site_id", label="Stern ramp, loading")
+    page.locator("#site-conditions", has_text="Stern ramp, loading").wait_for()
+    page.locator("#result .banner[data-category=unsafe]").wait_for()
+    # The three pictures of level ground, the envelope, and the towing over the ramp's route.
+    assert page.locator("#result svg.picture").count() > 4
+    _check_layout(page, SCREEN_TEXT_PX)
+    screenshot(page, f"form-stern-ramp-{width}")
+    if width == DESKTOP:
+        # The site, its conditions and the fields that override them, beside the result.
+        page.evaluate("document.querySelector('label[for=site_id]').scrollIntoView({block: 'start'}); scrollBy(0, -16)")
+        screenshot(page, "assessment-stern-ramp", full_page=False, readme=True)
+
+
+@pytest.mark.parametrize("width", [PHONE, DESKTOP])
 def test_the_assessment_list(page_at, approved_assessment, width):
     page = page_at(width)
     page.goto("/assessments")

@@ -53,6 +53,15 @@ def test_report_names_the_conditions_and_the_envelope(planner_client, approved_i
         assert text in html, text
 
 
+def test_report_names_the_site_version_and_the_conditions_entered_for_the_assessment(planner_client):
+    assessment_id = saved_assessment_id(planner_client, site_id="2", wind_speed_ms="8")
+    html = planner_client.get(f"/assessments/{assessment_id}/report").text
+    conditions = html[html.index("<h2>Operating conditions</h2>"):html.index("<h2>Pictures</h2>")]
+    assert "<strong>Stern ramp, loading</strong>" in conditions
+    assert "site profile version 1; wind speed ms entered for this assessment; source: representative" in conditions
+    assert "8.0\xa0m/s / 1.20" in conditions
+
+
 def test_an_assessment_stored_before_conditions_has_no_condition_words():
     from app.reports import condition_words
 
