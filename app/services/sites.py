@@ -11,7 +11,6 @@ service passes down to the core unchanged.
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -24,14 +23,14 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from app.limits import CONDITION_LIMITS, SITE_LIMITS
-from app.db import insert_record
 from app.models import SiteProfile
 from app.schemas import TOLERANCE_FIELDS, ConditionsIn, SiteIn
 from app.services.actors import Actor
-from app.services.audit import record_event
-from app.services.errors import Conflict, FieldProblem, InvalidInput, NotFound
+from app.services.errors import Conflict, FieldProblem, InvalidInput
 from app.services.physics_inputs import parse_values
+from app.services.versioned import Catalogue
 
+CATALOGUE = Catalogue(model=SiteProfile, key_name="site_key", noun="site", entity="site", fallback_key="site")
 KMH_PER_M_PER_S = 3.6
 CONDITION_FIELDS: tuple[str, ...] = tuple(ConditionsIn.model_fields)
 # The conditions a site profile states; the wind's C_d, area and centre are per request.
@@ -214,40 +213,19 @@ def _record_values(parsed: SiteIn) -> dict[str, Any]:
     return values
 
 
-def _site_key_for(name: str) -> str:
-    slug = re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-")
-    return slug[:70] or "site"
-
-
 def list_sites(session: Session, *, include_superseded: bool = False) -> list[SiteProfile]:
-    query = select(SiteProfile).order_by(SiteProfile.is_default.desc(), SiteProfile.name, SiteProfile.version)
-    if not include_superseded:
-        query = query.where(SiteProfile.is_current.is_(True))
-    return list(session.scalars(query).all())
+    return CATALOGUE.entries(session, order_by=(SiteProfile.is_default.desc(), SiteProfile.name, SiteProfile.version),
+                             include_superseded=include_superseded)
 
 
 def get_site(session: Session, site_id: int) -> SiteProfile:
-    site = session.get(SiteProfile, site_id)
-    if site is None:
-        raise NotFound(f"site {site_id} does not exist")
-    return site
-
-
-def _current_version_of(session: Session, site_key: str) -> SiteProfile:
-    return session.scalars(
-        select(SiteProfile).where(SiteProfile.site_key == site_key, SiteProfile.is_current.is_(True))
-    ).one()
+    return CATALOGUE.get(session, site_id)
 
 
 def get_current_site(session: Session, site_id: int) -> SiteProfile:
     """The site to assess on; a superseded version is refused, not substituted."""
     site = get_site(session, site_id)
-    if not site.is_current:
-        current = _current_version_of(session, site.site_key)
-        raise Conflict(
-            f"site {site_id} ({site.name} version {site.version}) has been superseded by id "
-            f"{current.id} (version {current.version})"
-        )
+    CATALOGUE.refuse_superseded(session, site)
     return site
 
 
@@ -258,22 +236,6 @@ def default_site(session: Session) -> SiteProfile:
     if site is None:
         raise Conflict("no site profile is the default; an admin must mark one")
     return site
-
-
-def _refuse_duplicate_current_name(session: Session, name: str, *, except_site_key: str | None = None) -> None:
-    query = select(SiteProfile.id).where(SiteProfile.is_current.is_(True), SiteProfile.name == name)
-    if except_site_key is not None:
-        query = query.where(SiteProfile.site_key != except_site_key)
-    if session.scalar(query) is not None:
-        raise Conflict(f"a site named {name!r} already exists")
-
-
-def _unused_site_key(session: Session, name: str) -> str:
-    base = _site_key_for(name)
-    candidate, suffix = base, 2
-    while session.scalar(select(SiteProfile.id).where(SiteProfile.site_key == candidate).limit(1)) is not None:
-        candidate, suffix = f"{base}-{suffix}", suffix + 1
-    return candidate
 
 
 def _take_over_default(session: Session, except_site_key: str | None) -> None:
@@ -289,51 +251,29 @@ def _take_over_default(session: Session, except_site_key: str | None) -> None:
 def create_site(session: Session, *, values: Mapping[str, Any] | SiteIn, actor: Actor) -> SiteProfile:
     actor.require_role("admin", "Adding a site profile")
     parsed = _validated(values)
-    _refuse_duplicate_current_name(session, parsed.name)
-    if parsed.is_default:
-        _take_over_default(session, None)
-    site = SiteProfile(
-        site_key=_unused_site_key(session, parsed.name), version=1, is_current=True, created_by=actor.label,
-        **_record_values(parsed),
-    )
-    insert_record(session, site)
-    record_event(session, action="site.created", entity="site", entity_id=site.id, actor=actor,
-                 details={"site_key": site.site_key, "version": 1, "name": site.name})
-    return site
+
+    def take_over_default() -> None:
+        if parsed.is_default:
+            _take_over_default(session, None)
+
+    return CATALOGUE.add(session, _record_values(parsed), actor=actor, before_storing=take_over_default)
 
 
 def update_site(session: Session, site_id: int, *, values: Mapping[str, Any] | SiteIn, actor: Actor) -> SiteProfile:
     """Store the edited profile as the site's next version; the edited row stays as it was."""
     actor.require_role("admin", "Editing a site profile")
     parsed = _validated(values)
-    previous = session.scalars(select(SiteProfile).where(SiteProfile.id == site_id).with_for_update()).one_or_none()
-    if previous is None:
-        raise NotFound(f"site {site_id} does not exist")
-    if not previous.is_current:
-        current = _current_version_of(session, previous.site_key)
-        raise Conflict(
-            f"site {site_id} is version {previous.version}, not the current version; edit id "
-            f"{current.id} (version {current.version}) instead"
-        )
+    previous = CATALOGUE.current_version_to_edit(session, site_id)
     if previous.is_default and not parsed.is_default:
         raise InvalidInput.one("is_default", "one site is always the default: make another site the default instead")
-    _refuse_duplicate_current_name(session, parsed.name, except_site_key=previous.site_key)
-    new_values = _record_values(parsed)
-    changes = {name: [getattr(previous, name), value] for name, value in new_values.items()
-               if getattr(previous, name) != value}
-    if parsed.is_default and not previous.is_default:
-        _take_over_default(session, previous.site_key)
-    previous.is_current = False
-    previous.is_default = False
-    # The old row must stop being current before the new one is written (unique indexes).
-    session.flush()
-    site = SiteProfile(site_key=previous.site_key, version=previous.version + 1, is_current=True,
-                       created_by=actor.label, **new_values)
-    insert_record(session, site)
-    record_event(session, action="site.updated", entity="site", entity_id=site.id, actor=actor,
-                 details={"site_key": site.site_key, "version": site.version, "previous_id": previous.id,
-                          "changes": changes})
-    return site
+
+    def hand_over_default(previous: SiteProfile) -> None:
+        if parsed.is_default and not previous.is_default:
+            _take_over_default(session, previous.site_key)
+        previous.is_default = False
+
+    return CATALOGUE.store_next_version(session, previous, _record_values(parsed), actor=actor,
+                                        before_superseding=hand_over_default)
 
 
 def condition_limits_words() -> dict[str, str]:
