@@ -78,30 +78,25 @@ class Base(DeclarativeBase):
     type_annotation_map = {datetime: UTCDateTime, dict[str, Any]: JSON}
 
 
+def _versioned_catalogue(table: str, key: str) -> tuple:
+    """The rules of a versioned catalogue's table (app.services.versioned): a row per
+    version of an entry, the versions of one entry sharing ``key``; at most one current
+    version per entry, and current names are unambiguous."""
+    current = {"sqlite_where": text("is_current"), "postgresql_where": text("is_current")}
+    return (
+        UniqueConstraint(key, "version"),
+        Index(f"uq_{table}_current_{key}", key, unique=True, **current),
+        Index(f"uq_{table}_current_name", "name", unique=True, **current),
+        CheckConstraint("version >= 1", name="version_positive"),
+    )
+
+
 class TrailerType(Base):
     """One version of a trailer type. Editing a type adds a version; old rows stay as they
     were, because assessments refer to the version they were made with."""
 
     __tablename__ = "trailer_types"
-    __table_args__ = (
-        UniqueConstraint("type_key", "version"),
-        # At most one current version per type, and current names are unambiguous.
-        Index(
-            "uq_trailer_types_current_type_key",
-            "type_key",
-            unique=True,
-            sqlite_where=text("is_current"),
-            postgresql_where=text("is_current"),
-        ),
-        Index(
-            "uq_trailer_types_current_name",
-            "name",
-            unique=True,
-            sqlite_where=text("is_current"),
-            postgresql_where=text("is_current"),
-        ),
-        CheckConstraint("version >= 1", name="version_positive"),
-    )
+    __table_args__ = _versioned_catalogue("trailer_types", "type_key")
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     type_key: Mapped[str] = mapped_column(String(80), index=True)
@@ -169,21 +164,7 @@ class SiteProfile(Base):
 
     __tablename__ = "site_profiles"
     __table_args__ = (
-        UniqueConstraint("site_key", "version"),
-        Index(
-            "uq_site_profiles_current_site_key",
-            "site_key",
-            unique=True,
-            sqlite_where=text("is_current"),
-            postgresql_where=text("is_current"),
-        ),
-        Index(
-            "uq_site_profiles_current_name",
-            "name",
-            unique=True,
-            sqlite_where=text("is_current"),
-            postgresql_where=text("is_current"),
-        ),
+        *_versioned_catalogue("site_profiles", "site_key"),
         # One default site among the current versions.
         Index(
             "uq_site_profiles_current_default",
@@ -192,7 +173,6 @@ class SiteProfile(Base):
             sqlite_where=text("is_current AND is_default"),
             postgresql_where=text("is_current AND is_default"),
         ),
-        CheckConstraint("version >= 1", name="version_positive"),
     )
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)

@@ -7,7 +7,6 @@ next version, and assessments keep the version they were made with.
 from __future__ import annotations
 
 from fastapi import APIRouter, Depends, Request
-from fastapi.responses import RedirectResponse
 from sqlalchemy.orm import Session
 from starlette.datastructures import FormData
 
@@ -16,17 +15,18 @@ from app.models import User
 from app.pages import forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import render
+from app.pages.versioned import CataloguePages, wants_history
 from app.services import trailers as trailer_service
-from app.services.errors import InvalidInput, NotFound, ServiceError
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
+PAGES = CataloguePages(list_url="/catalogue/trailer-types", noun="Trailer type", kept="figures",
+                       get=trailer_service.get_trailer_type, form_field_for=forms.trailer_form_field_for)
+
 
 def _forbidden(request: Request, user: User):
-    return render(
-        request, "pages/error.html", status_code=403, user=user, heading="Admins only",
-        message="The trailer catalogue is kept by admins. Ask an admin to add or correct a trailer type.",
-    )
+    return PAGES.forbidden(request, user, "The trailer catalogue is kept by admins. Ask an admin to add or "
+                                          "correct a trailer type.")
 
 
 def _form_page(request: Request, user: User, *, raw, errors, trailer=None, status_code=200):
@@ -38,40 +38,15 @@ def _form_page(request: Request, user: User, *, raw, errors, trailer=None, statu
     )
 
 
-def _stored_trailer_type(db: Session, trailer_type_id: str):
-    record_id = forms.record_id(trailer_type_id)
-    if record_id is None:
-        return None
-    try:
-        return trailer_service.get_trailer_type(db, record_id)
-    except NotFound:
-        return None
-
-
-def _apply_problems(parsed: forms.ParsedForm, error: ServiceError) -> None:
-    if isinstance(error, InvalidInput) and error.fields:
-        for problem in error.fields:
-            reason = problem.reason[:1].upper() + problem.reason[1:]
-            parsed.errors.setdefault(forms.trailer_form_field_for(problem.field),
-                                     reason if reason.endswith(".") else reason + ".")
-    else:
-        parsed.errors["__all__"] = error.message[:1].upper() + error.message[1:]
-
-
 @router.get("/catalogue/trailer-types")
 def catalogue(request: Request, saved: str = "", history: str = "", user: User = Depends(current_user),
               db: Session = Depends(get_session, scope="function")):
     if user.role != "admin":
         return _forbidden(request, user)
-    with_history = history not in ("", "0")
-    trailer_types = trailer_service.list_trailer_types(db, include_superseded=with_history)
-    flash = None
-    stored = _stored_trailer_type(db, saved)
-    if stored is not None:
-        flash = (f"Saved {stored.name} as version {stored.version}. Assessments made earlier "
-                 "keep the figures they were made with.")
+    with_history = wants_history(history)
     return render(request, "pages/trailer_list.html", user=user, section="catalogue",
-                  trailer_types=trailer_types, flash=flash, history=with_history)
+                  trailer_types=trailer_service.list_trailer_types(db, include_superseded=with_history),
+                  flash=PAGES.saved_message(db, saved), history=with_history)
 
 
 @router.get("/catalogue/trailer-types/new")
@@ -91,15 +66,9 @@ def create_trailer_type(request: Request, user: User = Depends(current_user),
     if user.role != "admin":
         return _forbidden(request, user)
     parsed = forms.parse_trailer_form(form)
-    if parsed.ok:
-        try:
-            trailer = trailer_service.create_trailer_type(db, values=parsed.values, actor=actor_of(user))
-        except ServiceError as error:
-            db.rollback()
-            _apply_problems(parsed, error)
-        else:
-            return RedirectResponse(f"/catalogue/trailer-types?saved={trailer.id}", status_code=303)
-    return _form_page(request, user, raw=parsed.raw, errors=parsed.errors, status_code=422)
+    saved = PAGES.save(db, parsed, lambda values: trailer_service.create_trailer_type(
+        db, values=values, actor=actor_of(user)))
+    return saved or _form_page(request, user, raw=parsed.raw, errors=parsed.errors, status_code=422)
 
 
 @router.get("/catalogue/trailer-types/{trailer_type_id}/edit")
@@ -107,11 +76,9 @@ def edit_trailer_type(request: Request, trailer_type_id: str, user: User = Depen
                       db: Session = Depends(get_session, scope="function")):
     if user.role != "admin":
         return _forbidden(request, user)
-    trailer = _stored_trailer_type(db, trailer_type_id)
+    trailer = PAGES.stored(db, trailer_type_id)
     if trailer is None:
-        return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
-                      message=f"Trailer type {trailer_type_id[:40]} does not exist.",
-                      back_url="/catalogue/trailer-types")
+        return PAGES.not_found(request, user, trailer_type_id)
     return _form_page(request, user, raw=forms.trailer_form_values(trailer), errors={}, trailer=trailer)
 
 
@@ -121,22 +88,11 @@ def update_trailer_type(request: Request, trailer_type_id: str, user: User = Dep
                         form: FormData = Depends(forms.submitted_form)):
     if user.role != "admin":
         return _forbidden(request, user)
-    trailer = _stored_trailer_type(db, trailer_type_id)
+    trailer = PAGES.stored(db, trailer_type_id)
     if trailer is None:
-        return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
-                      message=f"Trailer type {trailer_type_id[:40]} does not exist.",
-                      back_url="/catalogue/trailer-types")
+        return PAGES.not_found(request, user, trailer_type_id)
     parsed = forms.parse_trailer_form(form)
-    if parsed.ok:
-        try:
-            updated = trailer_service.update_trailer_type(
-                db, trailer.id, values=parsed.values, actor=actor_of(user)
-            )
-        except ServiceError as error:
-            db.rollback()
-            _apply_problems(parsed, error)
-            trailer = trailer_service.get_trailer_type(db, trailer.id)
-        else:
-            return RedirectResponse(f"/catalogue/trailer-types?saved={updated.id}", status_code=303)
-    return _form_page(request, user, raw=parsed.raw, errors=parsed.errors, trailer=trailer,
-                      status_code=422)
+    saved = PAGES.save(db, parsed, lambda values: trailer_service.update_trailer_type(
+        db, trailer.id, values=values, actor=actor_of(user)))
+    return saved or _form_page(request, user, raw=parsed.raw, errors=parsed.errors,
+                               trailer=trailer_service.get_trailer_type(db, trailer.id), status_code=422)

@@ -133,7 +133,14 @@ def test_huge_or_malformed_ids_and_page_numbers_are_404_pages(planner_client, ap
         assert response.status_code == 404, path
         assert "text/html" in response.headers["content-type"]
     assert approver_client.post_form(f"/assessments/{huge}/approve", {"comment": "x"}).status_code == 404
-    assert admin_client.get(f"/catalogue/trailer-types/{huge}/edit").status_code == 404
+    for catalogue in ("trailer-types", "sites"):
+        for record_id in (huge, "2147483648", "abc", "-1"):
+            response = admin_client.get(f"/catalogue/{catalogue}/{record_id}/edit")
+            assert response.status_code == 404, (catalogue, record_id)
+            assert "text/html" in response.headers["content-type"]
+            assert f"{record_id[:40]} does not exist." in response.text
+        assert admin_client.post_form(f"/catalogue/{catalogue}/{huge}/edit", {}).status_code == 404
+        assert admin_client.get(f"/catalogue/{catalogue}?saved={huge}").status_code == 200
     assert planner_client.get("/assessments?page=9223372036854775807").status_code == 404
     listed = planner_client.get(f"/assessments?trailer_type_id={huge}")
     assert listed.status_code == 200

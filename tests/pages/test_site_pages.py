@@ -7,6 +7,7 @@ from __future__ import annotations
 import re
 
 from app.models import Assessment
+from app.pages import site_forms
 
 from .helpers import by_id, field_error, form, saved_assessment_id
 
@@ -75,8 +76,26 @@ def test_admins_add_and_edit_sites_as_new_versions(admin_client):
     assert by_id(edit, "route").text.strip() == "0, -0.02, both"
     response = admin_client.post_form(f"/catalogue/sites/{site_id}/edit", {**values, "heel_deg": "0.5"})
     assert response.status_code == 303
+    assert ("Saved Quay 3 as version 2. Assessments made earlier keep the conditions they were made with."
+            in admin_client.get(response.headers["location"]).text)
     listing = admin_client.get("/catalogue/sites?history=1").text
     assert listing.count("Quay 3") >= 2 and "superseded" in listing
+
+
+def test_the_services_refusals_are_shown_on_the_site_form(admin_client, db):
+    from app.models import SiteProfile
+
+    values = site_forms.site_form_values(db.get(SiteProfile, LEVEL_QUAY))
+    # A name another current site has: the form says so, and nothing is stored.
+    response = admin_client.post_form(f"/catalogue/sites/{STERN_RAMP}/edit", {**values, "is_default": ""})
+    assert response.status_code == 422
+    assert "A site named &#39;Level quay, still air&#39; already exists" in response.text
+    # The default site cannot stop being the default: said next to the check box.
+    response = admin_client.post_form(f"/catalogue/sites/{LEVEL_QUAY}/edit", {**values, "is_default": ""})
+    assert response.status_code == 422
+    assert field_error(response.text, "is_default").startswith("One site is always the default")
+    db.expire_all()
+    assert db.query(SiteProfile).count() == 2
 
 
 def test_a_bad_route_line_is_shown_next_to_the_route(admin_client):
