@@ -1,3 +1,4 @@
+import json
 from datetime import datetime, timezone
 
 import pytest
@@ -11,6 +12,18 @@ from app.migrate import downgrade_database, upgrade_database
 from app.models import Base, TrailerType
 
 TABLES = {"trailer_types", "cargo", "assessments", "api_keys", "users", "audit_events"}
+# Rows as an earlier revision of the schema stores them, for the migrations' tests: the
+# first cargo record, and an assessment of it on the first trailer type.
+INSERT_CARGO = (
+    "INSERT INTO cargo (description, mass_kg, length_m, width_m, height_m, cg_lateral_offset_m, cg_from_rear_m, "
+    "cg_height_above_deck_m, created_by, created_at) VALUES ('', 1, 1, 1, 1, 0, 1, 0.5, 'x', :at)"
+)
+INSERT_ASSESSMENT = (
+    "INSERT INTO assessments (trailer_type_id, cargo_id, category, rule, tilt_margin_deg, status, model, "
+    "formulation, software_version, safety_margin_deg, design_bump_height_m, inputs, results, created_by, "
+    "created_at, updated_at) VALUES (1, 1, :category, :rule, :tilt_margin_deg, 'pending', 'm', 'exact', 'v', 5, "
+    "0.05, :inputs, '{}', 'x', :at, :at)"
+)
 
 
 def test_sqlite_connections_use_wal_foreign_keys_and_a_busy_timeout(sqlite_database_url):
@@ -221,8 +234,6 @@ def test_insert_record_refuses_a_row_the_database_refuses(app, db_session):
 
 
 def test_json_columns_take_what_the_standard_encoder_takes_and_read_back_equal():
-    import json
-
     import numpy as np
 
     from app.db import _json_text
@@ -256,19 +267,12 @@ def test_an_assessment_s_results_read_back_bit_for_bit(app, db_session):
 def test_migration_0003_adds_the_limits_seeds_them_and_keeps_old_assessments(empty_database_url):
     engine = create_engine(empty_database_url)
     at = datetime.now(timezone.utc)
-    old_assessment = (
-        "INSERT INTO cargo (description, mass_kg, length_m, width_m, height_m, cg_lateral_offset_m, cg_from_rear_m, "
-        "cg_height_above_deck_m, created_by, created_at) VALUES ('', 1, 1, 1, 1, 0, 1, 0.5, 'x', :at)",
-        "INSERT INTO assessments (trailer_type_id, cargo_id, category, rule, tilt_margin_deg, status, model, "
-        "formulation, software_version, safety_margin_deg, design_bump_height_m, inputs, results, created_by, "
-        "created_at, updated_at) VALUES (1, 1, 'unsafe', 'rollover_at_design_bump', 0, 'pending', 'm', 'exact', "
-        "'v', 5, 0.05, '{}', '{}', 'x', :at, :at)",
-    )
     try:
         upgrade_database(empty_database_url, "0002")
         with engine.begin() as connection:
-            for statement in old_assessment:
-                connection.execute(text(statement), {"at": at})
+            connection.execute(text(INSERT_CARGO), {"at": at})
+            connection.execute(text(INSERT_ASSESSMENT), {"at": at, "category": "unsafe", "rule": "rollover_at_design_bump",
+                                                         "tilt_margin_deg": 0, "inputs": "{}"})
         upgrade_database(empty_database_url)
         with engine.begin() as connection:
             rows = connection.execute(text(
@@ -294,20 +298,8 @@ def test_migration_0003_adds_the_limits_seeds_them_and_keeps_old_assessments(emp
 
 @pytest.mark.parametrize("empty_database_url", ["sqlite", "postgresql"], indirect=True)
 def test_migration_0007_fills_in_each_assessments_site_from_its_snapshot(empty_database_url):
-    import json
-
     engine = create_engine(empty_database_url)
     at = datetime.now(timezone.utc)
-    add_cargo = (
-        "INSERT INTO cargo (description, mass_kg, length_m, width_m, height_m, cg_lateral_offset_m, cg_from_rear_m, "
-        "cg_height_above_deck_m, created_by, created_at) VALUES ('', 1, 1, 1, 1, 0, 1, 0.5, 'x', :at)"
-    )
-    add_assessment = (
-        "INSERT INTO assessments (trailer_type_id, cargo_id, category, rule, tilt_margin_deg, status, model, "
-        "formulation, software_version, safety_margin_deg, design_bump_height_m, inputs, results, created_by, "
-        "created_at, updated_at) VALUES (1, 1, 'safe', 'within_margins', 10, 'pending', 'm', 'impulse', 'v', 5, "
-        "0.05, :inputs, '{}', 'x', :at, :at)"
-    )
     # The stern ramp and the level quay as seeded by 0006; a snapshot from before site
     # profiles; a null site; a site id that no stored profile has.
     snapshots = [{"site": {"id": 2, "version": 1}}, {"cargo": {}}, {"site": None}, {"site": {"id": 1}},
@@ -315,9 +307,10 @@ def test_migration_0007_fills_in_each_assessments_site_from_its_snapshot(empty_d
     try:
         upgrade_database(empty_database_url, "0006")
         with engine.begin() as connection:
-            connection.execute(text(add_cargo), {"at": at})
+            connection.execute(text(INSERT_CARGO), {"at": at})
             for inputs in snapshots:
-                connection.execute(text(add_assessment), {"at": at, "inputs": json.dumps(inputs)})
+                connection.execute(text(INSERT_ASSESSMENT), {"at": at, "category": "safe", "rule": "within_margins",
+                                                             "tilt_margin_deg": 10, "inputs": json.dumps(inputs)})
         upgrade_database(empty_database_url)
         with engine.connect() as connection:
             rows = connection.execute(text("SELECT site_id FROM assessments ORDER BY id")).scalars().all()
@@ -346,10 +339,7 @@ def test_a_site_id_must_name_a_stored_site_profile(database_url):
     at = datetime.now(timezone.utc)
     try:
         with engine.begin() as connection:
-            connection.execute(text(
-                "INSERT INTO cargo (description, mass_kg, length_m, width_m, height_m, cg_lateral_offset_m, "
-                "cg_from_rear_m, cg_height_above_deck_m, created_by, created_at) "
-                "VALUES ('', 1, 1, 1, 1, 0, 1, 0.5, 'x', :at)"), {"at": at})
+            connection.execute(text(INSERT_CARGO), {"at": at})
         with pytest.raises(IntegrityError):
             with engine.begin() as connection:
                 connection.execute(text(
