@@ -23,7 +23,7 @@ from app.services import assessments as assessment_service
 from app.services import audit as audit_service
 from app.services import sites as site_service
 from app.services import trailers as trailer_service
-from app.services.errors import InvalidInput, NotFound, ServiceError
+from app.services.errors import InvalidInput, ServiceError
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
@@ -288,13 +288,7 @@ def _sentence(reason: str) -> str:
 
 def _stored_assessment(db: Session, assessment_id: str):
     """The assessment a URL names, or None when there is none (whatever the URL says)."""
-    record_id = forms.record_id(assessment_id)
-    if record_id is None:
-        return None
-    try:
-        return assessment_service.get_assessment(db, record_id)
-    except NotFound:
-        return None
+    return forms.stored_record(db, assessment_id, assessment_service.get_assessment)
 
 
 # The decision rules are the service's; these say to a person why the Approve button is missing.

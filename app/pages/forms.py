@@ -16,6 +16,7 @@ from fastapi import Request
 from starlette.datastructures import FormData
 
 from app import limits
+from app.services.errors import NotFound
 from app.services.physics_inputs import cargo_consistency
 from app.limits import Limit
 
@@ -97,6 +98,18 @@ def record_id(text: str) -> int | None:
     """A record id from a URL or a form; None for anything that cannot name a record."""
     value = whole_number(text)
     return value if value is not None and limits.is_record_id(value) else None
+
+
+def stored_record(db, text: str, get):
+    """The record that a URL or a form names, through the service's look-up
+    ``get(db, id)``; None when there is none, whatever the text says."""
+    value = record_id(text)
+    if value is None:
+        return None
+    try:
+        return get(db, value)
+    except NotFound:
+        return None
 
 
 def _parse_number(spec: NumberField, text: str, parsed: ParsedForm) -> None:

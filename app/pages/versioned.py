@@ -16,7 +16,7 @@ from sqlalchemy.orm import Session
 from app.models import User
 from app.pages import forms
 from app.pages.rendering import render
-from app.services.errors import InvalidInput, NotFound, ServiceError
+from app.services.errors import InvalidInput, ServiceError
 
 
 def _sentence(text: str) -> str:
@@ -40,13 +40,7 @@ class CataloguePages:
 
     def stored(self, db: Session, record_id: str):
         """The version a URL or query names, or None when there is none (whatever it says)."""
-        value = forms.record_id(record_id)
-        if value is None:
-            return None
-        try:
-            return self.get(db, value)
-        except NotFound:
-            return None
+        return forms.stored_record(db, record_id, self.get)
 
     def not_found(self, request: Request, user: User, record_id: str):
         return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
