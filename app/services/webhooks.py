@@ -163,6 +163,7 @@ def assessment_payload(event_id: str, event_type: str, assessment: Assessment) -
             "critical_bump_height_m": results.get("critical_bump_height_m"),
             "booking_ref": assessment.booking_ref,
             "trailer_type_id": assessment.trailer_type_id,
+            "site_id": assessment.site_id,
             "cargo_id": assessment.cargo_id,
             "created_by": assessment.created_by,
             "created_at": _timestamp(assessment.created_at),

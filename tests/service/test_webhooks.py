@@ -76,6 +76,8 @@ def test_a_decision_reaches_the_receiver_once_with_a_valid_signature(client, adm
         "decision_comment": "lashing checked", "href": f"/api/v1/assessments/{assessment_id}",
     }
     assert approved.event["assessment"]["category"] in ("safe", "critical", "unsafe")
+    stored = client.get(f"/api/v1/assessments/{assessment_id}", headers=admin).json()
+    assert approved.event["assessment"]["site_id"] == stored["site_id"] is not None
 
     deliveries = client.get(f"/api/v1/webhooks/{endpoint['id']}/deliveries", headers=admin).json()
     assert [d["status"] for d in deliveries] == ["delivered", "delivered"]
