@@ -20,14 +20,10 @@ from rollover_core.assessment import (
 from rollover_core.conditions import LEVEL, Conditions
 from rollover_core.errors import InputError
 from rollover_core.uncertainty import HISTOGRAM_BINS, Tolerances
-from rollover_core.unit import Cargo, TrailerType
+from rollover_core.unit import Cargo
 
-HOUCON_40FT = TrailerType(
-    name="Houcon RR-GC-40ft/120t", pivot_track_m=1.1, pivot_height_m=0.35, pivot_from_rear_m=1.5,
-    coupling_ahead_of_pivots_m=11.0, coupling_height_above_pivots_m=0.0, deck_height_m=0.8,
-    platform_length_m=12.2, platform_width_m=2.6, tare_mass_kg=9000.0, running_gear_set_mass_kg=1000.0,
-    swl_kg=120000.0, axle_oscillation_limit_deg=11.0,
-)
+from .test_unit import HOUCON_40 as HOUCON_40FT
+
 CARGO = Cargo(mass_kg=40000.0, length_m=6.0, width_m=2.4, height_m=3.2, cg_lateral_offset_m=0.05,
               cg_from_rear_m=4.0, cg_height_above_deck_m=1.2)
 RAMP = Conditions(heel_rad=math.radians(1.0), slope_rad=math.radians(7.0), turn_radius_m=15.0,
