@@ -35,7 +35,8 @@ from .conditions import (
 from .uncertainty import DEFAULT_SAMPLES, DEFAULT_SEED, Evaluation, assess_uncertainty
 from .uncertainty import NONE as NO_TOLERANCES
 from .uncertainty import Tolerances
-from .bump import DEFAULT_FORMULATION, bump_arrays, check_bump_height, check_bump_heights, check_formulation, impact_state, unit_arrays
+from .bump import (DEFAULT_FORMULATION, bump_arrays, bump_of_sides, check_bump_height, check_bump_heights,
+                   check_formulation, impact_state, prepare_sides, unit_arrays)
 from .critical import MAX_BUMP_HEIGHT_M, critical_bump_height, critical_bump_height_arrays, first_crossing_scalar
 from .errors import InputError, checked_number
 from .ground_contact import GroundContact, ground_contact
@@ -488,39 +489,60 @@ ENVELOPE_RANGES = {"max_heel_deg": 10.0, "max_towing_speed_kmh": 30.0, "max_wind
 wind speed [m/s]."""
 
 
-def _shortfall(units, d, formulation, fields, safety_margin_deg) -> np.ndarray:
+def _shortfall(sides, standing, d, fields, safety_margin_deg) -> np.ndarray:
     """How far the tilt criterion is from being met under each of K fields (3, K) [°]: the
     required margin less the smaller of the two sides' tilt margins; +inf where either
-    side rolls over or the unit does not stand. Zero or more means not safe. Both sides
-    are one batch of (2, K) scenarios."""
-    standing = np.logical_and.reduce([force > 0.0 for oriented in units
-                                      for force in normal_forces(oriented, tuple(fields))])
-    both = {name: value[..., None] for name, value in _stacked(units[0]).items()}
-    out = bump_arrays(**both, d=d, formulation=formulation, field=fields[:, None, :])
+    side rolls over or the unit does not stand. Zero or more means not safe.
+
+    ``sides``: the unit's two sides from :func:`rollover_core.bump.prepare_sides`, evaluated
+    as one batch of (2, K) scenarios; ``standing``: the normal forces of both as a linear
+    map of the field, (6, 3) [kg].
+    """
+    stands = (standing @ fields > 0.0).all(axis=0)
+    out = bump_of_sides(sides, d, fields[:, None, :])
     short = np.where(out["rollover"], np.inf, safety_margin_deg - (90.0 - np.degrees(out["phi2"])))
-    return np.where(standing, short.max(axis=0), np.inf)
+    return np.where(stands, short.max(axis=0), np.inf)
+
+
+def _standing_map(unit: RigidUnit) -> np.ndarray:
+    """The normal forces at A, B and C of the unit and of its mirror as a linear map of the
+    field, (6, 3) [kg]: the equilibrium is linear in the field, so one product gives them
+    for any number of fields."""
+    return np.array([normal_forces(oriented, basis) for oriented in (unit, unit.mirrored())
+                     for basis in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))]).reshape(2, 3, 3) \
+        .transpose(0, 2, 1).reshape(6, 3)
 
 
 ENVELOPE_GRID = 32
 """Steps of each of the envelope's two scans: the limit is found to a 1/1024 of its range."""
 
 
-def _last_safe(searches: dict, ranges: dict, shortfall_of) -> dict:
+def _last_safe(searches: dict, ranges: dict, shortfall_of, held: dict | None = None) -> dict:
     """For each search, the largest value of its range up to which every scanned value is
     safe: a scan of the range, then a scan of the step where it stops being safe. All the
     searches' values of one scan are evaluated as one batch.
 
-    ``searches`` maps a name to a function from values to fields (3, K); ``ranges`` a name
-    to the range's end. Returns ``{name: (value, "safe_limit" | "range")}``.
+    ``searches`` maps a name to a function from values to what ``shortfall_of`` takes,
+    with the K values on the last axis; ``ranges`` a name to the range's end. ``held``
+    maps the name of a search whose value changes nothing to what it would give for every
+    value, (..., 1): evaluated once, with the first scan, it is safe over the whole range
+    or not even at 0. Returns ``{name: (value, "safe_limit" | "range")}``.
     """
+    held = held or {}
     brackets = {name: (0.0, ranges[name]) for name in searches}
     found = {}
-    for _ in range(2):
+    for scan in range(2):
         open_searches = [name for name in searches if name not in found]
         if not open_searches:
             break
         grids = {name: np.linspace(*brackets[name], ENVELOPE_GRID + 1) for name in open_searches}
-        unsafe = shortfall_of(np.concatenate([searches[name](grids[name]) for name in open_searches], axis=1)) >= 0.0
+        parts = [searches[name](grids[name]) for name in open_searches]
+        if scan == 0:
+            parts.extend(held.values())
+        unsafe = shortfall_of(np.concatenate(parts, axis=-1)) >= 0.0
+        if scan == 0:
+            for index, name in enumerate(held):
+                found[name] = (0.0, "safe_limit") if unsafe[index - len(held)] else (ranges[name], "range")
         for index, name in enumerate(open_searches):
             scanned = unsafe[index * (ENVELOPE_GRID + 1):(index + 1) * (ENVELOPE_GRID + 1)]
             values = grids[name]
@@ -550,7 +572,6 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
     even without that condition. The value is the last one scanned that is safe, so it
     errs low by at most 1/1024 of the range.
     """
-    units = (unit, unit.mirrored())
     resolved = _resolved(conditions, trailer, cargo, unit)
     lateral, wind = resolved.lateral_accel_m_per_s2, resolved.wind_accel_m_per_s2
     # The wind's acceleration grows with the square of its speed, the turn's with the speed's.
@@ -560,24 +581,33 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
     else:
         unit_wind = _resolved(conditions.replaced(wind_speed_m_per_s=1.0), trailer, cargo, unit)
         wind_per_speed_sq = unit_wind.wind_accel_m_per_s2
-    turn_per_speed_sq = 0.0 if conditions.turn_radius_m is None else 1.0 / conditions.turn_radius_m
 
-    def fields(heel_rad, lateral_m_per_s2):
-        heel_rad, lateral_m_per_s2 = np.broadcast_arrays(heel_rad, lateral_m_per_s2)
-        return effective_field_arrays(heel_rad, np.full(heel_rad.shape, conditions.slope_rad),
-                                      np.minimum(lateral_m_per_s2, MAX_LATERAL_ACCEL_M_PER_S2))
+    def heel_and_lateral(heel_rad, lateral_m_per_s2):
+        return np.stack(np.broadcast_arrays(heel_rad, lateral_m_per_s2))
 
-    def shortfall(field_arrays):
-        return _shortfall(units, d, formulation, field_arrays, safety_margin_deg)
+    sides, standing = prepare_sides(unit, formulation), _standing_map(unit)
+
+    def shortfall(heel_lateral):
+        heel_rad, lateral_m_per_s2 = heel_lateral
+        fields = effective_field_arrays(heel_rad, np.full(heel_rad.shape, conditions.slope_rad),
+                                        np.minimum(lateral_m_per_s2, MAX_LATERAL_ACCEL_M_PER_S2))
+        return _shortfall(sides, standing, d, fields, safety_margin_deg)
 
     searches = {
-        "max_heel_deg": lambda degrees: fields(np.radians(degrees), lateral + wind),
-        "max_towing_speed_kmh": lambda kmh: fields(conditions.heel_rad,
-                                                   (kmh / KMH_PER_M_PER_S) ** 2 * turn_per_speed_sq + wind),
-        "max_wind_speed_ms": lambda speed: fields(conditions.heel_rad, lateral + speed ** 2 * wind_per_speed_sq),
+        "max_heel_deg": lambda degrees: heel_and_lateral(np.radians(degrees), lateral + wind),
+        "max_wind_speed_ms": lambda speed: heel_and_lateral(conditions.heel_rad,
+                                                            lateral + speed ** 2 * wind_per_speed_sq),
     }
-    found = _last_safe(searches, ENVELOPE_RANGES, shortfall)
-    return {name: {"value": float(found[name][0]), "bounded_by": found[name][1]} for name in searches}
+    held = {}
+    if conditions.turn_radius_m is None:
+        # Driving straight the speed adds nothing: one evaluation at the held conditions.
+        held["max_towing_speed_kmh"] = heel_and_lateral([conditions.heel_rad], [wind])
+    else:
+        turn_per_speed_sq = 1.0 / conditions.turn_radius_m
+        searches["max_towing_speed_kmh"] = lambda kmh: heel_and_lateral(
+            conditions.heel_rad, (kmh / KMH_PER_M_PER_S) ** 2 * turn_per_speed_sq + wind)
+    found = _last_safe(searches, ENVELOPE_RANGES, shortfall, held)
+    return {name: {"value": float(found[name][0]), "bounded_by": found[name][1]} for name in ENVELOPE_RANGES}
 
 
 def envelope_words(values: dict, conditions: Conditions) -> str:
@@ -598,18 +628,17 @@ def envelope_words(values: dict, conditions: Conditions) -> str:
 
 
 def _varied_evaluation(trailer, cargo, d, formulation, field):
-    """Evaluate and critical-height functions of offsets (4, K) for the uncertainty search."""
+    """Evaluate and critical-height functions of offsets (4, K) for the uncertainty search;
+    both sides of every variant are one batch."""
     def evaluate(offsets):
-        right, left = varied_unit_arrays(trailer, cargo, offsets)
-        both = [bump_arrays(**arrays, d=d, formulation=formulation, field=field) for arrays in (right, left)]
-        phi2 = np.degrees(np.maximum(both[0]["phi2"], both[1]["phi2"]))
-        rollover = both[0]["rollover"] | both[1]["rollover"]
+        out = bump_arrays(**varied_unit_arrays(trailer, cargo, offsets), d=d, formulation=formulation, field=field)
+        phi2 = np.degrees(np.maximum(out["phi2"][1], out["phi2"][0]))
+        rollover = out["rollover"][1] | out["rollover"][0]
         return Evaluation(phi2_deg=phi2, tilt_margin_deg=np.where(rollover, 0.0, 90.0 - phi2), rollover=rollover)
 
     def critical(offsets):
-        right, left = varied_unit_arrays(trailer, cargo, offsets)
-        return np.minimum(*(critical_bump_height_arrays(**arrays, formulation=formulation, field=field)
-                            for arrays in (right, left)))
+        return critical_bump_height_arrays(**varied_unit_arrays(trailer, cargo, offsets), formulation=formulation,
+                                           field=field).min(axis=0)
 
     return evaluate, critical
 

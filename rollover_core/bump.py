@@ -188,23 +188,45 @@ def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G,
     return excess
 
 
+def excess_of_drop_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation=DEFAULT_FORMULATION,
+                          field=None) -> Callable:
+    """:func:`excess_of_drop` for a batch [kg·m]: arrays as :func:`bump_arrays` takes them
+    without ``d`` (``field`` an array or None, taken as given); the function returned takes
+    drops that broadcast with them. What does not depend on d is computed once.
+    """
+    vectors = [np.asarray(v, dtype=float) for v in (r_B, r_C, r_G)]
+    inertia = np.asarray(inertia_G, dtype=float)
+    m_G, m_A, m_B = (np.asarray(v, dtype=float) for v in (m_G, m_A, m_B))
+    field = None if field is None else np.asarray(field, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, ARRAY, field)
+
+    def excess(d):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return _impact(before_drop, np.asarray(d, dtype=float))["excess"]
+
+    return excess
+
+
 def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=None):
     """What the impact needs that does not depend on d: state 0, the axis A–C, and how
-    much of the unit's motion the landing keeps.
+    much of the unit's motion the landing keeps; see :func:`_unit_part` and
+    :func:`_under_field`."""
+    return _under_field(_unit_part(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp), field, xp)
+
+
+def _unit_part(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp):
+    """What the bump takes from the unit alone, before any field or drop: the axis A–C,
+    the moment of inertia about it, and how much of the unit's motion the landing keeps.
 
     Rotation 0–1 turns the body about A–C, which holds C, so in the body's own frame the
     new axis B–C, the inertia about C and every projection the impact takes are those of
-    state 0. Only the speed of rotation 0–1 (eq. 15–16) depends on the drop.
-
-    Under an effective field f (:mod:`rollover_core.conditions`) the heights, the tilts and
-    the drop are computed in a frame whose z is ê = −f/|f|, with the ground normal to drop
-    along. Moments of inertia and projections are the same in any frame, so the inertia
-    stays where it is given.
+    state 0. Only the speed of rotation 0–1 (eq. 15–16) depends on the drop. Moments of
+    inertia and projections are the same in any frame, so none of this depends on the field.
     """
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
-    m_BAG = m_G + m_A
 
     # The axis of rotation 0–1 (eq. 14) and the moment of inertia about it (eq. 15–16).
     length_AC = xp.sqrt(cx * cx + cy * cy + cz * cz)
@@ -242,20 +264,32 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=N
         cos_normals = (n1x * n2x + n1y * n2y + n1z * n2z) / xp.sqrt(
             (n1x * n1x + n1y * n1y + n1z * n1z) * (n2x * n2x + n2y * n2y + n2z * n2z))
         kept_inertia = inertia_AC * cos_axes**2 + m_G * lever_G_sq * cos_normals**2
+    return (r_B, r_C, r_G, m_G, m_A, m_B, (ux, uy, uz), inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq,
+            kept_inertia)
 
+
+def _under_field(unit_part, field, xp):
+    """:func:`_unit_part` completed by the field: state 0 and the vectors the impact turns.
+
+    Under an effective field f (:mod:`rollover_core.conditions`) the heights, the tilts and
+    the drop are computed in a frame whose z is ê = −f/|f|, with the ground normal to drop
+    along; None for level, still ground.
+    """
+    r_B, r_C, r_G, m_G, m_A, m_B, (ux, uy, uz), inertia_about_AC, kept_inertia = unit_part
+    m_BAG = m_G + m_A
     ground_normal, strength = None, GRAVITY
     if field is not None:
         (r_B, r_C, r_G, (ux, uy, uz)), ground_normal, strength = _in_field_frame((r_B, r_C, r_G, (ux, uy, uz)),
                                                                                  field, xp)
-        bx, by, bz = r_B
-        cx, cy, cz = r_C
-        gx, gy, gz = r_G
+    bx, by, bz = r_B
+    cx, cy, cz = r_C
+    gx, gy, gz = r_G
 
     # State 0: tilt about B–C at rest, of the centre of gravity of G and A.
     phi0 = _tilt(cx - bx, cy - by, cz - bz, ((gx - bx) * m_G - bx * m_A) / m_BAG,
                  ((gy - by) * m_G - by * m_A) / m_BAG, ((gz - bz) * m_G - bz * m_A) / m_BAG, -bx, -by, xp)
-    return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz),
-            inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, kept_inertia, ground_normal, strength, xp)
+    return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_about_AC, kept_inertia,
+            ground_normal, strength, xp)
 
 
 def _times(inertia, bx, by, bz):
@@ -345,7 +379,12 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_
         (the formulation's impact), ``energy_absorbed_j``, ``energy_to_tip_j`` (what lifting G over B–C
         after impact takes).
     """
-    state = impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation, field=field)
+    return _rotation_12(impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation,
+                                     field=field))
+
+
+def _rotation_12(state):
+    """:func:`bump_arrays`' result from the :func:`impact_state` it starts from."""
     xp, m_BAG, (vx, vy, vz), (wx, wy, wz), axis, (inner_x, inner_y) = state["start_12"]
     rollover = state["excess"] >= 0.0
     # Rotation 1–2 (eq. 20–21) to the turning point, then its tilt (eq. 22–26).
@@ -366,6 +405,39 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_
         "energy_absorbed_j": released - after,
         "energy_to_tip_j": state["field_m_per_s2"] * state["reserve"],
     }
+
+
+def prepare_sides(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION) -> tuple:
+    """What the bump takes from one unit alone, for the bump under A (index 0: the mirrored
+    unit's B) and under B (index 1), as one batch of two: arrays of shape (2, 1).
+
+    For :func:`bump_of_sides`, which evaluates both sides under many fields or drops at
+    once without computing this again. ``formulation`` is one of :data:`FORMULATIONS`,
+    already checked.
+    """
+    left, right = (_unit_part(*(arrays[name] for name in ("r_B", "r_C", "r_G", "inertia_G", "m_G", "m_A", "m_B")),
+                              formulation, SCALAR)
+                   for arrays in (unit_arrays(unit.mirrored()), unit_arrays(unit)))
+    return _paired(left, right)
+
+
+def _paired(left, right):
+    if isinstance(left, tuple):
+        return tuple(_paired(a, b) for a, b in zip(left, right))
+    return np.array(((left,), (right,)))
+
+
+def bump_of_sides(sides: tuple, d, field=None) -> dict:
+    """:func:`bump_arrays` for the two sides of :func:`prepare_sides` [rad, J].
+
+    ``d`` [m] and ``field`` [m/s²] as for :func:`bump_arrays`, shaped to broadcast with
+    (2, 1): a drop of shape (1, K) or a field of shape (3, 1, K) gives results of shape
+    (2, K), index 0 the bump under A.
+    """
+    if field is not None:
+        field = np.asarray(field, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return _rotation_12(_impact(_under_field(sides, field, ARRAY), d))
 
 
 def unit_arrays(unit: RigidUnit) -> dict:

@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 from scipy.optimize import brentq
 
-from .bump import DEFAULT_FORMULATION, check_formulation, excess_of_drop, impact_state, unit_arrays
+from .bump import DEFAULT_FORMULATION, check_formulation, excess_of_drop, excess_of_drop_arrays, unit_arrays
 from .errors import InputError
 from .rigid_unit import RigidUnit
 
@@ -132,10 +132,7 @@ def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formula
         shape = np.broadcast_shapes(shape, field.shape[1:])
         field = field[:, None]
 
-    def margin(d):
-        return impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation,
-                            field=field)["excess"]
-
+    margin = excess_of_drop_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation, field)
     # The margin rises steadily with the drop, so a coarse scan suffices to bracket it.
     heights, found = first_crossing(margin, np.zeros(shape), np.full(shape, float(max_height_m)), xtol=xtol,
                                     grid=BUMP_GRID)

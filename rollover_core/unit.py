@@ -336,14 +336,17 @@ def assemble_unit(trailer: TrailerType, cargo: Cargo) -> RigidUnit:
     )
 
 
-def varied_unit_arrays(trailer: TrailerType, cargo: Cargo, offsets) -> tuple[dict, dict]:
-    """Keyword arguments of :func:`rollover_core.bump.bump_arrays` for K variants of one cargo.
+def varied_unit_arrays(trailer: TrailerType, cargo: Cargo, offsets) -> dict:
+    """Keyword arguments of :func:`rollover_core.bump.bump_arrays` for K variants of one cargo,
+    both sides as one batch of shape (2, K): index 0 the bump under A (the mirrored units),
+    1 under B.
 
     ``offsets`` (4, K): deviations of the CG height, lateral offset and position along the
     trailer from the declared ones [m], and of the cargo mass as a fraction of it [-] (the
     inertia scales with the mass; the box keeps its size and place on the deck, which is
-    checked for the declared cargo only). Returns the arrays for the bump under B and under
-    A (the mirrored units), each without ``d``.
+    checked for the declared cargo only). What no offset changes (B, C and the running-gear
+    masses; C lies on the centreline, so the mirror keeps it) is given once, as floats, so
+    that the bump computes it once. Without ``d``.
     """
     dh, dl, da, dm = (np.asarray(v, dtype=float) for v in offsets)
     scale = 1.0 + dm
@@ -353,21 +356,19 @@ def varied_unit_arrays(trailer: TrailerType, cargo: Cargo, offsets) -> tuple[dic
                                             cargo.cg_height_above_deck_m + dh), principal)
     w = trailer.pivot_track_m
     count = dh.shape
-    ones = np.ones(count)
-    r_C = (w / 2.0, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m)
-    tensor = np.array([[np.broadcast_to(c, count) for c in row] for row in inertia])
-    right = {
-        "r_B": np.array([w * ones, 0.0 * ones, 0.0 * ones]),
-        "r_C": np.array([c * ones for c in r_C]),
-        "r_G": np.array([np.broadcast_to(c, count) for c in cg]),
-        "m_G": mass * ones,
-        "m_A": trailer.running_gear_set_mass_kg * ones,
-        "m_B": trailer.running_gear_set_mass_kg * ones,
+    gx, gy, gz = (np.broadcast_to(c, count) for c in cg)
+    tensor = np.empty((3, 3, 2) + count)
+    for i, row in enumerate(inertia):
+        for j, value in enumerate(row):
+            tensor[i, j, 1] = value
+            # Reflecting x about the centreline negates the products of inertia with x once.
+            tensor[i, j, 0] = -value if (i == 0) != (j == 0) else value
+    return {
+        "r_B": (w, 0.0, 0.0),
+        "r_C": (w / 2.0, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m),
+        "r_G": np.array([(w - gx, gx), (gy, gy), (gz, gz)]),
+        "m_G": np.broadcast_to(mass, count),
+        "m_A": trailer.running_gear_set_mass_kg,
+        "m_B": trailer.running_gear_set_mass_kg,
         "inertia_G": tensor,
     }
-    # Reflecting x about the centreline negates the products of inertia with x once.
-    flip = np.array([[1.0, -1.0, -1.0], [-1.0, 1.0, 1.0], [-1.0, 1.0, 1.0]])[:, :, None]
-    # C lies on the centreline, so the mirror keeps it.
-    left = {**right, "r_G": np.array([w - right["r_G"][0], right["r_G"][1], right["r_G"][2]]),
-            "inertia_G": tensor * flip}
-    return right, left
