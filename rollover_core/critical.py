@@ -87,10 +87,13 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
         with np.errstate(invalid="ignore", divide="ignore"):
             secant = b - fb * (b - a) / (fb - fa)
         x = np.where(finite & (secant > a) & (secant < b), secant, 0.5 * (a + b))
-        probe = np.where(active, x, a)[None]
-        values = np.asarray(margin(probe), dtype=float)
-        new_a, new_fa, new_b, new_fb = _first_positive(np.concatenate((a[None], probe, b[None])),
-                                                       np.concatenate((fa[None], values, fb[None])))
+        probe = np.where(active, x, a)
+        values = np.asarray(margin(probe[None]), dtype=float)[0]
+        # Where the search is active the margin is negative (or NaN) at a and positive at b,
+        # so the probe replaces b where its margin is positive, a elsewhere.
+        upper = values >= 0.0
+        new_a, new_fa = np.where(upper, a, probe), np.where(upper, fa, values)
+        new_b, new_fb = np.where(upper, probe, b), np.where(upper, values, fb)
         # Illinois: an end that stays twice running has its margin halved, so that false
         # position cannot stall on one side.
         stays_a = active & (new_a == a)

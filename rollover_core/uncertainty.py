@@ -179,7 +179,16 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
     """
     margin_required = checked_number("safety_margin_deg", safety_margin_deg, minimum=0.0, strictly=False)
     points = search_points(tolerances)
-    at_points = evaluate(points)
+    offsets = truncated_normal_samples(tolerances, samples, seed)
+    if tolerances.any:
+        # The search points and the samples as one batch: each is evaluated on its own.
+        both = evaluate(np.concatenate((points, offsets), axis=1))
+        count = points.shape[1]
+        at_points, sampled = (Evaluation(*(np.asarray(values)[part] for values in
+                                           (both.phi2_deg, both.tilt_margin_deg, both.rollover)))
+                              for part in (slice(None, count), slice(count, None)))
+    else:
+        at_points = evaluate(points)
     heights = np.asarray(critical_heights(points), dtype=float)
     # Rollover is worse than any margin; of the points that roll over, the one that does so
     # at the smallest drop is the worst.
@@ -189,9 +198,7 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
     else:
         worst = int(np.argmin(at_points.tilt_margin_deg))
     lowest = float(np.min(heights))
-    offsets = truncated_normal_samples(tolerances, samples, seed)
     if tolerances.any:
-        sampled = evaluate(offsets)
         rolls = np.asarray(sampled.rollover, dtype=bool)
         below = rolls | (np.asarray(sampled.tilt_margin_deg) < margin_required)
         p_rollover, p_below = float(rolls.mean()), float(below.mean())
