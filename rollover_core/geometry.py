@@ -20,8 +20,9 @@ def _acos_or_nan_scalar(x):
 
 
 def _acos_or_nan_array(x):
+    # arccos is NaN outside [−1, 1] already; only its warning is unwanted.
     with np.errstate(invalid="ignore"):
-        return np.arccos(np.where(np.abs(x) <= 1.0, x, np.nan))
+        return np.arccos(x)
 
 
 SCALAR = SimpleNamespace(
