@@ -582,8 +582,11 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
         unit_wind = _resolved(conditions.replaced(wind_speed_m_per_s=1.0), trailer, cargo, unit)
         wind_per_speed_sq = unit_wind.wind_accel_m_per_s2
 
-    def heel_and_lateral(heel_rad, lateral_m_per_s2):
-        return np.stack(np.broadcast_arrays(heel_rad, lateral_m_per_s2))
+    def heel_and_lateral(values, heel_rad, lateral_m_per_s2):
+        # One column per value: heel [rad] and lateral acceleration [m/s²].
+        out = np.empty((2, len(values)))
+        out[0], out[1] = heel_rad, lateral_m_per_s2
+        return out
 
     sides, standing = prepare_sides(unit, formulation), _standing_map(unit)
 
@@ -594,18 +597,18 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
         return _shortfall(sides, standing, d, fields, safety_margin_deg)
 
     searches = {
-        "max_heel_deg": lambda degrees: heel_and_lateral(np.radians(degrees), lateral + wind),
-        "max_wind_speed_ms": lambda speed: heel_and_lateral(conditions.heel_rad,
+        "max_heel_deg": lambda degrees: heel_and_lateral(degrees, np.radians(degrees), lateral + wind),
+        "max_wind_speed_ms": lambda speed: heel_and_lateral(speed, conditions.heel_rad,
                                                             lateral + speed ** 2 * wind_per_speed_sq),
     }
     held = {}
     if conditions.turn_radius_m is None:
         # Driving straight the speed adds nothing: one evaluation at the held conditions.
-        held["max_towing_speed_kmh"] = heel_and_lateral([conditions.heel_rad], [wind])
+        held["max_towing_speed_kmh"] = heel_and_lateral([0.0], conditions.heel_rad, wind)
     else:
         turn_per_speed_sq = 1.0 / conditions.turn_radius_m
         searches["max_towing_speed_kmh"] = lambda kmh: heel_and_lateral(
-            conditions.heel_rad, (kmh / KMH_PER_M_PER_S) ** 2 * turn_per_speed_sq + wind)
+            kmh, conditions.heel_rad, (kmh / KMH_PER_M_PER_S) ** 2 * turn_per_speed_sq + wind)
     found = _last_safe(searches, ENVELOPE_RANGES, shortfall, held)
     return {name: {"value": float(found[name][0]), "bounded_by": found[name][1]} for name in ENVELOPE_RANGES}
 

@@ -23,6 +23,8 @@ from .geometry import (
     ARRAY,
     SCALAR,
     delta_theta_components,
+    delta_theta_of_terms,
+    delta_theta_terms,
     height_reserve_components,
     rotate_by_cos_sin,
     rotate_components,
@@ -125,10 +127,20 @@ def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, field=None):
         inertia = tuple(tuple(float(c) for c in row) for row in inertia_G)
         field = None if field is None else tuple(float(c) for c in field)
         return vectors, inertia, [float(v) for v in scalars], field, SCALAR
-    vectors = [np.asarray(v, dtype=float) for v in (r_B, r_C, r_G)]
-    inertia = np.asarray(inertia_G, dtype=float)
-    field = None if field is None else np.asarray(field, dtype=float)
+    vectors = [_as_arrays(v) for v in (r_B, r_C, r_G)]
+    inertia = _as_arrays(inertia_G)
+    field = None if field is None else _as_arrays(field)
     return vectors, inertia, [np.asarray(v, dtype=float) for v in scalars], field, ARRAY
+
+
+def _as_arrays(value):
+    """A vector or tensor as a float array, or, given as a tuple, as a tuple of its
+    components each a float array: components of different shapes broadcast in the
+    kernel, so what is the same for many units is held once and computed once."""
+    if isinstance(value, tuple):
+        return tuple(_as_arrays(item) if isinstance(item, tuple) else np.asarray(item, dtype=float)
+                     for item in value)
+    return np.asarray(value, dtype=float)
 
 
 def _in_field_frame(vectors, field, xp):
@@ -145,8 +157,23 @@ def _in_field_frame(vectors, field, xp):
     x_axis = (across, -ex * ey / across, -ex * ez / across)
     y_axis = (ey * x_axis[2] - ez * x_axis[1], ez * x_axis[0] - ex * x_axis[2], ex * x_axis[1] - ey * x_axis[0])
     axes = (x_axis, y_axis, (ex, ey, ez))
-    turned = [tuple(q[0] * v[0] + q[1] * v[1] + q[2] * v[2] for q in axes) for v in vectors]
+    if xp is ARRAY and _one_shape([c for v in vectors for c in v]):
+        # Arrays of one shape, as a batch's are: all vectors at once, component by component,
+        # in the same order of operations.
+        stacked = [np.array([v[k] for v in vectors]) for k in range(3)]
+        rows = [q[0] * stacked[0] + q[1] * stacked[1] + q[2] * stacked[2] for q in axes]
+        turned = [tuple(row[index] for row in rows) for index in range(len(vectors))]
+    else:
+        turned = [tuple(q[0] * v[0] + q[1] * v[1] + q[2] * v[2] for q in axes) for v in vectors]
     return turned, (x_axis[2], y_axis[2], ez), strength
+
+
+def _one_shape(values) -> bool:
+    """Whether every value is a numpy array, all of one shape."""
+    if type(values[0]) is not np.ndarray:
+        return False
+    shape = values[0].shape
+    return all(type(v) is np.ndarray and v.shape == shape for v in values)
 
 
 def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION, field=None):
@@ -191,13 +218,13 @@ def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G,
 def excess_of_drop_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation=DEFAULT_FORMULATION,
                           field=None) -> Callable:
     """:func:`excess_of_drop` for a batch [kg·m]: arrays as :func:`bump_arrays` takes them
-    without ``d`` (``field`` an array or None, taken as given); the function returned takes
+    without ``d`` (``field`` an array, a tuple or None, taken as given); the function returned takes
     drops that broadcast with them. What does not depend on d is computed once.
     """
-    vectors = [np.asarray(v, dtype=float) for v in (r_B, r_C, r_G)]
-    inertia = np.asarray(inertia_G, dtype=float)
+    vectors = [_as_arrays(v) for v in (r_B, r_C, r_G)]
+    inertia = _as_arrays(inertia_G)
     m_G, m_A, m_B = (np.asarray(v, dtype=float) for v in (m_G, m_A, m_B))
-    field = None if field is None else np.asarray(field, dtype=float)
+    field = None if field is None else _as_arrays(field)
     with np.errstate(invalid="ignore", divide="ignore"):
         before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, ARRAY, field)
 
@@ -288,8 +315,10 @@ def _under_field(unit_part, field, xp):
     # State 0: tilt about B–C at rest, of the centre of gravity of G and A.
     phi0 = _tilt(cx - bx, cy - by, cz - bz, ((gx - bx) * m_G - bx * m_A) / m_BAG,
                  ((gy - by) * m_G - by * m_A) / m_BAG, ((gz - bz) * m_G - bz * m_A) / m_BAG, -bx, -by, xp)
+    # Rotation 0–1 (eq. 14) lowers B along the ground's normal; all but the drop is known.
+    drop_terms = delta_theta_terms(ux, uy, uz, bx, by, bz, xp, along=ground_normal)
     return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_about_AC, kept_inertia,
-            ground_normal, strength, xp)
+            ground_normal, strength, drop_terms, xp)
 
 
 def _times(inertia, bx, by, bz):
@@ -301,13 +330,13 @@ def _times(inertia, bx, by, bz):
 
 def _impact(before_drop, d):
     (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_about_AC, kept_inertia, ground_normal,
-     strength, xp) = before_drop
+     strength, drop_terms, xp) = before_drop
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
 
     # Rotation 0–1 about A–C (eq. 14): B drops by d, along the ground's normal.
-    theta01 = delta_theta_components(ux, uy, uz, bx, by, bz, -d, xp, along=ground_normal)
+    theta01 = delta_theta_of_terms(drop_terms, -d, xp)
     cos01, sin01 = xp.cos(theta01), xp.sin(theta01)
     b1x, b1y, b1z = rotate_by_cos_sin(bx, by, bz, ux, uy, uz, cos01, sin01)
     g1x, g1y, g1z = rotate_by_cos_sin(gx, gy, gz, ux, uy, uz, cos01, sin01)
@@ -418,13 +447,18 @@ def prepare_sides(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION) -> tu
     left, right = (_unit_part(*(arrays[name] for name in ("r_B", "r_C", "r_G", "inertia_G", "m_G", "m_A", "m_B")),
                               formulation, SCALAR)
                    for arrays in (unit_arrays(unit.mirrored()), unit_arrays(unit)))
-    return _paired(left, right)
+    # Each float of the two becomes a column (2, 1) of one table, in the same nesting.
+    table = np.array([_leaves(left), _leaves(right)])
+    columns = iter(table[:, index:index + 1] for index in range(table.shape[1]))
+    return _nested(left, columns)
 
 
-def _paired(left, right):
-    if isinstance(left, tuple):
-        return tuple(_paired(a, b) for a, b in zip(left, right))
-    return np.array(((left,), (right,)))
+def _leaves(nested) -> list:
+    return [leaf for item in nested for leaf in (_leaves(item) if isinstance(item, tuple) else (item,))]
+
+
+def _nested(template, columns):
+    return tuple(_nested(item, columns) if isinstance(item, tuple) else next(columns) for item in template)
 
 
 def bump_of_sides(sides: tuple, d, field=None) -> dict:

@@ -73,16 +73,19 @@ def effective_field(heel_rad: float = 0.0, slope_rad: float = 0.0,
 
 def effective_field_arrays(heel_rad, slope_rad, lateral_accel_m_per_s2):
     """:func:`effective_field` for arrays that broadcast together, shape (3, ...) [m/s²]."""
-    beta, alpha, lateral = np.broadcast_arrays(*(np.asarray(v, dtype=float)
-                                                 for v in (heel_rad, slope_rad, lateral_accel_m_per_s2)))
+    beta, alpha, lateral = (np.asarray(v, dtype=float) for v in (heel_rad, slope_rad, lateral_accel_m_per_s2))
+    shape = np.broadcast_shapes(beta.shape, alpha.shape, lateral.shape)
     for name, value in (("heel_rad", beta), ("slope_rad", alpha)):
-        if not np.all(np.abs(value) <= MAX_ANGLE_RAD):
+        if not (np.abs(value) <= MAX_ANGLE_RAD).all():
             raise InputError(name, f"must be finite and within ±{math.degrees(MAX_ANGLE_RAD):.0f}°")
-    if not np.all(np.abs(lateral) <= MAX_LATERAL_ACCEL_M_PER_S2):
+    if not (np.abs(lateral) <= MAX_LATERAL_ACCEL_M_PER_S2).all():
         raise InputError("lateral_accel_m_per_s2", "must be finite and within ±1 g")
-    return np.stack((GRAVITY * np.sin(beta) + lateral,
-                     -GRAVITY * np.sin(alpha) * np.cos(beta),
-                     -GRAVITY * np.cos(alpha) * np.cos(beta)))
+    cos_beta = np.cos(beta)
+    field = np.empty((3,) + shape)
+    field[0] = GRAVITY * np.sin(beta) + lateral
+    field[1] = -GRAVITY * np.sin(alpha) * cos_beta
+    field[2] = -GRAVITY * np.cos(alpha) * cos_beta
+    return field
 
 
 def mirrored_field(field: tuple[float, float, float]) -> tuple[float, float, float]:

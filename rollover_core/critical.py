@@ -124,22 +124,34 @@ def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formula
         The smallest drop d ∈ [0, max_height_m] at which the unit rolls over; 0 where it
         is unstable at rest; +inf where it survives every drop up to ``max_height_m``.
     """
-    shape = np.broadcast_shapes(np.shape(m_G), np.shape(m_A), np.shape(m_B), np.shape(r_G)[1:],
-                                np.shape(r_B)[1:], np.shape(r_C)[1:], np.shape(inertia_G)[2:])
-
+    vectors = (r_B, r_C, r_G) if field is None else (r_B, r_C, r_G, field)
+    shape = np.broadcast_shapes(np.shape(m_G), np.shape(m_A), np.shape(m_B), _scenario_shape(inertia_G, 2),
+                                *(_scenario_shape(v, 1) for v in vectors))
     # A leading sample axis on every input lets one call evaluate many bump heights.
-    r_B, r_C, r_G = (np.asarray(v, dtype=float)[:, None] for v in (r_B, r_C, r_G))
-    inertia_G = np.asarray(inertia_G, dtype=float)[:, :, None]
-    if field is not None:
-        field = np.asarray(field, dtype=float)
-        shape = np.broadcast_shapes(shape, field.shape[1:])
-        field = field[:, None]
+    r_B, r_C, r_G, *field = (_with_sample_axis(v, 1) for v in vectors)
+    field = field[0] if field else None
+    inertia_G = _with_sample_axis(inertia_G, 2)
 
     margin = excess_of_drop_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation, field)
     # The margin rises steadily with the drop, so a coarse scan suffices to bracket it.
     heights, found = first_crossing(margin, np.zeros(shape), np.full(shape, float(max_height_m)), xtol=xtol,
                                     grid=BUMP_GRID)
     return np.where(found, heights, np.inf)
+
+
+def _with_sample_axis(value, lead: int):
+    """A vector (``lead`` 1) or tensor (2), as an array with its components on the first
+    ``lead`` axes or as a tuple of components, with a new axis before the scenarios'."""
+    if isinstance(value, tuple):
+        return tuple(_with_sample_axis(item, lead - 1) for item in value)
+    return np.expand_dims(np.asarray(value, dtype=float), lead)
+
+
+def _scenario_shape(value, lead: int) -> tuple:
+    """The scenarios' shape of a vector or tensor as :func:`_with_sample_axis` takes it."""
+    if isinstance(value, tuple):
+        return np.broadcast_shapes(*(_scenario_shape(item, lead - 1) for item in value))
+    return np.shape(value)[lead:]
 
 
 def first_crossing_scalar(margin: Callable[[float], float], lo: float, hi: float, *,

@@ -344,9 +344,11 @@ def varied_unit_arrays(trailer: TrailerType, cargo: Cargo, offsets) -> dict:
     ``offsets`` (4, K): deviations of the CG height, lateral offset and position along the
     trailer from the declared ones [m], and of the cargo mass as a fraction of it [-] (the
     inertia scales with the mass; the box keeps its size and place on the deck, which is
-    checked for the declared cargo only). What no offset changes (B, C and the running-gear
-    masses; C lies on the centreline, so the mirror keeps it) is given once, as floats, so
-    that the bump computes it once. Without ``d``.
+    checked for the declared cargo only). Vectors and the inertia come as tuples of their
+    components, and what is the same on both sides is given once: as floats what no offset
+    changes (B, C and the running-gear masses; C lies on the centreline, so the mirror
+    keeps it), as arrays (K,) G's y and z and most of the inertia; the bump computes each
+    once. Without ``d``.
     """
     dh, dl, da, dm = (np.asarray(v, dtype=float) for v in offsets)
     scale = 1.0 + dm
@@ -356,18 +358,16 @@ def varied_unit_arrays(trailer: TrailerType, cargo: Cargo, offsets) -> dict:
                                             cargo.cg_height_above_deck_m + dh), principal)
     w = trailer.pivot_track_m
     count = dh.shape
-    gx, gy, gz = (np.broadcast_to(c, count) for c in cg)
-    tensor = np.empty((3, 3, 2) + count)
-    for i, row in enumerate(inertia):
-        for j, value in enumerate(row):
-            tensor[i, j, 1] = value
-            # Reflecting x about the centreline negates the products of inertia with x once.
-            tensor[i, j, 0] = -value if (i == 0) != (j == 0) else value
+    gx = np.broadcast_to(cg[0], count)
+    # Reflecting x about the centreline negates the products of inertia with x once; the
+    # rest of the tensor, like G's y and z, is the same on both sides.
+    tensor = tuple(tuple(np.array((-value, value)) if (i == 0) != (j == 0) else value for j, value in enumerate(row))
+                   for i, row in enumerate(inertia))
     return {
         "r_B": (w, 0.0, 0.0),
         "r_C": (w / 2.0, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m),
-        "r_G": np.array([(w - gx, gx), (gy, gy), (gz, gz)]),
-        "m_G": np.broadcast_to(mass, count),
+        "r_G": (np.array((w - gx, gx)), cg[1], cg[2]),
+        "m_G": mass,
         "m_A": trailer.running_gear_set_mass_kg,
         "m_B": trailer.running_gear_set_mass_kg,
         "inertia_G": tensor,
