@@ -35,9 +35,9 @@ from .conditions import (
 from .uncertainty import DEFAULT_SAMPLES, DEFAULT_SEED, Evaluation, assess_uncertainty
 from .uncertainty import NONE as NO_TOLERANCES
 from .uncertainty import Tolerances
-from .bump import (DEFAULT_FORMULATION, bump_arrays, bump_of_sides, check_bump_height, check_bump_heights,
-                   check_formulation, impact_state, prepare_sides, unit_arrays)
-from .critical import MAX_BUMP_HEIGHT_M, critical_bump_height, critical_bump_height_arrays, first_crossing_scalar
+from .bump import (DEFAULT_FORMULATION, bump_and_excess, bump_arrays, bump_of_sides, check_bump_height,
+                   check_bump_heights, check_formulation, impact_state, prepare_sides, unit_arrays)
+from .critical import MAX_BUMP_HEIGHT_M, critical_bump_height_arrays, critical_height_of_excess, first_crossing_scalar
 from .errors import InputError, checked_number
 from .ground_contact import GroundContact, ground_contact
 from .rigid_unit import GRAVITY, RigidUnit
@@ -216,8 +216,8 @@ def side_results(unit: RigidUnit, bump_height_m: float, formulation: str = DEFAU
     d = check_bump_height(bump_height_m, "design_bump_height_m")
     results = {}
     for side, oriented in zip(SIDES, (unit.mirrored(), unit)):
-        out = bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation, field=field)
-        critical = critical_bump_height(oriented, formulation, field=field)
+        out, excess = bump_and_excess(**unit_arrays(oriented), d=d, formulation=formulation, field=field)
+        critical = critical_height_of_excess(excess)
         results[side] = SideResult(
             side=side,
             phi0_deg=math.degrees(out["phi0"]),

@@ -203,12 +203,27 @@ def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G,
     and what does not depend on d is computed, once rather than on every call: together
     half the cost of a call, when a root finder evaluates the same unit at many drops.
     """
+    return _excess_function(_one_unit_before_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation, field))
+
+
+def bump_and_excess(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION,
+                    field=None) -> tuple[dict, Callable[[float], float]]:
+    """:func:`bump_arrays` at the drop d and :func:`excess_of_drop` for one unit, from one
+    preparation of what does not depend on d. Arguments as :func:`bump_arrays`."""
+    d = float(d)
+    before_drop = _one_unit_before_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation, field)
+    return _rotation_12(_impact(before_drop, d)), _excess_function(before_drop)
+
+
+def _one_unit_before_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation, field):
     vectors, inertia, (m_G, m_A, m_B, _), field, xp = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, 0.0,
                                                                    field)
     if xp is not SCALAR:
         raise InputError("r_B", "excess_of_drop takes one unit; use impact_state for a batch")
-    before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp, field)
+    return _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp, field)
 
+
+def _excess_function(before_drop) -> Callable[[float], float]:
     def excess(d: float) -> float:
         return _impact(before_drop, float(d))["excess"]
 

@@ -201,6 +201,13 @@ def critical_bump_height(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION
     (:func:`rollover_core.conditions.effective_field`); None for level, still ground.
     """
     check_formulation(formulation)
-    height = first_crossing_scalar(excess_of_drop(**unit_arrays(unit), formulation=formulation, field=field),
-                                   0.0, float(max_height_m), xtol=xtol, grid=BUMP_GRID)
+    return critical_height_of_excess(excess_of_drop(**unit_arrays(unit), formulation=formulation, field=field),
+                                     max_height_m=max_height_m, xtol=xtol)
+
+
+def critical_height_of_excess(excess: Callable[[float], float], *, max_height_m: float = MAX_BUMP_HEIGHT_M,
+                              xtol: float = DEFAULT_XTOL) -> float:
+    """:func:`critical_bump_height` of the unit whose
+    :func:`rollover_core.bump.excess_of_drop` is ``excess`` [m]."""
+    height = first_crossing_scalar(excess, 0.0, float(max_height_m), xtol=xtol, grid=BUMP_GRID)
     return math.inf if height is None else float(height)
