@@ -77,12 +77,16 @@ def delta_theta_components(ux, uy, uz, rx, ry, rz, dz, xp, along=None):
 
     The height is z, or the component along the unit vector ``along``.
     """
-    return delta_theta_of_terms(delta_theta_terms(ux, uy, uz, rx, ry, rz, xp, along), dz, xp)
+    a, b = _height_terms(ux, uy, uz, rx, ry, rz, along)
+    phi = xp.atan2(b, a)
+    reach = xp.acos_or_nan((a + dz) / xp.sqrt(a * a + b * b))
+    return phi - xp.where(phi >= 0.0, 1.0, -1.0) * reach
 
 
 def delta_theta_terms(ux, uy, uz, rx, ry, rz, xp, along=None):
-    """What Δθ of eq. 12 takes from û and r alone, for :func:`delta_theta_of_terms`:
-    a, √(a² + b²), φ = atan2(b, a) and the sign of φ (+1 from 0 on)."""
+    """What :func:`delta_theta_components` takes from û and r alone, for
+    :func:`delta_theta_of_terms` to give Δθ for many Δz: a, √(a² + b²), φ = atan2(b, a)
+    and the sign of φ (+1 from 0 on)."""
     a, b = _height_terms(ux, uy, uz, rx, ry, rz, along)
     phi = xp.atan2(b, a)
     return a, xp.sqrt(a * a + b * b), phi, xp.where(phi >= 0.0, 1.0, -1.0)
