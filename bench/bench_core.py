@@ -3,8 +3,10 @@
 Prints scenarios per second for the scalar path (one bump_response per scenario, the
 baseline) and the batch path with the default formulation (impulse), their ratio, the
 batch path with each other formulation against impulse, the batch path under operating
-conditions (heel, slope and lateral acceleration drawn per scenario) against level ground, and the time for critical bump
-heights of 100,000 setups in batch against the scalar critical solver.
+conditions (heel, slope and lateral acceleration drawn per scenario) against level ground, the time for critical bump
+heights of 100,000 setups in batch against the scalar critical solver, and one assessment (level; under operating
+conditions; with CG tolerances and their 10,000 samples) and its envelope alone, each per call and as so many scalar
+bump_response calls of the same run.
 
     .venv/bin/python bench/bench_core.py [--scenarios 1000000]
 """
@@ -12,6 +14,7 @@ heights of 100,000 setups in batch against the scalar critical solver.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import time
 
@@ -19,10 +22,26 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
+from rollover_core.assessment import assess, envelope  # noqa: E402
 from rollover_core.batch import bump_batch, critical_bump_heights, thesis_arrays  # noqa: E402
 from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS, bump_response  # noqa: E402
+from rollover_core.conditions import Conditions  # noqa: E402
 from rollover_core.critical import critical_bump_height  # noqa: E402
 from rollover_core.rigid_unit import thesis_unit  # noqa: E402
+from rollover_core.uncertainty import Tolerances  # noqa: E402
+from rollover_core.unit import Cargo, TrailerType, assemble_unit  # noqa: E402
+
+# A 50 t cargo on a Houcon 40 ft rolltrailer, at 1° heel and 7° slope in a 15 m turn at 5 km/h in 15 m/s wind.
+TRAILER = TrailerType(
+    name="Houcon RR-GC-40ft/120t", pivot_track_m=1.1, pivot_height_m=0.35, pivot_from_rear_m=1.5,
+    coupling_ahead_of_pivots_m=11.0, coupling_height_above_pivots_m=0.0, deck_height_m=0.8, platform_length_m=12.2,
+    platform_width_m=2.6, tare_mass_kg=9000.0, running_gear_set_mass_kg=1000.0, swl_kg=120000.0,
+    axle_oscillation_limit_deg=11.0, running_gear_set_capacity_kg=45000.0, coupling_capacity_kg=60000.0)
+CARGO = Cargo(mass_kg=50000.0, length_m=6.0, width_m=2.4, height_m=3.0, cg_lateral_offset_m=0.0, cg_from_rear_m=5.0,
+              cg_height_above_deck_m=1.4)
+CONDITIONS = Conditions(heel_rad=math.radians(1.0), slope_rad=math.radians(7.0), turn_radius_m=15.0,
+                        towing_speed_m_per_s=5.0 / 3.6, wind_speed_m_per_s=15.0)
+TOLERANCES = Tolerances(cg_height_m=0.2, cg_lateral_m=0.05, cg_along_m=0.25, mass_fraction=0.03)
 
 
 def random_setups(n: int, seed: int = 7) -> dict:
@@ -43,6 +62,12 @@ def best_of(repeats: int, work) -> float:
         work()
         times.append(time.perf_counter() - start)
     return min(times)
+
+
+def per_call(work, calls: int) -> float:
+    """Seconds per call, the best of 5 runs of ``calls`` calls."""
+    work()
+    return best_of(5, lambda: [work() for _ in range(calls)]) / calls
 
 
 def main() -> None:
@@ -90,6 +115,18 @@ def main() -> None:
     print(f"critical heights, scalar    {critical_scalar_time * args.critical_setups:14.3f} s for {args.critical_setups:,}"
           f" setups (extrapolated from {len(few)})")
     print(f"critical batch / scalar     {critical_scalar_time * args.critical_setups / critical_batch_time:14,.1f} x")
+
+    unit = assemble_unit(TRAILER, CARGO)
+    one_bump = scalar_time / args.scalar_scenarios
+    for label, work, calls in (
+        ("assess, level", lambda: assess(TRAILER, CARGO).to_dict(), 100),
+        ("assess, conditions", lambda: assess(TRAILER, CARGO, conditions=CONDITIONS).to_dict(), 100),
+        ("assess, tolerances", lambda: assess(TRAILER, CARGO, conditions=CONDITIONS, tolerances=TOLERANCES).to_dict(),
+         10),
+        ("envelope alone", lambda: envelope(TRAILER, CARGO, unit, CONDITIONS, 0.05, 5.0), 100),
+    ):
+        seconds = per_call(work, calls)
+        print(f"{label:<27} {seconds * 1e3:11.2f} ms  = {seconds / one_bump:8,.0f} scalar bump_response calls")
 
 
 if __name__ == "__main__":
