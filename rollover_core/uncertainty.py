@@ -12,8 +12,9 @@ mass (as a fraction of the cargo's mass), this module finds
   with its tolerance as 2σ, truncated at ±3σ (samples outside are redrawn, not clipped),
   drawn with a fixed seed so that the figures are reproducible.
 
-Everything runs on the batch path (:mod:`rollover_core.batch`): one call evaluates every
-point and every sample. What a "point" is (a thesis unit, or a trailer with a cargo) is
+Everything runs on the batch path (:mod:`rollover_core.batch`): the points and the samples
+are evaluated together, in passes of at most :data:`PASS_POINTS`. What a "point" is (a
+thesis unit, or a trailer with a cargo) is
 left to an ``evaluate`` function, so that the same search serves the command line and
 the assessment.
 """
