@@ -508,9 +508,9 @@ def _standing_map(unit: RigidUnit) -> np.ndarray:
     """The normal forces at A, B and C of the unit and of its mirror as a linear map of the
     field, (6, 3) [kg]: the equilibrium is linear in the field, so one product gives them
     for any number of fields."""
-    return np.array([normal_forces(oriented, basis) for oriented in (unit, unit.mirrored())
-                     for basis in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))]).reshape(2, 3, 3) \
-        .transpose(0, 2, 1).reshape(6, 3)
+    basis = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    return np.vstack([np.array([normal_forces(oriented, unit_field) for unit_field in basis]).T
+                      for oriented in (unit, unit.mirrored())])
 
 
 ENVELOPE_GRID = 32
@@ -582,9 +582,9 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
         unit_wind = _resolved(conditions.replaced(wind_speed_m_per_s=1.0), trailer, cargo, unit)
         wind_per_speed_sq = unit_wind.wind_accel_m_per_s2
 
-    def heel_and_lateral(values, heel_rad, lateral_m_per_s2):
-        # One column per value: heel [rad] and lateral acceleration [m/s²].
-        out = np.empty((2, len(values)))
+    def heel_and_lateral(count, heel_rad, lateral_m_per_s2):
+        # One column per value searched: heel [rad] and lateral acceleration [m/s²].
+        out = np.empty((2, count))
         out[0], out[1] = heel_rad, lateral_m_per_s2
         return out
 
@@ -597,18 +597,18 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
         return _shortfall(sides, standing, d, fields, safety_margin_deg)
 
     searches = {
-        "max_heel_deg": lambda degrees: heel_and_lateral(degrees, np.radians(degrees), lateral + wind),
-        "max_wind_speed_ms": lambda speed: heel_and_lateral(speed, conditions.heel_rad,
+        "max_heel_deg": lambda degrees: heel_and_lateral(len(degrees), np.radians(degrees), lateral + wind),
+        "max_wind_speed_ms": lambda speed: heel_and_lateral(len(speed), conditions.heel_rad,
                                                             lateral + speed ** 2 * wind_per_speed_sq),
     }
     held = {}
     if conditions.turn_radius_m is None:
         # Driving straight the speed adds nothing: one evaluation at the held conditions.
-        held["max_towing_speed_kmh"] = heel_and_lateral([0.0], conditions.heel_rad, wind)
+        held["max_towing_speed_kmh"] = heel_and_lateral(1, conditions.heel_rad, wind)
     else:
         turn_per_speed_sq = 1.0 / conditions.turn_radius_m
         searches["max_towing_speed_kmh"] = lambda kmh: heel_and_lateral(
-            kmh, conditions.heel_rad, (kmh / KMH_PER_M_PER_S) ** 2 * turn_per_speed_sq + wind)
+            len(kmh), conditions.heel_rad, (kmh / KMH_PER_M_PER_S) ** 2 * turn_per_speed_sq + wind)
     found = _last_safe(searches, ENVELOPE_RANGES, shortfall, held)
     return {name: {"value": float(found[name][0]), "bounded_by": found[name][1]} for name in ENVELOPE_RANGES}
 
