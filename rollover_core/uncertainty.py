@@ -14,9 +14,8 @@ mass (as a fraction of the cargo's mass), this module finds
 
 Everything runs on the batch path (:mod:`rollover_core.batch`): the points and the samples
 are evaluated together, in passes of at most :data:`PASS_POINTS`. What a "point" is (a
-thesis unit, or a trailer with a cargo) is
-left to an ``evaluate`` function, so that the same search serves the command line and
-the assessment.
+thesis unit, or a trailer with a cargo) is left to an ``evaluate`` function, so that the
+same search serves the command line and the assessment.
 """
 
 from __future__ import annotations
@@ -43,11 +42,12 @@ HISTOGRAM_BINS = 30
 """Bins of the sampled ϕ2's histogram."""
 TRUNCATION_SIGMA = 3.0
 """Samples are normal with the tolerance as 2σ, redrawn beyond ±3σ."""
-PASS_POINTS = 6000
-"""Most points evaluated at once. Both sides of 6000 points are float arrays of 96 kB,
-below the C library's threshold (128 kB) for mapping memory afresh, so the many temporaries
-of the bump model reuse the heap instead of faulting new pages in: a fifth faster than one
-pass over 10,000 samples, though each pass costs the model's fixed overhead."""
+PASS_POINTS = 3000
+"""Most points evaluated at once. The bump model's temporaries for both sides of 3000
+points are small enough that the C library keeps their memory from one pass to the next,
+where over 10,000 samples at once it hands it back and faults it in afresh (some 1,300 page
+faults per evaluation); a little faster than one pass, though each pass costs the model's
+fixed overhead."""
 
 
 @dataclass(frozen=True)
