@@ -23,6 +23,8 @@ from .geometry import (
     ARRAY,
     SCALAR,
     delta_theta_components,
+    delta_theta_of_terms,
+    delta_theta_terms,
     height_reserve_components,
     rotate_by_cos_sin,
     rotate_components,
@@ -125,10 +127,20 @@ def _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, field=None):
         inertia = tuple(tuple(float(c) for c in row) for row in inertia_G)
         field = None if field is None else tuple(float(c) for c in field)
         return vectors, inertia, [float(v) for v in scalars], field, SCALAR
-    vectors = [np.asarray(v, dtype=float) for v in (r_B, r_C, r_G)]
-    inertia = np.asarray(inertia_G, dtype=float)
-    field = None if field is None else np.asarray(field, dtype=float)
+    vectors = [_as_arrays(v) for v in (r_B, r_C, r_G)]
+    inertia = _as_arrays(inertia_G)
+    field = None if field is None else _as_arrays(field)
     return vectors, inertia, [np.asarray(v, dtype=float) for v in scalars], field, ARRAY
+
+
+def _as_arrays(value):
+    """A vector or tensor as a float array, or, given as a tuple, as a tuple of its
+    components each a float array: components of different shapes broadcast in the
+    kernel, so what is the same for many units is held once and computed once."""
+    if isinstance(value, tuple):
+        return tuple(_as_arrays(item) if isinstance(item, tuple) else np.asarray(item, dtype=float)
+                     for item in value)
+    return np.asarray(value, dtype=float)
 
 
 def _in_field_frame(vectors, field, xp):
@@ -145,8 +157,23 @@ def _in_field_frame(vectors, field, xp):
     x_axis = (across, -ex * ey / across, -ex * ez / across)
     y_axis = (ey * x_axis[2] - ez * x_axis[1], ez * x_axis[0] - ex * x_axis[2], ex * x_axis[1] - ey * x_axis[0])
     axes = (x_axis, y_axis, (ex, ey, ez))
-    turned = [tuple(q[0] * v[0] + q[1] * v[1] + q[2] * v[2] for q in axes) for v in vectors]
+    if xp is ARRAY and _one_shape([c for v in vectors for c in v]):
+        # Arrays of one shape, as a batch's are: all vectors at once, component by component,
+        # in the same order of operations.
+        stacked = [np.array([v[k] for v in vectors]) for k in range(3)]
+        rows = [q[0] * stacked[0] + q[1] * stacked[1] + q[2] * stacked[2] for q in axes]
+        turned = [tuple(row[index] for row in rows) for index in range(len(vectors))]
+    else:
+        turned = [tuple(q[0] * v[0] + q[1] * v[1] + q[2] * v[2] for q in axes) for v in vectors]
     return turned, (x_axis[2], y_axis[2], ez), strength
+
+
+def _one_shape(values) -> bool:
+    """Whether every value is a numpy array, all of one shape."""
+    if type(values[0]) is not np.ndarray:
+        return False
+    shape = values[0].shape
+    return all(type(v) is np.ndarray and v.shape == shape for v in values)
 
 
 def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION, field=None):
@@ -176,35 +203,72 @@ def excess_of_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G,
     and what does not depend on d is computed, once rather than on every call: together
     half the cost of a call, when a root finder evaluates the same unit at many drops.
     """
+    return _excess_function(_one_unit_before_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation, field))
+
+
+def bump_and_excess(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION,
+                    field=None) -> tuple[dict, Callable[[float], float]]:
+    """:func:`bump_arrays` at the drop d and :func:`excess_of_drop` for one unit, from one
+    preparation of what does not depend on d. Arguments as :func:`bump_arrays`."""
+    d = float(d)
+    before_drop = _one_unit_before_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation, field)
+    return _rotation_12(_impact(before_drop, d)), _excess_function(before_drop)
+
+
+def _one_unit_before_drop(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation, field):
     vectors, inertia, (m_G, m_A, m_B, _), field, xp = _components(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, 0.0,
                                                                    field)
     if xp is not SCALAR:
         raise InputError("r_B", "excess_of_drop takes one unit; use impact_state for a batch")
-    before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp, field)
+    return _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, xp, field)
 
+
+def _excess_function(before_drop) -> Callable[[float], float]:
     def excess(d: float) -> float:
         return _impact(before_drop, float(d))["excess"]
 
     return excess
 
 
+def excess_of_drop_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation=DEFAULT_FORMULATION,
+                          field=None) -> Callable:
+    """:func:`excess_of_drop` for a batch [kg·m]: arrays as :func:`bump_arrays` takes them
+    without ``d`` (``field`` an array, a tuple or None, taken as given); the function returned takes
+    drops that broadcast with them. What does not depend on d is computed once.
+    """
+    vectors = [_as_arrays(v) for v in (r_B, r_C, r_G)]
+    inertia = _as_arrays(inertia_G)
+    m_G, m_A, m_B = (np.asarray(v, dtype=float) for v in (m_G, m_A, m_B))
+    field = None if field is None else _as_arrays(field)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        before_drop = _before_drop(*vectors, inertia, m_G, m_A, m_B, formulation, ARRAY, field)
+
+    def excess(d):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return _impact(before_drop, np.asarray(d, dtype=float))["excess"]
+
+    return excess
+
+
 def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=None):
     """What the impact needs that does not depend on d: state 0, the axis A–C, and how
-    much of the unit's motion the landing keeps.
+    much of the unit's motion the landing keeps; see :func:`_unit_part` and
+    :func:`_under_field`."""
+    return _under_field(_unit_part(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp), field, xp)
+
+
+def _unit_part(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp):
+    """What the bump takes from the unit alone, before any field or drop: the axis A–C,
+    the moment of inertia about it, and how much of the unit's motion the landing keeps.
 
     Rotation 0–1 turns the body about A–C, which holds C, so in the body's own frame the
     new axis B–C, the inertia about C and every projection the impact takes are those of
-    state 0. Only the speed of rotation 0–1 (eq. 15–16) depends on the drop.
-
-    Under an effective field f (:mod:`rollover_core.conditions`) the heights, the tilts and
-    the drop are computed in a frame whose z is ê = −f/|f|, with the ground normal to drop
-    along. Moments of inertia and projections are the same in any frame, so the inertia
-    stays where it is given.
+    state 0. Only the speed of rotation 0–1 (eq. 15–16) depends on the drop. Moments of
+    inertia and projections are the same in any frame, so none of this depends on the field.
     """
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
-    m_BAG = m_G + m_A
 
     # The axis of rotation 0–1 (eq. 14) and the moment of inertia about it (eq. 15–16).
     length_AC = xp.sqrt(cx * cx + cy * cy + cz * cz)
@@ -242,20 +306,34 @@ def _before_drop(r_B, r_C, r_G, inertia, m_G, m_A, m_B, formulation, xp, field=N
         cos_normals = (n1x * n2x + n1y * n2y + n1z * n2z) / xp.sqrt(
             (n1x * n1x + n1y * n1y + n1z * n1z) * (n2x * n2x + n2y * n2y + n2z * n2z))
         kept_inertia = inertia_AC * cos_axes**2 + m_G * lever_G_sq * cos_normals**2
+    return (r_B, r_C, r_G, m_G, m_A, m_B, (ux, uy, uz), inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq,
+            kept_inertia)
 
+
+def _under_field(unit_part, field, xp):
+    """:func:`_unit_part` completed by the field: state 0 and the vectors the impact turns.
+
+    Under an effective field f (:mod:`rollover_core.conditions`) the heights, the tilts and
+    the drop are computed in a frame whose z is ê = −f/|f|, with the ground normal to drop
+    along; None for level, still ground.
+    """
+    r_B, r_C, r_G, m_G, m_A, m_B, (ux, uy, uz), inertia_about_AC, kept_inertia = unit_part
+    m_BAG = m_G + m_A
     ground_normal, strength = None, GRAVITY
     if field is not None:
         (r_B, r_C, r_G, (ux, uy, uz)), ground_normal, strength = _in_field_frame((r_B, r_C, r_G, (ux, uy, uz)),
                                                                                  field, xp)
-        bx, by, bz = r_B
-        cx, cy, cz = r_C
-        gx, gy, gz = r_G
+    bx, by, bz = r_B
+    cx, cy, cz = r_C
+    gx, gy, gz = r_G
 
     # State 0: tilt about B–C at rest, of the centre of gravity of G and A.
     phi0 = _tilt(cx - bx, cy - by, cz - bz, ((gx - bx) * m_G - bx * m_A) / m_BAG,
                  ((gy - by) * m_G - by * m_A) / m_BAG, ((gz - bz) * m_G - bz * m_A) / m_BAG, -bx, -by, xp)
-    return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz),
-            inertia_AC + m_G * lever_G_sq + m_B * lever_B_sq, kept_inertia, ground_normal, strength, xp)
+    # Rotation 0–1 (eq. 14) lowers B along the ground's normal; all but the drop is known.
+    drop_terms = delta_theta_terms(ux, uy, uz, bx, by, bz, xp, along=ground_normal)
+    return (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_about_AC, kept_inertia,
+            ground_normal, strength, drop_terms, xp)
 
 
 def _times(inertia, bx, by, bz):
@@ -267,13 +345,13 @@ def _times(inertia, bx, by, bz):
 
 def _impact(before_drop, d):
     (r_B, r_C, r_G, m_G, m_A, m_B, m_BAG, phi0, (ux, uy, uz), inertia_about_AC, kept_inertia, ground_normal,
-     strength, xp) = before_drop
+     strength, drop_terms, xp) = before_drop
     bx, by, bz = r_B
     cx, cy, cz = r_C
     gx, gy, gz = r_G
 
     # Rotation 0–1 about A–C (eq. 14): B drops by d, along the ground's normal.
-    theta01 = delta_theta_components(ux, uy, uz, bx, by, bz, -d, xp, along=ground_normal)
+    theta01 = delta_theta_of_terms(drop_terms, -d, xp)
     cos01, sin01 = xp.cos(theta01), xp.sin(theta01)
     b1x, b1y, b1z = rotate_by_cos_sin(bx, by, bz, ux, uy, uz, cos01, sin01)
     g1x, g1y, g1z = rotate_by_cos_sin(gx, gy, gz, ux, uy, uz, cos01, sin01)
@@ -345,7 +423,12 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_
         (the formulation's impact), ``energy_absorbed_j``, ``energy_to_tip_j`` (what lifting G over B–C
         after impact takes).
     """
-    state = impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation, field=field)
+    return _rotation_12(impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation,
+                                     field=field))
+
+
+def _rotation_12(state):
+    """:func:`bump_arrays`' result from the :func:`impact_state` it starts from."""
     xp, m_BAG, (vx, vy, vz), (wx, wy, wz), axis, (inner_x, inner_y) = state["start_12"]
     rollover = state["excess"] >= 0.0
     # Rotation 1–2 (eq. 20–21) to the turning point, then its tilt (eq. 22–26).
@@ -366,6 +449,44 @@ def bump_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_
         "energy_absorbed_j": released - after,
         "energy_to_tip_j": state["field_m_per_s2"] * state["reserve"],
     }
+
+
+def prepare_sides(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION) -> tuple:
+    """What the bump takes from one unit alone, for the bump under A (index 0: the mirrored
+    unit's B) and under B (index 1), as one batch of two: arrays of shape (2, 1).
+
+    For :func:`bump_of_sides`, which evaluates both sides under many fields or drops at
+    once without computing this again. ``formulation`` is one of :data:`FORMULATIONS`,
+    already checked.
+    """
+    left, right = (_unit_part(*(arrays[name] for name in ("r_B", "r_C", "r_G", "inertia_G", "m_G", "m_A", "m_B")),
+                              formulation, SCALAR)
+                   for arrays in (unit_arrays(unit.mirrored()), unit_arrays(unit)))
+    # Each float of the two becomes a column (2, 1) of one table, in the same nesting.
+    table = np.array([_leaves(left), _leaves(right)])
+    columns = iter(table[:, index:index + 1] for index in range(table.shape[1]))
+    return _nested(left, columns)
+
+
+def _leaves(nested) -> list:
+    return [leaf for item in nested for leaf in (_leaves(item) if isinstance(item, tuple) else (item,))]
+
+
+def _nested(template, columns):
+    return tuple(_nested(item, columns) if isinstance(item, tuple) else next(columns) for item in template)
+
+
+def bump_of_sides(sides: tuple, d, field=None) -> dict:
+    """:func:`bump_arrays` for the two sides of :func:`prepare_sides` [rad, J].
+
+    ``d`` [m] and ``field`` [m/s²] as for :func:`bump_arrays`, shaped to broadcast with
+    (2, 1): a drop of shape (1, K) or a field of shape (3, 1, K) gives results of shape
+    (2, K), index 0 the bump under A.
+    """
+    if field is not None:
+        field = np.asarray(field, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return _rotation_12(_impact(_under_field(sides, field, ARRAY), d))
 
 
 def unit_arrays(unit: RigidUnit) -> dict:

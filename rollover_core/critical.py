@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 from scipy.optimize import brentq
 
-from .bump import DEFAULT_FORMULATION, check_formulation, excess_of_drop, impact_state, unit_arrays
+from .bump import DEFAULT_FORMULATION, check_formulation, excess_of_drop, excess_of_drop_arrays, unit_arrays
 from .errors import InputError
 from .rigid_unit import RigidUnit
 
@@ -87,10 +87,13 @@ def first_crossing(margin: Callable, lo, hi, *, xtol: float = DEFAULT_XTOL, grid
         with np.errstate(invalid="ignore", divide="ignore"):
             secant = b - fb * (b - a) / (fb - fa)
         x = np.where(finite & (secant > a) & (secant < b), secant, 0.5 * (a + b))
-        probe = np.where(active, x, a)[None]
-        values = np.asarray(margin(probe), dtype=float)
-        new_a, new_fa, new_b, new_fb = _first_positive(np.concatenate((a[None], probe, b[None])),
-                                                       np.concatenate((fa[None], values, fb[None])))
+        probe = np.where(active, x, a)
+        values = np.asarray(margin(probe[None]), dtype=float)[0]
+        # Where the search is active the margin is negative (or NaN) at a and positive at b,
+        # so the probe replaces b where its margin is positive, a elsewhere.
+        upper = values >= 0.0
+        new_a, new_fa = np.where(upper, a, probe), np.where(upper, fa, values)
+        new_b, new_fb = np.where(upper, probe, b), np.where(upper, values, fb)
         # Illinois: an end that stays twice running has its margin halved, so that false
         # position cannot stall on one side.
         stays_a = active & (new_a == a)
@@ -121,25 +124,34 @@ def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formula
         The smallest drop d ∈ [0, max_height_m] at which the unit rolls over; 0 where it
         is unstable at rest; +inf where it survives every drop up to ``max_height_m``.
     """
-    shape = np.broadcast_shapes(np.shape(m_G), np.shape(m_A), np.shape(m_B), np.shape(r_G)[1:],
-                                np.shape(r_B)[1:], np.shape(r_C)[1:], np.shape(inertia_G)[2:])
-
+    vectors = (r_B, r_C, r_G) if field is None else (r_B, r_C, r_G, field)
+    shape = np.broadcast_shapes(np.shape(m_G), np.shape(m_A), np.shape(m_B), _scenario_shape(inertia_G, 2),
+                                *(_scenario_shape(v, 1) for v in vectors))
     # A leading sample axis on every input lets one call evaluate many bump heights.
-    r_B, r_C, r_G = (np.asarray(v, dtype=float)[:, None] for v in (r_B, r_C, r_G))
-    inertia_G = np.asarray(inertia_G, dtype=float)[:, :, None]
-    if field is not None:
-        field = np.asarray(field, dtype=float)
-        shape = np.broadcast_shapes(shape, field.shape[1:])
-        field = field[:, None]
+    r_B, r_C, r_G, *field = (_with_sample_axis(v, 1) for v in vectors)
+    field = field[0] if field else None
+    inertia_G = _with_sample_axis(inertia_G, 2)
 
-    def margin(d):
-        return impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation,
-                            field=field)["excess"]
-
+    margin = excess_of_drop_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formulation, field)
     # The margin rises steadily with the drop, so a coarse scan suffices to bracket it.
     heights, found = first_crossing(margin, np.zeros(shape), np.full(shape, float(max_height_m)), xtol=xtol,
                                     grid=BUMP_GRID)
     return np.where(found, heights, np.inf)
+
+
+def _with_sample_axis(value, lead: int):
+    """A vector (``lead`` 1) or tensor (2), as an array with its components on the first
+    ``lead`` axes or as a tuple of components, with a new axis before the scenarios'."""
+    if isinstance(value, tuple):
+        return tuple(_with_sample_axis(item, lead - 1) for item in value)
+    return np.expand_dims(np.asarray(value, dtype=float), lead)
+
+
+def _scenario_shape(value, lead: int) -> tuple:
+    """The scenarios' shape of a vector or tensor as :func:`_with_sample_axis` takes it."""
+    if isinstance(value, tuple):
+        return np.broadcast_shapes(*(_scenario_shape(item, lead - 1) for item in value))
+    return np.shape(value)[lead:]
 
 
 def first_crossing_scalar(margin: Callable[[float], float], lo: float, hi: float, *,
@@ -189,6 +201,13 @@ def critical_bump_height(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION
     (:func:`rollover_core.conditions.effective_field`); None for level, still ground.
     """
     check_formulation(formulation)
-    height = first_crossing_scalar(excess_of_drop(**unit_arrays(unit), formulation=formulation, field=field),
-                                   0.0, float(max_height_m), xtol=xtol, grid=BUMP_GRID)
+    return critical_height_of_excess(excess_of_drop(**unit_arrays(unit), formulation=formulation, field=field),
+                                     max_height_m=max_height_m, xtol=xtol)
+
+
+def critical_height_of_excess(excess: Callable[[float], float], *, max_height_m: float = MAX_BUMP_HEIGHT_M,
+                              xtol: float = DEFAULT_XTOL) -> float:
+    """:func:`critical_bump_height` of the unit whose
+    :func:`rollover_core.bump.excess_of_drop` is ``excess`` [m]."""
+    height = first_crossing_scalar(excess, 0.0, float(max_height_m), xtol=xtol, grid=BUMP_GRID)
     return math.inf if height is None else float(height)

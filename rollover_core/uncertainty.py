@@ -12,10 +12,10 @@ mass (as a fraction of the cargo's mass), this module finds
   with its tolerance as 2σ, truncated at ±3σ (samples outside are redrawn, not clipped),
   drawn with a fixed seed so that the figures are reproducible.
 
-Everything runs on the batch path (:mod:`rollover_core.batch`): one call evaluates every
-point and every sample. What a "point" is (a thesis unit, or a trailer with a cargo) is
-left to an ``evaluate`` function, so that the same search serves the command line and
-the assessment.
+Everything runs on the batch path (:mod:`rollover_core.batch`): the points and the samples
+are evaluated together, in passes of at most :data:`PASS_POINTS`. What a "point" is (a
+thesis unit, or a trailer with a cargo) is left to an ``evaluate`` function, so that the
+same search serves the command line and the assessment.
 """
 
 from __future__ import annotations
@@ -42,6 +42,12 @@ HISTOGRAM_BINS = 30
 """Bins of the sampled ϕ2's histogram."""
 TRUNCATION_SIGMA = 3.0
 """Samples are normal with the tolerance as 2σ, redrawn beyond ±3σ."""
+PASS_POINTS = 3000
+"""Most points evaluated at once. The bump model's temporaries for both sides of 3000
+points are small enough that the C library keeps their memory from one pass to the next,
+where over 10,000 samples at once it hands it back and faults it in afresh (some 1,300 page
+faults per evaluation); a little faster than one pass, though each pass costs the model's
+fixed overhead."""
 
 
 @dataclass(frozen=True)
@@ -179,7 +185,16 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
     """
     margin_required = checked_number("safety_margin_deg", safety_margin_deg, minimum=0.0, strictly=False)
     points = search_points(tolerances)
-    at_points = evaluate(points)
+    offsets = truncated_normal_samples(tolerances, samples, seed)
+    if tolerances.any:
+        # The search points and the samples together: each is evaluated on its own.
+        both = _in_passes(evaluate, np.concatenate((points, offsets), axis=1))
+        count = points.shape[1]
+        at_points, sampled = (Evaluation(*(np.asarray(values)[part] for values in
+                                           (both.phi2_deg, both.tilt_margin_deg, both.rollover)))
+                              for part in (slice(None, count), slice(count, None)))
+    else:
+        at_points = evaluate(points)
     heights = np.asarray(critical_heights(points), dtype=float)
     # Rollover is worse than any margin; of the points that roll over, the one that does so
     # at the smallest drop is the worst.
@@ -189,9 +204,7 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
     else:
         worst = int(np.argmin(at_points.tilt_margin_deg))
     lowest = float(np.min(heights))
-    offsets = truncated_normal_samples(tolerances, samples, seed)
     if tolerances.any:
-        sampled = evaluate(offsets)
         rolls = np.asarray(sampled.rollover, dtype=bool)
         below = rolls | (np.asarray(sampled.tilt_margin_deg) < margin_required)
         p_rollover, p_below = float(rolls.mean()), float(below.mean())
@@ -215,6 +228,18 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
         safety_margin_deg=margin_required,
         phi2_histogram=phi2_histogram(sampled_phi2),
     )
+
+
+def _in_passes(evaluate: Callable[[np.ndarray], Evaluation], offsets: np.ndarray) -> Evaluation:
+    """``evaluate(offsets)`` in passes of equal size, none over :data:`PASS_POINTS` points."""
+    count = offsets.shape[1]
+    passes = -(-count // PASS_POINTS)
+    if passes == 1:
+        return evaluate(offsets)
+    size = -(-count // passes)
+    parts = [evaluate(offsets[:, start:start + size]) for start in range(0, count, size)]
+    return Evaluation(*(np.concatenate([np.asarray(getattr(part, name)) for part in parts])
+                        for name in ("phi2_deg", "tilt_margin_deg", "rollover")))
 
 
 def phi2_histogram(phi2_deg: np.ndarray, bins: int = HISTOGRAM_BINS) -> dict:
