@@ -19,9 +19,10 @@ from rollover_core.conditions import Conditions
 from rollover_core.errors import InputError
 from rollover_core.simulation import LevelChange, Route
 from rollover_core.uncertainty import Tolerances
-from sqlalchemy import select
+from sqlalchemy import Row, bindparam, select
 from sqlalchemy.orm import Session
 
+from app import limits
 from app.limits import CONDITION_LIMITS, SITE_LIMITS
 from app.models import SiteProfile
 from app.schemas import TOLERANCE_FIELDS, ConditionsIn, SiteIn
@@ -55,7 +56,7 @@ class SiteSettings:
     ("site" or "request"); ``tolerance_sources`` the same for the tolerances ("cargo" or
     "site")."""
 
-    site: SiteProfile
+    site: SiteProfile | Row
     design_bump_height_m: float
     safety_margin_deg: float
     conditions: Conditions
@@ -93,7 +94,7 @@ class SiteSettings:
         }
 
 
-def site_snapshot(site: SiteProfile) -> dict[str, Any]:
+def site_snapshot(site: SiteProfile | Row) -> dict[str, Any]:
     return {
         "id": site.id,
         "site_key": site.site_key,
@@ -169,7 +170,7 @@ def site_settings(
     :meth:`SiteSettings.with_cargo_tolerances` applies the cargo's own."""
     _check_overrides(design_bump_height_m, safety_margin_deg)
     overrides = _condition_overrides(conditions)
-    site = get_current_site(session, site_id) if site_id is not None else default_site(session)
+    site = _site_to_assess_on(session, site_id)
     values = {name: getattr(site, name) for name in SITE_CONDITION_FIELDS}
     values.update({"wind_drag_coefficient": None, "wind_area_m2": None, "wind_centre_height_above_deck_m": None})
     requested = {name: {"value": value, "source": "site"} for name, value in values.items()}
@@ -225,6 +226,34 @@ def get_site(session: Session, site_id: int) -> SiteProfile:
 def get_current_site(session: Session, site_id: int) -> SiteProfile:
     """The site to assess on; a superseded version is refused, not substituted."""
     site = get_site(session, site_id)
+    CATALOGUE.refuse_superseded(session, site)
+    return site
+
+
+_SITE_ROW = select(*SiteProfile.__table__.columns)
+_SELECT_SITE_ROW = _SITE_ROW.where(SiteProfile.__table__.c.id == bindparam("site_id"))
+_SELECT_DEFAULT_SITE_ROW = _SITE_ROW.where(SiteProfile.__table__.c.is_current.is_(True),
+                                           SiteProfile.__table__.c.is_default.is_(True))
+
+
+def _site_to_assess_on(session: Session, site_id: int | None) -> Row:
+    """The current site a request names, or the default site, as :func:`get_current_site`
+    and :func:`default_site` find them.
+
+    Returned as a read-only row with the record's attributes, not as an ORM record: every
+    assessment reads one, and loading it through the ORM costs several times as much (as
+    for trailer types).
+    """
+    connection = session.connection()
+    if site_id is None:
+        site = connection.execute(_SELECT_DEFAULT_SITE_ROW).one_or_none()
+        if site is None:
+            raise Conflict("no site profile is the default; an admin must mark one")
+        return site
+    site = connection.execute(_SELECT_SITE_ROW, {"site_id": site_id}).one_or_none() \
+        if limits.is_record_id(site_id) else None
+    if site is None:
+        raise CATALOGUE.not_found(site_id)
     CATALOGUE.refuse_superseded(session, site)
     return site
 
