@@ -185,7 +185,7 @@ def _store(record, row, t, y, aux, ground, observed):
 
 
 @njit(cache=True)
-def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_first,
+def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_first, h_start,
               max_steps, stop_at_rollover):
     """Integrate the bump model from t = seg_times[0] to ``t_end``.
 
@@ -205,7 +205,10 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
     rtol, atol : float
         Relative and absolute tolerance on the state (quaternion [-], ω [rad/s]).
     h_max, h_first : float
-        Largest step, and the first step of every segment [s].
+        Largest step, and the first step of every segment after the first [s].
+    h_start : float
+        The first step [s]: ``h_first`` for a run from a ground step or from rest, or the
+        ``h_next`` of the run this one continues on the same ground.
     max_steps : int
         Most steps (accepted or rejected) before giving up.
     stop_at_rollover : bool
@@ -220,6 +223,8 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
         ``STATUS_*``.
     n_accepted, n_rejected : int
         Step counts.
+    h_next : float
+        The step the controller would take next [s].
     """
     n = N_STATE
     capacity = 1024
@@ -252,7 +257,7 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
     n_accepted = 0
     n_rejected = 0
     status = STATUS_DONE
-    h = h_first
+    h = h_start
     n_segments = seg_ground.shape[0]
     while t < t_end and status == STATUS_DONE:
         # Move to the segment that contains t (a boundary starts the next one).
@@ -379,4 +384,4 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
             reject_last = True
             h *= factor
             n_rejected += 1
-    return record[:rows].copy(), status, n_accepted, n_rejected
+    return record[:rows].copy(), status, n_accepted, n_rejected, h

@@ -313,6 +313,134 @@ def simulate(
         For invalid input, naming the parameter; also when the run needs more than
         ``solver.max_steps`` steps or the tolerance cannot be met.
     """
+    model = prepare(unit, contact, tilt_side, initial_rotation_rad, initial_angular_velocity_rad_s, solver,
+                    method, field)
+    run_length_s = _number("run_length_s", run_length_s, minimum=0.0, strictly=True)
+    profile_A = _as_profile(ground_A, "ground_A", run_length_s, model.settings)
+    profile_B = _as_profile(ground_B, "ground_B", run_length_s, model.settings)
+    seg_times, seg_ground = model.segments(profile_A, profile_B, 0.0, run_length_s)
+    if model.method == "rosenbrock":
+        record, _, accepted, rejected, _ = model.integrate(model.y0, seg_times, seg_ground, run_length_s,
+                                                          stop_at_rollover)
+    else:
+        record, accepted, rejected, event_side = _integrate_lsoda(
+            model.y0, model.params, seg_times, seg_ground, model.settings, stop_at_rollover
+        )
+        if event_side is not None:
+            # The run ended on the located crossing, where ϕ = 90° to solver precision.
+            return model.result(record, accepted, rejected, crossing=(len(record) - 1, event_side))
+    return model.result(record, accepted, rejected)
+
+
+@dataclass(frozen=True)
+class PreparedModel:
+    """A unit, its contact law, the field and the solver settings, checked and packed for
+    the integrators once: what every run of a sweep over the same unit shares."""
+
+    unit: RigidUnit
+    contact: ContactLaw
+    settings: SolverSettings
+    tilt_side: str
+    method: str
+    field: tuple
+    params: np.ndarray
+    y0: np.ndarray
+    offset_A_m: float
+    offset_B_m: float
+    zeta_eff: float
+
+    def segments(self, profile_A: GroundProfile, profile_B: GroundProfile, t_start_s: float, t_end_s: float):
+        """The ground segments from ``t_start_s`` to ``t_end_s`` [s], static tyre compressions
+        included (:func:`.ground.ground_segments`)."""
+        return ground_segments(profile_A, profile_B, t_start_s, t_end_s, self.offset_A_m, self.offset_B_m)
+
+    def integrate(self, y0, seg_times, seg_ground, t_end_s, stop_at_rollover, h_start_s=None, max_steps=None):
+        """The compiled Rosenbrock integrator from ``y0`` at ``seg_times[0]`` to ``t_end_s``
+        [s] (:func:`.rosenbrock.integrate`): record, status, accepted, rejected, next step.
+
+        ``h_start_s`` is the first step [s], the settings' first step by default (a start
+        from rest or from a ground step); ``max_steps`` what is left of the settings'
+        budget when this run continues another.
+        """
+        settings = self.settings
+        budget = settings.max_steps if max_steps is None else max_steps
+        record, status, accepted, rejected, h_next = rosenbrock.integrate(
+            y0, self.params, seg_times, seg_ground, t_end_s, settings.rtol, settings.atol,
+            settings.max_step_s, settings.first_step_s,
+            settings.first_step_s if h_start_s is None else h_start_s, budget, stop_at_rollover,
+        )
+        if status == rosenbrock.STATUS_MAX_STEPS:
+            raise InputError("max_steps", f"the run needs more than {settings.max_steps} steps")
+        if status == rosenbrock.STATUS_STEP_TOO_SMALL:
+            raise InputError("rtol", "the integrator cannot meet the tolerance (step too small)")
+        return record, status, accepted, rejected, h_next
+
+    def result(self, record, accepted, rejected, crossing=None) -> SimulationResult:
+        """The :class:`SimulationResult` of a record; ``crossing`` = (row, side) where a solver
+        located the crossing."""
+        R = rosenbrock
+        tilt_side = self.tilt_side
+        time = record[:, R.REC_T]
+        phi_B = record[:, R.REC_PHI_B]
+        phi_A = record[:, R.REC_PHI_A]
+        phi = phi_B if tilt_side == "B" else phi_A
+        crossed_B = np.nonzero(phi_B > 0.5 * math.pi)[0]
+        crossed_A = np.nonzero(phi_A > 0.5 * math.pi)[0]
+        first = {s: idx[0] for s, idx in (("B", crossed_B), ("A", crossed_A)) if idx.size}
+        if crossing is not None:
+            first[crossing[1]] = min(first.get(crossing[1], crossing[0]), crossing[0])
+        rollover_side = min(first, key=first.get) if first else None
+        if rollover_side is not None:
+            row = first[rollover_side]
+            tilt = phi_B if rollover_side == "B" else phi_A
+            if crossing is not None and row == crossing[0] and rollover_side == crossing[1]:
+                t_peak = float(time[row])
+            else:
+                t_peak = crossing_time(time, tilt, row)
+            phi2_deg = 90.0 if rollover_side == tilt_side else float(np.degrees(phi[: row + 1].max()))
+            if rollover_side != tilt_side:
+                t_peak = float(time[int(np.argmax(phi[: row + 1]))])
+        else:
+            phi2_rad, t_peak = refined_peak(time, phi)
+            phi2_deg = float(np.degrees(phi2_rad))
+        return SimulationResult(
+            time_s=time,
+            phi_rad=phi,
+            phi_A_rad=phi_A,
+            phi_B_rad=phi_B,
+            normal_force_A_n=record[:, R.REC_FZ_A],
+            normal_force_B_n=record[:, R.REC_FZ_B],
+            wheel_height_A_m=record[:, R.REC_Z_A],
+            wheel_height_B_m=record[:, R.REC_Z_B],
+            ground_height_A_m=record[:, R.REC_GROUND_A],
+            ground_height_B_m=record[:, R.REC_GROUND_B],
+            energy_j=record[:, R.REC_ENERGY],
+            state=record[:, R.REC_Y : R.REC_Y + dynamics.N_STATE],
+            phi2_deg=phi2_deg,
+            t_peak_s=float(t_peak),
+            rollover=rollover_side is not None,
+            rollover_side=rollover_side,
+            tilt_side=tilt_side,
+            contact=self.contact,
+            zeta_eff=self.zeta_eff,
+            field_m_per_s2=self.field,
+            method=self.method,
+            steps_accepted=int(accepted),
+            steps_rejected=int(rejected),
+        )
+
+
+def prepare(unit: RigidUnit, contact: ContactLaw | None = None, tilt_side: str = "B",
+            initial_rotation_rad=(0.0, 0.0, 0.0), initial_angular_velocity_rad_s=(0.0, 0.0, 0.0),
+            solver: SolverSettings | None = None, method: str = "rosenbrock", field=None) -> PreparedModel:
+    """Check and pack what :func:`simulate` takes besides the ground and the run length;
+    the parameters are those of :func:`simulate`.
+
+    Raises
+    ------
+    InputError
+        For invalid input, naming the parameter.
+    """
     if not isinstance(unit, RigidUnit):
         raise InputError("unit", "must be a RigidUnit")
     contact = ContactLaw() if contact is None else contact
@@ -320,11 +448,7 @@ def simulate(
     _check_side(tilt_side)
     if method not in METHODS:
         raise InputError("method", f"must be one of {', '.join(METHODS)}")
-    run_length_s = _number("run_length_s", run_length_s, minimum=0.0, strictly=True)
-    profile_A = _as_profile(ground_A, "ground_A", run_length_s, settings)
-    profile_B = _as_profile(ground_B, "ground_B", run_length_s, settings)
     y0 = initial_state(initial_rotation_rad, initial_angular_velocity_rad_s)
-
     inertia_C = dynamics.inertia_about(
         unit.r_C_m,
         [(unit.mass_A_kg, (0.0, 0.0, 0.0)), (unit.mass_B_kg, unit.r_B_m), (unit.mass_G_kg, unit.r_G_m)],
@@ -338,26 +462,8 @@ def simulate(
     if n_a <= 0.0 or n_b <= 0.0:
         raise InputError("unit", "both running-gear sets must carry load at rest")
     k = contact.stiffness_n_per_m
-    seg_times, seg_ground = ground_segments(profile_A, profile_B, 0.0, run_length_s, n_a / k, n_b / k)
-
-    if method == "rosenbrock":
-        record, status, accepted, rejected = rosenbrock.integrate(
-            y0, params, seg_times, seg_ground, run_length_s, settings.rtol, settings.atol,
-            settings.max_step_s, settings.first_step_s, settings.max_steps, stop_at_rollover,
-        )
-        if status == rosenbrock.STATUS_MAX_STEPS:
-            raise InputError("max_steps", f"the run needs more than {settings.max_steps} steps")
-        if status == rosenbrock.STATUS_STEP_TOO_SMALL:
-            raise InputError("rtol", "the integrator cannot meet the tolerance (step too small)")
-    else:
-        record, accepted, rejected, event_side = _integrate_lsoda(
-            y0, params, seg_times, seg_ground, settings, stop_at_rollover
-        )
-        if event_side is not None:
-            # The run ended on the located crossing, where ϕ = 90° to solver precision.
-            return _result(record, unit, contact, tilt_side, method, accepted, rejected, field,
-                           crossing=(len(record) - 1, event_side))
-    return _result(record, unit, contact, tilt_side, method, accepted, rejected, field)
+    return PreparedModel(unit, contact, settings, tilt_side, method, field, params, y0, n_a / k, n_b / k,
+                         contact.damping_ratio(unit, tilt_side, field))
 
 
 def simulate_bump(unit: RigidUnit, bump_height_m: float, contact: ContactLaw | None = None,
@@ -382,60 +488,6 @@ def simulate_bump(unit: RigidUnit, bump_height_m: float, contact: ContactLaw | N
     drop = GroundProfile.step(-d, at_s=0.0)
     grounds = {"ground_A": drop} if side == "A" else {"ground_B": drop}
     return simulate(unit, contact=contact, tilt_side=side, **grounds, **options)
-
-
-def _result(record, unit, contact, tilt_side, method, accepted, rejected, field,
-            crossing=None) -> SimulationResult:
-    """Summarise a record; ``crossing`` = (row, side) where a solver located the crossing."""
-    R = rosenbrock
-    time = record[:, R.REC_T]
-    phi_B = record[:, R.REC_PHI_B]
-    phi_A = record[:, R.REC_PHI_A]
-    phi = phi_B if tilt_side == "B" else phi_A
-    crossed_B = np.nonzero(phi_B > 0.5 * math.pi)[0]
-    crossed_A = np.nonzero(phi_A > 0.5 * math.pi)[0]
-    first = {s: idx[0] for s, idx in (("B", crossed_B), ("A", crossed_A)) if idx.size}
-    if crossing is not None:
-        first[crossing[1]] = min(first.get(crossing[1], crossing[0]), crossing[0])
-    rollover_side = min(first, key=first.get) if first else None
-    if rollover_side is not None:
-        row = first[rollover_side]
-        tilt = phi_B if rollover_side == "B" else phi_A
-        if crossing is not None and row == crossing[0] and rollover_side == crossing[1]:
-            t_peak = float(time[row])
-        else:
-            t_peak = crossing_time(time, tilt, row)
-        phi2_deg = 90.0 if rollover_side == tilt_side else float(np.degrees(phi[: row + 1].max()))
-        if rollover_side != tilt_side:
-            t_peak = float(time[int(np.argmax(phi[: row + 1]))])
-    else:
-        phi2_rad, t_peak = refined_peak(time, phi)
-        phi2_deg = float(np.degrees(phi2_rad))
-    return SimulationResult(
-        time_s=time,
-        phi_rad=phi,
-        phi_A_rad=phi_A,
-        phi_B_rad=phi_B,
-        normal_force_A_n=record[:, R.REC_FZ_A],
-        normal_force_B_n=record[:, R.REC_FZ_B],
-        wheel_height_A_m=record[:, R.REC_Z_A],
-        wheel_height_B_m=record[:, R.REC_Z_B],
-        ground_height_A_m=record[:, R.REC_GROUND_A],
-        ground_height_B_m=record[:, R.REC_GROUND_B],
-        energy_j=record[:, R.REC_ENERGY],
-        state=record[:, R.REC_Y : R.REC_Y + dynamics.N_STATE],
-        phi2_deg=phi2_deg,
-        t_peak_s=float(t_peak),
-        rollover=rollover_side is not None,
-        rollover_side=rollover_side,
-        tilt_side=tilt_side,
-        contact=contact,
-        zeta_eff=contact.damping_ratio(unit, tilt_side, field),
-        field_m_per_s2=field,
-        method=method,
-        steps_accepted=int(accepted),
-        steps_rejected=int(rejected),
-    )
 
 
 def crossing_time(time, tilt, row) -> float:
