@@ -22,7 +22,8 @@ from ..rigid_unit import RigidUnit
 from ..statics import normal_forces
 from .dynamics import inertia_about
 from .ground import GroundProfile
-from .run import ContactLaw, SimulationResult, SolverSettings, _field, crossing_time, refined_peak, simulate
+from . import rosenbrock
+from .run import ContactLaw, SimulationResult, SolverSettings, _field, crossing_time, prepare, refined_peak, simulate
 
 SETTLING_TIME_S = 3.0
 """How long a run goes on after the last level change [s] unless a duration is given."""
@@ -268,12 +269,23 @@ def towing_run(unit: RigidUnit, profile_a: RoadProfile | None, profile_b: RoadPr
     profile_a = _profile(profile_a, "profile_a")
     profile_b = _profile(profile_b, "profile_b")
     speed = checked_number("speed_m_per_s", speed_m_per_s, minimum=0.0)
-    if duration_s is None:
-        duration_s = max(profile_a.length_m, profile_b.length_m) / speed + SETTLING_TIME_S
-    duration_s = checked_number("duration_s", duration_s, minimum=0.0)
     options.setdefault("solver", TOWING_SOLVER)
     run = simulate(unit, ground_A=profile_a.at_speed(speed), ground_B=profile_b.at_speed(speed),
-                   contact=contact, run_length_s=duration_s, field=field, **options)
+                   contact=contact, run_length_s=_duration(profile_a, profile_b, speed, duration_s),
+                   field=field, **options)
+    return _towing_result(run, speed)
+
+
+def _duration(profile_a: RoadProfile, profile_b: RoadProfile, speed: float, duration_s: float | None) -> float:
+    """The simulated time of a towing run [s]: as given, or to the profiles' end plus
+    :data:`SETTLING_TIME_S`."""
+    if duration_s is None:
+        duration_s = max(profile_a.length_m, profile_b.length_m) / speed + SETTLING_TIME_S
+    return checked_number("duration_s", duration_s, minimum=0.0)
+
+
+def _towing_result(run: SimulationResult, speed: float) -> TowingResult:
+    """The largest of the tilts about A–C and B–C over a run, or its rollover."""
     if run.rollover:
         crossed = run.phi_B_rad if run.rollover_side == "B" else run.phi_A_rad
         past = np.nonzero(crossed > 0.5 * math.pi)[0]
@@ -318,6 +330,9 @@ def critical_towing_speed(unit: RigidUnit, profile_a: RoadProfile | None, profil
 
     One :func:`towing_run` at every speed; the tilt need not grow with speed (the
     excitation's period s/v meets the roll period at one speed), so no speed is skipped.
+    Up to the first level change after the start all speeds meet the same ground, so one
+    run serves them all up to there and each goes on from its own time; each result is its
+    :func:`towing_run` to the integrator's tolerance.
 
     Parameters
     ----------
@@ -332,11 +347,80 @@ def critical_towing_speed(unit: RigidUnit, profile_a: RoadProfile | None, profil
         raise InputError("speeds_m_per_s", "must be numbers") from None
     if speeds.size == 0 or not np.all(np.isfinite(speeds)) or not np.all(speeds > 0.0):
         raise InputError("speeds_m_per_s", "must be at least one finite speed, each greater than 0")
-    runs = tuple(towing_run(unit, profile_a, profile_b, float(v), contact, field, duration_s, **options)
-                 for v in speeds)
+    runs = _runs_at_speeds(unit, profile_a, profile_b, [float(v) for v in speeds], contact, field, duration_s,
+                           options)
     rollover = np.array([run.rollover for run in runs])
     critical = float(speeds[rollover].min()) if rollover.any() else None
     return CriticalSpeedResult(speeds, np.array([run.phi_max_deg for run in runs]), rollover, critical, runs)
+
+
+def _start_level(profile: RoadProfile) -> tuple[float, float]:
+    """The ground height just after distance 0 [m] (a step at 0 taken) and how far it holds
+    [m]: the distance where the profile next changes, ``inf`` if it never does."""
+    distances, heights = profile.distances_m, profile.heights_m
+    i = 0
+    while i + 1 < len(distances) and distances[i + 1] == 0.0:
+        i += 1
+    level = heights[i]
+    while i + 1 < len(heights) and heights[i + 1] == level:
+        i += 1
+    return level, math.inf if i == len(distances) - 1 else distances[i]
+
+
+def _runs_at_speeds(unit, profile_a, profile_b, speeds: list, contact, field, duration_s, options) -> tuple:
+    """:func:`towing_run` at each speed [m/s], sharing what the speeds have in common.
+
+    At speed v the ground at time t is p(v t). Until the first level change after the start,
+    at distance s, every speed meets the same ground, the level just after 0, held still: the
+    run up to s/v is one and the same motion for all of them. So one run goes to the latest
+    s/v, stopping exactly at each speed's s/v on the way, and each speed goes on from there
+    over its own ground. The stops change nothing but the step sizes, so each result is its
+    own :func:`towing_run` to the integrator's tolerance (the same steps for a single speed).
+    """
+    profile_a = _profile(profile_a, "profile_a")
+    profile_b = _profile(profile_b, "profile_b")
+    (level_a, flat_a), (level_b, flat_b) = _start_level(profile_a), _start_level(profile_b)
+    flat_m = min(flat_a, flat_b)
+    if flat_m == 0.0 or options.get("method", "rosenbrock") != "rosenbrock":
+        return tuple(towing_run(unit, profile_a, profile_b, v, contact, field, duration_s, **options)
+                     for v in speeds)
+    options = dict(options)
+    stop_at_rollover = options.pop("stop_at_rollover", True)
+    options.setdefault("solver", TOWING_SOLVER)
+    model = prepare(unit, contact, field=field, **options)
+    budget = model.settings.max_steps
+    durations = [checked_number("run_length_s", _duration(profile_a, profile_b, v, duration_s),
+                                minimum=0.0, strictly=True) for v in speeds]
+    branch_times = [min(flat_m / v, duration) for v, duration in zip(speeds, durations)]
+
+    level = np.array([[level_a + model.offset_A_m, 0.0, level_b + model.offset_B_m, 0.0]])
+    pieces, shared = [], {}
+    t, y, h, rows, accepted, rejected, over = 0.0, model.y0, None, 0, 0, 0, False
+    for t_branch in sorted(set(branch_times)):
+        if not over:
+            record, status, more_accepted, more_rejected, h = model.integrate(
+                y, np.array([t, t_branch]), level, t_branch, stop_at_rollover, h, budget - accepted - rejected)
+            pieces.append(record if not pieces else record[1:])
+            rows, accepted, rejected = rows + len(pieces[-1]), accepted + more_accepted, rejected + more_rejected
+            t, y = record[-1, rosenbrock.REC_T], record[-1, rosenbrock.REC_Y: rosenbrock.REC_Y + len(y)]
+            over = status == rosenbrock.STATUS_ROLLOVER
+        shared[t_branch] = rows, accepted, rejected, over
+    trunk = np.concatenate(pieces)
+
+    runs = []
+    for v, duration, t_branch in zip(speeds, durations, branch_times):
+        rows, accepted, rejected, over = shared[t_branch]
+        record = trunk[:rows]
+        if not over and t_branch < duration:
+            seg_times, seg_ground = model.segments(profile_a.at_speed(v), profile_b.at_speed(v), t_branch, duration)
+            # Row 0 is the shared state again, now over the changed ground: the trunk has it.
+            branch, _, more_accepted, more_rejected, _ = model.integrate(
+                trunk[rows - 1, rosenbrock.REC_Y: rosenbrock.REC_Y + len(model.y0)], seg_times, seg_ground,
+                duration, stop_at_rollover, None, budget - accepted - rejected)
+            record = np.concatenate((record, branch[1:]))
+            accepted, rejected = accepted + more_accepted, rejected + more_rejected
+        runs.append(_towing_result(model.result(record, accepted, rejected), v))
+    return tuple(runs)
 
 
 @dataclass(frozen=True)

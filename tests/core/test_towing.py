@@ -184,6 +184,41 @@ def test_for_two_drops_half_a_metre_apart_the_critical_speed_falls_as_they_deepe
     assert [round(v * KMH) for v in critical[1:]] == [10, 4]
 
 
+@pytest.mark.parametrize("unit, contact, profile_b, speeds_kmh", [
+    # The seeded stern ramp: a drop at the start, then another 1.8 m on.
+    (GENERATOR, GENERATOR_TYRES, RoadProfile((0.0, 0.0, 1.8, 1.8), (0.0, -0.03, -0.03, -0.05)), (1, 4, 5, 13, 20)),
+    # Level ground first: the rest before the first drop is what the speeds share.
+    (GENERATOR, GENERATOR_TYRES, RoadProfile.steps([-0.03, -0.02], [1.0, 2.8]), (1, 4, 5, 13, 20)),
+    # A rise from the start: the ground differs with speed at once, nothing is shared.
+    (GENERATOR, GENERATOR_TYRES, RoadProfile((0.0, 0.2, 1.0, 1.0), (0.0, 0.02, 0.02, -0.03)), (1, 5, 20)),
+    # At 5 km/h it rolls over on the shared ground; faster, it meets the second drop first.
+    (STANDARD, None, RoadProfile((0.0, 0.0, 1.0, 1.0), (0.0, -0.2, -0.2, -0.25)), (5, 20, 400)),
+])
+def test_each_speed_of_a_sweep_is_its_own_towing_run(unit, contact, profile_b, speeds_kmh):
+    field = effective_field(heel_rad=math.radians(1.0), slope_rad=math.radians(7.0))
+    speeds = np.array(speeds_kmh, dtype=float) / KMH
+    sweep = critical_towing_speed(unit, None, profile_b, speeds, contact, field=field)
+    for speed, shared in zip(speeds, sweep.runs):
+        alone = towing_run(unit, None, profile_b, speed, contact, field=field)
+        assert shared.speed_m_per_s == speed and shared.rollover == alone.rollover
+        assert shared.phi_max_deg == pytest.approx(alone.phi_max_deg, abs=1e-4)
+        assert shared.t_peak_s == pytest.approx(alone.t_peak_s, abs=2e-3)
+        assert shared.time_s[0] == 0.0 and np.all(np.diff(shared.time_s) > 0.0)
+        assert shared.simulation.steps_accepted == len(shared.time_s) - 1
+        if not alone.rollover:
+            assert shared.time_s[-1] == alone.time_s[-1]
+    assert sweep.rollover.all() if unit is STANDARD else not sweep.rollover.any()
+
+
+def test_a_sweep_of_one_speed_takes_the_steps_of_its_towing_run():
+    route = RoadProfile((0.0, 0.0, 1.8, 1.8), (0.0, -0.03, -0.03, -0.05))
+    shared = critical_towing_speed(GENERATOR, None, route, [5.0 / KMH], GENERATOR_TYRES).runs[0].simulation
+    alone = towing_run(GENERATOR, None, route, 5.0 / KMH, GENERATOR_TYRES).simulation
+    np.testing.assert_array_equal(shared.time_s, alone.time_s)
+    np.testing.assert_array_equal(shared.state, alone.state)
+    assert (shared.steps_accepted, shared.steps_rejected) == (alone.steps_accepted, alone.steps_rejected)
+
+
 # --- roll mode ---------------------------------------------------------------------------
 
 def test_roll_periods_and_damping_of_model_md():
