@@ -661,9 +661,13 @@ def _towing(unit: RigidUnit, trailer: TrailerType, route, conditions: Conditions
                          damping_ns_per_m=trailer.tyre_damping_ns_per_m)
     profile_a, profile_b = route.profiles()
     speed = conditions.towing_speed_m_per_s
-    run = towing_run(unit, profile_a, profile_b, speed, contact, field) if speed > 0.0 else None
     speeds = np.array(TOWING_SPEEDS_KMH) / KMH_PER_M_PER_S
     sweep = critical_towing_speed(unit, profile_a, profile_b, speeds, contact, field)
+    run = None
+    if speed > 0.0:
+        # A site speed on the grid has its run in the sweep already.
+        on_grid = np.nonzero(speeds == speed)[0]
+        run = sweep.runs[on_grid[0]] if on_grid.size else towing_run(unit, profile_a, profile_b, speed, contact, field)
     record = {
         "speed_kmh": speed * KMH_PER_M_PER_S,
         "phi_max_deg": None if run is None else run.phi_max_deg,
