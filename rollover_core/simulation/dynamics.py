@@ -12,11 +12,13 @@ with q the unit quaternion that rotates body vectors into the world frame and ω
 angular velocity in body axes [rad/s]. Body axes are the model frame's axes at rest, so
 q = (1, 0, 0, 0) is the unit standing on level ground.
 
-The two functions here are written as plain scalar Python on purpose: the same source is
-compiled by numba for the fast integrator (:mod:`.rosenbrock`) and run as it is for the
-straightforward reference path (scipy ``solve_ivp``). The one helper they share,
-:func:`rotation_matrix`, is ``register_jitable``: compiled into them under numba, plain
-Python otherwise, so both versions are the same model, evaluated the same way.
+The model functions here (:func:`rhs`, :func:`observe`, and :func:`jacobian`, the exact
+derivative of :func:`rhs` for the integrator) are written as plain scalar Python on
+purpose: the same source is compiled by numba for the fast integrator (:mod:`.rosenbrock`)
+and run as it is for the straightforward reference path (scipy ``solve_ivp``). The one
+helper they share, :func:`rotation_matrix`, is ``register_jitable``: compiled into them
+under numba, plain Python otherwise, so both versions are the same model, evaluated the
+same way.
 
 All numbers of the unit and the contact law travel in one flat float array ``params``;
 the ``P_*`` constants below are its layout (see :func:`pack_params`).
@@ -232,6 +234,307 @@ def rhs(y, params, ground, dydt, aux):
     dydt[1] = 0.5 * (q0 * wx + q2 * wz - q3 * wy)
     dydt[2] = 0.5 * (q0 * wy + q3 * wx - q1 * wz)
     dydt[3] = 0.5 * (q0 * wz + q1 * wy - q2 * wx)
+
+
+N_DIRECTIONS = 8
+"""Directions of :func:`jacobian`: the 7 state components, then time."""
+
+
+def jacobian(y, params, ground, jac, dfdt, work):
+    """∂f/∂y and ∂f/∂t of :func:`rhs` at ``y``, exactly, in one pass.
+
+    Parameters
+    ----------
+    y, params, ground
+        As :func:`rhs`; the ground's rates make ∂f/∂t.
+    jac : ndarray, shape (7, 7)
+        Output: ∂(dy/dt)_i/∂y_j.
+    dfdt : ndarray, shape (7,)
+        Output: ∂(dy/dt)/∂t through the ground moving at its rates.
+    work : ndarray, shape (N_DIRECTIONS, 6)
+        Scratch space.
+
+    Notes
+    -----
+    The rotation is that of the normalised quaternion a = q/|q|, so a change of q_j turns
+    the body by a small rotation, θ_j = (2/|q|) vec(ā ⊗ e_j) in body axes (the part along q
+    changes nothing), Θ_j = R θ_j in world axes: every world vector fixed in the body
+    changes by Θ_j × (·) and the world angular velocity by Θ_j × W. A change of ω_j changes
+    W by R e_j and nothing fixed in the body. Time moves only the ground. Each direction
+    is carried through the contact law as :func:`rhs` evaluates it, branch by branch; the
+    body torque b = Rᵀτ changes by Rᵀ(dτ − Θ × τ). The quaternion rows are those of
+    q̇ = ½ q ⊗ (0, ω), linear in q and ω.
+    """
+    q0 = y[0]
+    q1 = y[1]
+    q2 = y[2]
+    q3 = y[3]
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_matrix(y)
+    scale = 2.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    a0 = 0.5 * scale * q0
+    a1 = 0.5 * scale * q1
+    a2 = 0.5 * scale * q2
+    a3 = 0.5 * scale * q3
+
+    wx = y[4]
+    wy = y[5]
+    wz = y[6]
+    Wx = r00 * wx + r01 * wy + r02 * wz
+    Wy = r10 * wx + r11 * wy + r12 * wz
+    Wz = r20 * wx + r21 * wy + r22 * wz
+
+    # Per direction: the world rotation Θ of the body and the change of W.
+    for d in range(N_DIRECTIONS):
+        tx = 0.0
+        ty = 0.0
+        tz = 0.0
+        if d == 0:
+            tx, ty, tz = -a1, -a2, -a3
+        elif d == 1:
+            tx, ty, tz = a0, -a3, a2
+        elif d == 2:
+            tx, ty, tz = a3, a0, -a1
+        elif d == 3:
+            tx, ty, tz = -a2, a1, a0
+        Tx = scale * (r00 * tx + r01 * ty + r02 * tz)
+        Ty = scale * (r10 * tx + r11 * ty + r12 * tz)
+        Tz = scale * (r20 * tx + r21 * ty + r22 * tz)
+        work[d, 0] = Tx
+        work[d, 1] = Ty
+        work[d, 2] = Tz
+        if d < 4:
+            work[d, 3] = Ty * Wz - Tz * Wy
+            work[d, 4] = Tz * Wx - Tx * Wz
+            work[d, 5] = Tx * Wy - Ty * Wx
+        elif d < 7:
+            work[d, 3] = r00 if d == 4 else (r01 if d == 5 else r02)
+            work[d, 4] = r10 if d == 4 else (r11 if d == 5 else r12)
+            work[d, 5] = r20 if d == 4 else (r21 if d == 5 else r22)
+        else:
+            work[d, 3] = 0.0
+            work[d, 4] = 0.0
+            work[d, 5] = 0.0
+
+    f_x = params[P_FIELD]
+    f_y = params[P_FIELD + 1]
+    f_z = params[P_FIELD + 2]
+    k = params[P_K]
+    c = params[P_C]
+    f_coulomb = params[P_FC]
+    f_viscous = params[P_FV]
+    v_th = params[P_VTH]
+    c_v = params[P_CV]
+    c_brk = params[P_CBRK]
+    z_C = params[P_R_C + 2]
+    rdx = r01
+    rdy = r11
+    rdz = r21
+
+    # The field on G, and its change: the lever g turns with the body. ``jac`` rows 4–6
+    # gather the change of the world torque, direction by direction.
+    sx = params[P_S_G]
+    sy = params[P_S_G + 1]
+    sz = params[P_S_G + 2]
+    gx = r00 * sx + r01 * sy + r02 * sz
+    gy = r10 * sx + r11 * sy + r12 * sz
+    gz = r20 * sx + r21 * sy + r22 * sz
+    m_G = params[P_M_G]
+    tx = m_G * (gy * f_z - gz * f_y)
+    ty = m_G * (gz * f_x - gx * f_z)
+    tz = m_G * (gx * f_y - gy * f_x)
+    for d in range(N_DIRECTIONS):
+        dgx = work[d, 1] * gz - work[d, 2] * gy
+        dgy = work[d, 2] * gx - work[d, 0] * gz
+        dgz = work[d, 0] * gy - work[d, 1] * gx
+        value_x = m_G * (dgy * f_z - dgz * f_y)
+        value_y = m_G * (dgz * f_x - dgx * f_z)
+        value_z = m_G * (dgx * f_y - dgy * f_x)
+        if d < 7:
+            jac[4, d] = value_x
+            jac[5, d] = value_y
+            jac[6, d] = value_z
+        else:
+            dfdt[4] = value_x
+            dfdt[5] = value_y
+            dfdt[6] = value_z
+
+    for wheel in range(2):
+        base = P_S_A if wheel == 0 else P_S_B
+        sx = params[base]
+        sy = params[base + 1]
+        sz = params[base + 2]
+        px = r00 * sx + r01 * sy + r02 * sz
+        py = r10 * sx + r11 * sy + r12 * sz
+        pz = r20 * sx + r21 * sy + r22 * sz
+        vx = Wy * pz - Wz * py
+        vy = Wz * px - Wx * pz
+        vz = Wx * py - Wy * px
+        compression = ground[2 * wheel] - (z_C + pz)
+        compression_rate = ground[2 * wheel + 1] - vz
+        fz = 0.0
+        if compression >= 0.0:
+            fz = k * compression + c * compression_rate
+            if fz < 0.0:
+                fz = 0.0
+        along = vx * rdx + vy * rdy + vz * rdz
+        fvx = vx - along * rdx
+        fvy = vy - along * rdy
+        speed = math.sqrt(fvx * fvx + fvy * fvy)
+        fx = 0.0
+        fy = 0.0
+        sliding = False
+        sticking = False
+        friction = 0.0
+        slope = 0.0
+        friction_slope = 0.0
+        if fz > 0.0 and c_brk != 0.0:
+            if speed >= v_th:
+                sliding = True
+                decay = (1.0 - f_coulomb) * math.exp(-c_v * speed)
+                level = f_coulomb + decay + f_viscous * speed
+                friction = c_brk * fz * level
+                # d(friction)/d(speed) at this normal force.
+                friction_slope = c_brk * fz * (f_viscous - c_v * decay)
+                fx = -friction * fvx / speed
+                fy = -friction * fvy / speed
+            else:
+                sticking = True
+                level = (f_coulomb + (1.0 - f_coulomb) * math.exp(-c_v * v_th) + f_viscous * v_th) / v_th
+                slope = c_brk * fz * level
+                fx = -slope * fvx
+                fy = -slope * fvy
+        mass = params[P_M_A] if wheel == 0 else params[P_M_B]
+        force_x = fx + mass * f_x
+        force_y = fy + mass * f_y
+        force_z = fz + mass * f_z
+        tx += py * force_z - pz * force_y
+        ty += pz * force_x - px * force_z
+        tz += px * force_y - py * force_x
+
+        for d in range(N_DIRECTIONS):
+            Tx = work[d, 0]
+            Ty = work[d, 1]
+            Tz = work[d, 2]
+            dpx = Ty * pz - Tz * py
+            dpy = Tz * px - Tx * pz
+            dpz = Tx * py - Ty * px
+            dvx = work[d, 4] * pz - work[d, 5] * py + Wy * dpz - Wz * dpy
+            dvy = work[d, 5] * px - work[d, 3] * pz + Wz * dpx - Wx * dpz
+            dvz = work[d, 3] * py - work[d, 4] * px + Wx * dpy - Wy * dpx
+            d_compression = -dpz
+            d_rate = -dvz
+            if d == 7:
+                d_compression = ground[2 * wheel + 1]
+            dfz = 0.0
+            if fz > 0.0:
+                dfz = k * d_compression + c * d_rate
+            dfx = 0.0
+            dfy = 0.0
+            if sliding or sticking:
+                drdx = Ty * rdz - Tz * rdy
+                drdy = Tz * rdx - Tx * rdz
+                drdz = Tx * rdy - Ty * rdx
+                d_along = dvx * rdx + dvy * rdy + dvz * rdz + vx * drdx + vy * drdy + vz * drdz
+                dfvx = dvx - d_along * rdx - along * drdx
+                dfvy = dvy - d_along * rdy - along * drdy
+                if sliding:
+                    d_speed = (fvx * dfvx + fvy * dfvy) / speed
+                    d_friction = c_brk * dfz * level + friction_slope * d_speed
+                    dfx = -(d_friction * fvx + friction * dfvx) / speed + friction * fvx * d_speed / (speed * speed)
+                    dfy = -(d_friction * fvy + friction * dfvy) / speed + friction * fvy * d_speed / (speed * speed)
+                else:
+                    d_slope = c_brk * dfz * level
+                    dfx = -(d_slope * fvx + slope * dfvx)
+                    dfy = -(d_slope * fvy + slope * dfvy)
+            # d(p × force) = dp × force + p × dforce.
+            value_x = dpy * force_z - dpz * force_y + py * dfz - pz * dfy
+            value_y = dpz * force_x - dpx * force_z + pz * dfx - px * dfz
+            value_z = dpx * force_y - dpy * force_x + px * dfy - py * dfx
+            if d < 7:
+                jac[4, d] += value_x
+                jac[5, d] += value_y
+                jac[6, d] += value_z
+            else:
+                dfdt[4] += value_x
+                dfdt[5] += value_y
+                dfdt[6] += value_z
+
+    # Body axes: b = Rᵀτ, db = Rᵀ(dτ − Θ × τ); then Euler's equations.
+    J = P_J
+    hx = params[J] * wx + params[J + 1] * wy + params[J + 2] * wz
+    hy = params[J + 3] * wx + params[J + 4] * wy + params[J + 5] * wz
+    hz = params[J + 6] * wx + params[J + 7] * wy + params[J + 8] * wz
+    Ji = P_J_INV
+    for d in range(N_DIRECTIONS):
+        Tx = work[d, 0]
+        Ty = work[d, 1]
+        Tz = work[d, 2]
+        if d < 7:
+            ux = jac[4, d] - (Ty * tz - Tz * ty)
+            uy = jac[5, d] - (Tz * tx - Tx * tz)
+            uz = jac[6, d] - (Tx * ty - Ty * tx)
+        else:
+            ux = dfdt[4]
+            uy = dfdt[5]
+            uz = dfdt[6]
+        ex = r00 * ux + r10 * uy + r20 * uz
+        ey = r01 * ux + r11 * uy + r21 * uz
+        ez = r02 * ux + r12 * uy + r22 * uz
+        if 4 <= d < 7:
+            # −d(ω × Jω) = −(e_j × Jω + ω × J e_j).
+            j = d - 4
+            ejx = 1.0 if j == 0 else 0.0
+            ejy = 1.0 if j == 1 else 0.0
+            ejz = 1.0 if j == 2 else 0.0
+            cx = params[J + j]
+            cy = params[J + 3 + j]
+            cz = params[J + 6 + j]
+            ex -= ejy * hz - ejz * hy + wy * cz - wz * cy
+            ey -= ejz * hx - ejx * hz + wz * cx - wx * cz
+            ez -= ejx * hy - ejy * hx + wx * cy - wy * cx
+        value_x = params[Ji] * ex + params[Ji + 1] * ey + params[Ji + 2] * ez
+        value_y = params[Ji + 3] * ex + params[Ji + 4] * ey + params[Ji + 5] * ez
+        value_z = params[Ji + 6] * ex + params[Ji + 7] * ey + params[Ji + 8] * ez
+        if d < 7:
+            jac[4, d] = value_x
+            jac[5, d] = value_y
+            jac[6, d] = value_z
+        else:
+            dfdt[4] = value_x
+            dfdt[5] = value_y
+            dfdt[6] = value_z
+
+    # q̇ = ½ q ⊗ (0, ω): rows of q̇0..q̇3 against q0..q3, then ωx, ωy, ωz.
+    jac[0, 0] = 0.0
+    jac[0, 1] = -0.5 * wx
+    jac[0, 2] = -0.5 * wy
+    jac[0, 3] = -0.5 * wz
+    jac[0, 4] = -0.5 * q1
+    jac[0, 5] = -0.5 * q2
+    jac[0, 6] = -0.5 * q3
+    jac[1, 0] = 0.5 * wx
+    jac[1, 1] = 0.0
+    jac[1, 2] = 0.5 * wz
+    jac[1, 3] = -0.5 * wy
+    jac[1, 4] = 0.5 * q0
+    jac[1, 5] = -0.5 * q3
+    jac[1, 6] = 0.5 * q2
+    jac[2, 0] = 0.5 * wy
+    jac[2, 1] = -0.5 * wz
+    jac[2, 2] = 0.0
+    jac[2, 3] = 0.5 * wx
+    jac[2, 4] = 0.5 * q3
+    jac[2, 5] = 0.5 * q0
+    jac[2, 6] = -0.5 * q1
+    jac[3, 0] = 0.5 * wz
+    jac[3, 1] = 0.5 * wy
+    jac[3, 2] = -0.5 * wx
+    jac[3, 3] = 0.0
+    jac[3, 4] = -0.5 * q2
+    jac[3, 5] = 0.5 * q1
+    jac[3, 6] = 0.5 * q0
+    for i in range(4):
+        dfdt[i] = 0.0
 
 
 def observe(y, params, aux, out):

@@ -8,9 +8,10 @@ that alone. A linearly implicit (Rosenbrock) method solves one small linear syst
 stage instead of iterating, is L-stable, and so takes steps that accuracy alone asks for.
 
 The method is RODAS4 (Hairer & Wanner, *Solving ODEs II*, sec. IV.7): 6 stages, order 4
-with an embedded order-3 solution for step control, stiffly accurate. The Jacobian is
-formed by forward differences once per step; the 7×7 system is factorised once per
-attempted step.
+with an embedded order-3 solution for step control, stiffly accurate. The Jacobian and
+∂f/∂t are formed exactly once per step (:func:`rollover_core.simulation.dynamics.jacobian`:
+one pass, where forward differences took seven right-hand sides); the 7×7 system is
+factorised once per attempted step.
 
 Ground heights are linear in time within each ground segment (see
 :mod:`rollover_core.simulation.ground`); the integrator never steps over a segment
@@ -26,9 +27,10 @@ import numpy as np
 from numba import njit
 
 from . import dynamics
-from .dynamics import AUX_FZ_A, AUX_FZ_B, AUX_Z_A, AUX_Z_B, N_AUX, N_STATE
+from .dynamics import AUX_FZ_A, AUX_FZ_B, AUX_Z_A, AUX_Z_B, N_AUX, N_DIRECTIONS, N_STATE
 
 rhs_compiled = njit(cache=True, fastmath=False)(dynamics.rhs)
+jacobian_compiled = njit(cache=True, fastmath=False)(dynamics.jacobian)
 observe_compiled = njit(cache=True, fastmath=False)(dynamics.observe)
 
 # Columns of the record the integrator returns, one row per accepted step.
@@ -103,17 +105,22 @@ _FAC_MIN = 0.2
 _FAC_MAX = 6.0
 _FAC_REJECT = 0.1
 _FAC_SAFE = 0.9
-_SQRT_EPS = math.sqrt(np.finfo(float).eps)
 
 
 @njit(cache=True)
-def _evaluate(t, y, params, seg_start, seg_ground, ground, dydt, aux):
-    """f(t, y) inside one ground segment; ``ground`` is scratch space."""
+def _ground_at(t, seg_start, seg_ground, ground):
+    """The ground under A and B at ``t`` inside one segment, into ``ground``."""
     dt = t - seg_start
     ground[0] = seg_ground[0] + seg_ground[1] * dt
     ground[1] = seg_ground[1]
     ground[2] = seg_ground[2] + seg_ground[3] * dt
     ground[3] = seg_ground[3]
+
+
+@njit(cache=True)
+def _evaluate(t, y, params, seg_start, seg_ground, ground, dydt, aux):
+    """f(t, y) inside one ground segment; ``ground`` is scratch space."""
+    _ground_at(t, seg_start, seg_ground, ground)
     rhs_compiled(y, params, ground, dydt, aux)
 
 
@@ -234,9 +241,9 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
     y_stage = np.empty(n)
     f0 = np.empty(n)
     f_stage = np.empty(n)
-    f_pert = np.empty(n)
-    dfdt = np.zeros(n)
+    dfdt = np.empty(n)
     jac = np.empty((n, n))
+    directions = np.empty((N_DIRECTIONS, 6))
     lhs = np.empty((n, n))
     pivot = np.empty(n, dtype=np.int64)
     stages = np.empty((_S, n))
@@ -274,24 +281,9 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
             seg_stop = seg_times[segment + 1]
         g_row = seg_ground[segment]
 
-        # Jacobian by forward differences, and ∂f/∂t if the ground moves.
-        for j in range(n):
-            delta = _SQRT_EPS * max(abs(y[j]), 1e-3)
-            saved = y[j]
-            y[j] = saved + delta
-            _evaluate(t, y, params, seg_start, g_row, ground, f_pert, aux_scratch)
-            y[j] = saved
-            for i in range(n):
-                jac[i, j] = (f_pert[i] - f0[i]) / delta
-        moving_ground = g_row[1] != 0.0 or g_row[3] != 0.0
-        if moving_ground:
-            delta_t = _SQRT_EPS * max(abs(t), 1e-3)
-            _evaluate(t + delta_t, y, params, seg_start, g_row, ground, f_pert, aux_scratch)
-            for i in range(n):
-                dfdt[i] = (f_pert[i] - f0[i]) / delta_t
-        else:
-            for i in range(n):
-                dfdt[i] = 0.0
+        # Jacobian and ∂f/∂t at the step's start, where ``ground`` is.
+        _ground_at(t, seg_start, g_row, ground)
+        jacobian_compiled(y, params, ground, jac, dfdt, directions)
 
         reject_last = False
         reject_more = False

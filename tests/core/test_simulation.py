@@ -235,6 +235,64 @@ def test_result_converges_with_the_tolerance():
     assert loose.t_peak_s == pytest.approx(tight.t_peak_s, abs=2e-3)
 
 
+def _regime(aux, side):
+    """"airborne" (no normal force), "sticking" (friction below v_th) or "sliding"."""
+    if aux[dynamics.AUX_FZ_A + side] == 0.0:
+        return "airborne"
+    at_threshold = 0.8 + 0.2 * math.exp(-10.0 * 1e-4) + 4.0 * 1e-4
+    friction = aux[dynamics.AUX_FRICTION_A + side] / aux[dynamics.AUX_FZ_A + side]
+    return "sticking" if friction < at_threshold * (1.0 - 1e-9) else "sliding"
+
+
+def test_the_jacobian_is_that_of_the_right_hand_side_in_every_contact_regime():
+    # Central differences of rhs against dynamics.jacobian, at states where neither wheel
+    # changes regime within the difference stencil; the ground moves, so ∂f/∂t counts.
+    field = (0.4, -1.2, -9.7)
+    params = dynamics.pack_params(STANDARD, ContactLaw(), field)
+    rng = np.random.default_rng(7)
+    seen = {"airborne": 0, "sticking": 0, "sliding": 0}
+
+    def f(y, ground):
+        dydt, aux = np.empty(dynamics.N_STATE), np.empty(dynamics.N_AUX)
+        dynamics.rhs(y, params, ground, dydt, aux)
+        return dydt, aux
+
+    checked = 0
+    while checked < 300:
+        y = np.concatenate([[1.0], rng.normal(0.0, 0.05, 3), rng.normal(0.0, 0.3, 3)])
+        y[:4] *= rng.uniform(0.95, 1.05)
+        if checked % 2 == 0:
+            y[4:] *= 1e-5  # slow enough to stick
+        _, aux = f(y, np.zeros(4))
+        ground = np.array([aux[dynamics.AUX_Z_A] + rng.normal(0.002, 0.004), rng.normal(0.0, 0.2),
+                           aux[dynamics.AUX_Z_B] + rng.normal(0.002, 0.004), rng.normal(0.0, 0.2)])
+        dydt, aux = f(y, ground)
+        regimes = [_regime(aux, side) for side in (0, 1)]
+        jac, dfdt = np.empty((7, 7)), np.empty(7)
+        dynamics.jacobian(y, params, ground, jac, dfdt, np.empty((dynamics.N_DIRECTIONS, 6)))
+        numeric = np.empty((7, 8))
+        for j in range(8):
+            step = 1e-7 * max(abs(y[j]), 1e-2) if j < 7 else 1e-7
+            shift = np.zeros(7)
+            ground_shift = np.zeros(4)
+            if j < 7:
+                shift[j] = step
+            else:
+                ground_shift[[0, 2]] = ground[[1, 3]] * step
+            up, aux_up = f(y + shift, ground + ground_shift)
+            down, aux_down = f(y - shift, ground - ground_shift)
+            if any(_regime(a, side) != regimes[side] for a in (aux_up, aux_down) for side in (0, 1)):
+                break
+            numeric[:, j] = (up - down) / (2.0 * step)
+        else:
+            scale = np.abs(numeric).max(axis=1, keepdims=True) + 1e-12
+            np.testing.assert_allclose(np.column_stack([jac, dfdt]) / scale, numeric / scale, atol=1e-5)
+            for regime in regimes:
+                seen[regime] += 1
+            checked += 1
+    assert min(seen.values()) >= 30, seen
+
+
 def test_compiled_rosenbrock_agrees_with_plain_python_under_lsoda():
     fast = simulate_bump(STANDARD, 0.06)
     reference = simulate_bump(STANDARD, 0.06, method="lsoda")
