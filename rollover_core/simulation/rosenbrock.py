@@ -125,8 +125,8 @@ def _evaluate(t, y, params, seg_start, seg_ground, ground, dydt, aux):
 
 
 @njit(cache=True)
-def _lu_factor(a, pivot):
-    """In-place LU factorisation with partial pivoting; False if singular."""
+def _lu_factor(a, pivot, inverse_diagonal):
+    """In-place LU factorisation with partial pivoting, and 1/U_ii; False if singular."""
     n = a.shape[0]
     for col in range(n):
         best = col
@@ -144,6 +144,7 @@ def _lu_factor(a, pivot):
                 a[col, j] = a[best, j]
                 a[best, j] = tmp
         inv = 1.0 / a[col, col]
+        inverse_diagonal[col] = inv
         for row in range(col + 1, n):
             factor = a[row, col] * inv
             a[row, col] = factor
@@ -154,25 +155,29 @@ def _lu_factor(a, pivot):
 
 
 @njit(cache=True)
-def _lu_solve(a, pivot, b):
-    """Solve with the factors of :func:`_lu_factor`, overwriting ``b``."""
+def _lu_solve(a, pivot, inverse_diagonal, b, row):
+    """Solve with the factors of :func:`_lu_factor`, overwriting row ``row`` of ``b``.
+
+    The row is indexed in place, not passed as a view, and U's diagonal is multiplied by
+    its inverse, not divided: both weigh at this size, on the integrator's critical path.
+    """
     n = a.shape[0]
     for i in range(n):
         p = pivot[i]
         if p != i:
-            tmp = b[i]
-            b[i] = b[p]
-            b[p] = tmp
+            tmp = b[row, i]
+            b[row, i] = b[row, p]
+            b[row, p] = tmp
     for i in range(n):
-        acc = b[i]
+        acc = b[row, i]
         for j in range(i):
-            acc -= a[i, j] * b[j]
-        b[i] = acc
+            acc -= a[i, j] * b[row, j]
+        b[row, i] = acc
     for i in range(n - 1, -1, -1):
-        acc = b[i]
+        acc = b[row, i]
         for j in range(i + 1, n):
-            acc -= a[i, j] * b[j]
-        b[i] = acc / a[i, i]
+            acc -= a[i, j] * b[row, j]
+        b[row, i] = acc * inverse_diagonal[i]
 
 
 @njit(cache=True)
@@ -246,6 +251,7 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
     directions = np.empty((N_DIRECTIONS, 6))
     lhs = np.empty((n, n))
     pivot = np.empty(n, dtype=np.int64)
+    inverse_diagonal = np.empty(n)
     stages = np.empty((_S, n))
     aux = np.empty(N_AUX)
     aux_scratch = np.empty(N_AUX)
@@ -303,7 +309,7 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
                 for j in range(n):
                     lhs[i, j] = -jac[i, j]
                 lhs[i, i] += 1.0 / (h * _GAMMA)
-            if not _lu_factor(lhs, pivot):
+            if not _lu_factor(lhs, pivot, inverse_diagonal):
                 h *= 0.5
                 n_rejected += 1
                 continue
@@ -326,7 +332,7 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
                     for j in range(stage):
                         acc += _C[base + j] / h * stages[j, i]
                     stages[stage, i] = acc
-                _lu_solve(lhs, pivot, stages[stage])
+                _lu_solve(lhs, pivot, inverse_diagonal, stages, stage)
 
             err = 0.0
             for i in range(n):
