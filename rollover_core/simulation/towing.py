@@ -28,11 +28,14 @@ from .run import ContactLaw, SimulationResult, SolverSettings, _field, crossing_
 SETTLING_TIME_S = 3.0
 """How long a run goes on after the last level change [s] unless a duration is given."""
 
-TOWING_SOLVER = SolverSettings(max_step_s=1e-2)
+TOWING_SOLVER = SolverSettings(atol=3e-8, max_step_s=1e-2)
 """Integration settings of a towing run: steps up to 10 ms, against 2 ms for the single
 bump. The roll periods are 0.26–1.6 s; the larger step changes the largest tilt by under
 10⁻⁵° and its time by under 10⁻⁴ s (the thesis unit and the 60 t generator, 1–20 km/h),
-and takes a third to a half as many steps over the long runs of low speeds."""
+and takes a third to a half as many steps over the long runs of low speeds. The absolute
+tolerance of 3·10⁻⁸ (rad, rad/s), against 10⁻⁸, takes a ninth fewer steps and keeps the
+largest tilt within 10⁻⁵° of a run at rtol 10⁻⁹ (single drops, undulations, a rise, a
+heel, the seeded stern ramp, 1–20 km/h)."""
 
 
 @dataclass(frozen=True)
