@@ -29,9 +29,14 @@ from numba import njit
 from . import dynamics
 from .dynamics import AUX_FZ_A, AUX_FZ_B, AUX_Z_A, AUX_Z_B, N_AUX, N_DIRECTIONS, N_STATE
 
-rhs_compiled = njit(cache=True, fastmath=False)(dynamics.rhs)
-jacobian_compiled = njit(cache=True, fastmath=False)(dynamics.jacobian)
-observe_compiled = njit(cache=True, fastmath=False)(dynamics.observe)
+# Division as numpy divides, without Python's check for a zero divisor on every division:
+# the check costs a sixth of the run time, and no divisor here can be zero (each is a
+# positive tolerance, step, norm or speed above v_th, or a pivot tested before).
+compiled = njit(cache=True, fastmath=False, error_model="numpy")
+
+rhs_compiled = compiled(dynamics.rhs)
+jacobian_compiled = compiled(dynamics.jacobian)
+observe_compiled = compiled(dynamics.observe)
 
 # Columns of the record the integrator returns, one row per accepted step.
 REC_T = 0
@@ -107,7 +112,7 @@ _FAC_REJECT = 0.1
 _FAC_SAFE = 0.9
 
 
-@njit(cache=True)
+@compiled
 def _ground_at(t, seg_start, seg_ground, ground):
     """The ground under A and B at ``t`` inside one segment, into ``ground``."""
     dt = t - seg_start
@@ -117,14 +122,14 @@ def _ground_at(t, seg_start, seg_ground, ground):
     ground[3] = seg_ground[3]
 
 
-@njit(cache=True)
+@compiled
 def _evaluate(t, y, params, seg_start, seg_ground, ground, dydt, aux):
     """f(t, y) inside one ground segment; ``ground`` is scratch space."""
     _ground_at(t, seg_start, seg_ground, ground)
     rhs_compiled(y, params, ground, dydt, aux)
 
 
-@njit(cache=True)
+@compiled
 def _lu_factor(a, pivot, inverse_diagonal):
     """In-place LU factorisation with partial pivoting, and 1/U_ii; False if singular."""
     n = a.shape[0]
@@ -154,7 +159,7 @@ def _lu_factor(a, pivot, inverse_diagonal):
     return True
 
 
-@njit(cache=True)
+@compiled
 def _lu_solve(a, pivot, inverse_diagonal, b, row):
     """Solve with the factors of :func:`_lu_factor`, overwriting row ``row`` of ``b``.
 
@@ -180,7 +185,7 @@ def _lu_solve(a, pivot, inverse_diagonal, b, row):
         b[row, i] = acc * inverse_diagonal[i]
 
 
-@njit(cache=True)
+@compiled
 def _store(record, row, t, y, aux, ground, observed):
     record[row, REC_T] = t
     for i in range(N_STATE):
@@ -196,7 +201,7 @@ def _store(record, row, t, y, aux, ground, observed):
     record[row, REC_ENERGY] = observed[2]
 
 
-@njit(cache=True)
+@compiled
 def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_first, h_start,
               max_steps, stop_at_rollover):
     """Integrate the bump model from t = seg_times[0] to ``t_end``.
