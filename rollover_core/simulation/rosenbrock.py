@@ -10,8 +10,8 @@ stage instead of iterating, is L-stable, and so takes steps that accuracy alone 
 The method is RODAS4 (Hairer & Wanner, *Solving ODEs II*, sec. IV.7): 6 stages, order 4
 with an embedded order-3 solution for step control, stiffly accurate. The Jacobian and
 ∂f/∂t are formed exactly once per step (:func:`rollover_core.simulation.dynamics.jacobian`:
-one pass, where forward differences took seven right-hand sides); the 7×7 system is
-factorised once per attempted step.
+one pass, where forward differences took seven right-hand sides); the 7×7 matrix of the
+stages is inverted once per attempted step.
 
 Ground heights are linear in time within each ground segment (see
 :mod:`rollover_core.simulation.ground`); the integrator never steps over a segment
@@ -130,9 +130,17 @@ def _evaluate(t, y, params, seg_start, seg_ground, ground, dydt, aux):
 
 
 @compiled
-def _lu_factor(a, pivot, inverse_diagonal):
-    """In-place LU factorisation with partial pivoting, and 1/U_ii; False if singular."""
+def _invert(a, inverse):
+    """``inverse`` = a⁻¹ by Gauss–Jordan elimination with partial pivoting, overwriting
+    ``a``; False if singular.
+
+    Each stage then solves by one product with the inverse, whose seven dot products run
+    side by side, where a triangular solve is one long chain of dependent operations.
+    """
     n = a.shape[0]
+    for i in range(n):
+        for j in range(n):
+            inverse[i, j] = 1.0 if i == j else 0.0
     for col in range(n):
         best = col
         best_value = abs(a[col, col])
@@ -142,47 +150,29 @@ def _lu_factor(a, pivot, inverse_diagonal):
                 best_value = abs(a[row, col])
         if best_value == 0.0:
             return False
-        pivot[col] = best
         if best != col:
-            for j in range(n):
+            for j in range(col, n):
                 tmp = a[col, j]
                 a[col, j] = a[best, j]
                 a[best, j] = tmp
+            for j in range(n):
+                tmp = inverse[col, j]
+                inverse[col, j] = inverse[best, j]
+                inverse[best, j] = tmp
         inv = 1.0 / a[col, col]
-        inverse_diagonal[col] = inv
-        for row in range(col + 1, n):
-            factor = a[row, col] * inv
-            a[row, col] = factor
-            if factor != 0.0:
-                for j in range(col + 1, n):
-                    a[row, j] -= factor * a[col, j]
+        for j in range(col, n):
+            a[col, j] *= inv
+        for j in range(n):
+            inverse[col, j] *= inv
+        for row in range(n):
+            if row != col:
+                factor = a[row, col]
+                if factor != 0.0:
+                    for j in range(col, n):
+                        a[row, j] -= factor * a[col, j]
+                    for j in range(n):
+                        inverse[row, j] -= factor * inverse[col, j]
     return True
-
-
-@compiled
-def _lu_solve(a, pivot, inverse_diagonal, b, row):
-    """Solve with the factors of :func:`_lu_factor`, overwriting row ``row`` of ``b``.
-
-    The row is indexed in place, not passed as a view, and U's diagonal is multiplied by
-    its inverse, not divided: both weigh at this size, on the integrator's critical path.
-    """
-    n = a.shape[0]
-    for i in range(n):
-        p = pivot[i]
-        if p != i:
-            tmp = b[row, i]
-            b[row, i] = b[row, p]
-            b[row, p] = tmp
-    for i in range(n):
-        acc = b[row, i]
-        for j in range(i):
-            acc -= a[i, j] * b[row, j]
-        b[row, i] = acc
-    for i in range(n - 1, -1, -1):
-        acc = b[row, i]
-        for j in range(i + 1, n):
-            acc -= a[i, j] * b[row, j]
-        b[row, i] = acc * inverse_diagonal[i]
 
 
 @compiled
@@ -255,9 +245,9 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
     jac = np.empty((n, n))
     directions = np.empty((N_DIRECTIONS, 6))
     lhs = np.empty((n, n))
-    pivot = np.empty(n, dtype=np.int64)
-    inverse_diagonal = np.empty(n)
+    lhs_inverse = np.empty((n, n))
     stages = np.empty((_S, n))
+    stage_rhs = np.empty(n)
     aux = np.empty(N_AUX)
     aux_scratch = np.empty(N_AUX)
     ground = np.empty(4)
@@ -314,7 +304,7 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
                 for j in range(n):
                     lhs[i, j] = -jac[i, j]
                 lhs[i, i] += 1.0 / (h * _GAMMA)
-            if not _lu_factor(lhs, pivot, inverse_diagonal):
+            if not _invert(lhs, lhs_inverse):
                 h *= 0.5
                 n_rejected += 1
                 continue
@@ -336,8 +326,12 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
                     acc = f_stage[i] + _GAMMA_I[stage] * h * dfdt[i]
                     for j in range(stage):
                         acc += _C[base + j] / h * stages[j, i]
+                    stage_rhs[i] = acc
+                for i in range(n):
+                    acc = 0.0
+                    for j in range(n):
+                        acc += lhs_inverse[i, j] * stage_rhs[j]
                     stages[stage, i] = acc
-                _lu_solve(lhs, pivot, inverse_diagonal, stages, stage)
 
             err = 0.0
             for i in range(n):
