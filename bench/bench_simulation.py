@@ -2,15 +2,19 @@
 
 Simulates 2 s of the thesis' standard bump (d = 0.05 m, k = 3e5 N/m, c = 5477 N·s/m) on one
 core with the compiled Rosenbrock integrator, and the same model as plain Python under
-scipy's solve_ivp (LSODA) at the same tolerances, in one run. Prints the wall time of
-each, how much faster than real time each is, their ratio, and how far each ϕ2 lies from
+scipy's solve_ivp (LSODA) at the same tolerances, in one run. Prints the time of each
+(the least CPU time of the repeats, so that other load on a shared machine counts less),
+how much faster than real time each is, their ratio, and how far each ϕ2 lies from
 a tight-tolerance reference.
 
-Then towing: the README's 60 t generator on the Houcon 40 ft on its own tyres, over a
-3 cm drop and a 2 cm drop 1.8 m further under the right side (the seeded stern-ramp
-route), at 5 km/h, and the critical-speed sweep over 1–20 km/h (20 speeds). Each is
-printed as runs per second and against the standard bump as the baseline, measured in
-the same process.
+Then towing, as an assessment tows: the README's 60 t generator on the Houcon 40 ft on its
+own tyres, at the seeded "Stern ramp, loading" site (a 3 cm drop at the ramp lip and a
+2 cm drop 1.8 m further, both under the right side; 1° heel, a 7° slope, a 15 m turn at
+5 km/h, 15 m/s wind). One run at 5 km/h, the speed sweep of the assessment (1–20 km/h, 20
+speeds: the critical towing speed and the largest tilt at each), and the same 20 speeds
+run one by one (towing_run each, the straightforward way). Each is printed as its cost,
+towing runs per second, and against the standard bump as the baseline, measured in the
+same process; the sweep also against the speeds one by one.
 
     .venv/bin/python bench/bench_simulation.py [--repeats 20] [--baseline-repeats 3]
 """
@@ -26,9 +30,12 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
+from rollover_core.assessment import TOWING_SPEEDS_KMH  # noqa: E402
+from rollover_core.conditions import Conditions, resolve  # noqa: E402
 from rollover_core.rigid_unit import thesis_unit  # noqa: E402
 from rollover_core.simulation import (  # noqa: E402
-    RoadProfile,
+    LevelChange,
+    Route,
     SolverSettings,
     critical_towing_speed,
     roll_mode,
@@ -48,16 +55,21 @@ HOUCON_40 = TrailerType(
 )
 GENERATOR = Cargo(mass_kg=60000.0, length_m=6.0, width_m=2.5, height_m=3.0, cg_lateral_offset_m=0.0,
                   cg_from_rear_m=5.0, cg_height_above_deck_m=1.5)
-ROUTE = RoadProfile.steps([-0.03, -0.02], [1.0, 2.8])
+# The seeded "Stern ramp, loading" site (migrations/versions/0006_site_profiles.py).
+STERN_RAMP_ROUTE = Route((LevelChange(0.0, -0.03, "right"), LevelChange(1.8, -0.02, "right")))
 KMH = 3.6
+STERN_RAMP_CONDITIONS = Conditions(heel_rad=np.radians(1.0), slope_rad=np.radians(7.0), turn_radius_m=15.0,
+                                   towing_speed_m_per_s=5.0 / KMH, wind_speed_m_per_s=15.0)
 
 
 def best_of(repeats: int, work) -> tuple[float, object]:
+    """The least CPU time of ``repeats`` calls [s] (CPU time, so that other load on a shared
+    machine counts less), and the last result."""
     best, result = float("inf"), None
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         result = work()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return best, result
 
 
@@ -101,26 +113,41 @@ def main() -> None:
 
     unit = assemble_unit(HOUCON_40, GENERATOR)
     tyres = trailer_contact(HOUCON_40)
-    speeds = np.linspace(1.0, 20.0, 20) / KMH
+    # The field of the site's conditions pushing toward the right, as the assessment has it.
+    field = resolve(STERN_RAMP_CONDITIONS, mass_kg=unit.mass_G_kg, cg_height_above_pivots_m=unit.r_G_m[2],
+                    deck_height_above_pivots_m=HOUCON_40.deck_height_m - HOUCON_40.pivot_height_m,
+                    cargo_length_m=GENERATOR.length_m, cargo_height_m=GENERATOR.height_m).field_toward_b
+    profile_a, profile_b = STERN_RAMP_ROUTE.profiles()
+    speeds = np.array(TOWING_SPEEDS_KMH) / KMH
 
     def tow():
-        return towing_run(unit, None, ROUTE, 5.0 / KMH, tyres)
+        return towing_run(unit, profile_a, profile_b, 5.0 / KMH, tyres, field)
 
     def sweep():
-        return critical_towing_speed(unit, None, ROUTE, speeds, tyres)
+        return critical_towing_speed(unit, profile_a, profile_b, speeds, tyres, field)
+
+    def one_by_one():
+        return [towing_run(unit, profile_a, profile_b, float(v), tyres, field) for v in speeds]
 
     tow_time, towed = best_of(args.repeats, tow)
     sweep_time, swept = best_of(max(1, args.repeats // 4), sweep)
+    single_time, singles = best_of(max(1, args.repeats // 4), one_by_one)
     critical = swept.critical_speed_m_per_s
+    apart = max(abs(run.phi_max_deg - alone.phi_max_deg) for run, alone in zip(swept.runs, singles))
     print()
-    print("towing                       60 t generator on the Houcon 40 ft, 3 cm then 2 cm drop 1.8 m apart under B")
-    print(f"roll period                  {roll_mode(unit, tyres).period_s:10.3f} s")
+    print("towing                       60 t generator on the Houcon 40 ft at the seeded stern ramp: 3 cm drop at 0 m,")
+    print("                             2 cm at 1.8 m under B; 1 deg heel, 7 deg slope, 15 m turn, 15 m/s wind")
+    print(f"roll period                  {roll_mode(unit, tyres, field).period_s:10.3f} s")
     print(f"towing run at 5 km/h         {tow_time * 1e3:10.2f} ms  {1.0 / tow_time:10.1f} runs/s"
           f"  {tow_time / fast_time:6.1f} x the standard bump  ({towed.time_s[-1]:.2f} s simulated,"
           f" phi_max {towed.phi_max_deg:.2f} deg)")
-    print(f"sweep 1-20 km/h, 20 speeds   {sweep_time * 1e3:10.2f} ms  {len(speeds) / sweep_time:10.1f} runs/s"
+    print(f"sweep 1-20 km/h, {len(speeds)} speeds   {sweep_time * 1e3:10.2f} ms  {len(speeds) / sweep_time:10.1f} runs/s"
           f"  {sweep_time / fast_time:6.1f} x the standard bump  (critical speed "
           f"{'none' if critical is None else f'{critical * KMH:g} km/h'})")
+    print(f"the same speeds one by one   {single_time * 1e3:10.2f} ms  {len(speeds) / single_time:10.1f} runs/s"
+          f"  {single_time / fast_time:6.1f} x the standard bump")
+    print(f"sweep / one by one           {sweep_time / single_time:10.2f}      "
+          f"(largest tilts within {apart:.1e} deg of each other)")
 
 
 if __name__ == "__main__":
