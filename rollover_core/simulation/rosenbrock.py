@@ -8,9 +8,10 @@ that alone. A linearly implicit (Rosenbrock) method solves one small linear syst
 stage instead of iterating, is L-stable, and so takes steps that accuracy alone asks for.
 
 The method is RODAS4 (Hairer & Wanner, *Solving ODEs II*, sec. IV.7): 6 stages, order 4
-with an embedded order-3 solution for step control, stiffly accurate. The Jacobian is
-formed by forward differences once per step; the 7×7 system is factorised once per
-attempted step.
+with an embedded order-3 solution for step control, stiffly accurate. The Jacobian and
+∂f/∂t are formed exactly once per step (:func:`rollover_core.simulation.dynamics.jacobian`:
+one pass, where forward differences took seven right-hand sides); the 7×7 matrix of the
+stages is inverted once per attempted step.
 
 Ground heights are linear in time within each ground segment (see
 :mod:`rollover_core.simulation.ground`); the integrator never steps over a segment
@@ -26,10 +27,16 @@ import numpy as np
 from numba import njit
 
 from . import dynamics
-from .dynamics import AUX_FZ_A, AUX_FZ_B, AUX_Z_A, AUX_Z_B, N_AUX, N_STATE
+from .dynamics import AUX_FZ_A, AUX_FZ_B, AUX_Z_A, AUX_Z_B, N_AUX, N_DIRECTIONS, N_STATE
 
-rhs_compiled = njit(cache=True, fastmath=False)(dynamics.rhs)
-observe_compiled = njit(cache=True, fastmath=False)(dynamics.observe)
+# Division as numpy divides, without Python's check for a zero divisor on every division:
+# the check costs a sixth of the run time, and no divisor here can be zero (each is a
+# positive tolerance, step, norm or speed above v_th, or a pivot tested before).
+compiled = njit(cache=True, fastmath=False, error_model="numpy")
+
+rhs_compiled = compiled(dynamics.rhs)
+jacobian_compiled = compiled(dynamics.jacobian)
+observe_compiled = compiled(dynamics.observe)
 
 # Columns of the record the integrator returns, one row per accepted step.
 REC_T = 0
@@ -103,24 +110,37 @@ _FAC_MIN = 0.2
 _FAC_MAX = 6.0
 _FAC_REJECT = 0.1
 _FAC_SAFE = 0.9
-_SQRT_EPS = math.sqrt(np.finfo(float).eps)
 
 
-@njit(cache=True)
-def _evaluate(t, y, params, seg_start, seg_ground, ground, dydt, aux):
-    """f(t, y) inside one ground segment; ``ground`` is scratch space."""
+@compiled
+def _ground_at(t, seg_start, seg_ground, ground):
+    """The ground under A and B at ``t`` inside one segment, into ``ground``."""
     dt = t - seg_start
     ground[0] = seg_ground[0] + seg_ground[1] * dt
     ground[1] = seg_ground[1]
     ground[2] = seg_ground[2] + seg_ground[3] * dt
     ground[3] = seg_ground[3]
+
+
+@compiled
+def _evaluate(t, y, params, seg_start, seg_ground, ground, dydt, aux):
+    """f(t, y) inside one ground segment; ``ground`` is scratch space."""
+    _ground_at(t, seg_start, seg_ground, ground)
     rhs_compiled(y, params, ground, dydt, aux)
 
 
-@njit(cache=True)
-def _lu_factor(a, pivot):
-    """In-place LU factorisation with partial pivoting; False if singular."""
+@compiled
+def _invert(a, inverse):
+    """``inverse`` = a⁻¹ by Gauss–Jordan elimination with partial pivoting, overwriting
+    ``a``; False if singular.
+
+    Each stage then solves by one product with the inverse, whose seven dot products run
+    side by side, where a triangular solve is one long chain of dependent operations.
+    """
     n = a.shape[0]
+    for i in range(n):
+        for j in range(n):
+            inverse[i, j] = 1.0 if i == j else 0.0
     for col in range(n):
         best = col
         best_value = abs(a[col, col])
@@ -130,45 +150,32 @@ def _lu_factor(a, pivot):
                 best_value = abs(a[row, col])
         if best_value == 0.0:
             return False
-        pivot[col] = best
         if best != col:
-            for j in range(n):
+            for j in range(col, n):
                 tmp = a[col, j]
                 a[col, j] = a[best, j]
                 a[best, j] = tmp
+            for j in range(n):
+                tmp = inverse[col, j]
+                inverse[col, j] = inverse[best, j]
+                inverse[best, j] = tmp
         inv = 1.0 / a[col, col]
-        for row in range(col + 1, n):
-            factor = a[row, col] * inv
-            a[row, col] = factor
-            if factor != 0.0:
-                for j in range(col + 1, n):
-                    a[row, j] -= factor * a[col, j]
+        for j in range(col, n):
+            a[col, j] *= inv
+        for j in range(n):
+            inverse[col, j] *= inv
+        for row in range(n):
+            if row != col:
+                factor = a[row, col]
+                if factor != 0.0:
+                    for j in range(col, n):
+                        a[row, j] -= factor * a[col, j]
+                    for j in range(n):
+                        inverse[row, j] -= factor * inverse[col, j]
     return True
 
 
-@njit(cache=True)
-def _lu_solve(a, pivot, b):
-    """Solve with the factors of :func:`_lu_factor`, overwriting ``b``."""
-    n = a.shape[0]
-    for i in range(n):
-        p = pivot[i]
-        if p != i:
-            tmp = b[i]
-            b[i] = b[p]
-            b[p] = tmp
-    for i in range(n):
-        acc = b[i]
-        for j in range(i):
-            acc -= a[i, j] * b[j]
-        b[i] = acc
-    for i in range(n - 1, -1, -1):
-        acc = b[i]
-        for j in range(i + 1, n):
-            acc -= a[i, j] * b[j]
-        b[i] = acc / a[i, i]
-
-
-@njit(cache=True)
+@compiled
 def _store(record, row, t, y, aux, ground, observed):
     record[row, REC_T] = t
     for i in range(N_STATE):
@@ -184,8 +191,8 @@ def _store(record, row, t, y, aux, ground, observed):
     record[row, REC_ENERGY] = observed[2]
 
 
-@njit(cache=True)
-def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_first,
+@compiled
+def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_first, h_start,
               max_steps, stop_at_rollover):
     """Integrate the bump model from t = seg_times[0] to ``t_end``.
 
@@ -205,7 +212,10 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
     rtol, atol : float
         Relative and absolute tolerance on the state (quaternion [-], ω [rad/s]).
     h_max, h_first : float
-        Largest step, and the first step of every segment [s].
+        Largest step, and the first step of every segment after the first [s].
+    h_start : float
+        The first step [s]: ``h_first`` for a run from a ground step or from rest, or the
+        ``h_next`` of the run this one continues on the same ground.
     max_steps : int
         Most steps (accepted or rejected) before giving up.
     stop_at_rollover : bool
@@ -220,6 +230,8 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
         ``STATUS_*``.
     n_accepted, n_rejected : int
         Step counts.
+    h_next : float
+        The step the controller would take next [s].
     """
     n = N_STATE
     capacity = 1024
@@ -229,12 +241,13 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
     y_stage = np.empty(n)
     f0 = np.empty(n)
     f_stage = np.empty(n)
-    f_pert = np.empty(n)
-    dfdt = np.zeros(n)
+    dfdt = np.empty(n)
     jac = np.empty((n, n))
+    directions = np.empty((N_DIRECTIONS, 6))
     lhs = np.empty((n, n))
-    pivot = np.empty(n, dtype=np.int64)
+    lhs_inverse = np.empty((n, n))
     stages = np.empty((_S, n))
+    stage_rhs = np.empty(n)
     aux = np.empty(N_AUX)
     aux_scratch = np.empty(N_AUX)
     ground = np.empty(4)
@@ -252,7 +265,7 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
     n_accepted = 0
     n_rejected = 0
     status = STATUS_DONE
-    h = h_first
+    h = h_start
     n_segments = seg_ground.shape[0]
     while t < t_end and status == STATUS_DONE:
         # Move to the segment that contains t (a boundary starts the next one).
@@ -269,24 +282,9 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
             seg_stop = seg_times[segment + 1]
         g_row = seg_ground[segment]
 
-        # Jacobian by forward differences, and ∂f/∂t if the ground moves.
-        for j in range(n):
-            delta = _SQRT_EPS * max(abs(y[j]), 1e-3)
-            saved = y[j]
-            y[j] = saved + delta
-            _evaluate(t, y, params, seg_start, g_row, ground, f_pert, aux_scratch)
-            y[j] = saved
-            for i in range(n):
-                jac[i, j] = (f_pert[i] - f0[i]) / delta
-        moving_ground = g_row[1] != 0.0 or g_row[3] != 0.0
-        if moving_ground:
-            delta_t = _SQRT_EPS * max(abs(t), 1e-3)
-            _evaluate(t + delta_t, y, params, seg_start, g_row, ground, f_pert, aux_scratch)
-            for i in range(n):
-                dfdt[i] = (f_pert[i] - f0[i]) / delta_t
-        else:
-            for i in range(n):
-                dfdt[i] = 0.0
+        # Jacobian and ∂f/∂t at the step's start, where ``ground`` is.
+        _ground_at(t, seg_start, g_row, ground)
+        jacobian_compiled(y, params, ground, jac, dfdt, directions)
 
         reject_last = False
         reject_more = False
@@ -306,7 +304,7 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
                 for j in range(n):
                     lhs[i, j] = -jac[i, j]
                 lhs[i, i] += 1.0 / (h * _GAMMA)
-            if not _lu_factor(lhs, pivot):
+            if not _invert(lhs, lhs_inverse):
                 h *= 0.5
                 n_rejected += 1
                 continue
@@ -328,8 +326,12 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
                     acc = f_stage[i] + _GAMMA_I[stage] * h * dfdt[i]
                     for j in range(stage):
                         acc += _C[base + j] / h * stages[j, i]
+                    stage_rhs[i] = acc
+                for i in range(n):
+                    acc = 0.0
+                    for j in range(n):
+                        acc += lhs_inverse[i, j] * stage_rhs[j]
                     stages[stage, i] = acc
-                _lu_solve(lhs, pivot, stages[stage])
 
             err = 0.0
             for i in range(n):
@@ -379,4 +381,4 @@ def integrate(y0, params, seg_times, seg_ground, t_end, rtol, atol, h_max, h_fir
             reject_last = True
             h *= factor
             n_rejected += 1
-    return record[:rows].copy(), status, n_accepted, n_rejected
+    return record[:rows].copy(), status, n_accepted, n_rejected, h
