@@ -28,14 +28,15 @@ from .run import ContactLaw, SimulationResult, SolverSettings, _field, crossing_
 SETTLING_TIME_S = 3.0
 """How long a run goes on after the last level change [s] unless a duration is given."""
 
-TOWING_SOLVER = SolverSettings(atol=3e-8, max_step_s=1e-2)
-"""Integration settings of a towing run: steps up to 10 ms, against 2 ms for the single
-bump. The roll periods are 0.26–1.6 s; the larger step changes the largest tilt by under
-10⁻⁵° and its time by under 10⁻⁴ s (the thesis unit and the 60 t generator, 1–20 km/h),
-and takes a third to a half as many steps over the long runs of low speeds. The absolute
-tolerance of 3·10⁻⁸ (rad, rad/s), against 10⁻⁸, takes a ninth fewer steps and keeps the
-largest tilt within 10⁻⁵° of a run at rtol 10⁻⁹ (single drops, undulations, a rise, a
-heel, the seeded stern ramp, 1–20 km/h)."""
+TOWING_SOLVER = SolverSettings(rtol=1e-5, atol=1e-7, max_step_s=2e-2)
+"""Integration settings of a towing run: steps up to 20 ms, against 2 ms for the single
+bump, and tolerances of 10⁻⁵ relative and 10⁻⁷ absolute (rad, rad/s), against 10⁻⁶ and
+10⁻⁸. The roll periods are 0.26–1.6 s. Against runs at rtol 10⁻⁹ the largest tilt stays
+within 4·10⁻⁴° (the 50 t and 60 t generators on the Houcon 40 ft under the seeded stern
+ramp's conditions, over its route and over a 2.5 cm undulation, 1–20 km/h), far below
+the 0.1° the answers are given to and the simulation's own 0.1–0.2° from the rigid
+impact, and the critical speeds are the same; a 20-speed sweep takes a third less time
+than at 10 ms steps and 10⁻⁶/3·10⁻⁸."""
 
 
 @dataclass(frozen=True)

@@ -346,3 +346,17 @@ def test_towing_bad_input_gets_one_line_and_status_2(capsys, argv, words):
     code, out, err = run_cli(capsys, *argv)
     assert code == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and words in err
+
+
+def test_the_towing_settings_keep_the_largest_tilt_of_a_tight_run():
+    from rollover_core.simulation import LevelChange, Route
+    from rollover_core.simulation.run import SolverSettings
+
+    field = effective_field(math.radians(1.0), math.radians(7.0), 0.02 * 9.81)
+    profile_a, profile_b = Route((LevelChange(0.0, -0.03, "right"), LevelChange(1.8, -0.02, "right"))).profiles()
+    speeds = np.array([1.0, 5.0, 12.0, 20.0]) / KMH
+    default = critical_towing_speed(GENERATOR, profile_a, profile_b, speeds, GENERATOR_TYRES, field)
+    tight = critical_towing_speed(GENERATOR, profile_a, profile_b, speeds, GENERATOR_TYRES, field,
+                                  solver=SolverSettings(rtol=1e-9, atol=1e-11, max_step_s=1e-2))
+    assert np.max(np.abs(np.array(default.phi_max_deg) - np.array(tight.phi_max_deg))) < 1e-3
+    assert default.critical_speed_m_per_s == tight.critical_speed_m_per_s
