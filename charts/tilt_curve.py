@@ -143,10 +143,10 @@ def tilt_curve_chart(curve: TiltCurve, size: Size = SCREEN) -> str:
         label_axes(axes, x=("drop height d", "m"), y=("tilt after the drop ϕ2", "°"))
         # Below the plot, so that it never covers a curve and the layout keeps it whole.
         figure.legend(loc="outside lower center", ncols=2)
-        heading = "; ".join(words for words in (
+        # One line each, so that neither runs out of a phone-sized chart.
+        heading = "\n".join(words[:1].upper() + words[1:] for words in (
             curve.conditions_words if curve.has_level else "",
             "worst case within the CG tolerances" if curve.worst_case_words else "") if words)
         if heading:
-            axes.set_title(heading[:1].upper() + heading[1:], loc="left",
-                           fontsize=style.SMALLEST_TEXT_PT, color=style.MUTED)
+            axes.set_title(heading, loc="left", fontsize=style.SMALLEST_TEXT_PT, color=style.MUTED)
         return render(figure, "Tilt after the drop against the drop height", _description(curve))
