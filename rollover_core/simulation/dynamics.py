@@ -15,10 +15,11 @@ q = (1, 0, 0, 0) is the unit standing on level ground.
 The model functions here (:func:`rhs`, :func:`observe`, and :func:`jacobian`, the exact
 derivative of :func:`rhs` for the integrator) are written as plain scalar Python on
 purpose: the same source is compiled by numba for the fast integrator (:mod:`.rosenbrock`)
-and run as it is for the straightforward reference path (scipy ``solve_ivp``). The one
-helper they share, :func:`rotation_matrix`, is ``register_jitable``: compiled into them
-under numba, plain Python otherwise, so both versions are the same model, evaluated the
-same way.
+and run as it is for the straightforward reference path (scipy ``solve_ivp``). The
+helpers they share (:func:`rotation_matrix` and those after it, which hold the parts of
+:func:`rhs` that :func:`jacobian` differentiates) are ``register_jitable``: compiled into
+them under numba, plain Python otherwise, so both versions are the same model, evaluated
+the same way.
 
 All numbers of the unit and the contact law travel in one flat float array ``params``;
 the ``P_*`` constants below are its layout (see :func:`pack_params`).
@@ -89,6 +90,142 @@ def rotation_matrix(y):
     )
 
 
+# The helpers below hold what :func:`rhs` and :func:`jacobian` share, so that the
+# derivative is taken of the very expressions the model evaluates, rounded the same way.
+# Like :func:`rotation_matrix` they are ``register_jitable`` and return tuples. The
+# per-wheel ones take scalars and tuples, no arrays: given ``params`` and ``ground`` there,
+# the compiled :func:`rhs` took twice as long (the arrays' reference counts at each call).
+
+
+@register_jitable
+def rotate(r, x, y, z):
+    """The 3×3 matrix ``r`` (9 floats, row by row) applied to the vector (x, y, z)."""
+    return (
+        r[0] * x + r[1] * y + r[2] * z,
+        r[3] * x + r[4] * y + r[5] * z,
+        r[6] * x + r[7] * y + r[8] * z,
+    )
+
+
+@register_jitable
+def rotate_back(r, x, y, z):
+    """The transpose of ``r`` applied to (x, y, z): world axes → body axes."""
+    return (
+        r[0] * x + r[3] * y + r[6] * z,
+        r[1] * x + r[4] * y + r[7] * z,
+        r[2] * x + r[5] * y + r[8] * z,
+    )
+
+
+@register_jitable
+def cross(ax, ay, az, bx, by, bz):
+    """The cross product a × b."""
+    return (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
+
+
+@register_jitable
+def contact_law(params):
+    """The constants of the contact law (eq. 27–31) as one tuple, for the helpers below:
+    (k [N/m], c [N·s/m], F_C [-], f [s/m], v_th [m/s], c_v [s/m], c_brk [-])."""
+    return (params[P_K], params[P_C], params[P_FC], params[P_FV], params[P_VTH], params[P_CV], params[P_CBRK])
+
+
+@register_jitable
+def field(params):
+    """The effective field f, world axes [m/s²]."""
+    return params[P_FIELD], params[P_FIELD + 1], params[P_FIELD + 2]
+
+
+@register_jitable
+def params_matrix_times(params, start, x, y, z):
+    """The 3×3 matrix stored row-major at ``params[start:start + 9]`` applied to (x, y, z)."""
+    return (
+        params[start] * x + params[start + 1] * y + params[start + 2] * z,
+        params[start + 3] * x + params[start + 4] * y + params[start + 5] * z,
+        params[start + 6] * x + params[start + 7] * y + params[start + 8] * z,
+    )
+
+
+@register_jitable
+def field_torque_on_G(params, r):
+    """The lever g = R s_G [m] and the field's torque m_G g × f about C [N·m], world axes."""
+    gx, gy, gz = rotate(r, params[P_S_G], params[P_S_G + 1], params[P_S_G + 2])
+    m_G = params[P_M_G]
+    f_x, f_y, f_z = field(params)
+    ux, uy, uz = cross(gx, gy, gz, f_x, f_y, f_z)
+    return gx, gy, gz, m_G * ux, m_G * uy, m_G * uz
+
+
+@register_jitable
+def normal_force(r, Wx, Wy, Wz, sx, sy, sz, z_C, z_ground, z_ground_rate, law):
+    """Where a wheel is, how it moves and how hard the ground pushes it (eq. 27).
+
+    The wheel sits at s [m] from C in body axes, C at height z_C [m], the ground under it
+    at z_ground [m] moving at z_ground_rate [m/s]; ``law`` is :func:`contact_law`. Returns
+    its lever p = R s [m] and velocity v = W × p [m/s] (world axes), its height [m], the
+    compression δ = z_ground − z_wheel [m] and the normal force F_z [N].
+    """
+    px, py, pz = rotate(r, sx, sy, sz)
+    vx, vy, vz = cross(Wx, Wy, Wz, px, py, pz)
+    z_wheel = z_C + pz
+    compression = z_ground - z_wheel
+    compression_rate = z_ground_rate - vz
+    fz = 0.0
+    if compression >= 0.0:
+        fz = law[0] * compression + law[1] * compression_rate
+        if fz < 0.0:
+            fz = 0.0
+    return px, py, pz, vx, vy, vz, z_wheel, compression, fz
+
+
+@register_jitable
+def friction_velocity(vx, vy, vz, rdx, rdy, rdz):
+    """v_F (eq. 30): the rolling component (along rd, the body y axis) dropped, then the
+    vertical. Returns the rolling component, v_F's x and y and |v_F| [m/s]."""
+    along = vx * rdx + vy * rdy + vz * rdz
+    fvx = vx - along * rdx
+    fvy = vy - along * rdy
+    return along, fvx, fvy, math.sqrt(fvx * fvx + fvy * fvy)
+
+
+FRICTION_NONE = 0  # airborne, or no friction in the law
+FRICTION_SLIDING = 1  # |v_F| ≥ v_th
+FRICTION_STICKING = 2  # |v_F| < v_th, the linear law
+
+
+@register_jitable
+def friction_force(fz, fvx, fvy, speed, law):
+    """The friction force (eq. 28–31) of a wheel pressed by ``fz`` [N] with velocity v_F;
+    ``law`` is :func:`contact_law`.
+
+    Returns (fx, fy, magnitude, regime, level, gain), the force [N] in world x and y:
+
+    - sliding: magnitude = c_brk F_z · level, level = F_C + (1 − F_C) e^(−c_v |v_F|) + f |v_F|;
+      gain = d(magnitude)/d|v_F| at this F_z [N·s/m];
+    - sticking: magnitude = gain · |v_F|, the slope gain = c_brk F_z · level / v_th with level
+      the sliding level at v_th; written without 1/|v_F| so that v_F = 0 is regular.
+
+    :func:`jacobian` differentiates through ``level`` and ``gain``.
+    """
+    f_coulomb, f_viscous, v_th, c_v, c_brk = law[2:]
+    if fz > 0.0 and c_brk != 0.0:
+        if speed >= v_th:
+            decay = (1.0 - f_coulomb) * math.exp(-c_v * speed)
+            level = f_coulomb + decay + f_viscous * speed
+            friction = c_brk * fz * level
+            gain = c_brk * fz * (f_viscous - c_v * decay)
+            return -friction * fvx / speed, -friction * fvy / speed, friction, FRICTION_SLIDING, level, gain
+        level = f_coulomb + (1.0 - f_coulomb) * math.exp(-c_v * v_th) + f_viscous * v_th
+        slope = c_brk * fz * level / v_th
+        return -slope * fvx, -slope * fvy, slope * speed, FRICTION_STICKING, level, slope
+    return 0.0, 0.0, 0.0, FRICTION_NONE, 0.0, 0.0
+
+
+@register_jitable
+def wheel_force(mass, f, fx, fy, fz):
+    """Contact force plus the field ``f`` on the wheel's ``mass`` [kg], world axes [N]."""
+    return fx + mass * f[0], fy + mass * f[1], fz + mass * f[2]
+
 
 def rhs(y, params, ground, dydt, aux):
     """Time derivative of the state (Euler's equations about C with the contact law).
@@ -118,118 +255,46 @@ def rhs(y, params, ground, dydt, aux):
     c_brk F_z (F_C + (1 − F_C) e^(−c_v |v_F|) + f |v_F|) above v_th, linear in |v_F| below;
     it acts opposite to v_F.
     """
-    q0 = y[0]
-    q1 = y[1]
-    q2 = y[2]
-    q3 = y[3]
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_matrix(y)
-
+    r = rotation_matrix(y)
     wx = y[4]
     wy = y[5]
     wz = y[6]
     # Angular velocity in world axes.
-    Wx = r00 * wx + r01 * wy + r02 * wz
-    Wy = r10 * wx + r11 * wy + r12 * wz
-    Wz = r20 * wx + r21 * wy + r22 * wz
+    Wx, Wy, Wz = rotate(r, wx, wy, wz)
 
-    f_x = params[P_FIELD]
-    f_y = params[P_FIELD + 1]
-    f_z = params[P_FIELD + 2]
-    k = params[P_K]
-    c = params[P_C]
-    f_coulomb = params[P_FC]
-    f_viscous = params[P_FV]
-    v_th = params[P_VTH]
-    c_v = params[P_CV]
-    c_brk = params[P_CBRK]
+    # Torque about C in world axes: the field on G first, then each wheel's force.
+    law = contact_law(params)
+    f = field(params)
     z_C = params[P_R_C + 2]
-    # Rolling direction: the body y axis in world axes.
-    rdx = r01
-    rdy = r11
-    rdz = r21
-
-    # Torque about C in world axes: the field on G first.
-    sx = params[P_S_G]
-    sy = params[P_S_G + 1]
-    sz = params[P_S_G + 2]
-    gx = r00 * sx + r01 * sy + r02 * sz
-    gy = r10 * sx + r11 * sy + r12 * sz
-    gz = r20 * sx + r21 * sy + r22 * sz
-    m_G = params[P_M_G]
-    tx = m_G * (gy * f_z - gz * f_y)
-    ty = m_G * (gz * f_x - gx * f_z)
-    tz = m_G * (gx * f_y - gy * f_x)
-
+    tx, ty, tz = field_torque_on_G(params, r)[3:]
     for wheel in range(2):
-        base = P_S_A if wheel == 0 else P_S_B
-        sx = params[base]
-        sy = params[base + 1]
-        sz = params[base + 2]
-        px = r00 * sx + r01 * sy + r02 * sz
-        py = r10 * sx + r11 * sy + r12 * sz
-        pz = r20 * sx + r21 * sy + r22 * sz
-        vx = Wy * pz - Wz * py
-        vy = Wz * px - Wx * pz
-        vz = Wx * py - Wy * px
-        z_wheel = z_C + pz
-        compression = ground[2 * wheel] - z_wheel
-        compression_rate = ground[2 * wheel + 1] - vz
-        fz = 0.0
-        if compression >= 0.0:
-            fz = k * compression + c * compression_rate
-            if fz < 0.0:
-                fz = 0.0
-        # Friction velocity v_F (eq. 30): drop the rolling component, then the vertical.
-        along = vx * rdx + vy * rdy + vz * rdz
-        fvx = vx - along * rdx
-        fvy = vy - along * rdy
-        speed = math.sqrt(fvx * fvx + fvy * fvy)
-        fx = 0.0
-        fy = 0.0
-        friction = 0.0
-        if fz > 0.0 and c_brk != 0.0:
-            if speed >= v_th:
-                friction = c_brk * fz * (
-                    f_coulomb + (1.0 - f_coulomb) * math.exp(-c_v * speed) + f_viscous * speed
-                )
-                fx = -friction * fvx / speed
-                fy = -friction * fvy / speed
-            else:
-                # Linear below v_th; written without 1/|v_F| so that v_F = 0 is regular.
-                slope = c_brk * fz * (
-                    f_coulomb + (1.0 - f_coulomb) * math.exp(-c_v * v_th) + f_viscous * v_th
-                ) / v_th
-                friction = slope * speed
-                fx = -slope * fvx
-                fy = -slope * fvy
-        mass = params[P_M_A] if wheel == 0 else params[P_M_B]
-        force_x = fx + mass * f_x
-        force_y = fy + mass * f_y
-        force_z = fz + mass * f_z
-        tx += py * force_z - pz * force_y
-        ty += pz * force_x - px * force_z
-        tz += px * force_y - py * force_x
+        s = P_S_A if wheel == 0 else P_S_B
+        px, py, pz, vx, vy, vz, z_wheel, compression, fz = normal_force(
+            r, Wx, Wy, Wz, params[s], params[s + 1], params[s + 2], z_C,
+            ground[2 * wheel], ground[2 * wheel + 1], law)
+        # Rolling direction: the body y axis in world axes, r[1], r[4], r[7].
+        fvx, fvy, speed = friction_velocity(vx, vy, vz, r[1], r[4], r[7])[1:]
+        fx, fy, friction = friction_force(fz, fvx, fvy, speed, law)[:3]
+        force_x, force_y, force_z = wheel_force(params[P_M_A] if wheel == 0 else params[P_M_B], f, fx, fy, fz)
+        ux, uy, uz = cross(px, py, pz, force_x, force_y, force_z)
+        tx += ux
+        ty += uy
+        tz += uz
         aux[AUX_FZ_A + wheel] = fz
         aux[AUX_Z_A + wheel] = z_wheel
         aux[AUX_PEN_A + wheel] = compression
         aux[AUX_FRICTION_A + wheel] = friction
 
     # Torque in body axes, then Euler's equations J ω̇ = τ − ω × J ω.
-    bx = r00 * tx + r10 * ty + r20 * tz
-    by = r01 * tx + r11 * ty + r21 * tz
-    bz = r02 * tx + r12 * ty + r22 * tz
-    J = P_J
-    hx = params[J] * wx + params[J + 1] * wy + params[J + 2] * wz
-    hy = params[J + 3] * wx + params[J + 4] * wy + params[J + 5] * wz
-    hz = params[J + 6] * wx + params[J + 7] * wy + params[J + 8] * wz
-    ex = bx - (wy * hz - wz * hy)
-    ey = by - (wz * hx - wx * hz)
-    ez = bz - (wx * hy - wy * hx)
-    Ji = P_J_INV
-    dydt[4] = params[Ji] * ex + params[Ji + 1] * ey + params[Ji + 2] * ez
-    dydt[5] = params[Ji + 3] * ex + params[Ji + 4] * ey + params[Ji + 5] * ez
-    dydt[6] = params[Ji + 6] * ex + params[Ji + 7] * ey + params[Ji + 8] * ez
+    bx, by, bz = rotate_back(r, tx, ty, tz)
+    hx, hy, hz = params_matrix_times(params, P_J, wx, wy, wz)
+    ux, uy, uz = cross(wx, wy, wz, hx, hy, hz)
+    dydt[4], dydt[5], dydt[6] = params_matrix_times(params, P_J_INV, bx - ux, by - uy, bz - uz)
     # Quaternion kinematics q̇ = ½ q ⊗ (0, ω).
+    q0 = y[0]
+    q1 = y[1]
+    q2 = y[2]
+    q3 = y[3]
     dydt[0] = 0.5 * (-q1 * wx - q2 * wy - q3 * wz)
     dydt[1] = 0.5 * (q0 * wx + q2 * wz - q3 * wy)
     dydt[2] = 0.5 * (q0 * wy + q3 * wx - q1 * wz)
@@ -261,15 +326,16 @@ def jacobian(y, params, ground, jac, dfdt, work):
     changes nothing), Θ_j = R θ_j in world axes: every world vector fixed in the body
     changes by Θ_j × (·) and the world angular velocity by Θ_j × W. A change of ω_j changes
     W by R e_j and nothing fixed in the body. Time moves only the ground. Each direction
-    is carried through the contact law as :func:`rhs` evaluates it, branch by branch; the
-    body torque b = Rᵀτ changes by Rᵀ(dτ − Θ × τ). The quaternion rows are those of
-    q̇ = ½ q ⊗ (0, ω), linear in q and ω.
+    is carried through the contact law as :func:`rhs` evaluates it (the same helpers),
+    branch by branch; the body torque b = Rᵀτ changes by Rᵀ(dτ − Θ × τ). The quaternion
+    rows are those of q̇ = ½ q ⊗ (0, ω), linear in q and ω.
     """
     q0 = y[0]
     q1 = y[1]
     q2 = y[2]
     q3 = y[3]
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_matrix(y)
+    r = rotation_matrix(y)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = r
     scale = 2.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
     a0 = 0.5 * scale * q0
     a1 = 0.5 * scale * q1
@@ -279,9 +345,7 @@ def jacobian(y, params, ground, jac, dfdt, work):
     wx = y[4]
     wy = y[5]
     wz = y[6]
-    Wx = r00 * wx + r01 * wy + r02 * wz
-    Wy = r10 * wx + r11 * wy + r12 * wz
-    Wz = r20 * wx + r21 * wy + r22 * wz
+    Wx, Wy, Wz = rotate(r, wx, wy, wz)
 
     # Per direction: the world rotation Θ of the body and the change of W.
     for d in range(N_DIRECTIONS):
@@ -303,9 +367,7 @@ def jacobian(y, params, ground, jac, dfdt, work):
         work[d, 1] = Ty
         work[d, 2] = Tz
         if d < 4:
-            work[d, 3] = Ty * Wz - Tz * Wy
-            work[d, 4] = Tz * Wx - Tx * Wz
-            work[d, 5] = Tx * Wy - Ty * Wx
+            work[d, 3], work[d, 4], work[d, 5] = cross(Tx, Ty, Tz, Wx, Wy, Wz)
         elif d < 7:
             work[d, 3] = r00 if d == 4 else (r01 if d == 5 else r02)
             work[d, 4] = r10 if d == 4 else (r11 if d == 5 else r12)
@@ -315,109 +377,53 @@ def jacobian(y, params, ground, jac, dfdt, work):
             work[d, 4] = 0.0
             work[d, 5] = 0.0
 
-    f_x = params[P_FIELD]
-    f_y = params[P_FIELD + 1]
-    f_z = params[P_FIELD + 2]
-    k = params[P_K]
-    c = params[P_C]
-    f_coulomb = params[P_FC]
-    f_viscous = params[P_FV]
-    v_th = params[P_VTH]
-    c_v = params[P_CV]
-    c_brk = params[P_CBRK]
+    law = contact_law(params)
+    k, c, _, _, v_th, _, c_brk = law
+    f = field(params)
+    f_x, f_y, f_z = f
     z_C = params[P_R_C + 2]
+    # Rolling direction: the body y axis in world axes.
     rdx = r01
     rdy = r11
     rdz = r21
 
     # The field on G, and its change: the lever g turns with the body. ``jac`` rows 4–6
     # gather the change of the world torque, direction by direction.
-    sx = params[P_S_G]
-    sy = params[P_S_G + 1]
-    sz = params[P_S_G + 2]
-    gx = r00 * sx + r01 * sy + r02 * sz
-    gy = r10 * sx + r11 * sy + r12 * sz
-    gz = r20 * sx + r21 * sy + r22 * sz
+    gx, gy, gz, tx, ty, tz = field_torque_on_G(params, r)
     m_G = params[P_M_G]
-    tx = m_G * (gy * f_z - gz * f_y)
-    ty = m_G * (gz * f_x - gx * f_z)
-    tz = m_G * (gx * f_y - gy * f_x)
     for d in range(N_DIRECTIONS):
-        dgx = work[d, 1] * gz - work[d, 2] * gy
-        dgy = work[d, 2] * gx - work[d, 0] * gz
-        dgz = work[d, 0] * gy - work[d, 1] * gx
-        value_x = m_G * (dgy * f_z - dgz * f_y)
-        value_y = m_G * (dgz * f_x - dgx * f_z)
-        value_z = m_G * (dgx * f_y - dgy * f_x)
+        dgx, dgy, dgz = cross(work[d, 0], work[d, 1], work[d, 2], gx, gy, gz)
+        ux, uy, uz = cross(dgx, dgy, dgz, f_x, f_y, f_z)
         if d < 7:
-            jac[4, d] = value_x
-            jac[5, d] = value_y
-            jac[6, d] = value_z
+            jac[4, d] = m_G * ux
+            jac[5, d] = m_G * uy
+            jac[6, d] = m_G * uz
         else:
-            dfdt[4] = value_x
-            dfdt[5] = value_y
-            dfdt[6] = value_z
+            dfdt[4] = m_G * ux
+            dfdt[5] = m_G * uy
+            dfdt[6] = m_G * uz
 
     for wheel in range(2):
-        base = P_S_A if wheel == 0 else P_S_B
-        sx = params[base]
-        sy = params[base + 1]
-        sz = params[base + 2]
-        px = r00 * sx + r01 * sy + r02 * sz
-        py = r10 * sx + r11 * sy + r12 * sz
-        pz = r20 * sx + r21 * sy + r22 * sz
-        vx = Wy * pz - Wz * py
-        vy = Wz * px - Wx * pz
-        vz = Wx * py - Wy * px
-        compression = ground[2 * wheel] - (z_C + pz)
-        compression_rate = ground[2 * wheel + 1] - vz
-        fz = 0.0
-        if compression >= 0.0:
-            fz = k * compression + c * compression_rate
-            if fz < 0.0:
-                fz = 0.0
-        along = vx * rdx + vy * rdy + vz * rdz
-        fvx = vx - along * rdx
-        fvy = vy - along * rdy
-        speed = math.sqrt(fvx * fvx + fvy * fvy)
-        fx = 0.0
-        fy = 0.0
-        sliding = False
-        sticking = False
-        friction = 0.0
-        slope = 0.0
-        friction_slope = 0.0
-        if fz > 0.0 and c_brk != 0.0:
-            if speed >= v_th:
-                sliding = True
-                decay = (1.0 - f_coulomb) * math.exp(-c_v * speed)
-                level = f_coulomb + decay + f_viscous * speed
-                friction = c_brk * fz * level
-                # d(friction)/d(speed) at this normal force.
-                friction_slope = c_brk * fz * (f_viscous - c_v * decay)
-                fx = -friction * fvx / speed
-                fy = -friction * fvy / speed
-            else:
-                sticking = True
-                level = (f_coulomb + (1.0 - f_coulomb) * math.exp(-c_v * v_th) + f_viscous * v_th) / v_th
-                slope = c_brk * fz * level
-                fx = -slope * fvx
-                fy = -slope * fvy
-        mass = params[P_M_A] if wheel == 0 else params[P_M_B]
-        force_x = fx + mass * f_x
-        force_y = fy + mass * f_y
-        force_z = fz + mass * f_z
-        tx += py * force_z - pz * force_y
-        ty += pz * force_x - px * force_z
-        tz += px * force_y - py * force_x
+        s = P_S_A if wheel == 0 else P_S_B
+        px, py, pz, vx, vy, vz, _, _, fz = normal_force(
+            r, Wx, Wy, Wz, params[s], params[s + 1], params[s + 2], z_C,
+            ground[2 * wheel], ground[2 * wheel + 1], law)
+        along, fvx, fvy, speed = friction_velocity(vx, vy, vz, rdx, rdy, rdz)
+        fx, fy, friction, regime, level, gain = friction_force(fz, fvx, fvy, speed, law)
+        # Below v_th the slope gain = c_brk F_z level / v_th changes with F_z alone; its
+        # rate per newton, once here rather than a division in every direction.
+        slope_per_newton = c_brk * level / v_th
+        force_x, force_y, force_z = wheel_force(params[P_M_A] if wheel == 0 else params[P_M_B], f, fx, fy, fz)
+        ux, uy, uz = cross(px, py, pz, force_x, force_y, force_z)
+        tx += ux
+        ty += uy
+        tz += uz
 
         for d in range(N_DIRECTIONS):
             Tx = work[d, 0]
             Ty = work[d, 1]
             Tz = work[d, 2]
-            dpx = Ty * pz - Tz * py
-            dpy = Tz * px - Tx * pz
-            dpz = Tx * py - Ty * px
+            dpx, dpy, dpz = cross(Tx, Ty, Tz, px, py, pz)
             dvx = work[d, 4] * pz - work[d, 5] * py + Wy * dpz - Wz * dpy
             dvy = work[d, 5] * px - work[d, 3] * pz + Wz * dpx - Wx * dpz
             dvz = work[d, 3] * py - work[d, 4] * px + Wx * dpy - Wy * dpx
@@ -430,22 +436,20 @@ def jacobian(y, params, ground, jac, dfdt, work):
                 dfz = k * d_compression + c * d_rate
             dfx = 0.0
             dfy = 0.0
-            if sliding or sticking:
-                drdx = Ty * rdz - Tz * rdy
-                drdy = Tz * rdx - Tx * rdz
-                drdz = Tx * rdy - Ty * rdx
+            if regime != FRICTION_NONE:
+                drdx, drdy, drdz = cross(Tx, Ty, Tz, rdx, rdy, rdz)
                 d_along = dvx * rdx + dvy * rdy + dvz * rdz + vx * drdx + vy * drdy + vz * drdz
                 dfvx = dvx - d_along * rdx - along * drdx
                 dfvy = dvy - d_along * rdy - along * drdy
-                if sliding:
+                if regime == FRICTION_SLIDING:
                     d_speed = (fvx * dfvx + fvy * dfvy) / speed
-                    d_friction = c_brk * dfz * level + friction_slope * d_speed
+                    d_friction = c_brk * dfz * level + gain * d_speed
                     dfx = -(d_friction * fvx + friction * dfvx) / speed + friction * fvx * d_speed / (speed * speed)
                     dfy = -(d_friction * fvy + friction * dfvy) / speed + friction * fvy * d_speed / (speed * speed)
                 else:
-                    d_slope = c_brk * dfz * level
-                    dfx = -(d_slope * fvx + slope * dfvx)
-                    dfy = -(d_slope * fvy + slope * dfvy)
+                    d_slope = slope_per_newton * dfz
+                    dfx = -(d_slope * fvx + gain * dfvx)
+                    dfy = -(d_slope * fvy + gain * dfvy)
             # d(p × force) = dp × force + p × dforce.
             value_x = dpy * force_z - dpz * force_y + py * dfz - pz * dfy
             value_y = dpz * force_x - dpx * force_z + pz * dfx - px * dfz
@@ -461,25 +465,18 @@ def jacobian(y, params, ground, jac, dfdt, work):
 
     # Body axes: b = Rᵀτ, db = Rᵀ(dτ − Θ × τ); then Euler's equations.
     J = P_J
-    hx = params[J] * wx + params[J + 1] * wy + params[J + 2] * wz
-    hy = params[J + 3] * wx + params[J + 4] * wy + params[J + 5] * wz
-    hz = params[J + 6] * wx + params[J + 7] * wy + params[J + 8] * wz
-    Ji = P_J_INV
+    hx, hy, hz = params_matrix_times(params, J, wx, wy, wz)
     for d in range(N_DIRECTIONS):
-        Tx = work[d, 0]
-        Ty = work[d, 1]
-        Tz = work[d, 2]
         if d < 7:
-            ux = jac[4, d] - (Ty * tz - Tz * ty)
-            uy = jac[5, d] - (Tz * tx - Tx * tz)
-            uz = jac[6, d] - (Tx * ty - Ty * tx)
+            ux, uy, uz = cross(work[d, 0], work[d, 1], work[d, 2], tx, ty, tz)
+            ux = jac[4, d] - ux
+            uy = jac[5, d] - uy
+            uz = jac[6, d] - uz
         else:
             ux = dfdt[4]
             uy = dfdt[5]
             uz = dfdt[6]
-        ex = r00 * ux + r10 * uy + r20 * uz
-        ey = r01 * ux + r11 * uy + r21 * uz
-        ez = r02 * ux + r12 * uy + r22 * uz
+        ex, ey, ez = rotate_back(r, ux, uy, uz)
         if 4 <= d < 7:
             # −d(ω × Jω) = −(e_j × Jω + ω × J e_j).
             j = d - 4
@@ -492,9 +489,7 @@ def jacobian(y, params, ground, jac, dfdt, work):
             ex -= ejy * hz - ejz * hy + wy * cz - wz * cy
             ey -= ejz * hx - ejx * hz + wz * cx - wx * cz
             ez -= ejx * hy - ejy * hx + wx * cy - wy * cx
-        value_x = params[Ji] * ex + params[Ji + 1] * ey + params[Ji + 2] * ez
-        value_y = params[Ji + 3] * ex + params[Ji + 4] * ey + params[Ji + 5] * ez
-        value_z = params[Ji + 6] * ex + params[Ji + 7] * ey + params[Ji + 8] * ez
+        value_x, value_y, value_z = params_matrix_times(params, P_J_INV, ex, ey, ez)
         if d < 7:
             jac[4, d] = value_x
             jac[5, d] = value_y
@@ -576,24 +571,10 @@ def observe(y, params, aux, out):
     r22 = params[u + 6] * w02 + params[u + 7] * w12 + params[u + 8] * w22
 
     # Positions relative to C of A, B and G, in the up frame.
-    sx = params[P_S_A]
-    sy = params[P_S_A + 1]
-    sz = params[P_S_A + 2]
-    ax = r00 * sx + r01 * sy + r02 * sz
-    ay = r10 * sx + r11 * sy + r12 * sz
-    az = r20 * sx + r21 * sy + r22 * sz
-    sx = params[P_S_B]
-    sy = params[P_S_B + 1]
-    sz = params[P_S_B + 2]
-    bx = r00 * sx + r01 * sy + r02 * sz
-    by = r10 * sx + r11 * sy + r12 * sz
-    bz = r20 * sx + r21 * sy + r22 * sz
-    sx = params[P_S_G]
-    sy = params[P_S_G + 1]
-    sz = params[P_S_G + 2]
-    gx = r00 * sx + r01 * sy + r02 * sz
-    gy = r10 * sx + r11 * sy + r12 * sz
-    gz = r20 * sx + r21 * sy + r22 * sz
+    r = (r00, r01, r02, r10, r11, r12, r20, r21, r22)
+    ax, ay, az = rotate(r, params[P_S_A], params[P_S_A + 1], params[P_S_A + 2])
+    bx, by, bz = rotate(r, params[P_S_B], params[P_S_B + 1], params[P_S_B + 2])
+    gx, gy, gz = rotate(r, params[P_S_G], params[P_S_G + 1], params[P_S_G + 2])
     m_A = params[P_M_A]
     m_B = params[P_M_B]
     m_G = params[P_M_G]
@@ -628,10 +609,7 @@ def observe(y, params, aux, out):
     wx = y[4]
     wy = y[5]
     wz = y[6]
-    J = P_J
-    hx = params[J] * wx + params[J + 1] * wy + params[J + 2] * wz
-    hy = params[J + 3] * wx + params[J + 4] * wy + params[J + 5] * wz
-    hz = params[J + 6] * wx + params[J + 7] * wy + params[J + 8] * wz
+    hx, hy, hz = params_matrix_times(params, P_J, wx, wy, wz)
     kinetic = 0.5 * (wx * hx + wy * hy + wz * hz)
     # The field's potential −Σ m f·r needs world positions: ê·(r_C + s) in the up frame.
     c_up = (params[u + 6] * params[P_R_C] + params[u + 7] * params[P_R_C + 1]
