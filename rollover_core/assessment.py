@@ -832,8 +832,7 @@ def assess(trailer: TrailerType, cargo: Cargo, design_bump_height_m: float = 0.0
                       f"tips: less than the required {safety_margin_deg:.1f}°.")
     if rule == deciding.rule:
         # The bump's own rule decided: say under which conditions and which CG.
-        worst_words = uncertainty_words(_bounded_offsets(trailer, cargo, found.worst_offsets), cargo) \
-            if deciding is not nominal else ""
+        worst_words = uncertainty_words(offsets, cargo) if deciding is not nominal else ""
         reason = _prefixed(" and ".join(w for w in (conditions_words(conditions), worst_words) if w), reason)
     worse = deciding.worse
     return Assessment(

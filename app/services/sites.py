@@ -244,13 +244,9 @@ def _site_to_assess_on(session: Session, site_id: int | None) -> Row:
     assessment reads one, and loading it through the ORM costs several times as much (as
     for trailer types).
     """
-    connection = session.connection()
     if site_id is None:
-        site = connection.execute(_SELECT_DEFAULT_SITE_ROW).one_or_none()
-        if site is None:
-            raise Conflict("no site profile is the default; an admin must mark one")
-        return site
-    site = connection.execute(_SELECT_SITE_ROW, {"site_id": site_id}).one_or_none() \
+        return default_site(session)
+    site = session.connection().execute(_SELECT_SITE_ROW, {"site_id": site_id}).one_or_none() \
         if limits.is_record_id(site_id) else None
     if site is None:
         raise CATALOGUE.not_found(site_id)
@@ -258,10 +254,9 @@ def _site_to_assess_on(session: Session, site_id: int | None) -> Row:
     return site
 
 
-def default_site(session: Session) -> SiteProfile:
-    site = session.scalars(
-        select(SiteProfile).where(SiteProfile.is_current.is_(True), SiteProfile.is_default.is_(True))
-    ).one_or_none()
+def default_site(session: Session) -> Row:
+    """The current default site, as a read-only row (see :func:`_site_to_assess_on`)."""
+    site = session.connection().execute(_SELECT_DEFAULT_SITE_ROW).one_or_none()
     if site is None:
         raise Conflict("no site profile is the default; an admin must mark one")
     return site

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 
+from ..assessment import resolved_conditions
 from ..bump import check_bump_heights
 from ..conditions import LEVEL, Conditions, mirrored_field
 from ..errors import InputError
@@ -49,8 +50,6 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, side: str = "
     heights = check_bump_heights(bump_heights_m)
     unit = assemble_unit(trailer, cargo)
     contact = trailer_contact(trailer)
-    from ..assessment import resolved_conditions
-
     resolved = resolved_conditions(trailer, cargo, conditions)
     if not resolved.is_level:
         field = resolved.field_toward_b
