@@ -17,6 +17,7 @@ from app.http_rules import HttpRulesMiddleware
 from app.reports import RenderGate
 from app.metrics import count_database_errors, metrics_endpoint
 from app.observability import RequestObservation, note_route
+from app.server import tune_allocator
 from app.services.assessments import software_version
 from app.services.auth import VerifiedKeyCache
 from app.settings import Settings, get_settings
@@ -40,6 +41,8 @@ README's walkthrough of every endpoint.
 
 def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
+    # Here, because every worker process builds its own app.
+    tune_allocator(settings)
     engine = create_db_engine(settings.database_url, sqlite_busy_timeout_ms=settings.sqlite_busy_timeout_ms)
     count_database_errors(engine)
 

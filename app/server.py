@@ -7,17 +7,48 @@ or half a request line, holds them until the server's file descriptors run out. 
 protocol below closes a connection whose request headers are not complete within
 ``ROLLOVER_HEADER_TIMEOUT_SECONDS`` of the connection opening or of the request's first
 byte.
+
+Each server process also sets its C library's allocator thresholds
+(``ROLLOVER_ALLOCATOR_*``; :func:`tune_allocator`).
 """
 
 from __future__ import annotations
 
 import asyncio
+import ctypes
+import ctypes.util
 import ipaddress
+import logging
 from typing import Any
 
 from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
 
 from app.settings import Settings, get_settings
+
+logger = logging.getLogger(__name__)
+
+_M_TRIM_THRESHOLD = -1
+_M_MMAP_THRESHOLD = -3
+"""mallopt(3) parameters, as glibc's malloc.h numbers them."""
+
+
+def tune_allocator(settings: Settings) -> bool:
+    """Set glibc's mmap and trim thresholds from the settings, for this process.
+
+    Returns whether anything was set: False where a threshold is 0 (the C library's own
+    setting is kept) or the C library is not glibc (mallopt is glibc's).
+    """
+    wanted = ((_M_MMAP_THRESHOLD, settings.allocator_mmap_threshold_bytes),
+              (_M_TRIM_THRESHOLD, settings.allocator_trim_threshold_bytes))
+    if not all(value for _, value in wanted):
+        return False
+    try:
+        mallopt = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").mallopt
+    except (OSError, AttributeError):
+        logger.info("the C library has no mallopt; its allocator keeps its own thresholds")
+        return False
+    mallopt.argtypes = (ctypes.c_int, ctypes.c_int)
+    return all(mallopt(parameter, value) == 1 for parameter, value in wanted)
 
 
 class HeaderTimeoutProtocol(HttpToolsProtocol):

@@ -53,6 +53,14 @@ class Settings(BaseSettings):
     # more wait their turn. Raise it when the database is far away, so that requests
     # waiting on the network do not hold up the others.
     api_threads: int = Field(default=1, ge=1, le=1000)
+    # The C library's allocator in each server process (glibc only): blocks up to this size
+    # come from the heap rather than from fresh pages of their own, and up to the trim
+    # threshold of free heap is kept for the next request rather than handed back. The
+    # Monte Carlo's temporaries are a few hundred kB each: with glibc's defaults (128 kB)
+    # every one is mapped, faulted in and unmapped again, which doubles its cost. 0 leaves
+    # the C library's own setting [bytes].
+    allocator_mmap_threshold_bytes: int = Field(default=1 << 20, ge=0, le=1 << 25)
+    allocator_trim_threshold_bytes: int = Field(default=16 << 20, ge=0, le=1 << 30)
     # Worker processes of `rollover serve` (uvicorn's process manager). More than one
     # wants PostgreSQL; SQLite allows it with one writer at a time.
     workers: int = Field(default=1, ge=1, le=64)

@@ -20,6 +20,7 @@ same search serves the command line and the assessment.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Callable
@@ -42,12 +43,11 @@ HISTOGRAM_BINS = 30
 """Bins of the sampled ϕ2's histogram."""
 TRUNCATION_SIGMA = 3.0
 """Samples are normal with the tolerance as 2σ, redrawn beyond ±3σ."""
-PASS_POINTS = 3000
-"""Most points evaluated at once. The bump model's temporaries for both sides of 3000
-points are small enough that the C library keeps their memory from one pass to the next,
-where over 10,000 samples at once it hands it back and faults it in afresh (some 1,300 page
-faults per evaluation); a little faster than one pass, though each pass costs the model's
-fixed overhead."""
+PASS_POINTS = 20_000
+"""Most points evaluated at once: the default sample count and the search points go in one
+pass, which pays the model's fixed overhead once. Its temporaries are some 160 kB each;
+a process that evaluates many (the service) should let its allocator keep them on the
+heap, or each is mapped and faulted in afresh, which costs as much again."""
 
 
 @dataclass(frozen=True)
@@ -152,6 +152,23 @@ def truncated_normal_samples(tolerances: Tolerances, samples: int, seed: int) ->
         raise InputError("samples", "must be a whole number of at least 1")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InputError("seed", "must be a whole number of at least 0")
+    draws = _kept_draws(samples, seed) if samples <= KEPT_DRAWS_SAMPLES else _standard_draws(samples, seed)
+    return draws * (np.array(tolerances.values) / 2.0)[:, None]
+
+
+KEPT_DRAWS_SAMPLES = 100_000
+"""Draws of up to this many samples are kept for the next assessment (a few, 3.2 MB each at
+most): they are the same for every cargo of a sample count and seed, and drawing them costs
+as much as a tenth of the Monte Carlo."""
+
+
+@functools.lru_cache(maxsize=4)
+def _kept_draws(samples: int, seed: int) -> np.ndarray:
+    return _standard_draws(samples, seed)
+
+
+def _standard_draws(samples: int, seed: int) -> np.ndarray:
+    """Standard normal draws (4, samples) redrawn beyond ±3σ, read-only."""
     rng = np.random.default_rng(seed)
     draws = rng.standard_normal((4, samples))
     while True:
@@ -159,7 +176,8 @@ def truncated_normal_samples(tolerances: Tolerances, samples: int, seed: int) ->
         if not outside.any():
             break
         draws[outside] = rng.standard_normal(int(outside.sum()))
-    return draws * (np.array(tolerances.values) / 2.0)[:, None]
+    draws.setflags(write=False)
+    return draws
 
 
 def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],

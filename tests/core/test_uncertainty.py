@@ -65,6 +65,21 @@ def test_samples_are_a_truncated_normal_with_the_tolerance_as_two_sigma():
                                   truncated_normal_samples(Tolerances(0.2), 100, 3))
 
 
+def test_kept_draws_are_the_draws_themselves_and_cannot_be_changed():
+    from rollover_core.uncertainty import _kept_draws, _standard_draws
+
+    kept = _kept_draws(5000, 11)
+    np.testing.assert_array_equal(kept, _standard_draws(5000, 11))
+    assert _kept_draws(5000, 11) is kept
+    with pytest.raises(ValueError):
+        kept[0, 0] = 0.0
+    # What a caller gets is its own: changing it leaves the next caller's samples as drawn.
+    first = truncated_normal_samples(Tolerances(0.2, 0.1), 5000, 11)
+    first[:] = 0.0
+    np.testing.assert_array_equal(truncated_normal_samples(Tolerances(0.2, 0.1), 5000, 11)[:2],
+                                  kept[:2] * np.array([[0.1], [0.05]]))
+
+
 def test_monte_carlo_agrees_with_the_exact_probability_for_the_cg_height_alone():
     dz, declared, tolerance = 0.1, 1.5, 0.3
     highest = critical_thesis_variable("rG_z", 0.2, 5.0, dz=dz)
