@@ -31,8 +31,9 @@ from .dynamics import AUX_FZ_A, AUX_FZ_B, AUX_Z_A, AUX_Z_B, N_AUX, N_DIRECTIONS,
 
 # Division as numpy divides, without Python's check for a zero divisor on every division:
 # the check costs a sixth of the run time, and no divisor here can be zero (each is a
-# positive tolerance, step, norm or speed above v_th, or a pivot tested before).
-compiled = njit(cache=True, fastmath=False, error_model="numpy")
+# positive tolerance, step, norm or speed above v_th, or a pivot tested before). Without
+# the interpreter's lock, so that runs in threads of their own proceed at once.
+compiled = njit(cache=True, fastmath=False, error_model="numpy", nogil=True)
 
 rhs_compiled = compiled(dynamics.rhs)
 jacobian_compiled = compiled(dynamics.jacobian)

@@ -10,7 +10,10 @@ near the roll period rock it up.
 
 from __future__ import annotations
 
+import concurrent.futures
+import functools
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -411,8 +414,7 @@ def _runs_at_speeds(unit, profile_a, profile_b, speeds: list, contact, field, du
         shared[t_branch] = rows, accepted, rejected, over
     trunk = np.concatenate(pieces)
 
-    runs = []
-    for v, duration, t_branch in zip(speeds, durations, branch_times):
+    def run_at(v, duration, t_branch):
         rows, accepted, rejected, over = shared[t_branch]
         record = trunk[:rows]
         if not over and t_branch < duration:
@@ -423,8 +425,17 @@ def _runs_at_speeds(unit, profile_a, profile_b, speeds: list, contact, field, du
                 duration, stop_at_rollover, None, budget - accepted - rejected)
             record = np.concatenate((record, branch[1:]))
             accepted, rejected = accepted + more_accepted, rejected + more_rejected
-        runs.append(_towing_result(model.result(record, accepted, rejected), v))
-    return tuple(runs)
+        return _towing_result(model.result(record, accepted, rejected), v)
+
+    # The branches are independent, and the integrator lets go of the interpreter while it
+    # runs: they share the processor's cores.
+    return tuple(_branch_pool().map(run_at, speeds, durations, branch_times))
+
+
+@functools.lru_cache(maxsize=1)
+def _branch_pool() -> concurrent.futures.ThreadPoolExecutor:
+    return concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1,
+                                                 thread_name_prefix="towing-branch")
 
 
 @dataclass(frozen=True)
