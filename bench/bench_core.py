@@ -6,7 +6,8 @@ batch path with each other formulation against impulse, the batch path under ope
 conditions (heel, slope and lateral acceleration drawn per scenario) against level ground, the time for critical bump
 heights of 100,000 setups in batch against the scalar critical solver, and one assessment (level; under operating
 conditions; with CG tolerances and their 10,000 samples) and its envelope alone, each per call and as so many scalar
-bump_response calls of the same run.
+bump_response calls of the same run; then the assessment with tolerances again, with the C library's allocator set as
+the server sets it (app/server.py).
 
     .venv/bin/python bench/bench_core.py [--scenarios 1000000]
 """
@@ -22,6 +23,8 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
+from app.server import tune_allocator  # noqa: E402
+from app.settings import Settings  # noqa: E402
 from rollover_core.assessment import assess, envelope  # noqa: E402
 from rollover_core.batch import bump_batch, critical_bump_heights, thesis_arrays  # noqa: E402
 from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS, bump_response  # noqa: E402
@@ -127,6 +130,11 @@ def main() -> None:
     ):
         seconds = per_call(work, calls)
         print(f"{label:<27} {seconds * 1e3:11.2f} ms  = {seconds / one_bump:8,.0f} scalar bump_response calls")
+    # Last, since it holds for the rest of the process: the allocator as a server process has it.
+    if tune_allocator(Settings(environment="development")):
+        seconds = per_call(lambda: assess(TRAILER, CARGO, conditions=CONDITIONS, tolerances=TOLERANCES).to_dict(), 10)
+        print(f"{'assess, tolerances, served':<27} {seconds * 1e3:11.2f} ms  = {seconds / one_bump:8,.0f} scalar"
+              f" bump_response calls (the server's allocator thresholds)")
 
 
 if __name__ == "__main__":

@@ -11,7 +11,6 @@ near the roll period rock it up.
 from __future__ import annotations
 
 import concurrent.futures
-import functools
 import math
 import os
 from dataclasses import dataclass
@@ -432,10 +431,17 @@ def _runs_at_speeds(unit, profile_a, profile_b, speeds: list, contact, field, du
     return tuple(_branch_pool().map(run_at, speeds, durations, branch_times))
 
 
-@functools.lru_cache(maxsize=1)
+_BRANCH_POOLS: dict[int, concurrent.futures.ThreadPoolExecutor] = {}
+
+
 def _branch_pool() -> concurrent.futures.ThreadPoolExecutor:
-    return concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1,
-                                                 thread_name_prefix="towing-branch")
+    """This process's threads for the branches, one per core. By process, since a child
+    forked from a process with a pool has the pool but not its threads."""
+    pid = os.getpid()
+    if pid not in _BRANCH_POOLS:
+        _BRANCH_POOLS[pid] = concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1,
+                                                                   thread_name_prefix="towing-branch")
+    return _BRANCH_POOLS[pid]
 
 
 @dataclass(frozen=True)

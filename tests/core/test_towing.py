@@ -1,7 +1,11 @@
 """Towing over a sequence of level changes, the critical towing speed and the roll mode."""
 
+import concurrent.futures
 import json
 import math
+import os
+import select
+import signal
 
 import numpy as np
 import pytest
@@ -217,6 +221,45 @@ def test_a_sweep_of_one_speed_takes_the_steps_of_its_towing_run():
     np.testing.assert_array_equal(shared.time_s, alone.time_s)
     np.testing.assert_array_equal(shared.state, alone.state)
     assert (shared.steps_accepted, shared.steps_rejected) == (alone.steps_accepted, alone.steps_rejected)
+
+
+def _phi_max_of_sweep(route_b, speeds):
+    return [run.phi_max_deg for run in critical_towing_speed(GENERATOR, None, route_b, speeds, GENERATOR_TYRES).runs]
+
+
+def test_sweeps_at_once_in_several_threads_give_each_its_own_answer():
+    """The branches of a sweep run in threads of their own; two requests sweeping at once
+    share those threads and must not see each other's runs."""
+    routes = [RoadProfile((0.0, 0.0, 1.8, 1.8), (0.0, -0.03, -0.03, -0.05)), RoadProfile.steps([-0.03, -0.02], [1.0, 2.8])]
+    speeds = np.array([1.0, 4.0, 5.0, 13.0, 20.0]) / KMH
+    alone = [_phi_max_of_sweep(route, speeds) for route in routes]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=4) as requests:
+        at_once = list(requests.map(_phi_max_of_sweep, routes * 3, [speeds] * 6))
+    assert at_once == alone * 3
+    assert alone[0] != alone[1]
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
+def test_a_forked_process_sweeps_with_threads_of_its_own():
+    route = RoadProfile.steps([-0.03, -0.02], [1.0, 2.8])
+    speeds = np.array([4.0, 13.0]) / KMH
+    expected = _phi_max_of_sweep(route, speeds)  # the parent's pool exists from here on
+    read, write = os.pipe()
+    child = os.fork()
+    if child == 0:  # pragma: no cover - the child reports through the pipe
+        try:
+            os.write(write, json.dumps(_phi_max_of_sweep(route, speeds)).encode())
+        finally:
+            os._exit(0)
+    os.close(write)
+    # A child that waits for threads it does not have never answers: give it a minute.
+    answered, _, _ = select.select([read], [], [], 60.0)
+    if not answered:
+        os.kill(child, signal.SIGKILL)
+    with os.fdopen(read) as answer:
+        reported = answer.read() if answered else ""
+    os.waitpid(child, 0)
+    assert answered and json.loads(reported) == expected
 
 
 # --- roll mode ---------------------------------------------------------------------------
