@@ -6,8 +6,8 @@ batch path with each other formulation against impulse, the batch path under ope
 conditions (heel, slope and lateral acceleration drawn per scenario) against level ground, the time for critical bump
 heights of 100,000 setups in batch against the scalar critical solver, and one assessment (level; under operating
 conditions; with CG tolerances and their 10,000 samples) and its envelope alone, each per call and as so many scalar
-bump_response calls of the same run; then the assessment with tolerances again, with the C library's allocator set as
-the server sets it (app/server.py).
+bump_response calls of the same run; then the assessment with tolerances again in two fresh processes, one with the C
+library's allocator as it starts and one with it set as the server sets it (app/server.py).
 
     .venv/bin/python bench/bench_core.py [--scenarios 1000000]
 """
@@ -17,14 +17,14 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import subprocess
+import sys
 import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from app.server import tune_allocator  # noqa: E402
-from app.settings import Settings  # noqa: E402
 from rollover_core.assessment import assess, envelope  # noqa: E402
 from rollover_core.batch import bump_batch, critical_bump_heights, thesis_arrays  # noqa: E402
 from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS, bump_response  # noqa: E402
@@ -130,12 +130,27 @@ def main() -> None:
     ):
         seconds = per_call(work, calls)
         print(f"{label:<27} {seconds * 1e3:11.2f} ms  = {seconds / one_bump:8,.0f} scalar bump_response calls")
-    # Last, since it holds for the rest of the process: the allocator as a server process has it.
-    if tune_allocator(Settings(environment="development")):
-        seconds = per_call(lambda: assess(TRAILER, CARGO, conditions=CONDITIONS, tolerances=TOLERANCES).to_dict(), 10)
-        print(f"{'assess, tolerances, served':<27} {seconds * 1e3:11.2f} ms  = {seconds / one_bump:8,.0f} scalar"
-              f" bump_response calls (the server's allocator thresholds)")
+    # In fresh processes: the C library's allocator adapts its thresholds to what a process
+    # has freed before, so after the batch runs above this one no longer shows its defaults.
+    for label, tuned in (("assess, tolerances, fresh", False), ("assess, tolerances, served", True)):
+        seconds = _tolerances_in_a_fresh_process(tuned)
+        print(f"{label:<27} {seconds * 1e3:11.2f} ms  = {seconds / one_bump:8,.0f} scalar bump_response calls"
+              + (" (the server's allocator thresholds)" if tuned else " (the C library's own thresholds)"))
 
+
+def _tolerances_in_a_fresh_process(tuned: bool) -> float:
+    """Seconds per assessment with CG tolerances in a new Python process, with the C
+    library's allocator as it starts, or as the server sets it (app/server.py)."""
+    code = (
+        "import sys; sys.path.insert(0, sys.argv[1]); import bench_core as b\n"
+        "from app.server import tune_allocator; from app.settings import Settings\n"
+        "if sys.argv[2] == 'tuned': assert tune_allocator(Settings(environment='development'))\n"
+        "print(b.per_call(lambda: b.assess(b.TRAILER, b.CARGO, conditions=b.CONDITIONS,"
+        " tolerances=b.TOLERANCES).to_dict(), 10))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code, os.path.dirname(os.path.abspath(__file__)),
+                           "tuned" if tuned else "default"], capture_output=True, text=True, check=True)
+    return float(done.stdout.split()[-1])
 
 if __name__ == "__main__":
     main()
