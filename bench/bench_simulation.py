@@ -14,7 +14,8 @@ own tyres, at the seeded "Stern ramp, loading" site (a 3 cm drop at the ramp lip
 speeds: the critical towing speed and the largest tilt at each), and the same 20 speeds
 run one by one (towing_run each, the straightforward way). Each is printed as its cost,
 towing runs per second, and against the standard bump as the baseline, measured in the
-same process; the sweep also against the speeds one by one.
+same process; the sweep also against the speeds one by one, and by the clock, since its
+speeds run on all the machine's cores.
 
     .venv/bin/python bench/bench_simulation.py [--repeats 20] [--baseline-repeats 3]
 """
@@ -148,6 +149,16 @@ def main() -> None:
           f"  {single_time / fast_time:6.1f} x the standard bump")
     print(f"sweep / one by one           {sweep_time / single_time:10.2f}      "
           f"(largest tilts within {apart:.1e} deg of each other)")
+    # The sweep's branches share the cores: its answer comes sooner than its CPU time.
+    wall = min(_wall_time(sweep) for _ in range(max(1, args.repeats // 4)))
+    print(f"sweep, wall clock            {wall * 1e3:10.2f} ms  {sweep_time / wall:10.2f} x its CPU time"
+          f"  ({os.cpu_count()} cores)")
+
+
+def _wall_time(work) -> float:
+    start = time.perf_counter()
+    work()
+    return time.perf_counter() - start
 
 
 if __name__ == "__main__":
