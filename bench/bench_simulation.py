@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
+import sys
 import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -74,6 +76,24 @@ def best_of(repeats: int, work) -> tuple[float, object]:
     return best, result
 
 
+def stern_ramp():
+    """The generator on the Houcon 40 ft at the seeded stern ramp: unit, tyres, the field of
+    its conditions pushing toward the right (as the assessment has it), the route's
+    profiles and the assessment's speeds [m/s]."""
+    unit = assemble_unit(HOUCON_40, GENERATOR)
+    field = resolve(STERN_RAMP_CONDITIONS, mass_kg=unit.mass_G_kg, cg_height_above_pivots_m=unit.r_G_m[2],
+                    deck_height_above_pivots_m=HOUCON_40.deck_height_m - HOUCON_40.pivot_height_m,
+                    cargo_length_m=GENERATOR.length_m, cargo_height_m=GENERATOR.height_m).field_toward_b
+    return (unit, trailer_contact(HOUCON_40), field, STERN_RAMP_ROUTE.profiles(),
+            np.array(TOWING_SPEEDS_KMH) / KMH)
+
+
+def stern_ramp_sweep():
+    """The assessment's speed sweep over the stern ramp's route, as a function of nothing."""
+    unit, tyres, field, (profile_a, profile_b), speeds = stern_ramp()
+    return lambda: critical_towing_speed(unit, profile_a, profile_b, speeds, tyres, field)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=20)
@@ -82,8 +102,9 @@ def main() -> None:
     parser.add_argument("--bump", type=float, default=0.05, help="d [m]")
     args = parser.parse_args()
 
-    if hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})  # one core
+    cores = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+    if cores:
+        os.sched_setaffinity(0, {cores[0]})  # one core
 
     unit = thesis_unit()
     settings = SolverSettings()
@@ -112,20 +133,12 @@ def main() -> None:
     print(f"phi2 LSODA                   {slow.phi2_deg:10.5f} deg  (error {slow.phi2_deg - tight.phi2_deg:+.1e})")
     print(f"phi2 reference (rtol 1e-10)  {tight.phi2_deg:10.5f} deg")
 
-    unit = assemble_unit(HOUCON_40, GENERATOR)
-    tyres = trailer_contact(HOUCON_40)
-    # The field of the site's conditions pushing toward the right, as the assessment has it.
-    field = resolve(STERN_RAMP_CONDITIONS, mass_kg=unit.mass_G_kg, cg_height_above_pivots_m=unit.r_G_m[2],
-                    deck_height_above_pivots_m=HOUCON_40.deck_height_m - HOUCON_40.pivot_height_m,
-                    cargo_length_m=GENERATOR.length_m, cargo_height_m=GENERATOR.height_m).field_toward_b
-    profile_a, profile_b = STERN_RAMP_ROUTE.profiles()
-    speeds = np.array(TOWING_SPEEDS_KMH) / KMH
+    unit, tyres, field, (profile_a, profile_b), speeds = stern_ramp()
 
     def tow():
         return towing_run(unit, profile_a, profile_b, 5.0 / KMH, tyres, field)
 
-    def sweep():
-        return critical_towing_speed(unit, profile_a, profile_b, speeds, tyres, field)
+    sweep = stern_ramp_sweep()
 
     def one_by_one():
         return [towing_run(unit, profile_a, profile_b, float(v), tyres, field) for v in speeds]
@@ -149,17 +162,28 @@ def main() -> None:
           f"  {single_time / fast_time:6.1f} x the standard bump")
     print(f"sweep / one by one           {sweep_time / single_time:10.2f}      "
           f"(largest tilts within {apart:.1e} deg of each other)")
-    # The sweep's branches share the cores: its answer comes sooner than its CPU time.
-    wall = min(_wall_time(sweep) for _ in range(max(1, args.repeats // 4)))
-    print(f"sweep, wall clock            {wall * 1e3:10.2f} ms  {sweep_time / wall:10.2f} x its CPU time"
-          f"  ({os.cpu_count()} cores)")
+    # The sweep's branches share the cores: on all of them its answer comes sooner than its
+    # CPU time. In a process of its own, since threads keep the one core this one is bound to.
+    wall, cores = _sweep_by_the_clock(max(1, args.repeats // 4), cores)
+    print(f"sweep, wall clock            {wall * 1e3:10.2f} ms  {sweep_time / wall:10.2f} x faster than its CPU time"
+          f" on one core  ({cores} cores)")
 
 
-def _wall_time(work) -> float:
-    start = time.perf_counter()
-    work()
-    return time.perf_counter() - start
-
+def _sweep_by_the_clock(repeats: int, cores: list[int]) -> tuple[float, int]:
+    """The least wall-clock time of the assessment's sweep [s] in a new process free to use
+    the given cores (every core where the system cannot bind processes), and how many."""
+    code = (
+        "import os, sys, time; sys.path.insert(0, sys.argv[1]); import bench_simulation as b\n"
+        "if sys.argv[3]: os.sched_setaffinity(0, [int(c) for c in sys.argv[3].split(',')])\n"
+        "sweep = b.stern_ramp_sweep(); sweep(); best = float('inf')\n"
+        "for _ in range(int(sys.argv[2])):\n"
+        "    start = time.perf_counter(); sweep(); best = min(best, time.perf_counter() - start)\n"
+        "print(best, len(os.sched_getaffinity(0)) if hasattr(os, 'sched_getaffinity') else os.cpu_count())\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code, os.path.dirname(os.path.abspath(__file__)), str(repeats),
+                           ",".join(str(c) for c in cores)], capture_output=True, text=True, check=True)
+    wall, cores = done.stdout.split()[-2:]
+    return float(wall), int(cores)
 
 if __name__ == "__main__":
     main()
