@@ -57,3 +57,15 @@ def test_a_zero_threshold_leaves_the_c_library_alone():
 def test_thresholds_are_checked(name):
     with pytest.raises(ValueError, match=name):
         Settings(environment="test", secret_key="x" * 40, **{name: -1})
+
+
+def test_every_app_sets_the_thresholds_of_its_process(monkeypatch, tmp_path):
+    # Each worker process builds its own app, so the app is where the thresholds are set.
+    import app.main
+
+    seen = []
+    monkeypatch.setattr(app.main, "tune_allocator", seen.append)
+    settings = Settings(environment="test", secret_key="x" * 40, database_url=f"sqlite:///{tmp_path / 'a.db'}",
+                        allocator_mmap_threshold_bytes=2 << 20)
+    app.main.create_app(settings).state.engine.dispose()
+    assert seen == [settings]
