@@ -35,8 +35,8 @@ _M_MMAP_THRESHOLD = -3
 def tune_allocator(settings: Settings) -> bool:
     """Set glibc's mmap and trim thresholds from the settings, for this process.
 
-    Returns whether anything was set: False where a threshold is 0 (the C library's own
-    setting is kept) or the C library is not glibc (mallopt is glibc's).
+    Returns whether they were set: False where either threshold is 0 (both are left as the
+    C library has them) or the C library is not glibc (mallopt is glibc's).
     """
     wanted = ((_M_MMAP_THRESHOLD, settings.allocator_mmap_threshold_bytes),
               (_M_TRIM_THRESHOLD, settings.allocator_trim_threshold_bytes))

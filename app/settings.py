@@ -57,8 +57,9 @@ class Settings(BaseSettings):
     # come from the heap rather than from fresh pages of their own, and up to the trim
     # threshold of free heap is kept for the next request rather than handed back. The
     # Monte Carlo's temporaries are a few hundred kB each: with glibc's defaults (128 kB)
-    # every one is mapped, faulted in and unmapped again, which doubles its cost. 0 leaves
-    # the C library's own setting [bytes].
+    # every one is mapped, faulted in and unmapped again, which doubles its cost. The two go
+    # together (a raised mmap threshold without a raised trim threshold still hands the
+    # memory back): 0 in either leaves both as the C library has them [bytes].
     allocator_mmap_threshold_bytes: int = Field(default=1 << 20, ge=0, le=1 << 25)
     allocator_trim_threshold_bytes: int = Field(default=16 << 20, ge=0, le=1 << 30)
     # Worker processes of `rollover serve` (uvicorn's process manager). More than one

@@ -152,5 +152,6 @@ def _tolerances_in_a_fresh_process(tuned: bool) -> float:
                            "tuned" if tuned else "default"], capture_output=True, text=True, check=True)
     return float(done.stdout.split()[-1])
 
+
 if __name__ == "__main__":
     main()

@@ -164,9 +164,9 @@ def main() -> None:
           f"(largest tilts within {apart:.1e} deg of each other)")
     # The sweep's branches share the cores: on all of them its answer comes sooner than its
     # CPU time. In a process of its own, since threads keep the one core this one is bound to.
-    wall, cores = _sweep_by_the_clock(max(1, args.repeats // 4), cores)
+    wall, used = _sweep_by_the_clock(max(1, args.repeats // 4), cores)
     print(f"sweep, wall clock            {wall * 1e3:10.2f} ms  {sweep_time / wall:10.2f} x faster than its CPU time"
-          f" on one core  ({cores} cores)")
+          f" on one core  ({used} cores)")
 
 
 def _sweep_by_the_clock(repeats: int, cores: list[int]) -> tuple[float, int]:
@@ -182,8 +182,9 @@ def _sweep_by_the_clock(repeats: int, cores: list[int]) -> tuple[float, int]:
     )
     done = subprocess.run([sys.executable, "-c", code, os.path.dirname(os.path.abspath(__file__)), str(repeats),
                            ",".join(str(c) for c in cores)], capture_output=True, text=True, check=True)
-    wall, cores = done.stdout.split()[-2:]
-    return float(wall), int(cores)
+    wall, used = done.stdout.split()[-2:]
+    return float(wall), int(used)
+
 
 if __name__ == "__main__":
     main()
