@@ -9,14 +9,17 @@ p99 latency, error counts, and how many health checks one assessment costs (by
 throughput, by median latency, and by the server's CPU time per request; the target is at
 most 3, by throughput), then one summary table of all runs.
 
-Then, on the same server, three site phases, each against its own health-check phase:
-assessments on a site with the seeded stern ramp's conditions only (heel, slope, turn,
-wind: the envelope under conditions; target at most 4 health checks), the same with its
-CG tolerances (the Monte Carlo; target at most 5), and on the seeded stern ramp itself,
-whose route is towed at 20 speeds (target: 95 % within 300 ms).
+Then, on the same server, three site phases: assessments on a site with the seeded stern
+ramp's conditions only (heel, slope, turn, wind: the envelope under conditions; target at
+most 4 health checks), the same with its CG tolerances (the Monte Carlo; target at most 5),
+and on the seeded stern ramp itself, whose route is towed at 20 speeds (target: 95 % within
+300 ms). They run in rounds (``--rounds``, 3 by default), the three sites in turn, each
+round of a site against a health-check phase of its own with its share of the requests: a
+site's ratio is the median of its rounds', its p95 that of all its answers.
 
     .venv/bin/python bench/bench_service.py [--workers 1 2] [--database-url sqlite]
         [--database-url postgresql+psycopg://postgres@127.0.0.1:5432/test] [--requests 2000] [--clients 8]
+        [--rounds 3]
 """
 
 from __future__ import annotations
@@ -194,10 +197,10 @@ def _physics_cost_ms(calls: int = 300) -> float:
 
 
 @dataclass
-class SitePhase:
-    """Assessments on one site against a health-check phase run just before them."""
+class SiteRound:
+    """One round of a site phase: assessments on the site against a health-check phase run
+    just before them."""
 
-    name: str
     health: PhaseResult
     assessments: PhaseResult
     assessment_cpu_ms: float
@@ -206,6 +209,45 @@ class SitePhase:
     @property
     def ratio(self) -> float:
         return self.health.requests_per_s / self.assessments.requests_per_s
+
+
+@dataclass
+class SitePhase:
+    """Assessments on one site in several rounds, each against its own health checks.
+
+    The machine's speed drifts over minutes (it shares its cores), so one long pair of
+    phases can land on a fast and a slow minute; the rounds of the three sites alternate,
+    and the phase's ratio is the median of its rounds'."""
+
+    name: str
+    rounds: list[SiteRound] = field(default_factory=list)
+
+    @property
+    def ratios(self) -> list[float]:
+        return [one.ratio for one in self.rounds]
+
+    @property
+    def ratio(self) -> float:
+        return statistics.median(self.ratios)
+
+    @property
+    def assessments(self) -> PhaseResult:
+        """Every round's assessments together (for latency percentiles over all of them)."""
+        return PhaseResult(self.rounds[0].assessments.name,
+                           [latency for one in self.rounds for latency in one.assessments.latencies_s],
+                           sum(one.assessments.errors for one in self.rounds),
+                           sum(one.assessments.wall_s for one in self.rounds))
+
+    @property
+    def errors(self) -> int:
+        return sum(one.assessments.errors + one.health.errors for one in self.rounds)
+
+    def cpu_ms(self) -> tuple[float, float]:
+        """Server CPU per assessment and per health check over all rounds [ms]."""
+        def mean(name: str, phase: str) -> float:
+            spent = sum(getattr(one, name) * len(getattr(one, phase).latencies_s) for one in self.rounds)
+            return spent / max(1, sum(len(getattr(one, phase).latencies_s) for one in self.rounds))
+        return mean("assessment_cpu_ms", "assessments"), mean("health_cpu_ms", "health")
 
 
 @dataclass
@@ -312,11 +354,14 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
           f"ratio {assessment_cpu_ms / health_cpu_ms:.2f}")
     for phase in site_phases:
         print(f"\n{phase.name}")
-        print(phase.health.line())
-        print(phase.assessments.line())
-        print(f"cost in health checks: {phase.ratio:.2f} by throughput, server CPU {phase.assessment_cpu_ms:.2f} ms "
-              f"against {phase.health_cpu_ms:.2f} ms (ratio {phase.assessment_cpu_ms / phase.health_cpu_ms:.2f}); "
-              f"p95 {phase.assessments.percentile_ms(95):.1f} ms")
+        for number, one in enumerate(phase.rounds, start=1):
+            print(f"round {number}: {one.health.line()}")
+            print(f"round {number}: {one.assessments.line()}  ratio {one.ratio:.2f}")
+        assessment_cpu, health_cpu = phase.cpu_ms()
+        print(f"cost in health checks: {phase.ratio:.2f} by throughput (median of rounds "
+              f"{', '.join(f'{ratio:.2f}' for ratio in phase.ratios)}), server CPU {assessment_cpu:.2f} ms "
+              f"against {health_cpu:.2f} ms (ratio {assessment_cpu / health_cpu:.2f}); "
+              f"p95 {phase.assessments.percentile_ms(95):.1f} ms over all rounds")
     return run
 
 
@@ -349,21 +394,27 @@ def _site_phases(base_url: str, environment: dict, headers: dict, trailer_ids: l
     def health(client, rng):
         return client.get("/healthz")
 
-    phases = []
-    for name, site_id, requests in plans:
-        def assessment(client, rng, site_id=site_id):
+    def assessing_on(site_id: int):
+        def assessment(client, rng):
             return client.post("/api/v1/assessments",
                                json={**_assessment_body(rng, rng.choice(trailer_ids)), "site_id": site_id})
+        return assessment
 
-        _run_phase("warm-up", base_url, headers, args.clients, 2 * args.clients, assessment)
-        cpu = [_cpu_seconds(pid)]
-        health_phase = _run_phase("GET /healthz", base_url, headers, args.clients, args.health_requests, health)
-        cpu.append(_cpu_seconds(pid))
-        assessments = _run_phase(f"POST /api/v1/assessments ({requests})", base_url, headers, args.clients,
-                                 requests, assessment)
-        cpu.append(_cpu_seconds(pid))
-        phases.append(SitePhase(name, health_phase, assessments, 1000 * (cpu[2] - cpu[1]) / requests,
-                                1000 * (cpu[1] - cpu[0]) / args.health_requests))
+    phases = [SitePhase(name) for name, _, _ in plans]
+    for _, site_id, _ in plans:
+        _run_phase("warm-up", base_url, headers, args.clients, 2 * args.clients, assessing_on(site_id))
+    health_requests = max(1, args.health_requests // args.rounds)
+    for _ in range(args.rounds):
+        for phase, (_, site_id, requests) in zip(phases, plans):
+            requests = max(1, requests // args.rounds)
+            cpu = [_cpu_seconds(pid)]
+            health_phase = _run_phase("GET /healthz", base_url, headers, args.clients, health_requests, health)
+            cpu.append(_cpu_seconds(pid))
+            assessments = _run_phase(f"POST /api/v1/assessments ({requests})", base_url, headers, args.clients,
+                                     requests, assessing_on(site_id))
+            cpu.append(_cpu_seconds(pid))
+            phase.rounds.append(SiteRound(health_phase, assessments, 1000 * (cpu[2] - cpu[1]) / requests,
+                                          1000 * (cpu[1] - cpu[0]) / health_requests))
     return phases
 
 
@@ -372,6 +423,8 @@ def main() -> int:
     parser.add_argument("--requests", type=int, default=2000, help="POST /api/v1/assessments requests")
     parser.add_argument("--health-requests", type=int, default=2000, help="GET /healthz requests per phase")
     parser.add_argument("--clients", type=int, default=8)
+    parser.add_argument("--rounds", type=int, default=3,
+                        help="rounds of the site phases, each with its share of the requests (the ratio is their median)")
     parser.add_argument("--workers", type=int, nargs="+", default=[1], help="worker counts to run, e.g. 1 2")
     parser.add_argument(
         "--database-url", action="append", dest="databases",
@@ -379,6 +432,8 @@ def main() -> int:
         "made; repeat for several (default: sqlite)",
     )
     args = parser.parse_args()
+    if args.rounds < 1:
+        parser.error("--rounds must be at least 1")
     databases = args.databases or ["sqlite"]
 
     runs: list[Run] = []
@@ -400,15 +455,17 @@ def main() -> int:
               f"{run.health.requests_per_s:>9.1f} {run.health.percentile_ms(50):>11.2f} "
               f"{run.health.percentile_ms(99):>11.2f} | {run.ratio:>5.2f} "
               f"{run.assessments.errors + run.health.errors:>6}")
-    print(f"\n{'database':<11} {'workers':>7} | {'site phase':<72} | {'ratio':>5} {'p95 ms':>8} {'errors':>6}")
+    print(f"\n{'database':<11} {'workers':>7} | {'site phase':<72} | {'ratio':>5} {'rounds':>17} {'p95 ms':>8} "
+          f"{'errors':>6}")
     for run in runs:
         for phase in run.sites:
-            print(f"{run.database:<11} {run.workers:>7} | {phase.name:<72} | {phase.ratio:>5.2f} "
-                  f"{phase.assessments.percentile_ms(95):>8.1f} {phase.assessments.errors + phase.health.errors:>6}")
+            spread = f"{min(phase.ratios):.2f}-{max(phase.ratios):.2f}"
+            print(f"{run.database:<11} {run.workers:>7} | {phase.name:<72} | {phase.ratio:>5.2f} {spread:>17} "
+                  f"{phase.assessments.percentile_ms(95):>8.1f} {phase.errors:>6}")
     physics_ms = _physics_cost_ms()
     print(f"physics: rollover_core assess() costs {physics_ms:.2f} ms per call in-process")
     errors = sum(run.assessments.errors + run.health.errors for run in runs)
-    errors += sum(phase.assessments.errors + phase.health.errors for run in runs for phase in run.sites)
+    errors += sum(phase.errors for run in runs for phase in run.sites)
     return 1 if errors else 0
 
 
