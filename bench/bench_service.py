@@ -53,8 +53,12 @@ class PhaseResult:
     wall_s: float = 0.0
 
     @property
+    def requests(self) -> int:
+        return len(self.latencies_s) + self.errors
+
+    @property
     def requests_per_s(self) -> float:
-        return (len(self.latencies_s) + self.errors) / self.wall_s
+        return self.requests / self.wall_s
 
     def percentile_ms(self, p: float) -> float:
         ordered = sorted(self.latencies_s)
@@ -63,7 +67,7 @@ class PhaseResult:
 
     def line(self) -> str:
         return (
-            f"{self.name:<28} {len(self.latencies_s) + self.errors:>6} req  {self.requests_per_s:>8.1f} req/s  "
+            f"{self.name:<28} {self.requests:>6} req  {self.requests_per_s:>8.1f} req/s  "
             f"p50 {self.percentile_ms(50):>7.2f} ms  p99 {self.percentile_ms(99):>7.2f} ms  "
             f"errors {self.errors}"
         )
@@ -112,6 +116,21 @@ def _assessment_body(rng: random.Random, trailer_type_id: int) -> dict:
             "cg_height_above_deck_m": rng.uniform(1.0, 1.6),
         },
     }
+
+
+def _health(client: httpx.Client, rng: random.Random) -> httpx.Response:
+    return client.get("/healthz")
+
+
+def _assessing(trailer_ids: list[int], site_id: int | None = None):
+    """A request function posting one assessment of random cargo on a random trailer type,
+    on the given site (the default site if None)."""
+    def assessment(client: httpx.Client, rng: random.Random) -> httpx.Response:
+        body = _assessment_body(rng, rng.choice(trailer_ids))
+        if site_id is not None:
+            body["site_id"] = site_id
+        return client.post("/api/v1/assessments", json=body)
+    return assessment
 
 
 def _run_phase(name: str, base_url: str, headers: dict, clients: int, total: int, make_request) -> PhaseResult:
@@ -244,10 +263,10 @@ class SitePhase:
 
     def cpu_ms(self) -> tuple[float, float]:
         """Server CPU per assessment and per health check over all rounds [ms]."""
-        def mean(name: str, phase: str) -> float:
-            spent = sum(getattr(one, name) * len(getattr(one, phase).latencies_s) for one in self.rounds)
-            return spent / max(1, sum(len(getattr(one, phase).latencies_s) for one in self.rounds))
-        return mean("assessment_cpu_ms", "assessments"), mean("health_cpu_ms", "health")
+        def per_request(rounds: list[tuple[float, int]]) -> float:
+            return sum(ms * requests for ms, requests in rounds) / sum(requests for _, requests in rounds)
+        return (per_request([(one.assessment_cpu_ms, one.assessments.requests) for one in self.rounds]),
+                per_request([(one.health_cpu_ms, one.health.requests) for one in self.rounds]))
 
 
 @dataclass
@@ -309,23 +328,18 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
         )
         headers = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
         trailer_ids = [t["id"] for t in httpx.get(f"{base_url}/api/v1/trailer-types", headers=headers).json()]
-
-        def health(client, rng):
-            return client.get("/healthz")
-
-        def assessment(client, rng):
-            return client.post("/api/v1/assessments", json=_assessment_body(rng, rng.choice(trailer_ids)))
+        assessment = _assessing(trailer_ids)
 
         # Warm-up: imports, connection pools, first physics calls, in every worker.
-        _run_phase("warm-up", base_url, headers, args.clients, 200 * workers, health)
+        _run_phase("warm-up", base_url, headers, args.clients, 200 * workers, _health)
         _run_phase("warm-up", base_url, headers, args.clients, 100 * workers, assessment)
 
         cpu = [_cpu_seconds(server.pid)]
-        health_before = _run_phase("GET /healthz (before)", base_url, headers, args.clients, args.health_requests, health)
+        health_before = _run_phase("GET /healthz (before)", base_url, headers, args.clients, args.health_requests, _health)
         cpu.append(_cpu_seconds(server.pid))
         assessments = _run_phase("POST /api/v1/assessments", base_url, headers, args.clients, args.requests, assessment)
         cpu.append(_cpu_seconds(server.pid))
-        health_after = _run_phase("GET /healthz (after)", base_url, headers, args.clients, args.health_requests, health)
+        health_after = _run_phase("GET /healthz (after)", base_url, headers, args.clients, args.health_requests, _health)
         cpu.append(_cpu_seconds(server.pid))
         site_phases = _site_phases(base_url, environment, headers, trailer_ids, server.pid, args)
     finally:
@@ -391,27 +405,18 @@ def _site_phases(base_url: str, environment: dict, headers: dict, trailer_ids: l
          max(1, args.requests // 10)),
     ]
 
-    def health(client, rng):
-        return client.get("/healthz")
-
-    def assessing_on(site_id: int):
-        def assessment(client, rng):
-            return client.post("/api/v1/assessments",
-                               json={**_assessment_body(rng, rng.choice(trailer_ids)), "site_id": site_id})
-        return assessment
-
     phases = [SitePhase(name) for name, _, _ in plans]
     for _, site_id, _ in plans:
-        _run_phase("warm-up", base_url, headers, args.clients, 2 * args.clients, assessing_on(site_id))
+        _run_phase("warm-up", base_url, headers, args.clients, 2 * args.clients, _assessing(trailer_ids, site_id))
     health_requests = max(1, args.health_requests // args.rounds)
     for _ in range(args.rounds):
         for phase, (_, site_id, requests) in zip(phases, plans):
             requests = max(1, requests // args.rounds)
             cpu = [_cpu_seconds(pid)]
-            health_phase = _run_phase("GET /healthz", base_url, headers, args.clients, health_requests, health)
+            health_phase = _run_phase("GET /healthz", base_url, headers, args.clients, health_requests, _health)
             cpu.append(_cpu_seconds(pid))
             assessments = _run_phase(f"POST /api/v1/assessments ({requests})", base_url, headers, args.clients,
-                                     requests, assessing_on(site_id))
+                                     requests, _assessing(trailer_ids, site_id))
             cpu.append(_cpu_seconds(pid))
             phase.rounds.append(SiteRound(health_phase, assessments, 1000 * (cpu[2] - cpu[1]) / requests,
                                           1000 * (cpu[1] - cpu[0]) / health_requests))
@@ -421,7 +426,7 @@ def _site_phases(base_url: str, environment: dict, headers: dict, trailer_ids: l
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--requests", type=int, default=2000, help="POST /api/v1/assessments requests")
-    parser.add_argument("--health-requests", type=int, default=2000, help="GET /healthz requests per phase")
+    parser.add_argument("--health-requests", type=int, default=2000, help="GET /healthz requests per phase (the site phases' rounds share them)")
     parser.add_argument("--clients", type=int, default=8)
     parser.add_argument("--rounds", type=int, default=3,
                         help="rounds of the site phases, each with its share of the requests (the ratio is their median)")
