@@ -575,12 +575,9 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
     resolved = _resolved(conditions, trailer, cargo, unit)
     lateral, wind = resolved.lateral_accel_m_per_s2, resolved.wind_accel_m_per_s2
     # The wind's acceleration grows with the square of its speed, the turn's with the speed's.
-    wind_per_speed_sq = 0.0
-    if conditions.wind_speed_m_per_s > 0.0:
-        wind_per_speed_sq = wind / conditions.wind_speed_m_per_s ** 2
-    else:
-        unit_wind = _resolved(conditions.replaced(wind_speed_m_per_s=1.0), trailer, cargo, unit)
-        wind_per_speed_sq = unit_wind.wind_accel_m_per_s2
+    # Resolved at 1 m/s: dividing by the speed squared fails for a speed whose square is 0.
+    wind_per_speed_sq = _resolved(conditions.replaced(wind_speed_m_per_s=1.0), trailer, cargo,
+                                  unit).wind_accel_m_per_s2
 
     def heel_and_lateral(count, heel_rad, lateral_m_per_s2):
         # One column per value searched: heel [rad] and lateral acceleration [m/s²].

@@ -195,6 +195,20 @@ def test_conditions_override_the_site(client, booking):
     assert body["conditions"]["turn_radius_m"] is None and body["conditions"]["lateral_accel_g"] == 0.0
 
 
+def test_a_wind_too_light_to_square_is_still_air(client, booking, admin, db_session):
+    # A wind speed whose square underflows to 0 once made the envelope divide by zero.
+    still = client.post("/api/v1/evaluate", json=assessment_body(), headers=booking).json()
+    light = {**assessment_body(), "conditions": {"wind_speed_ms": 1e-170}}
+    response = client.post("/api/v1/assessments", json=light, headers=booking)
+    assert response.status_code == 201, response.text
+    body = response.json()
+    assert body["envelope"] == still["envelope"] and body["category"] == still["category"]
+    assert db_session.get(Assessment, body["id"]).inputs["conditions"]["wind_speed_ms"] == 1e-170
+    site = client.post("/api/v1/sites", json=site_body(wind_speed_ms=1e-170), headers=admin).json()
+    on_site = client.post("/api/v1/evaluate", json={**assessment_body(), "site_id": site["id"]}, headers=booking)
+    assert on_site.status_code == 200, on_site.text
+
+
 def test_the_cargos_own_tolerances_replace_the_sites(client, booking, db_session):
     own = {"trailer_type_id": HOUCON_40FT, "site_id": STERN_RAMP,
            "cargo": cargo(tol_cg_height_m=0.0, tol_cg_lateral_m=0.0, tol_cg_along_m=0.0, tol_mass_fraction=0.0)}
