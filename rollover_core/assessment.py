@@ -18,6 +18,7 @@ When both sides give the same result (a symmetric unit), the worse side is "eith
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -35,8 +36,9 @@ from .conditions import (
 from .uncertainty import DEFAULT_SAMPLES, DEFAULT_SEED, Evaluation, assess_uncertainty
 from .uncertainty import NONE as NO_TOLERANCES
 from .uncertainty import Tolerances
-from .bump import (DEFAULT_FORMULATION, bump_and_excess, bump_arrays, bump_of_sides, check_bump_height,
-                   check_bump_heights, check_formulation, impact_state, prepare_sides, unit_arrays)
+from .bump import (DEFAULT_FORMULATION, bump_and_excess, bump_arrays, bump_of_side, bump_of_sides, check_bump_height,
+                   check_bump_heights, check_formulation, impact_state, prepare_sides, side_parts,
+                   unit_arrays)
 from .critical import MAX_BUMP_HEIGHT_M, critical_bump_height_arrays, critical_height_of_excess, first_crossing_scalar
 from .errors import InputError, checked_number
 from .ground_contact import GroundContact, ground_contact
@@ -514,63 +516,114 @@ def _standing_map(unit: RigidUnit) -> np.ndarray:
 
 
 ENVELOPE_GRID = 32
-"""Steps of each of the envelope's two scans: the limit is found to a 1/1024 of its range."""
+"""Steps of the envelope's scan of the field's lean, before the crossing is refined."""
+ENVELOPE_RESOLUTION = 1.0 / 4096.0
+"""How far below its limit an envelope value may lie, as a fraction of its range."""
+_MAX_REFINEMENTS = 60
 
 
-def _last_safe(searches: dict, ranges: dict, shortfall_of, held: dict | None = None) -> dict:
-    """For each search, the largest value of its range up to which every scanned value is
-    safe: a scan of the range, then a scan of the step where it stops being safe. All the
-    searches' values of one scan are evaluated as one batch.
+@dataclass(frozen=True)
+class _LeanSearch:
+    """One search of the envelope as a lean of the field: ``lean_of`` maps the searched
+    value (0 to ``range_end``) to the lean, never decreasing; ``value_of`` maps a lean
+    inside that span back to the value."""
 
-    ``searches`` maps a name to a function from values to what ``shortfall_of`` takes,
-    with the K values on the last axis; ``ranges`` a name to the range's end. ``held``
-    maps the name of a search whose value changes nothing to what it would give for every
-    value, (..., 1): evaluated once, with the first scan, it is safe over the whole range
-    or not even at 0. Returns ``{name: (value, "safe_limit" | "range")}``.
-    """
-    held = held or {}
-    brackets = {name: (0.0, ranges[name]) for name in searches}
-    found = {}
-    for scan in range(2):
-        open_searches = [name for name in searches if name not in found]
-        if not open_searches:
+    range_end: float
+    lean_of: Callable[[float], float]
+    value_of: Callable[[float], float]
+
+
+def _lean(heel_rad: float, lateral_m_per_s2: float) -> float:
+    """The field's lateral component per unit of its component across the ground's slope
+    direction, f_x / (g cos β) [-]: with the slope held it alone sets the field's direction."""
+    lateral = min(lateral_m_per_s2, MAX_LATERAL_ACCEL_M_PER_S2)
+    return (GRAVITY * math.sin(heel_rad) + lateral) / (GRAVITY * math.cos(heel_rad))
+
+
+def _lateral_of_lean(lean: float, heel_rad: float) -> float:
+    """The lateral acceleration that leans the field to ``lean`` at the heel β [m/s²]."""
+    return GRAVITY * (lean * math.cos(heel_rad) - math.sin(heel_rad))
+
+
+def _heel_of_lean(lean: float, lateral_m_per_s2: float) -> float:
+    """The heel β that leans the field to ``lean`` with the lateral acceleration held [rad]:
+    sin β − t cos β = −a/g."""
+    lateral = min(lateral_m_per_s2, MAX_LATERAL_ACCEL_M_PER_S2)
+    return math.atan(lean) - math.asin(min(1.0, lateral / (GRAVITY * math.hypot(1.0, lean))))
+
+
+def _lean_searches(conditions: Conditions, lateral: float, wind: float, wind_per_speed_sq: float) -> dict:
+    """The envelope's three searches (:data:`ENVELOPE_RANGES`) as leans of the field."""
+    heel = conditions.heel_rad
+    searches = {
+        "max_heel_deg": _LeanSearch(
+            ENVELOPE_RANGES["max_heel_deg"],
+            lambda degrees: _lean(math.radians(degrees), lateral + wind),
+            lambda lean: math.degrees(_heel_of_lean(lean, lateral + wind))),
+    }
+    if conditions.turn_radius_m is None:
+        # Driving straight the speed adds nothing: the lean stays that of the held conditions.
+        searches["max_towing_speed_kmh"] = _LeanSearch(ENVELOPE_RANGES["max_towing_speed_kmh"],
+                                                       lambda kmh: _lean(heel, wind), lambda lean: 0.0)
+    else:
+        radius = conditions.turn_radius_m
+        searches["max_towing_speed_kmh"] = _LeanSearch(
+            ENVELOPE_RANGES["max_towing_speed_kmh"],
+            lambda kmh: _lean(heel, (kmh / KMH_PER_M_PER_S) ** 2 / radius + wind),
+            lambda lean: KMH_PER_M_PER_S * math.sqrt(max(0.0, _lateral_of_lean(lean, heel) - wind) * radius))
+    searches["max_wind_speed_ms"] = _LeanSearch(
+        ENVELOPE_RANGES["max_wind_speed_ms"],
+        lambda speed: _lean(heel, lateral + speed ** 2 * wind_per_speed_sq),
+        lambda lean: math.sqrt(max(0.0, _lateral_of_lean(lean, heel) - lateral) / wind_per_speed_sq))
+    return searches
+
+
+def _refined(shortfall_at, lo: float, hi: float, short_lo: float, short_hi: float, done) -> float:
+    """The largest lean known safe once ``done(lo, hi)``: the bracket [lo, hi] (safe at lo,
+    not at hi) narrowed by regula falsi with the Illinois step, or halved where a shortfall
+    is infinite (rollover, or a unit that does not stand)."""
+    kept_side = 0
+    for _ in range(_MAX_REFINEMENTS):
+        if done(lo, hi):
             break
-        grids = {name: np.linspace(*brackets[name], ENVELOPE_GRID + 1) for name in open_searches}
-        parts = [searches[name](grids[name]) for name in open_searches]
-        if scan == 0:
-            parts.extend(held.values())
-        unsafe = shortfall_of(np.concatenate(parts, axis=-1)) >= 0.0
-        if scan == 0:
-            for index, name in enumerate(held):
-                found[name] = (0.0, "safe_limit") if unsafe[index - len(held)] else (ranges[name], "range")
-        for index, name in enumerate(open_searches):
-            scanned = unsafe[index * (ENVELOPE_GRID + 1):(index + 1) * (ENVELOPE_GRID + 1)]
-            values = grids[name]
-            if not scanned.any():
-                found[name] = (values[-1], "range" if values[-1] == ranges[name] else "safe_limit")
-            elif scanned[0]:
-                found[name] = (values[0], "safe_limit")
-            else:
-                first = int(np.argmax(scanned))
-                brackets[name] = (values[first - 1], values[first])
-    for name in searches:
-        found.setdefault(name, (brackets[name][0], "safe_limit"))
-    return found
+        lean = 0.5 * (lo + hi)
+        if math.isfinite(short_hi):
+            secant = lo - short_lo * (hi - lo) / (short_hi - short_lo)
+            if lo < secant < hi:
+                lean = secant
+        short = shortfall_at(lean)
+        if short >= 0.0:
+            hi, short_hi = lean, short
+            if kept_side == -1:
+                short_lo *= 0.5
+            kept_side = -1
+        else:
+            lo, short_lo = lean, short
+            if kept_side == 1 and math.isfinite(short_hi):
+                short_hi *= 0.5
+            kept_side = 1
+    return lo
 
 
 def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Conditions, d: float,
              safety_margin_deg: float, formulation: str = DEFAULT_FORMULATION) -> dict:
     """How much heel, towing speed on the turn and wind the unit takes and stays safe.
 
-    Each is scanned over :data:`ENVELOPE_RANGES` from 0 with the other conditions held at
+    Each is searched over :data:`ENVELOPE_RANGES` from 0 with the other conditions held at
     their values: the largest heel toward the worse side, the largest towing speed on the
     conditions' turn radius (any speed while driving straight), the largest wind speed.
     Safe here is the tilt criterion: the unit stands, neither side rolls over at the design
     bump, and both keep the required tilt margin (the load checks and the ground contact
     are the assessment's own). Returns ``{name: {"value": ..., "bounded_by":
     "safe_limit" | "range"}}``; a value of 0 bounded by the safe limit means it is not safe
-    even without that condition. The value is the last one scanned that is safe, so it
-    errs low by at most 1/1024 of the range.
+    even without that condition.
+
+    Only the field's direction matters (docs/model.md), and with the slope held each of
+    the three only leans it sideways, toward the side assessed: all three are one search in
+    that lean. It is scanned once, all three searches' spans together, in
+    :data:`ENVELOPE_GRID` steps, and the step where it first fails above each search's
+    start is narrowed on the unit alone. The value is one that was found safe, within
+    :data:`ENVELOPE_RESOLUTION` of its range below the limit.
     """
     resolved = _resolved(conditions, trailer, cargo, unit)
     lateral, wind = resolved.lateral_accel_m_per_s2, resolved.wind_accel_m_per_s2
@@ -578,36 +631,60 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
     # Resolved at 1 m/s: dividing by the speed squared fails for a speed whose square is 0.
     wind_per_speed_sq = _resolved(conditions.replaced(wind_speed_m_per_s=1.0), trailer, cargo,
                                   unit).wind_accel_m_per_s2
+    searches = _lean_searches(conditions, lateral, wind, wind_per_speed_sq)
+    spans = {name: (search.lean_of(0.0), search.lean_of(search.range_end)) for name, search in searches.items()}
 
-    def heel_and_lateral(count, heel_rad, lateral_m_per_s2):
-        # One column per value searched: heel [rad] and lateral acceleration [m/s²].
-        out = np.empty((2, count))
-        out[0], out[1] = heel_rad, lateral_m_per_s2
-        return out
+    parts = side_parts(unit, formulation)
+    standing = _standing_map(unit)
+    leans = np.unique(np.concatenate([np.linspace(min(lo for lo, _ in spans.values()),
+                                                  max(hi for _, hi in spans.values()), ENVELOPE_GRID + 1),
+                                      [lean for span in spans.values() for lean in span]]))
+    # The field scaled by 1/cos β, which leaves every tilt as it is: g (t, −sin α, −cos α).
+    across = (-GRAVITY * math.sin(conditions.slope_rad), -GRAVITY * math.cos(conditions.slope_rad))
+    fields = np.empty((3, leans.size))
+    fields[0], fields[1], fields[2] = GRAVITY * leans, across[0], across[1]
+    shortfalls = _shortfall(prepare_sides(unit, formulation, parts), standing, d, fields, safety_margin_deg)
+    rows = [tuple(row) for row in standing.tolist()]
 
-    sides, standing = prepare_sides(unit, formulation), _standing_map(unit)
+    def shortfall_at(lean: float) -> float:
+        field = (GRAVITY * lean, across[0], across[1])
+        if not all(r[0] * field[0] + r[1] * field[1] + r[2] * field[2] > 0.0 for r in rows):
+            return math.inf
+        worst = -math.inf
+        for part in parts:
+            out = bump_of_side(part, d, field)
+            if out["rollover"]:
+                return math.inf
+            worst = max(worst, safety_margin_deg - (90.0 - math.degrees(out["phi2"])))
+        return worst
 
-    def shortfall(heel_lateral):
-        heel_rad, lateral_m_per_s2 = heel_lateral
-        fields = effective_field_arrays(heel_rad, np.full(heel_rad.shape, conditions.slope_rad),
-                                        np.minimum(lateral_m_per_s2, MAX_LATERAL_ACCEL_M_PER_S2))
-        return _shortfall(sides, standing, d, fields, safety_margin_deg)
+    refined: dict[int, float] = {}
+    found = {}
+    for name, search in searches.items():
+        lo, hi = spans[name]
+        inside = np.flatnonzero((leans >= lo) & (leans <= hi))
+        failing = inside[shortfalls[inside] >= 0.0]
+        if failing.size == 0:
+            found[name] = {"value": float(search.range_end), "bounded_by": "range"}
+            continue
+        first = int(failing[0])
+        if first == inside[0]:
+            found[name] = {"value": 0.0, "bounded_by": "safe_limit"}
+            continue
+        if first not in refined:
+            # Narrowed until each search whose span holds the step has its value to the resolution.
+            using = [s for other, s in searches.items()
+                     if spans[other][0] <= leans[first - 1] and leans[first] <= spans[other][1]]
 
-    searches = {
-        "max_heel_deg": lambda degrees: heel_and_lateral(len(degrees), np.radians(degrees), lateral + wind),
-        "max_wind_speed_ms": lambda speed: heel_and_lateral(len(speed), conditions.heel_rad,
-                                                            lateral + speed ** 2 * wind_per_speed_sq),
-    }
-    held = {}
-    if conditions.turn_radius_m is None:
-        # Driving straight the speed adds nothing: one evaluation at the held conditions.
-        held["max_towing_speed_kmh"] = heel_and_lateral(1, conditions.heel_rad, wind)
-    else:
-        turn_per_speed_sq = 1.0 / conditions.turn_radius_m
-        searches["max_towing_speed_kmh"] = lambda kmh: heel_and_lateral(
-            len(kmh), conditions.heel_rad, (kmh / KMH_PER_M_PER_S) ** 2 * turn_per_speed_sq + wind)
-    found = _last_safe(searches, ENVELOPE_RANGES, shortfall, held)
-    return {name: {"value": float(found[name][0]), "bounded_by": found[name][1]} for name in ENVELOPE_RANGES}
+            def done(lo_lean, hi_lean, using=using):
+                return all(s.value_of(hi_lean) - s.value_of(lo_lean) <= ENVELOPE_RESOLUTION * s.range_end
+                           for s in using)
+
+            refined[first] = _refined(shortfall_at, float(leans[first - 1]), float(leans[first]),
+                                      float(shortfalls[first - 1]), float(shortfalls[first]), done)
+        found[name] = {"value": min(search.range_end, max(0.0, search.value_of(refined[first]))),
+                       "bounded_by": "safe_limit"}
+    return {name: found[name] for name in ENVELOPE_RANGES}
 
 
 def envelope_words(values: dict, conditions: Conditions) -> str:

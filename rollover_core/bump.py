@@ -451,17 +451,36 @@ def _rotation_12(state):
     }
 
 
-def prepare_sides(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION) -> tuple:
+def side_parts(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION) -> tuple:
+    """What the bump takes from one unit alone, for the bump under A (index 0: the mirrored
+    unit's B) and under B (index 1), as floats.
+
+    For :func:`bump_of_side`, which evaluates one side under one field or drop, and for
+    :func:`prepare_sides`, which stacks both for many at once. ``formulation`` is one of
+    :data:`FORMULATIONS`, already checked.
+    """
+    return tuple(_unit_part(*(arrays[name] for name in ("r_B", "r_C", "r_G", "inertia_G", "m_G", "m_A", "m_B")),
+                            formulation, SCALAR)
+                 for arrays in (unit_arrays(unit.mirrored()), unit_arrays(unit)))
+
+
+def bump_of_side(part: tuple, d: float, field: tuple[float, float, float] | None = None) -> dict:
+    """:func:`bump_arrays` for one side of :func:`side_parts`, on floats [rad, J].
+
+    ``d`` [m] and ``field`` [m/s²] as for :func:`bump_arrays`.
+    """
+    return _rotation_12(_impact(_under_field(part, field, SCALAR), float(d)))
+
+
+def prepare_sides(unit: RigidUnit, formulation: str = DEFAULT_FORMULATION, parts: tuple | None = None) -> tuple:
     """What the bump takes from one unit alone, for the bump under A (index 0: the mirrored
     unit's B) and under B (index 1), as one batch of two: arrays of shape (2, 1).
 
     For :func:`bump_of_sides`, which evaluates both sides under many fields or drops at
     once without computing this again. ``formulation`` is one of :data:`FORMULATIONS`,
-    already checked.
+    already checked; ``parts``, the unit's :func:`side_parts` if they are at hand.
     """
-    left, right = (_unit_part(*(arrays[name] for name in ("r_B", "r_C", "r_G", "inertia_G", "m_G", "m_A", "m_B")),
-                              formulation, SCALAR)
-                   for arrays in (unit_arrays(unit.mirrored()), unit_arrays(unit)))
+    left, right = side_parts(unit, formulation) if parts is None else parts
     # Each float of the two becomes a column (2, 1) of one table, in the same nesting.
     table = np.array([_leaves(left), _leaves(right)])
     columns = iter(table[:, index:index + 1] for index in range(table.shape[1]))

@@ -3,8 +3,10 @@
 import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from rollover_core.assessment import ENVELOPE_RANGES, assess, envelope_words
+from rollover_core.assessment import ENVELOPE_RANGES, ENVELOPE_RESOLUTION, assess, envelope_words
 from rollover_core.conditions import LEVEL, Conditions
 from rollover_core.errors import InputError
 from rollover_core.simulation import LevelChange, Route
@@ -86,6 +88,50 @@ def test_the_envelope_brackets_the_limits_it_reports():
     assert assess(HOUCON_40, GENERATOR, conditions=Conditions(wind_speed_m_per_s=wind["value"] + 0.2)).category != "safe"
     words = envelope_words(limits, LEVEL)
     assert words.startswith("stays safe up to 0.") and "30+ km/h straight ahead" in words
+
+
+def keeps_the_tilt_criterion(cargo, conditions, d, margin_deg):
+    """What the envelope calls safe, from the assessment's own two sides and statics."""
+    result = assess(HOUCON_40, cargo, design_bump_height_m=d, safety_margin_deg=margin_deg, conditions=conditions)
+    sides = result.sides.values()
+    return (result.statics.stable_at_rest and not any(side.rollover for side in sides)
+            and min(90.0 - side.phi2_deg for side in sides) >= margin_deg)
+
+
+SEARCHED = {"max_heel_deg": lambda value: {"heel_rad": math.radians(value)},
+            "max_towing_speed_kmh": lambda value: {"towing_speed_m_per_s": value / 3.6},
+            "max_wind_speed_ms": lambda value: {"wind_speed_m_per_s": value}}
+
+
+@settings(max_examples=60, deadline=None)
+@given(mass_kg=st.floats(20_000.0, 60_000.0), cg_height_m=st.floats(1.0, 1.8), offset_m=st.floats(-0.05, 0.05),
+       heel_deg=st.floats(0.0, 2.0), slope_deg=st.floats(-7.0, 7.0), radius_m=st.sampled_from([None, 15.0, 40.0]),
+       speed_kmh=st.floats(0.0, 10.0), wind_ms=st.floats(0.0, 20.0), d=st.sampled_from([0.03, 0.05]),
+       margin_deg=st.sampled_from([0.0, 5.0]))
+def test_each_envelope_limit_is_safe_and_a_little_more_is_not(mass_kg, cg_height_m, offset_m, heel_deg, slope_deg,
+                                                              radius_m, speed_kmh, wind_ms, d, margin_deg):
+    cargo = Cargo(**{**vars(GENERATOR), "mass_kg": mass_kg, "cg_height_above_deck_m": cg_height_m,
+                     "cg_lateral_offset_m": offset_m})
+    conditions = Conditions(heel_rad=math.radians(heel_deg), slope_rad=math.radians(slope_deg), turn_radius_m=radius_m,
+                            towing_speed_m_per_s=speed_kmh / 3.6, wind_speed_m_per_s=wind_ms)
+    limits = assess(HOUCON_40, cargo, design_bump_height_m=d, safety_margin_deg=margin_deg,
+                    conditions=conditions).envelope
+    for name, limit in limits.items():
+        end = ENVELOPE_RANGES[name]
+        if radius_m is None and name == "max_towing_speed_kmh":
+            assert limit["value"] in (0.0, end)
+            continue
+        at = conditions.replaced(**SEARCHED[name](limit["value"]))
+        if limit["bounded_by"] == "range":
+            assert limit["value"] == end and keeps_the_tilt_criterion(cargo, at, d, margin_deg)
+        elif limit["value"] == 0.0:
+            assert not keeps_the_tilt_criterion(cargo, at, d, margin_deg)
+        else:
+            assert keeps_the_tilt_criterion(cargo, at, d, margin_deg), name
+            beyond = limit["value"] + 2.0 * ENVELOPE_RESOLUTION * end
+            if beyond <= end:
+                assert not keeps_the_tilt_criterion(cargo, conditions.replaced(**SEARCHED[name](beyond)), d,
+                                                    margin_deg), name
 
 
 def test_the_envelope_of_the_speed_on_a_turn():

@@ -8,8 +8,9 @@ import pytest
 
 from rollover_core.assessment import _standing_map, _varied_evaluation, envelope
 from rollover_core.batch import thesis_arrays
-from rollover_core.bump import (bump_and_excess, bump_arrays, bump_of_sides, bump_response, excess_of_drop,
-                                excess_of_drop_arrays, impact_state, prepare_sides, unit_arrays)
+from rollover_core.bump import (bump_and_excess, bump_arrays, bump_of_side, bump_of_sides, bump_response,
+                                excess_of_drop, excess_of_drop_arrays, impact_state, prepare_sides, side_parts,
+                                unit_arrays)
 from rollover_core.conditions import Conditions, effective_field, effective_field_arrays
 from rollover_core.critical import critical_bump_height, critical_bump_height_arrays
 from rollover_core.statics import normal_forces
@@ -122,6 +123,20 @@ def test_an_evaluation_in_passes_is_the_evaluation_at_once(monkeypatch):
     for name in ("phi2_deg", "tilt_margin_deg", "rollover"):
         np.testing.assert_array_equal(getattr(passes, name), getattr(once, name))
     assert isinstance(passes, Evaluation) and passes.rollover.any() and not passes.rollover.all()
+
+
+@pytest.mark.parametrize("formulation", ["impulse", "exact", "thesis"])
+def test_one_side_on_floats_gives_what_the_batch_of_both_sides_gives(formulation):
+    many = fields()
+    parts = side_parts(UNIT, formulation)
+    both = bump_of_sides(prepare_sides(UNIT, formulation, parts), 0.05, many[:, None, :])
+    for index, part in enumerate(parts):
+        for k in range(many.shape[1]):
+            one = bump_of_side(part, 0.05, tuple(float(c) for c in many[:, k]))
+            for key in ("phi0", "phi1", "phi2", "energy_after_impact_j", "energy_to_tip_j"):
+                assert one[key] == pytest.approx(both[key][index, k], rel=1e-12, abs=1e-12)
+            assert one["rollover"] == both["rollover"][index, k]
+    assert bump_of_side(parts[1], 0.05)["phi2"] == pytest.approx(math.radians(bump_response(UNIT, 0.05, formulation).phi2_deg))
 
 
 def test_the_standing_map_gives_the_normal_forces_of_both_sides():
