@@ -157,23 +157,10 @@ def _in_field_frame(vectors, field, xp):
     x_axis = (across, -ex * ey / across, -ex * ez / across)
     y_axis = (ey * x_axis[2] - ez * x_axis[1], ez * x_axis[0] - ex * x_axis[2], ex * x_axis[1] - ey * x_axis[0])
     axes = (x_axis, y_axis, (ex, ey, ez))
-    if xp is ARRAY and _one_shape([c for v in vectors for c in v]):
-        # Arrays of one shape, as a batch's are: all vectors at once, component by component,
-        # in the same order of operations.
-        stacked = [np.array([v[k] for v in vectors]) for k in range(3)]
-        rows = [q[0] * stacked[0] + q[1] * stacked[1] + q[2] * stacked[2] for q in axes]
-        turned = [tuple(row[index] for row in rows) for index in range(len(vectors))]
-    else:
-        turned = [tuple(q[0] * v[0] + q[1] * v[1] + q[2] * v[2] for q in axes) for v in vectors]
+    # Component by component: stacking a batch's vectors to turn them in fewer, larger
+    # operations copies more than it saves.
+    turned = [tuple(q[0] * v[0] + q[1] * v[1] + q[2] * v[2] for q in axes) for v in vectors]
     return turned, (x_axis[2], y_axis[2], ez), strength
-
-
-def _one_shape(values) -> bool:
-    """Whether every value is a numpy array, all of one shape."""
-    if type(values[0]) is not np.ndarray:
-        return False
-    shape = values[0].shape
-    return all(type(v) is np.ndarray and v.shape == shape for v in values)
 
 
 def impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=DEFAULT_FORMULATION, field=None):
