@@ -22,12 +22,11 @@ from .errors import InputError, checked_number
 from .geometry import (
     ARRAY,
     SCALAR,
-    delta_theta_components,
-    delta_theta_of_terms,
+    cos_sin_of_terms,
+    delta_theta_cos_sin,
     delta_theta_terms,
     height_reserve_components,
     rotate_by_cos_sin,
-    rotate_components,
 )
 from .conditions import LEVEL_FIELD
 from .rigid_unit import GRAVITY, RigidUnit
@@ -64,8 +63,7 @@ def _tilt(ax, ay, az, gx, gy, gz, inner_x, inner_y, xp):
     axis_height = (gx * px + gy * py) / horizontal * az
     # Horizontal normal ẑ × p; its sign is fixed by the side the inner point lies on.
     offset = gy * px - gx * py
-    inner_side = xp.where(inner_y * px - inner_x * py >= 0.0, 1.0, -1.0)
-    return xp.atan2(gz - axis_height, offset * inner_side)
+    return xp.atan2(gz - axis_height, offset * xp.sign(inner_y * px - inner_x * py))
 
 
 def tilt_angle(r_axis, r_cg, r_inner):
@@ -338,8 +336,7 @@ def _impact(before_drop, d):
     gx, gy, gz = r_G
 
     # Rotation 0–1 about A–C (eq. 14): B drops by d, along the ground's normal.
-    theta01 = delta_theta_of_terms(drop_terms, -d, xp)
-    cos01, sin01 = xp.cos(theta01), xp.sin(theta01)
+    cos01, sin01 = cos_sin_of_terms(drop_terms, -d, xp)
     b1x, b1y, b1z = rotate_by_cos_sin(bx, by, bz, ux, uy, uz, cos01, sin01)
     g1x, g1y, g1z = rotate_by_cos_sin(gx, gy, gz, ux, uy, uz, cos01, sin01)
 
@@ -360,9 +357,9 @@ def _impact(before_drop, d):
     lift = energy_after / strength
     reserve = height_reserve_components(vx, vy, vz, wx, wy, wz, xp)
     if xp is SCALAR:
-        tips_in_01 = math.isnan(theta01) or phi1 >= HALF_PI or phi0 >= HALF_PI
+        tips_in_01 = math.isnan(cos01) or phi1 >= HALF_PI or phi0 >= HALF_PI
     else:
-        tips_in_01 = np.isnan(theta01) | (phi1 >= HALF_PI) | (phi0 >= HALF_PI)
+        tips_in_01 = np.isnan(cos01) | (phi1 >= HALF_PI) | (phi0 >= HALF_PI)
     return {
         "phi0": phi0,
         "phi1": phi1,
@@ -420,8 +417,8 @@ def _rotation_12(state):
     rollover = state["excess"] >= 0.0
     # Rotation 1–2 (eq. 20–21) to the turning point, then its tilt (eq. 22–26).
     with np.errstate(invalid="ignore", divide="ignore"):
-        theta12 = delta_theta_components(vx, vy, vz, wx, wy, wz, xp.where(rollover, 0.0, state["lift"]), xp)
-        w2 = rotate_components(wx, wy, wz, vx, vy, vz, theta12, xp)
+        cos12, sin12 = delta_theta_cos_sin(vx, vy, vz, wx, wy, wz, xp.where(rollover, 0.0, state["lift"]), xp)
+        w2 = rotate_by_cos_sin(wx, wy, wz, vx, vy, vz, cos12, sin12)
         phi2 = _tilt(*axis, w2[0] / m_BAG, w2[1] / m_BAG, w2[2] / m_BAG, inner_x, inner_y, xp)
     released = state["energy_released_j"]
     after = state["energy_after_impact_j"]

@@ -25,15 +25,29 @@ def _acos_or_nan_array(x):
         return np.arccos(x)
 
 
+def _sqrt_or_nan_scalar(x):
+    return math.sqrt(x) if x >= 0.0 else math.nan
+
+
+def _sign_scalar(x):
+    return 1.0 if x >= 0.0 else -1.0
+
+
+def _sign_array(x):
+    # +1 from 0 on, −0 included (−0 + 0 is +0): a copysign is several times faster than np.where.
+    return np.copysign(1.0, x + 0.0)
+
+
 SCALAR = SimpleNamespace(
     sqrt=math.sqrt, sin=math.sin, cos=math.cos, atan2=math.atan2, isnan=math.isnan, inf=math.inf,
-    acos_or_nan=_acos_or_nan_scalar, where=lambda condition, a, b: a if condition else b,
+    acos_or_nan=_acos_or_nan_scalar, sqrt_or_nan=_sqrt_or_nan_scalar, sign=_sign_scalar,
+    where=lambda condition, a, b: a if condition else b,
 )
 """Functions for the kernel on Python floats."""
 
 ARRAY = SimpleNamespace(
     sqrt=np.sqrt, sin=np.sin, cos=np.cos, atan2=np.arctan2, isnan=np.isnan, inf=np.inf,
-    acos_or_nan=_acos_or_nan_array, where=np.where,
+    acos_or_nan=_acos_or_nan_array, sqrt_or_nan=np.sqrt, sign=_sign_array, where=np.where,
 )
 """Functions for the kernel on numpy arrays (element-wise)."""
 
@@ -80,23 +94,37 @@ def delta_theta_components(ux, uy, uz, rx, ry, rz, dz, xp, along=None):
     a, b = _height_terms(ux, uy, uz, rx, ry, rz, along)
     phi = xp.atan2(b, a)
     reach = xp.acos_or_nan((a + dz) / xp.sqrt(a * a + b * b))
-    return phi - xp.where(phi >= 0.0, 1.0, -1.0) * reach
+    return phi - xp.sign(phi) * reach
 
 
 def delta_theta_terms(ux, uy, uz, rx, ry, rz, xp, along=None):
-    """What :func:`delta_theta_components` takes from û and r alone, for
-    :func:`delta_theta_of_terms` to give Δθ for many Δz: a, √(a² + b²), φ = atan2(b, a)
-    and the sign of φ (+1 from 0 on)."""
+    """What :func:`delta_theta_cos_sin` takes from û and r alone, for
+    :func:`cos_sin_of_terms` to give cos Δθ, sin Δθ for many Δz: a, b and √(a² + b²)."""
     a, b = _height_terms(ux, uy, uz, rx, ry, rz, along)
-    phi = xp.atan2(b, a)
-    return a, xp.sqrt(a * a + b * b), phi, xp.where(phi >= 0.0, 1.0, -1.0)
+    return a, b, xp.sqrt(a * a + b * b)
 
 
-def delta_theta_of_terms(terms, dz, xp):
-    """Δθ of eq. 12 for the change Δz, from :func:`delta_theta_terms`; NaN where the height
-    cannot be reached."""
-    a, length, phi, sign = terms
-    return phi - sign * xp.acos_or_nan((a + dz) / length)
+def cos_sin_of_terms(terms, dz, xp):
+    """cos Δθ and sin Δθ of eq. 12 for the change Δz, from :func:`delta_theta_terms`; NaN
+    where the height cannot be reached.
+
+    Δθ = φ − sign(φ) α with φ = atan2(b, a) and α = acos((a + Δz)/√(a² + b²)); its cosine
+    and sine follow from those of φ and α without any angle: one square root instead of
+    four transcendental functions.
+    """
+    a, b, length = terms
+    cos_reach = (a + dz) / length
+    sin_reach = xp.sqrt_or_nan(1.0 - cos_reach * cos_reach)
+    # sign(φ) is the sign of b, +1 from 0 on.
+    sign = xp.sign(b)
+    return ((a * cos_reach + sign * b * sin_reach) / length,
+            (b * cos_reach - sign * a * sin_reach) / length)
+
+
+def delta_theta_cos_sin(ux, uy, uz, rx, ry, rz, dz, xp, along=None):
+    """cos and sin of :func:`delta_theta_components`, to turn by Δθ with
+    :func:`rotate_by_cos_sin`; NaN where the height cannot be reached."""
+    return cos_sin_of_terms(delta_theta_terms(ux, uy, uz, rx, ry, rz, xp, along), dz, xp)
 
 
 def height_reserve_components(ux, uy, uz, rx, ry, rz, xp):
