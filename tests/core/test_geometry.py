@@ -1,9 +1,12 @@
+import math
+
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from rollover_core.geometry import delta_theta, height_reserve, rodrigues_matrix, rotate, unit
+from rollover_core.geometry import (ARRAY, SCALAR, delta_theta, delta_theta_components, delta_theta_cos_sin,
+                                    height_reserve, rodrigues_matrix, rotate, unit)
 
 finite = st.floats(-5.0, 5.0, allow_nan=False)
 vectors = st.tuples(finite, finite, finite).map(np.array)
@@ -62,3 +65,20 @@ def test_delta_theta_works_on_batches():
     r = np.tile(np.array([[1.0], [0.0], [0.0]]), (1, 3))
     theta = delta_theta(axis, r, np.array([0.1, 0.5, 2.0]))
     assert np.isfinite(theta[:2]).all() and np.isnan(theta[2])
+
+
+@given(axes, vectors, st.floats(-1.0, 1.0))
+@settings(max_examples=300)
+def test_the_cosine_and_sine_of_delta_theta_without_the_angle(axis, r, dz):
+    # Floats and arrays alike: what turning by Δθ takes, NaN where Δθ is.
+    # The height changes as r turns (not so about a vertical axis, or for r along the axis).
+    assume(np.hypot(r[2] - axis[2] * axis @ r, axis[0] * r[1] - axis[1] * r[0]) > 1e-6)
+    theta = delta_theta_components(*map(float, axis), *map(float, r), float(dz), SCALAR)
+    cos_sin = delta_theta_cos_sin(*map(float, axis), *map(float, r), float(dz), SCALAR)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cos_sin_array = delta_theta_cos_sin(*axis[:, None], *r[:, None], np.array([dz]), ARRAY)
+    if math.isnan(theta):
+        assert all(math.isnan(c) for c in cos_sin) and np.isnan(cos_sin_array).all()
+    else:
+        assert cos_sin == pytest.approx((math.cos(theta), math.sin(theta)), abs=1e-9)
+        np.testing.assert_allclose(np.ravel(cos_sin_array), cos_sin, rtol=1e-12, atol=1e-15)
