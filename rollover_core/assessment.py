@@ -41,6 +41,7 @@ from .bump import (DEFAULT_FORMULATION, bump_and_excess, bump_arrays, bump_of_si
                    unit_arrays)
 from .critical import MAX_BUMP_HEIGHT_M, critical_bump_height_arrays, critical_height_of_excess, first_crossing_scalar
 from .errors import InputError, checked_number
+from .geometry import ARRAY, SCALAR
 from .ground_contact import GroundContact, ground_contact
 from .rigid_unit import GRAVITY, RigidUnit
 from .statics import (
@@ -500,10 +501,23 @@ def _shortfall(sides, standing, d, fields, safety_margin_deg) -> np.ndarray:
     as one batch of (2, K) scenarios; ``standing``: the normal forces of both as a linear
     map of the field, (6, 3) [kg].
     """
-    stands = (standing @ fields > 0.0).all(axis=0)
-    out = bump_of_sides(sides, d, fields[:, None, :])
-    short = np.where(out["rollover"], np.inf, safety_margin_deg - (90.0 - np.degrees(out["phi2"])))
-    return np.where(stands, short.max(axis=0), np.inf)
+    short = _side_shortfall(bump_of_sides(sides, d, fields[:, None, :]), safety_margin_deg, ARRAY)
+    return np.where(_stands(standing, fields), short.max(axis=0), np.inf)
+
+
+_DEGREES_PER_RAD = 180.0 / math.pi
+"""As numpy's degrees() has it, so that one unit's floats and a batch's arrays agree."""
+
+
+def _side_shortfall(out: dict, safety_margin_deg: float, xp):
+    """The required tilt margin less one side's own [°], +inf where it rolls over: of one
+    unit's bump on floats (:data:`SCALAR`) or of a batch's (:data:`ARRAY`)."""
+    return xp.where(out["rollover"], xp.inf, safety_margin_deg - (90.0 - out["phi2"] * _DEGREES_PER_RAD))
+
+
+def _stands(standing: np.ndarray, fields):
+    """Whether the unit and its mirror stand under each field, from :func:`_standing_map`."""
+    return (standing @ fields > 0.0).all(axis=0)
 
 
 def _standing_map(unit: RigidUnit) -> np.ndarray:
@@ -525,12 +539,12 @@ _MAX_REFINEMENTS = 60
 @dataclass(frozen=True)
 class _LeanSearch:
     """One search of the envelope as a lean of the field: ``lean_of`` maps the searched
-    value (0 to ``range_end``) to the lean, never decreasing; ``value_of`` maps a lean
-    inside that span back to the value."""
+    value (over its :data:`ENVELOPE_RANGES`) to the lean, never decreasing; ``value_of``
+    maps a lean inside that span back to the value, None where the value leaves the lean
+    as it is."""
 
-    range_end: float
     lean_of: Callable[[float], float]
-    value_of: Callable[[float], float]
+    value_of: Callable[[float], float] | None
 
 
 def _lean(heel_rad: float, lateral_m_per_s2: float) -> float:
@@ -557,22 +571,18 @@ def _lean_searches(conditions: Conditions, lateral: float, wind: float, wind_per
     heel = conditions.heel_rad
     searches = {
         "max_heel_deg": _LeanSearch(
-            ENVELOPE_RANGES["max_heel_deg"],
             lambda degrees: _lean(math.radians(degrees), lateral + wind),
             lambda lean: math.degrees(_heel_of_lean(lean, lateral + wind))),
     }
     if conditions.turn_radius_m is None:
         # Driving straight the speed adds nothing: the lean stays that of the held conditions.
-        searches["max_towing_speed_kmh"] = _LeanSearch(ENVELOPE_RANGES["max_towing_speed_kmh"],
-                                                       lambda kmh: _lean(heel, wind), lambda lean: 0.0)
+        searches["max_towing_speed_kmh"] = _LeanSearch(lambda kmh: _lean(heel, wind), None)
     else:
         radius = conditions.turn_radius_m
         searches["max_towing_speed_kmh"] = _LeanSearch(
-            ENVELOPE_RANGES["max_towing_speed_kmh"],
             lambda kmh: _lean(heel, (kmh / KMH_PER_M_PER_S) ** 2 / radius + wind),
             lambda lean: KMH_PER_M_PER_S * math.sqrt(max(0.0, _lateral_of_lean(lean, heel) - wind) * radius))
     searches["max_wind_speed_ms"] = _LeanSearch(
-        ENVELOPE_RANGES["max_wind_speed_ms"],
         lambda speed: _lean(heel, lateral + speed ** 2 * wind_per_speed_sq),
         lambda lean: math.sqrt(max(0.0, _lateral_of_lean(lean, heel) - lateral) / wind_per_speed_sq))
     return searches
@@ -632,7 +642,7 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
     wind_per_speed_sq = _resolved(conditions.replaced(wind_speed_m_per_s=1.0), trailer, cargo,
                                   unit).wind_accel_m_per_s2
     searches = _lean_searches(conditions, lateral, wind, wind_per_speed_sq)
-    spans = {name: (search.lean_of(0.0), search.lean_of(search.range_end)) for name, search in searches.items()}
+    spans = {name: (search.lean_of(0.0), search.lean_of(ENVELOPE_RANGES[name])) for name, search in searches.items()}
 
     parts = side_parts(unit, formulation)
     standing = _standing_map(unit)
@@ -644,28 +654,23 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
     fields = np.empty((3, leans.size))
     fields[0], fields[1], fields[2] = GRAVITY * leans, across[0], across[1]
     shortfalls = _shortfall(prepare_sides(unit, formulation, parts), standing, d, fields, safety_margin_deg)
-    rows = [tuple(row) for row in standing.tolist()]
 
     def shortfall_at(lean: float) -> float:
+        # :func:`_shortfall` of one field, on the unit's sides as floats.
         field = (GRAVITY * lean, across[0], across[1])
-        if not all(r[0] * field[0] + r[1] * field[1] + r[2] * field[2] > 0.0 for r in rows):
+        if not _stands(standing, field):
             return math.inf
-        worst = -math.inf
-        for part in parts:
-            out = bump_of_side(part, d, field)
-            if out["rollover"]:
-                return math.inf
-            worst = max(worst, safety_margin_deg - (90.0 - math.degrees(out["phi2"])))
-        return worst
+        return max(_side_shortfall(bump_of_side(part, d, field), safety_margin_deg, SCALAR) for part in parts)
 
     refined: dict[int, float] = {}
     found = {}
     for name, search in searches.items():
+        end = ENVELOPE_RANGES[name]
         lo, hi = spans[name]
         inside = np.flatnonzero((leans >= lo) & (leans <= hi))
         failing = inside[shortfalls[inside] >= 0.0]
         if failing.size == 0:
-            found[name] = {"value": float(search.range_end), "bounded_by": "range"}
+            found[name] = {"value": float(end), "bounded_by": "range"}
             continue
         first = int(failing[0])
         if first == inside[0]:
@@ -673,16 +678,16 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
             continue
         if first not in refined:
             # Narrowed until each search whose span holds the step has its value to the resolution.
-            using = [s for other, s in searches.items()
+            using = [(searches[other].value_of, ENVELOPE_RANGES[other]) for other in searches
                      if spans[other][0] <= leans[first - 1] and leans[first] <= spans[other][1]]
 
             def done(lo_lean, hi_lean, using=using):
-                return all(s.value_of(hi_lean) - s.value_of(lo_lean) <= ENVELOPE_RESOLUTION * s.range_end
-                           for s in using)
+                return all(value_of(hi_lean) - value_of(lo_lean) <= ENVELOPE_RESOLUTION * other_end
+                           for value_of, other_end in using)
 
             refined[first] = _refined(shortfall_at, float(leans[first - 1]), float(leans[first]),
                                       float(shortfalls[first - 1]), float(shortfalls[first]), done)
-        found[name] = {"value": min(search.range_end, max(0.0, search.value_of(refined[first]))),
+        found[name] = {"value": min(end, max(0.0, search.value_of(refined[first]))),
                        "bounded_by": "safe_limit"}
     return {name: found[name] for name in ENVELOPE_RANGES}
 
