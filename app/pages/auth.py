@@ -131,18 +131,22 @@ def login(request: Request, db: Session = Depends(get_session, scope="function")
                                   username="" if field == "username" else username,
                                   error=f"{label}: remove the control characters (such as NUL).")
     address = request.client.host if request.client else "unknown"
-    wait_s = login_throttle.retry_after_s(db, username=username, address=address)
-    if wait_s is not None:
+    # Counted, and committed, before the password is checked (app/services/login_throttle.py).
+    with request.app.state.session_factory.begin() as throttle_session:
+        reservation = login_throttle.reserve_attempt(throttle_session, username=username, address=address,
+                                                     policy=_throttle_policy(request))
+    if reservation.refused:
         record_throttled_login()
+        wait_s = reservation.refused_for_s
         return _login_refused(request, status_code=429, next_url=next_url, username=username,
                               error=f"Too many failed logins. Try again in {_wait_words(wait_s)}.",
                               retry_after_s=wait_s)
     user = auth_service.authenticate_user(db, username, password)
     if user is None:
-        login_throttle.record_failure(db, username=username, address=address, policy=_throttle_policy(request))
+        login_throttle.record_failure(db, reservation)
         return _login_refused(request, status_code=401, next_url=next_url, username=username,
                               error="Wrong user name or password.")
-    login_throttle.record_success(db, username=username)
+    login_throttle.record_success(db, reservation)
     # A fresh session on every login, so nothing from before it carries over.
     session_service.end_session(db, request.session.get(SESSION_TOKEN_KEY))
     request.session.clear()
