@@ -16,6 +16,7 @@ from app.errors import install_error_handlers
 from app.http_rules import HttpRulesMiddleware
 from app.reports import RenderGate
 from app.metrics import count_database_errors, metrics_endpoint
+from app.proxies import ForwardedClientMiddleware
 from app.observability import RequestObservation, note_route
 from app.server import tune_allocator
 from app.services.assessments import software_version
@@ -78,6 +79,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(HttpRulesMiddleware, max_body_bytes=settings.max_body_bytes)
     # Outermost, so that its duration and status cover everything, refusals and error pages included.
     app.add_middleware(RequestObservation)
+    # Before everything else, so that every part of the app sees the same client.
+    app.add_middleware(ForwardedClientMiddleware, proxies=settings.proxies)
     if settings.uses_development_secret:
         logger.warning(
             "ROLLOVER_SECRET_KEY is the development value: anyone can forge a session with it. "

@@ -8,7 +8,8 @@ module is imported late by the command line. Without it (tests, a single process
 another server) the process' own registry is served.
 
 Protection (``ROLLOVER_METRICS_TOKEN``): without a token only loopback clients are
-answered; with one, only requests that send it as a Bearer token, from anywhere.
+answered, and only while no proxy is configured (``ROLLOVER_TRUSTED_PROXIES``); with one,
+only requests that send it as a Bearer token, from anywhere.
 """
 
 from __future__ import annotations
@@ -163,6 +164,9 @@ def _is_loopback(host: str | None) -> bool:
 
 def metrics_allowed(request: Request, token: str | None) -> bool:
     if token is None:
+        # Through a proxy the peer is the proxy, often on this machine: loopback says nothing.
+        if getattr(request.state, "via_proxy", False) or request.app.state.settings.proxies:
+            return False
         return _is_loopback(request.client.host if request.client else None)
     scheme, _, presented = request.headers.get("authorization", "").partition(" ")
     return scheme.lower() == "bearer" and hmac.compare_digest(presented.strip().encode(), token.encode())
@@ -172,7 +176,8 @@ async def metrics_endpoint(request: Request) -> Response:
     token = request.app.state.settings.metrics_token
     if not metrics_allowed(request, token):
         if token is None:
-            return error_response(403, "metrics are served to loopback clients only (or set ROLLOVER_METRICS_TOKEN)")
+            return error_response(403, "metrics are served to loopback clients only when no proxy is "
+                                       "configured; set ROLLOVER_METRICS_TOKEN")
         return error_response(401, "send the metrics token as 'Authorization: Bearer <token>'",
                               headers={"WWW-Authenticate": "Bearer"})
     return Response(generate_latest(_registry()), media_type=CONTENT_TYPE_LATEST)

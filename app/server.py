@@ -119,4 +119,7 @@ def uvicorn_options(settings: Settings) -> dict[str, Any]:
     return {
         "http": HeaderTimeoutProtocol,
         "timeout_keep_alive": settings.keep_alive_timeout_seconds,
+        # uvicorn would believe X-Forwarded-For from 127.0.0.1; the app decides instead,
+        # from ROLLOVER_TRUSTED_PROXIES (app/proxies.py).
+        "proxy_headers": False,
     }

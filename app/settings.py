@@ -5,10 +5,11 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from app.limits import CONDITIONS, DEFAULT_MAX_BODY_BYTES
+from app.proxies import TrustedProxies
 
 _SAFETY_MARGIN = CONDITIONS["safety_margin_deg"]
 _DESIGN_BUMP = CONDITIONS["design_bump_height_m"]
@@ -70,6 +71,10 @@ class Settings(BaseSettings):
     # GET /metrics answers loopback clients only, unless a token is set: then it answers
     # whoever sends `Authorization: Bearer <token>`, and nobody else.
     metrics_token: str | None = Field(default=None, min_length=16)
+    # The reverse proxies in front of the service, whose X-Forwarded-For is believed:
+    # addresses or networks, comma-separated ("127.0.0.1, 10.0.0.0/8"). Empty: none, the
+    # client is the TCP peer. With a proxy, /metrics needs the token (docs/operations.md).
+    trusted_proxies: str = ""
     # Decision webhooks: `rollover serve` runs the sender unless this is false (then run
     # `rollover webhooks run` separately).
     webhook_sender: bool = True
@@ -82,6 +87,16 @@ class Settings(BaseSettings):
     webhook_max_attempts: int = Field(default=15, ge=1, le=100)
     # How long the receiver has to answer one attempt [s].
     webhook_timeout_seconds: float = Field(default=10.0, gt=0.0, le=300.0, allow_inf_nan=False)
+
+    @field_validator("trusted_proxies")
+    @classmethod
+    def _proxies_are_addresses(cls, value: str) -> str:
+        TrustedProxies.parse(value)
+        return value
+
+    @property
+    def proxies(self) -> TrustedProxies:
+        return TrustedProxies.parse(self.trusted_proxies)
 
     @model_validator(mode="after")
     def _refuse_default_secret_outside_development(self) -> "Settings":
