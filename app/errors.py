@@ -12,7 +12,7 @@ from typing import Any
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
-from sqlalchemy.exc import IntegrityError
+from sqlalchemy.exc import DataError, IntegrityError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from app.http_rules import allowed_methods
@@ -109,6 +109,15 @@ async def _integrity_error(request: Request, exc: IntegrityError) -> JSONRespons
     return error_response(409, "the change conflicts with another change made at the same time; retry")
 
 
+async def _data_error(request: Request, exc: DataError) -> JSONResponse:
+    # The database refused a value (a number beyond its column, text it cannot hold) that
+    # the checks before it let through: the request's input, not the service, is at fault.
+    # The transaction has been rolled back.
+    logger.warning("data error on %s %s: %s", request.method, request.url.path, exc.orig)
+    return error_response(422, "a value in the request cannot be stored (out of range or with characters "
+                               "the database cannot hold)")
+
+
 async def _unexpected_error(request: Request, exc: Exception) -> JSONResponse:
     logger.exception("unexpected error on %s %s", request.method, request.url.path)
     return error_response(500, "internal error")
@@ -119,4 +128,5 @@ def install_error_handlers(app: FastAPI) -> None:
     app.add_exception_handler(ServiceError, _service_error)
     app.add_exception_handler(StarletteHTTPException, _http_exception)
     app.add_exception_handler(IntegrityError, _integrity_error)
+    app.add_exception_handler(DataError, _data_error)
     app.add_exception_handler(Exception, _unexpected_error)

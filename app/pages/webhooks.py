@@ -13,7 +13,7 @@ from app.pages import forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import render
 from app.services import webhooks
-from app.services.errors import InvalidInput, NotFound
+from app.services.errors import InvalidInput
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
@@ -76,16 +76,18 @@ def register(request: Request, user: User = Depends(current_user),
     return RedirectResponse("/catalogue/webhooks?saved=1", status_code=303)
 
 
-def _endpoint_or_404(request: Request, db: Session, user: User, endpoint_id: int):
-    try:
-        return webhooks.get_endpoint(db, endpoint_id), None
-    except NotFound:
+def _endpoint_or_404(request: Request, db: Session, user: User, endpoint_id: str):
+    # Whatever the URL says (a huge number, letters): an id that names no endpoint is a 404.
+    endpoint = forms.stored_record(db, endpoint_id, webhooks.get_endpoint)
+    if endpoint is None:
         return None, render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
-                            message=f"Webhook endpoint {endpoint_id} does not exist.", back_url="/catalogue/webhooks")
+                            message=f"Webhook endpoint {endpoint_id[:40]} does not exist.",
+                            back_url="/catalogue/webhooks")
+    return endpoint, None
 
 
 @router.get("/catalogue/webhooks/{endpoint_id}")
-def endpoint_detail(request: Request, endpoint_id: int, user: User = Depends(current_user),
+def endpoint_detail(request: Request, endpoint_id: str, user: User = Depends(current_user),
                     db: Session = Depends(get_session, scope="function")):
     if user.role != "admin":
         return _forbidden(request, user)
@@ -93,11 +95,11 @@ def endpoint_detail(request: Request, endpoint_id: int, user: User = Depends(cur
     if missing is not None:
         return missing
     return render(request, "pages/webhook_detail.html", user=user, section="webhooks", endpoint=endpoint,
-                  deliveries=webhooks.list_deliveries(db, endpoint_id), event_words=EVENT_WORDS)
+                  deliveries=webhooks.list_deliveries(db, endpoint.id), event_words=EVENT_WORDS)
 
 
 @router.post("/catalogue/webhooks/{endpoint_id}/active")
-def change_active(request: Request, endpoint_id: int, user: User = Depends(current_user),
+def change_active(request: Request, endpoint_id: str, user: User = Depends(current_user),
                   db: Session = Depends(get_session, scope="function"),
                   form: FormData = Depends(forms.submitted_form)):
     if user.role != "admin":
@@ -105,5 +107,5 @@ def change_active(request: Request, endpoint_id: int, user: User = Depends(curre
     endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
     if missing is not None:
         return missing
-    webhooks.set_endpoint_active(db, endpoint_id, active=form.get("active") == "true", actor=actor_of(user))
-    return RedirectResponse(f"/catalogue/webhooks/{endpoint_id}", status_code=303)
+    webhooks.set_endpoint_active(db, endpoint.id, active=form.get("active") == "true", actor=actor_of(user))
+    return RedirectResponse(f"/catalogue/webhooks/{endpoint.id}", status_code=303)
