@@ -9,7 +9,7 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict
 from pydantic_core import PydanticCustomError
 from rollover_core.bump import DEFAULT_FORMULATION
 
@@ -59,6 +59,18 @@ _CONDITIONS = limits.CONDITIONS
 class _Input(BaseModel):
     # An unknown field is most likely a misspelt one (e.g. "mass" for "mass_kg").
     model_config = ConfigDict(extra="forbid")
+
+    @classmethod
+    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
+        # Booleans are true or false, in every request body: 0, 1 or "true" is refused
+        # (pydantic would read them as booleans), so that a number is never taken for a flag.
+        super().__pydantic_init_subclass__(**kwargs)
+        loose = [f for f in cls.model_fields.values()
+                 if f.annotation in (bool, bool | None) and not any(isinstance(m, Strict) for m in f.metadata)]
+        for flag in loose:
+            flag.metadata.append(Strict())
+        if loose:
+            cls.model_rebuild(force=True)
 
 
 class CargoFigures(_Input):
@@ -140,7 +152,7 @@ class RouteChangeIn(_Input):
 
 
 class SiteIn(_Input):
-    name: str = Field(min_length=1, max_length=200)
+    name: PlainText = Field(min_length=1, max_length=200)
     design_bump_height_m: FiniteFloat = _limited(SITE_LIMITS, "design_bump_height_m", "Design bump (edge) height [m]")
     safety_margin_deg: FiniteFloat = _limited(SITE_LIMITS, "safety_margin_deg", "Required tilt margin [deg]")
     heel_deg: FiniteFloat = _limited(CONDITION_LIMITS, "heel_deg", "Heel or cross-fall [deg]", default=0.0)
@@ -166,8 +178,8 @@ class SiteIn(_Input):
         default_factory=list, max_length=MAX_ROUTE_CHANGES,
         description="The route's level changes in the order the unit meets them; empty: no route",
     )
-    note: str = Field(default="", max_length=4000)
-    data_source: str = Field(
+    note: PlainText = Field(default="", max_length=4000)
+    data_source: PlainText = Field(
         min_length=1, max_length=2000, description="Where the figures come from, e.g. the ramp drawing"
     )
     is_default: bool = Field(default=False, description="The site of a request that names none")
