@@ -77,7 +77,8 @@ class RenderQueueFull(Exception):
 
 
 class RenderGate:
-    """At most ``concurrent`` PDF renders at once in this process, and ``queued`` waiting.
+    """At most ``concurrent`` report renders (PDF or HTML) at once in this process, and
+    ``queued`` waiting. The slot is taken before the report's context is built.
 
     A render takes seconds of CPU in Python; unbounded, eight at once slowed every other
     request. The bound is per server process: with several worker processes, the machine

@@ -39,8 +39,8 @@ class Settings(BaseSettings):
     # the request's first byte); an idle keep-alive connection closes after the second [s].
     header_timeout_seconds: float = Field(default=10.0, gt=0, allow_inf_nan=False)
     keep_alive_timeout_seconds: int = Field(default=5, ge=1)
-    # PDF reports rendered at once in one server process, and how many more may wait;
-    # beyond that a request gets 503 with Retry-After.
+    # Reports (PDF and HTML) rendered at once in one server process, and how many more may
+    # wait; beyond that a request gets 503 with Retry-After before any of its work is done.
     pdf_renders: int = Field(default=1, ge=1, le=64)
     pdf_render_queue: int = Field(default=4, ge=0, le=1000)
     sqlite_busy_timeout_ms: int = Field(default=5000, ge=0)

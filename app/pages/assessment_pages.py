@@ -362,13 +362,27 @@ def reject(request: Request, assessment_id: str, user: User = Depends(current_us
     return _decide(request, assessment_id, user, db, form, "rejected")
 
 
+def _renders_busy(request: Request, user: User):
+    response = _error_page(request, user, 503, "Busy rendering reports",
+                           f"Too many reports are being made right now. Try again in "
+                           f"{RenderGate.RETRY_AFTER_S} seconds.")
+    response.headers["Retry-After"] = str(RenderGate.RETRY_AFTER_S)
+    return response
+
+
+# A report's slot is taken before its context is built: the pictures, with the simulated
+# curve, are most of its cost, and a refusal must come at once.
 @router.get("/assessments/{assessment_id}/report")
 def report(request: Request, assessment_id: str, user: User = Depends(current_user),
            db: Session = Depends(get_session, scope="function")):
     record = _stored_assessment(db, assessment_id)
     if record is None:
         return _not_found(request, user, f"Assessment {assessment_id[:40]}")
-    return render(request, "report/report.html", user=user, **report_context(record, for_pdf=False))
+    try:
+        with request.app.state.pdf_renders.slot():
+            return render(request, "report/report.html", user=user, **report_context(record, for_pdf=False))
+    except RenderQueueFull:
+        return _renders_busy(request, user)
 
 
 @router.get("/assessments/{assessment_id}/report.pdf")
@@ -377,18 +391,14 @@ def report_download(request: Request, assessment_id: str, user: User = Depends(c
     record = _stored_assessment(db, assessment_id)
     if record is None:
         return _not_found(request, user, f"Assessment {assessment_id[:40]}")
-    html = environment.get_template("report/report.html").render(
-        page_context(request, user, **report_context(record, for_pdf=True))
-    )
     try:
         with request.app.state.pdf_renders.slot():
+            html = environment.get_template("report/report.html").render(
+                page_context(request, user, **report_context(record, for_pdf=True))
+            )
             pdf = report_pdf(html)
     except RenderQueueFull:
-        response = _error_page(request, user, 503, "Busy rendering reports",
-                               f"Too many PDF reports are being made right now. Try again in "
-                               f"{RenderGate.RETRY_AFTER_S} seconds, or print the report page instead.")
-        response.headers["Retry-After"] = str(RenderGate.RETRY_AFTER_S)
-        return response
+        return _renders_busy(request, user)
     return Response(
         pdf,
         media_type="application/pdf",
