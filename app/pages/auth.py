@@ -28,10 +28,10 @@ from app.metrics import record_throttled_login
 from app.services import login_throttle
 from app.services import sessions as session_service
 from app.services.actors import Actor
+from app.web_security import SESSION_TOKEN_KEY
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
-SESSION_TOKEN_KEY = "session"
 
 
 class LoginRequired(Exception):

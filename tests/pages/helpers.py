@@ -63,7 +63,12 @@ class PageClient:
 
     def token(self) -> str:
         if self.csrf_token is None:
-            self.get("/login")
+            # The login page, or for someone logged in the page it sends them to.
+            response = self.get("/login")
+            for _ in range(3):
+                if response.status_code != 303:
+                    break
+                response = self.get(response.headers["location"])
         assert self.csrf_token, "no page with a CSRF token was loaded"
         return self.csrf_token
 
@@ -77,7 +82,11 @@ class PageClient:
 
     def login(self, username: str, password: str | None = None):
         self.get("/login")
-        return self.post_form("/login", {"username": username, "password": password or PASSWORDS[username]})
+        response = self.post_form("/login", {"username": username, "password": password or PASSWORDS[username]})
+        if response.status_code == 303:
+            # The token belongs to the session, and a login starts a new one.
+            self.csrf_token = None
+        return response
 
 
 def saved_assessment_id(client: PageClient, **changes) -> int:
