@@ -122,11 +122,13 @@ def cmd_api_key_create(args: argparse.Namespace) -> int:
     engine, session_factory = _session_factory()
     try:
         with session_factory.begin() as session:
-            created = create_api_key(session, name=args.name, role=args.role, actor=_cli_actor())
+            created = create_api_key(session, name=args.name, role=args.role, actor=_cli_actor(),
+                                     for_user=args.for_user)
             key = created.key
     finally:
         engine.dispose()
-    print(f"Created API key {args.name!r} with role {args.role}. It is shown only now; keep it safe:")
+    person = f" for {args.for_user}" if args.for_user else ""
+    print(f"Created API key {args.name!r} with role {args.role}{person}. It is shown only now; keep it safe:")
     print(key)
     return 0
 
@@ -229,6 +231,11 @@ def build_parser() -> argparse.ArgumentParser:
     create_key = api_key.add_parser("create", help="create a key; it is printed once, on the last line")
     create_key.add_argument("name")
     create_key.add_argument("--role", required=True, choices=["booking", "approver", "admin"])
+    create_key.add_argument(
+        "--for", dest="for_user", metavar="USER", default=None,
+        help="the user the key acts for (needed for approver and admin keys): nobody decides, with "
+        "their own key, what they created on the pages, nor the reverse",
+    )
     create_key.set_defaults(handler=cmd_api_key_create)
     revoke_key = api_key.add_parser("revoke", help="revoke a key by name")
     revoke_key.add_argument("name")

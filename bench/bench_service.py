@@ -382,7 +382,10 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
 def _site_phases(base_url: str, environment: dict, headers: dict, trailer_ids: list[int], pid: int,
                  args: argparse.Namespace) -> list[SitePhase]:
     """The three site phases: conditions, conditions with tolerances, and the seeded route."""
-    created = subprocess.run([ROLLOVER, "api-key", "create", "bench-admin", "--role", "admin"],
+    # An admin's key acts for a person.
+    subprocess.run([ROLLOVER, "user", "create", "bench-admin", "--role", "admin", "--password-stdin"],
+                   input="bench-admin-password\n", env=environment, capture_output=True, text=True, check=True)
+    created = subprocess.run([ROLLOVER, "api-key", "create", "bench-admin", "--role", "admin", "--for", "bench-admin"],
                              env=environment, capture_output=True, text=True, check=True)
     admin = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
     sites = httpx.get(f"{base_url}/api/v1/sites", headers=admin).json()

@@ -24,7 +24,7 @@ SessionDep = Annotated[Session, Depends(get_session, scope="function")]
 _bearer = HTTPBearer(
     auto_error=False,
     bearerFormat="API key",
-    description="An API key created with `rollover api-key create NAME --role ROLE`.",
+    description="An API key created with `rollover api-key create NAME --role ROLE [--for USER]`.",
 )
 
 

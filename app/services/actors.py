@@ -19,11 +19,18 @@ class Actor:
     kind: Literal["api_key", "user", "system"]
     name: str
     role: str
+    # The person acting: a user's name, for the user and for the API keys that belong to
+    # them; None for a booking key of no person and for the system.
+    person: str | None = None
 
     @property
     def label(self) -> str:
         """How the actor is recorded in created_by, decided_by and audit events."""
         return f"{_LABEL_PREFIX[self.kind]}:{self.name}"
+
+    def is_same_person(self, label: str, person: str | None) -> bool:
+        """Whether the identity ``label``, acting for ``person``, is this actor's person."""
+        return label == self.label or (self.person is not None and person == self.person)
 
     def has_role(self, minimum_role: str) -> bool:
         return ROLE_RANK.get(self.role, 0) >= ROLE_RANK[minimum_role]

@@ -257,6 +257,7 @@ def create_assessment(
         inputs=_inputs_snapshot(trailer, resolved, settings, formulation, result),
         results=_results(result, settings),
         created_by=actor.label,
+        created_by_person=actor.person,
         created_at=now,
         updated_at=now,
         idempotency_owner=actor.label if _idempotency else None,
@@ -462,9 +463,12 @@ def _refusal_to_decide(actor: Actor, assessment: Assessment, decision: Literal["
             f"assessment {assessment.id} was already {assessment.status} by {assessment.decided_by}; "
             "a decided assessment cannot change"
         ))
-    if assessment.created_by == actor.label:
+    if actor.is_same_person(assessment.created_by, assessment.created_by_person):
+        # People, not identities: a user's own keys do not decide what the user created.
         return Refusal("own", PermissionDenied(
-            f"assessment {assessment.id} was created by {actor.label}; someone else must approve or reject it"
+            f"assessment {assessment.id} was created by {assessment.created_by}"
+            + (f" for {assessment.created_by_person}" if assessment.created_by_person else "")
+            + f"; {actor.label} acts for the same person, so someone else must approve or reject it"
         ))
     if decision == "approved" and assessment.category == "unsafe":
         return Refusal("unsafe", UnsafeCannotBeApproved(

@@ -24,7 +24,7 @@ from sqlalchemy.orm import Session
 from app.db import insert_record
 from app.limits import CONTROL_CHARACTERS_REASON, has_control_characters
 from app.models import API_KEY_ROLES, USER_ROLES, ApiKey, User, utcnow
-from app.services.actors import Actor
+from app.services.actors import ROLE_RANK, Actor
 from app.services.audit import record_event
 from app.services.errors import Conflict, InvalidInput, NotAuthenticated, NotFound
 from app.services.sessions import end_sessions_of
@@ -49,12 +49,17 @@ def _hash_api_key(key: str) -> str:
     return hashlib.sha256(key.encode()).hexdigest()
 
 
-def actor_for_api_key(api_key: ApiKey) -> Actor:
-    return Actor(kind="api_key", name=api_key.name, role=api_key.role)
+def actor_for_api_key(api_key: ApiKey, person: User | None = None) -> Actor:
+    return Actor(kind="api_key", name=api_key.name, role=api_key.role, person=person.username if person else None)
 
 
 def actor_for_user(user: User) -> Actor:
-    return Actor(kind="user", name=user.username, role=user.role)
+    return Actor(kind="user", name=user.username, role=user.role, person=user.username)
+
+
+# Only a booking key may belong to nobody: an approver's or an admin's key acts for a person,
+# so that the rule "nobody decides what they created" can compare people.
+PERSONLESS_KEY_ROLES = ("booking",)
 
 
 def _check_name(field: str, name: str) -> str:
@@ -66,18 +71,34 @@ def _check_name(field: str, name: str) -> str:
     return name
 
 
-def create_api_key(session: Session, *, name: str, role: str, actor: Actor) -> NewApiKey:
+def _key_owner(session: Session, role: str, for_user: str | None) -> User | None:
+    if for_user is None:
+        if role not in PERSONLESS_KEY_ROLES:
+            raise InvalidInput.one("for_user", f"an {role} key belongs to a person: name the user it acts for")
+        return None
+    user = session.scalars(select(User).where(User.username == for_user.strip())).one_or_none()
+    if user is None or not user.active:
+        raise InvalidInput.one("for_user", f"there is no active user named {for_user!r}")
+    if ROLE_RANK[role] > ROLE_RANK[user.role]:
+        raise InvalidInput.one("role", f"{user.username} has the {user.role} role; their key cannot have more")
+    return user
+
+
+def create_api_key(session: Session, *, name: str, role: str, actor: Actor, for_user: str | None = None) -> NewApiKey:
+    """A new key, acting for the user ``for_user`` (needed for any role but booking)."""
     name = _check_name("name", name)
     if role not in API_KEY_ROLES:
         raise InvalidInput.one("role", f"must be one of {', '.join(API_KEY_ROLES)}")
+    owner = _key_owner(session, role, for_user)
     if session.scalar(select(ApiKey.id).where(ApiKey.name == name)) is not None:
         raise Conflict(f"an API key named {name!r} already exists")
     key = API_KEY_MARKER + secrets.token_urlsafe(32)
-    record = ApiKey(name=name, role=role, prefix=key[:API_KEY_PREFIX_LENGTH], key_hash=_hash_api_key(key))
+    record = ApiKey(name=name, role=role, prefix=key[:API_KEY_PREFIX_LENGTH], key_hash=_hash_api_key(key),
+                    user_id=owner.id if owner else None)
     insert_record(session, record)
     record_event(
         session, action="api_key.created", entity="api_key", entity_id=record.id, actor=actor,
-        details={"name": name, "role": role},
+        details={"name": name, "role": role, "for_user": owner.username if owner else None},
     )
     return NewApiKey(record=record, key=key)
 
@@ -86,16 +107,27 @@ def authenticate_api_key(session: Session, presented_key: str | None) -> Actor:
     """The actor for a presented key; NotAuthenticated for a missing, unknown or revoked key."""
     if not presented_key:
         raise NotAuthenticated("send an API key as 'Authorization: Bearer <key>'")
-    record = session.scalars(
-        select(ApiKey).where(ApiKey.prefix == presented_key[:API_KEY_PREFIX_LENGTH])
+    found = session.execute(
+        select(ApiKey, User)
+        .outerjoin(User, User.id == ApiKey.user_id)
+        .where(ApiKey.prefix == presented_key[:API_KEY_PREFIX_LENGTH])
     ).one_or_none()
+    record, person = found if found is not None else (None, None)
     if (
         record is None
         or record.revoked_at is not None
         or not hmac.compare_digest(record.key_hash, _hash_api_key(presented_key))
     ):
         raise NotAuthenticated("the API key is not valid")
-    return actor_for_api_key(record)
+    if person is None and record.role not in PERSONLESS_KEY_ROLES:
+        # Made before keys belonged to people: it cannot be told apart from its creator.
+        raise NotAuthenticated(
+            f"this {record.role} key belongs to no person; create a new one with "
+            "'rollover api-key create NAME --role ROLE --for USER'"
+        )
+    if person is not None and not person.active:
+        raise NotAuthenticated("the API key's user is disabled")
+    return actor_for_api_key(record, person)
 
 
 def revoke_api_key(session: Session, *, name: str, actor: Actor) -> ApiKey:

@@ -22,8 +22,17 @@ HIGH_CG_GENERATOR = {
 
 
 def _api_key(database_url: str, name: str, role: str) -> str:
+    person = []
+    if role != "booking":
+        # An approver's key acts for a person.
+        made = subprocess.run(
+            [ROLLOVER, "user", "create", name, "--role", role, "--password-stdin"], input="a-long-password\n",
+            capture_output=True, text=True, env=cli_environment(database_url), timeout=60,
+        )
+        assert made.returncode == 0, made.stderr
+        person = ["--for", name]
     created = subprocess.run(
-        [ROLLOVER, "api-key", "create", name, "--role", role],
+        [ROLLOVER, "api-key", "create", name, "--role", role, *person],
         capture_output=True, text=True, env=cli_environment(database_url), timeout=60,
     )
     assert created.returncode == 0, created.stderr

@@ -237,7 +237,7 @@ def world(page_app) -> World:
     with page_app.state.session_factory.begin() as session:
         # One admin: a password hash costs a second on a busy machine.
         create_user(session, username="adam", role="admin", password=PASSWORDS["adam"], actor=system)
-        key = create_api_key(session, name="route-test-admin", role="admin", actor=system).key
+        key = create_api_key(session, name="route-test-admin", role="admin", actor=system, for_user="adam").key
         assessment = create_assessment(session, trailer_type_id=2, cargo=CARGO,
                                        actor=Actor(kind="user", name="pia", role="planner"))
         endpoint = register_endpoint(session, values=EndpointValues(

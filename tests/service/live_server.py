@@ -50,10 +50,19 @@ def create_key(database_url: str, name: str, role: str) -> dict[str, str]:
     from app.services.actors import Actor
     from app.services.auth import create_api_key
 
+    from app.db import insert_record
+    from app.models import User
+    from app.services.auth import PERSONLESS_KEY_ROLES
+
     engine = create_engine(database_url)
     try:
         with create_session_factory(engine).begin() as session:
-            key = create_api_key(session, name=name, role=role, actor=Actor.system("tests")).key
+            for_user = None
+            if role not in PERSONLESS_KEY_ROLES:
+                # An approver's or admin's key acts for a person (without a usable password here).
+                insert_record(session, User(username=name, role=role, password_hash="!", active=True))
+                for_user = name
+            key = create_api_key(session, name=name, role=role, actor=Actor.system("tests"), for_user=for_user).key
     finally:
         engine.dispose()
     return {"Authorization": f"Bearer {key}"}

@@ -37,9 +37,9 @@ def test_api_keys_are_random_shown_once_and_stored_hashed(session):
 
 
 def test_api_key_rules(session):
-    create_api_key(session, name="dup", role="admin", actor=CLI)
+    create_api_key(session, name="dup", role="booking", actor=CLI)
     with pytest.raises(Conflict):
-        create_api_key(session, name="dup", role="admin", actor=CLI)
+        create_api_key(session, name="dup", role="booking", actor=CLI)
     with pytest.raises(InvalidInput):
         create_api_key(session, name="x", role="superuser", actor=CLI)
     with pytest.raises(InvalidInput):

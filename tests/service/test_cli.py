@@ -37,8 +37,8 @@ def test_api_key_create_prints_the_key_alone_on_the_last_line(cli_database, caps
 
 
 def test_cli_refuses_a_duplicate_key_name_and_an_unknown_role(cli_database, capsys):
-    assert main(["api-key", "create", "twice", "--role", "admin"]) == 0
-    assert main(["api-key", "create", "twice", "--role", "admin"]) == 2
+    assert main(["api-key", "create", "twice", "--role", "booking"]) == 0
+    assert main(["api-key", "create", "twice", "--role", "booking"]) == 2
     assert "already exists" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["api-key", "create", "x", "--role", "root"])
