@@ -33,7 +33,6 @@ from app.web_security import SESSION_TOKEN_KEY
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
 
-
 class LoginRequired(Exception):
     """Raised by page dependencies when no valid session exists."""
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from fastapi import Depends
 from fastapi.testclient import TestClient
 from sqlalchemy import text
 from sqlalchemy.exc import DataError

@@ -11,7 +11,7 @@ from app.db import insert_record
 from app.models import ApiKey, Assessment, User
 from app.services.actors import Actor
 from app.services.assessments import create_assessment, decision_rights
-from app.services.auth import actor_for_user, authenticate_api_key, create_api_key, create_user
+from app.services.auth import actor_for_user, authenticate_api_key, create_api_key
 from app.services.errors import InvalidInput, NotAuthenticated
 
 from .helpers import assessment_body, cargo

@@ -8,7 +8,7 @@ import pytest
 from app.pages import assessment_pages
 
 from .conftest import make_page_settings
-from .helpers import PageClient, saved_assessment_id
+from .helpers import saved_assessment_id
 
 
 @pytest.fixture
