@@ -12,14 +12,18 @@ from typing import Any
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
-from sqlalchemy.exc import IntegrityError
+from sqlalchemy.exc import IntegrityError, OperationalError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from app.http_rules import allowed_methods
+from app.schemas import ErrorCode
 from app.services.errors import FieldProblem, ServiceError, field_path
 from app.services.physics_inputs import with_consistency
 
 logger = logging.getLogger(__name__)
+
+# How long a client waits before retrying a request the database could not take [s].
+DATABASE_RETRY_AFTER_S = 5
 
 _CODES = {
     400: "bad_request",
@@ -48,7 +52,8 @@ def error_response(
 ) -> JSONResponse:
     body: dict[str, Any] = {
         "status": status,
-        "code": code or _CODES.get(status, "error"),
+        # Only the documented codes (ErrorCode) are ever sent.
+        "code": ErrorCode(code or _CODES.get(status, "internal_error" if status >= 500 else "bad_request")).value,
         "message": message,
         "fields": [{"field": p.field, "reason": p.reason} for p in fields or []],
     }
@@ -73,6 +78,10 @@ def _reason(error: dict[str, Any]) -> str:
 
 
 async def _request_validation_error(request: Request, exc: RequestValidationError) -> JSONResponse:
+    malformed = [e for e in exc.errors() if e.get("type") == "json_invalid"]
+    if malformed:
+        # Not a field's fault: the body as a whole could not be read.
+        return error_response(400, _reason(malformed[0]), code="malformed_json")
     fields = [FieldProblem(_field_name(e.get("loc", ())), _reason(e)) for e in exc.errors()]
     body = exc.body if isinstance(exc.body, dict) else {}
     # A cargo's problems between its figures, beside the figures' own: in an assessment's
@@ -109,6 +118,14 @@ async def _integrity_error(request: Request, exc: IntegrityError) -> JSONRespons
     return error_response(409, "the change conflicts with another change made at the same time; retry")
 
 
+async def _database_unavailable(request: Request, exc: OperationalError) -> JSONResponse:
+    # The database is unreachable, shutting down or has no connection to spare: the
+    # request may well succeed in a moment.
+    logger.error("database unavailable on %s %s: %s", request.method, request.url.path, exc.orig)
+    return error_response(503, "the database cannot take the request now; retry shortly",
+                          headers={"Retry-After": str(DATABASE_RETRY_AFTER_S)})
+
+
 async def _unexpected_error(request: Request, exc: Exception) -> JSONResponse:
     logger.exception("unexpected error on %s %s", request.method, request.url.path)
     return error_response(500, "internal error")
@@ -119,4 +136,5 @@ def install_error_handlers(app: FastAPI) -> None:
     app.add_exception_handler(ServiceError, _service_error)
     app.add_exception_handler(StarletteHTTPException, _http_exception)
     app.add_exception_handler(IntegrityError, _integrity_error)
+    app.add_exception_handler(OperationalError, _database_unavailable)
     app.add_exception_handler(Exception, _unexpected_error)

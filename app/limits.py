@@ -71,7 +71,7 @@ CARGO = {
     "length_m": Limit(0.05, 30.0),
     "width_m": Limit(0.05, 6.0),
     "height_m": Limit(0.05, 8.0),
-    "cg_from_rear_m": Limit(0.0, 30.0),
+    "cg_from_rear_m": Limit(0.0, 30.0, above_minimum=True),
     "cg_lateral_offset_m": Limit(-3.0, 3.0),
     "cg_height_above_deck_m": Limit(0.0, 8.0),
     # Each of Ixx, Iyy, Izz; a uniform 1000 t box of 30 × 6 × 8 m has about 8·10⁷ kg·m².
@@ -84,7 +84,7 @@ TRAILER_TYPE = {
     "deck_height_m": Limit(0.2, 2.0),
     "pivot_track_m": Limit(0.2, 6.0),
     "pivot_height_m": Limit(0.05, 1.5),
-    "pivot_from_rear_m": Limit(0.0, 25.0),
+    "pivot_from_rear_m": Limit(0.0, 25.0, above_minimum=True),
     "coupling_ahead_of_pivots_m": Limit(0.5, 30.0),
     "coupling_height_above_pivots_m": Limit(-2.0, 3.0),
     "tare_mass_kg": Limit(500.0, 100_000.0),

@@ -7,10 +7,13 @@ from contextlib import asynccontextmanager
 
 from anyio import to_thread
 from fastapi import Depends, FastAPI
+from starlette.middleware.gzip import GZipMiddleware
 
 from app.api import api_router
 from app.api import health
+from app.api.contract import operation_id
 from app.api.routing import api_lane
+from app.openapi import install_openapi
 from app.db import create_db_engine, create_session_factory
 from app.errors import install_error_handlers
 from app.http_rules import HttpRulesMiddleware
@@ -59,6 +62,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         description=DESCRIPTION,
         lifespan=lifespan,
         dependencies=[Depends(note_route)],
+        generate_unique_id_function=operation_id,
     )
     app.state.settings = settings
     app.state.engine = engine
@@ -68,12 +72,16 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     install_error_handlers(app)
     app.include_router(api_router)
-    app.include_router(health.router)
+    app.include_router(health.root_router)
+    install_openapi(app)
 
     from app.pages import install as install_pages
 
     install_pages(app)
     app.add_api_route("/metrics", metrics_endpoint, include_in_schema=False)
+    # Answers over 1 KB are sent gzipped to clients that accept it (an assessment with its
+    # towing is about 23 KB of JSON).
+    app.add_middleware(GZipMiddleware, minimum_size=1024)
     # A body is refused before any other middleware (CSRF reads forms) reads it.
     app.add_middleware(HttpRulesMiddleware, max_body_bytes=settings.max_body_bytes)
     # Outermost, so that its duration and status cover everything, refusals and error pages included.

@@ -390,3 +390,23 @@ class WebhookAttempt(Base):
     status_code: Mapped[int | None] = mapped_column(Integer)
     succeeded: Mapped[bool] = mapped_column(Boolean)
     error: Mapped[str | None] = mapped_column(Text)
+
+
+class IdempotentRequest(Base):
+    """A POST made with an ``Idempotency-Key``, and the record it made or changed, so that
+    a repeat of the same request answers with that record instead of doing it again.
+    Assessments keep their keys in columns of their own."""
+
+    __tablename__ = "idempotent_requests"
+    __table_args__ = (UniqueConstraint("owner", "key"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    # The caller's label (app.services.actors.Actor.label): keys are per API key.
+    owner: Mapped[str] = mapped_column(String(200))
+    key: Mapped[str] = mapped_column(String(255))
+    # The operation's id in the OpenAPI document, e.g. "createCargo".
+    operation: Mapped[str] = mapped_column(String(64))
+    # SHA-256 of the request: the path's record id and the canonical body.
+    fingerprint: Mapped[str] = mapped_column(String(64))
+    record_id: Mapped[int] = mapped_column(Integer)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)

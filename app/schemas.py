@@ -6,7 +6,9 @@ service refuses what the form refuses.
 
 from __future__ import annotations
 
+import re
 from datetime import datetime
+from enum import StrEnum
 from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
@@ -17,7 +19,95 @@ from app import limits
 from app.limits import MAX_RECORD_ID, Limit
 from app.limits import CONDITION_LIMITS, MAX_ROUTE_CHANGES, ROUTE_LIMITS, SITE_LIMITS, TOLERANCE_LIMITS
 
-Formulation = Literal["impulse", "exact", "thesis"]
+# Shared named enums: each is one schema component, so a generated client gets one class
+# for each concept. A member's name is its value (database drivers that adapt an enum by
+# its name store the same text).
+
+
+class Formulation(StrEnum):
+    """How the impact at the landing running gear keeps energy."""
+
+    impulse = "impulse"
+    exact = "exact"
+    thesis = "thesis"
+
+
+class Category(StrEnum):
+    """The answer: safe, critical (only with the approver's explicit consent) or unsafe."""
+
+    safe = "safe"
+    critical = "critical"
+    unsafe = "unsafe"
+
+
+class Rule(StrEnum):
+    """The rule that decided the category (docs/design.md, "Categories and the rule that decides")."""
+
+    over_swl = "over_swl"
+    unstable_at_rest = "unstable_at_rest"
+    running_gear_over_capacity = "running_gear_over_capacity"
+    coupling_over_capacity = "coupling_over_capacity"
+    rollover_at_design_bump = "rollover_at_design_bump"
+    rollover_on_route = "rollover_on_route"
+    ground_contact = "ground_contact"
+    tilt_margin_below_safety_margin = "tilt_margin_below_safety_margin"
+    tilt_margin_below_safety_margin_on_route = "tilt_margin_below_safety_margin_on_route"
+    within_margins = "within_margins"
+
+
+class AssessmentStatus(StrEnum):
+    """Where a stored assessment is in its decision: pending until approved or rejected."""
+
+    pending = "pending"
+    approved = "approved"
+    rejected = "rejected"
+
+
+class Side(StrEnum):
+    """A side of the unit: left (running gear A) or right (running gear B)."""
+
+    left = "left"
+    right = "right"
+
+
+class WorseSide(StrEnum):
+    """The side whose drop tilts the unit more; either when both give the same result."""
+
+    left = "left"
+    right = "right"
+    either = "either"
+
+
+class RouteSide(StrEnum):
+    """Under which running gear a route's level change is: left (A), right (B) or both."""
+
+    left = "left"
+    right = "right"
+    both = "both"
+
+
+class ErrorCode(StrEnum):
+    """What went wrong, for a program to act on (docs/integrators.md lists when each is sent)."""
+
+    bad_request = "bad_request"
+    malformed_json = "malformed_json"
+    not_authenticated = "not_authenticated"
+    permission_denied = "permission_denied"
+    not_found = "not_found"
+    method_not_allowed = "method_not_allowed"
+    not_acceptable = "not_acceptable"
+    conflict = "conflict"
+    superseded = "superseded"
+    unsafe_cannot_be_approved = "unsafe_cannot_be_approved"
+    payload_too_large = "payload_too_large"
+    unsupported_media_type = "unsupported_media_type"
+    validation_error = "validation_error"
+    idempotency_key_reused = "idempotency_key_reused"
+    too_many_requests = "too_many_requests"
+    internal_error = "internal_error"
+    service_unavailable = "service_unavailable"
+
+
 FORMULATION_HELP = (
     "How the impact at the landing running gear keeps energy: 'impulse' (default) conserves the "
     "angular momentum about the new tipping axis, as a rigid body does; 'exact' is the thesis' "
@@ -26,6 +116,9 @@ FORMULATION_HELP = (
 
 from app.models import WEBHOOK_EVENTS
 from app.services import webhooks as webhook_limits
+
+WebhookEvent = StrEnum("WebhookEvent", {event.replace(".", "_"): event for event in WEBHOOK_EVENTS})
+WebhookEvent.__doc__ = "An event a webhook endpoint can subscribe to."
 
 # JSON allows NaN and Infinity through Python's parser; no physical input is either.
 # Strict: a JSON number only, so that true or "60 t" is refused instead of read as 1.0 or
@@ -40,17 +133,33 @@ def _plain_text(value: str) -> str:
     return value
 
 
+# The characters _plain_text refuses, as the OpenAPI document states them (an ECMA-262
+# pattern; lone surrogates cannot be sent in UTF-8 at all).
+_CONTROLS = "\\u0000-\\u0008\\u000b\\u000c\\u000e-\\u001f\\u007f-\\u009f"
+CONTROL_FREE_PATTERN = f"^[^{_CONTROLS}]*$"
+
 # Any text a person or a booking system sends: control characters are refused.
-PlainText = Annotated[str, AfterValidator(_plain_text)]
+PlainText = Annotated[str, AfterValidator(_plain_text), Field(json_schema_extra={"pattern": CONTROL_FREE_PATTERN})]
+
+
+def _without_default(schema: dict[str, Any]) -> None:
+    schema.pop("default", None)
+
+
+def _present_or_absent(limit_field) -> Any:
+    """A field that may be left out but, when given, must be a number: not nullable, and
+    the document shows no null default."""
+    limit_field.json_schema_extra = _without_default
+    return limit_field
 
 
 def figure(limit: Limit, description: str, **field_options: Any) -> Any:
     """A number field with its range from app.limits (OpenAPI minimum and maximum)."""
-    return Field(ge=limit.minimum, le=limit.maximum, description=description, **field_options)
+    return Field(**limit.field_bounds(), description=description, **field_options)
 
 
 _INERTIA = limits.CARGO["inertia_kgm2"]
-InertiaFigure = Annotated[FiniteFloat, Field(ge=_INERTIA.minimum, le=_INERTIA.maximum)]
+InertiaFigure = Annotated[FiniteFloat, Field(**_INERTIA.field_bounds())]
 _CARGO = limits.CARGO
 _TRAILER = limits.TRAILER_TYPE
 _CONDITIONS = limits.CONDITIONS
@@ -112,15 +221,20 @@ class ConditionsIn(_Input):
     Heel, the turn and the wind are magnitudes: each side is assessed with them pushing
     toward it."""
 
-    heel_deg: FiniteFloat | None = _limited(CONDITION_LIMITS, "heel_deg", "Heel or cross-fall [deg]", default=None)
-    slope_deg: FiniteFloat | None = _limited(
+    # Left out: the site's value; null is no value (only the turn and the wind's details
+    # have a meaning for null).
+    heel_deg: FiniteFloat = _present_or_absent(
+        _limited(CONDITION_LIMITS, "heel_deg", "Heel or cross-fall [deg]", default=None))
+    slope_deg: FiniteFloat = _present_or_absent(_limited(
         CONDITION_LIMITS, "slope_deg", "Longitudinal slope, + when the front is higher [deg]", default=None
-    )
+    ))
     turn_radius_m: FiniteFloat | None = _limited(
         CONDITION_LIMITS, "turn_radius_m", "Radius of the turn; null: straight ahead [m]", default=None
     )
-    towing_speed_kmh: FiniteFloat | None = _limited(CONDITION_LIMITS, "towing_speed_kmh", "Towing speed [km/h]", default=None)
-    wind_speed_ms: FiniteFloat | None = _limited(CONDITION_LIMITS, "wind_speed_ms", "Wind speed across the unit [m/s]", default=None)
+    towing_speed_kmh: FiniteFloat = _present_or_absent(
+        _limited(CONDITION_LIMITS, "towing_speed_kmh", "Towing speed [km/h]", default=None))
+    wind_speed_ms: FiniteFloat = _present_or_absent(
+        _limited(CONDITION_LIMITS, "wind_speed_ms", "Wind speed across the unit [m/s]", default=None))
     wind_drag_coefficient: FiniteFloat | None = _limited(
         CONDITION_LIMITS, "wind_drag_coefficient", "Drag coefficient C_d of the cargo's side [-]; 1.2 if absent", default=None
     )
@@ -136,7 +250,7 @@ class ConditionsIn(_Input):
 class RouteChangeIn(_Input):
     position_m: FiniteFloat = _limited(ROUTE_LIMITS, "position_m", "Distance along the route [m]")
     height_change_m: FiniteFloat = _limited(ROUTE_LIMITS, "height_change_m", "Change of the ground level, + a rise [m]")
-    side: Literal["left", "right", "both"] = Field(description="Under which running gear: left (A), right (B) or both")
+    side: RouteSide = Field(description="Under which running gear: left (A), right (B) or both")
 
 
 class SiteIn(_Input):
@@ -326,8 +440,17 @@ CRITICAL_DROP = (
 DROP_MARGIN = "Drop margin [m]: critical drop height minus design drop height; null without a critical drop height"
 
 
+# A catalogue entry's stable key (type_key, site_key), which every version shares.
+CatalogueKey = Annotated[str, Field(min_length=1, max_length=80, pattern=r"^[a-z0-9][a-z0-9-]*$")]
+TRAILER_TYPE_ID_HELP = "The trailer type version; or name the current version by `trailer_type_key`"
+TRAILER_TYPE_KEY_HELP = "The trailer type's stable key (`type_key`): its current version, instead of `trailer_type_id`"
+SITE_KEY_HELP = "The site profile's stable key (`site_key`): its current version, instead of `site_id`"
+
+
 class AssessmentRequest(_Input):
-    trailer_type_id: RecordId
+    trailer_type_id: RecordId | None = Field(default=None, description=TRAILER_TYPE_ID_HELP)
+    trailer_type_key: CatalogueKey | None = Field(default=None, description=TRAILER_TYPE_KEY_HELP)
+    site_key: CatalogueKey | None = Field(default=None, description=SITE_KEY_HELP)
     cargo: CargoIn | None = Field(
         default=None, description="The cargo inline; it is stored as a cargo record"
     )
@@ -344,6 +467,7 @@ class AssessmentRequest(_Input):
 class TrailerOptionsRequest(_Input):
     cargo: CargoIn | None = None
     cargo_id: RecordId | None = None
+    site_key: CatalogueKey | None = Field(default=None, description=SITE_KEY_HELP)
     site_id: RecordId | None = Field(default=None, description="The site profile; the default site if absent")
     conditions: ConditionsIn | None = Field(default=None, description="Overrides of the site's conditions")
     include_towing: bool = Field(
@@ -366,7 +490,7 @@ class OverhangOut(BaseModel):
 
 
 class GroundContactOut(BaseModel):
-    side: Literal["left", "right"] = Field(description="The side whose ground drops, the tipping side")
+    side: Side = Field(description="The side whose ground drops, the tipping side")
     touches: bool = Field(description="An outer bottom edge reaches the ground before the unit comes to rest")
     body: Literal["cargo", "platform"] = Field(description="The edge that touches first, or has least clearance")
     touch_tilt_deg: float | None = Field(
@@ -389,8 +513,8 @@ class LoadCheckOut(BaseModel):
 class EvaluationOut(BaseModel):
     """The physics answer for one trailer and cargo, as stored or as a what-if."""
 
-    category: Literal["safe", "critical", "unsafe"]
-    rule: str
+    category: Category
+    rule: Rule
     reason: str
     findings: list[str] = Field(
         default_factory=list,
@@ -404,7 +528,7 @@ class EvaluationOut(BaseModel):
     tilt_margin_deg: float | None = Field(description="90° − ϕ2 on the worse side [deg]; null on rollover")
     critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
     bump_margin_m: float | None = Field(description=DROP_MARGIN)
-    worse_side: Literal["left", "right", "either"] = Field(
+    worse_side: WorseSide = Field(
         description="The side whose drop tilts the unit more: 'left' (under A) or 'right' (under B); "
                     "'either' when both give the same result"
     )
@@ -429,7 +553,7 @@ class EvaluationOut(BaseModel):
     safety_margin_deg: float
     design_bump_height_m: float = Field(description=DESIGN_DROP)
     model: str
-    formulation: str
+    formulation: Formulation
     software_version: str
     trailer_type_id: int
     site_id: int | None = Field(
@@ -471,7 +595,7 @@ class EvaluationOut(BaseModel):
 class AssessmentOut(EvaluationOut):
     id: int
     cargo_id: int
-    status: Literal["pending", "approved", "rejected"]
+    status: AssessmentStatus
     created_by: str
     created_at: datetime
     updated_at: datetime
@@ -488,11 +612,35 @@ class AssessmentList(BaseModel):
 
 
 class DecisionIn(_Input):
+    """An approval: the body may be left out, except for a critical assessment."""
+
     comment: PlainText = Field(
         default="",
         max_length=limits.DECISION_COMMENT_LENGTH,
-        description="Printed on the report. Required to reject (why), and to approve a "
-        "critical assessment (the conditions of approval: the measures taken)",
+        description="Printed on the report. Required to approve a critical assessment (the "
+        "conditions of approval: the measures taken); leading and trailing spaces are dropped",
+    )
+
+
+# No control character, and at least one character that is not a space (ECMA-262's \\s,
+# which also counts U+FEFF).
+REASON_PATTERN = f"^[^{_CONTROLS}]*[^{_CONTROLS}\\s][^{_CONTROLS}]*$"
+
+
+def _not_blank(value: str) -> str:
+    if re.fullmatch(r"[\s\ufeff]*", value):
+        raise PydanticCustomError("blank", "say why the assessment is rejected")
+    return value
+
+
+class RejectIn(_Input):
+    """A rejection, always with its reason."""
+
+    comment: Annotated[PlainText, AfterValidator(_not_blank)] = Field(
+        min_length=1,
+        max_length=limits.DECISION_COMMENT_LENGTH,
+        json_schema_extra={"pattern": REASON_PATTERN},
+        description="Why the assessment is rejected; printed on the report",
     )
 
 
@@ -500,8 +648,8 @@ class TrailerOptionOut(BaseModel):
     trailer_type_id: int
     trailer_type_name: str
     fits: bool
-    category: Literal["safe", "critical", "unsafe"] | None
-    rule: str | None
+    category: Category | None
+    rule: Rule | None
     reason: str
     field: str | None = Field(
         default=None, description="When the cargo does not fit: the cargo field that decides it"
@@ -510,7 +658,7 @@ class TrailerOptionOut(BaseModel):
     bump_margin_m: float | None = Field(description=DROP_MARGIN)
     critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
     phi2_deg: float | None
-    worse_side: str | None
+    worse_side: WorseSide | None
     static_rollover_threshold_g: float | None
     towing_assessed: bool = Field(
         default=False, description="The towing over the site's route is part of this option's category"
@@ -523,7 +671,7 @@ class TrailerOptionsOut(BaseModel):
     conditions: dict[str, Any] = Field(description="The conditions as requested (site values and overrides)")
     design_bump_height_m: float = Field(description=DESIGN_DROP)
     safety_margin_deg: float
-    formulation: str
+    formulation: Formulation
     software_version: str
     options: list[TrailerOptionOut] = Field(
         description="Every current trailer type, best first: safe, critical, unsafe (each "
@@ -540,7 +688,7 @@ class HealthOut(BaseModel):
 class WebhookEndpointIn(_Input):
     url: str = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
                      description="Where to POST the events: an http:// or https:// address")
-    events: list[Literal[WEBHOOK_EVENTS]] = Field(min_length=1, description="The events this endpoint wants")
+    events: list[WebhookEvent] = Field(min_length=1, description="The events this endpoint wants")
     secret: str = Field(
         min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
         description="Shared with the receiver, which checks each delivery's signature with it; never shown again",
@@ -555,7 +703,7 @@ class WebhookEndpointChange(_Input):
 class WebhookEndpointOut(BaseModel):
     id: int
     url: str
-    events: list[str]
+    events: list[WebhookEvent]
     description: str
     active: bool
     created_by: str
@@ -574,7 +722,7 @@ class WebhookAttemptOut(BaseModel):
 class WebhookDeliveryOut(BaseModel):
     id: int
     event_id: str
-    event_type: str
+    event_type: WebhookEvent
     status: Literal["pending", "delivered", "failed"]
     attempts: int
     next_attempt_at: datetime | None = Field(description="When a pending delivery is tried next")
@@ -592,9 +740,11 @@ class ErrorField(BaseModel):
 
 class ErrorBody(BaseModel):
     status: int
-    code: str
+    code: ErrorCode
     message: str
-    fields: list[ErrorField] = []
+    fields: list[ErrorField] = Field(
+        default_factory=list, description="Every wrong field with the reason; empty when no field is to blame"
+    )
 
 
 class ErrorOut(BaseModel):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Annotated
 
-from fastapi import Depends, Path, Request
+from fastapi import Depends, Header, Path, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from sqlalchemy.orm import Session
 from starlette.concurrency import run_in_threadpool
@@ -75,3 +75,12 @@ AdminActor = Annotated[Actor, Depends(require_role("admin"))]
 # A record id in a URL: a positive integer within the databases' INTEGER keys (anything
 # else is a 422, not a database error).
 PathId = Annotated[int, Path(ge=1, le=MAX_RECORD_ID)]
+
+
+# The client's key for a POST, so that a retry after a lost answer is not done twice.
+IdempotencyKey = Annotated[str | None, Header(
+    max_length=255,
+    description="Any unique value per request (a UUID): a repeat of the same request with the same key "
+    "answers 200 with the first request's record and `Idempotent-Replayed: true` instead of doing it "
+    "again; the same key with a different request is a 422 `idempotency_key_reused`. Keys are per API key.",
+)]

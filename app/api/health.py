@@ -3,12 +3,19 @@ from sqlalchemy import text
 from sqlalchemy.orm import Session
 from sqlalchemy.exc import SQLAlchemyError
 
+from app.api.contract import errors
 from app.api.deps import SessionDep
 from app.db import CommittingRoute
 from app.schemas import HealthOut
 from app.services.assessments import software_version
 
 router = APIRouter(tags=["health"], route_class=CommittingRoute)
+# The same check at the server's root, where load balancers look for it.
+root_router = APIRouter(tags=["health"], route_class=CommittingRoute)
+
+# No API key, no parameters: only the database's state changes the answer.
+_ANSWERS = errors() | {503: {"model": HealthOut, "description": "The database is unreachable (`degraded`)"}}
+SUMMARY = "Database reachability and version (no API key)"
 
 
 def check_health(session: Session, response: Response) -> HealthOut:
@@ -23,6 +30,11 @@ def check_health(session: Session, response: Response) -> HealthOut:
     )
 
 
-@router.get("/healthz", response_model=HealthOut, summary="Database reachability and version")
-def healthz(session: SessionDep, response: Response) -> HealthOut:
+@router.get("/healthz", response_model=HealthOut, summary=SUMMARY, responses=_ANSWERS)
+def get_health(session: SessionDep, response: Response) -> HealthOut:
+    return check_health(session, response)
+
+
+@root_router.get("/healthz", response_model=HealthOut, summary=SUMMARY, responses=_ANSWERS)
+def get_server_health(session: SessionDep, response: Response) -> HealthOut:
     return check_health(session, response)

@@ -13,8 +13,12 @@ and so does the health check, which must answer while the lane is busy.
 
 from __future__ import annotations
 
+import hashlib
+
 from anyio import CapacityLimiter
 from anyio.lowlevel import RunVar
+from starlette.requests import Request
+from starlette.responses import Response
 
 from app.db import CommittingRoute
 
@@ -34,6 +38,49 @@ def api_lane() -> CapacityLimiter:
 
 
 class ApiRoute(CommittingRoute):
-    """A JSON API route: it commits like any :class:`CommittingRoute`, and runs in the API lane."""
+    """A JSON API route: it commits like any :class:`CommittingRoute`, and runs in the API lane.
+    A GET's answer has an ``ETag``, and is a 304 when ``If-None-Match`` names it."""
 
     thread_limiter = staticmethod(api_lane)
+
+    def get_route_handler(self):
+        handler = super().get_route_handler()
+        if "GET" not in self.methods:
+            return handler
+
+        async def with_etag(request: Request) -> Response:
+            response = await handler(request)
+            return not_modified_or(request, response)
+
+        return with_etag
+
+
+def etag_of(content: bytes) -> str:
+    """A weak tag: the answer may be sent gzipped, which keeps its meaning but not its bytes."""
+    return f'W/"{hashlib.blake2b(content, digest_size=16).hexdigest()}"'
+
+
+def matches(request: Request, etag: str) -> bool:
+    """Whether the request's If-None-Match names ``etag`` (weak comparison, RFC 9110 §13.1.2)."""
+    header = request.headers.get("if-none-match")
+    if header is None:
+        return False
+    if header.strip() == "*":
+        return True
+    bare = etag.removeprefix("W/")
+    return any(tag.strip().removeprefix("W/") == bare for tag in header.split(","))
+
+
+def not_modified_or(request: Request, response: Response) -> Response:
+    """A GET's 200 answer with its ETag, or 304 when the client has it already."""
+    if response.status_code != 200:
+        return response
+    etag = response.headers.get("etag")
+    if etag is None:
+        etag = etag_of(bytes(response.body))
+        response.headers["ETag"] = etag
+    if not matches(request, etag):
+        return response
+    kept = {name: value for name, value in response.headers.items()
+            if name.lower() in ("etag", "cache-control", "x-request-id", "vary")}
+    return Response(status_code=304, headers=kept)

@@ -371,18 +371,31 @@ def report(request: Request, assessment_id: str, user: User = Depends(current_us
     return render(request, "report/report.html", user=user, **report_context(record, for_pdf=False))
 
 
+def report_html_of(request: Request, user, record) -> str:
+    """The report page of a stored assessment, as the page and the API serve it."""
+    return environment.get_template("report/report.html").render(
+        page_context(request, user, **report_context(record, for_pdf=False))
+    )
+
+
+def report_pdf_of(request: Request, user, record) -> bytes:
+    """The report PDF of a stored assessment, as the page and the API serve it; raises
+    RenderQueueFull when too many are being rendered."""
+    html = environment.get_template("report/report.html").render(
+        page_context(request, user, **report_context(record, for_pdf=True))
+    )
+    with request.app.state.pdf_renders.slot():
+        return report_pdf(html)
+
+
 @router.get("/assessments/{assessment_id}/report.pdf")
 def report_download(request: Request, assessment_id: str, user: User = Depends(current_user),
                     db: Session = Depends(get_session, scope="function")):
     record = _stored_assessment(db, assessment_id)
     if record is None:
         return _not_found(request, user, f"Assessment {assessment_id[:40]}")
-    html = environment.get_template("report/report.html").render(
-        page_context(request, user, **report_context(record, for_pdf=True))
-    )
     try:
-        with request.app.state.pdf_renders.slot():
-            pdf = report_pdf(html)
+        pdf = report_pdf_of(request, user, record)
     except RenderQueueFull:
         response = _error_page(request, user, 503, "Busy rendering reports",
                                f"Too many PDF reports are being made right now. Try again in "

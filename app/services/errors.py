@@ -78,6 +78,17 @@ class UnsafeCannotBeApproved(Conflict):
     code = "unsafe_cannot_be_approved"
 
 
+class Superseded(Conflict):
+    """A catalogue version that a newer one has replaced: name the current one instead.
+    ``fields`` names the request's field, with the current version's id."""
+
+    code = "superseded"
+
+    def __init__(self, message: str, *, field: str, current_id: int):
+        super().__init__(message, fields=[FieldProblem(field, f"superseded: the current version is id {current_id}")])
+        self.current_id = current_id
+
+
 class IdempotencyKeyReused(ServiceError):
     """The same Idempotency-Key was sent before with a different request body."""
 

@@ -25,7 +25,7 @@ from app import limits
 from app.db import insert_record
 from app.services.actors import Actor
 from app.services.audit import record_event
-from app.services.errors import Conflict, NotFound
+from app.services.errors import Conflict, FieldProblem, NotFound, Superseded
 
 # The slug of a name is cut here; a suffix ("-2") may follow, within the key's 80 characters.
 KEY_SLUG_LENGTH = 70
@@ -74,15 +74,31 @@ class Catalogue:
             select(self.model).where(self.key_column == key, self.model.is_current.is_(True))
         ).one()
 
+    @property
+    def id_field(self) -> str:
+        """The request field that names a version: ``trailer_type_id``, ``site_id``."""
+        return f"{self.entity}_id"
+
     def refuse_superseded(self, session: Session, record) -> None:
         """A superseded version is refused, not substituted: the caller must name the
         current one. ``record`` may be an ORM record or a row with its columns."""
         if not record.is_current:
             current = self.current_version_of(session, getattr(record, self.key_name))
-            raise Conflict(
+            raise Superseded(
                 f"{self.noun} {record.id} ({record.name} version {record.version}) has been "
-                f"superseded by id {current.id} (version {current.version})"
+                f"superseded by id {current.id} (version {current.version})",
+                field=self.id_field, current_id=current.id,
             )
+
+    def current_id_for_key(self, session: Session, key: str) -> int:
+        """The id of the current version of the entry ``key`` (``type_key``, ``site_key``)."""
+        record_id = session.scalar(
+            select(self.model.id).where(self.key_column == key, self.model.is_current.is_(True))
+        )
+        if record_id is None:
+            raise NotFound(f"no {self.noun} has the {self.key_name} {key!r}",
+                           fields=[FieldProblem(self.key_name, "names no entry of the catalogue")])
+        return record_id
 
     def refuse_duplicate_current_name(self, session: Session, name: str, *, except_key: str | None = None) -> None:
         query = select(self.model.id).where(self.model.is_current.is_(True), self.model.name == name)
@@ -124,9 +140,10 @@ class Catalogue:
             raise self.not_found(record_id)
         if not previous.is_current:
             current = self.current_version_of(session, getattr(previous, self.key_name))
-            raise Conflict(
+            raise Superseded(
                 f"{self.noun} {record_id} is version {previous.version}, not the current version; "
-                f"edit id {current.id} (version {current.version}) instead"
+                f"edit id {current.id} (version {current.version}) instead",
+                field=f"path.{self.id_field}", current_id=current.id,
             )
         return previous
 

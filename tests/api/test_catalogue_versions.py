@@ -82,14 +82,17 @@ def test_an_edit_is_the_next_version_and_the_old_one_is_refused(client, admin, b
     assert "Quay 9, north" in current_names and "Quay 9" not in current_names
     assert {("Quay 9", 1), ("Quay 9, north", 2)} <= set(every_version)
 
+    # A superseded id is refused, naming the field and the current id.
     error = assert_error(client.put(f"{catalogue.path}/{first['id']}", json=catalogue.body(name="Quay 9"), headers=admin),
-                         409, "conflict")
+                         409, "superseded", field=f"path.{catalogue.entity}_id")
     assert error["message"] == (f"{catalogue.noun} {first['id']} is version 1, not the current version; "
                                 f"edit id {second['id']} (version 2) instead")
+    assert error["fields"][0]["reason"] == f"superseded: the current version is id {second['id']}"
     error = assert_error(client.post("/api/v1/assessments", json=_assessment_on(catalogue, first["id"]),
-                                     headers=booking), 409, "conflict")
+                                     headers=booking), 409, "superseded", field=f"{catalogue.entity}_id")
     assert error["message"] == (f"{catalogue.noun} {first['id']} (Quay 9 version 1) has been superseded by id "
                                 f"{second['id']} (version 2)")
+    assert error["fields"][0]["reason"] == f"superseded: the current version is id {second['id']}"
     # An edit that only keeps its own name is no clash; taking another entry's name is.
     other = client.post(catalogue.path, json=catalogue.body(name="Quay 10"), headers=admin).json()
     error = assert_error(client.put(f"{catalogue.path}/{second['id']}", json=catalogue.body(name="Quay 10"),

@@ -1,12 +1,14 @@
 from .helpers import assert_error, assessment_body
 
 
-def test_malformed_json_is_422_in_the_error_shape(client, booking):
+def test_malformed_json_is_400_in_the_error_shape_naming_no_field(client, booking):
+    # It used to be a 422 naming the character offset ("22") as if it were a field.
     response = client.post(
         "/api/v1/assessments", content="{not json", headers={**booking, "Content-Type": "application/json"}
     )
-    error = assert_error(response, 422, "validation_error")
-    assert "JSON" in error["fields"][0]["reason"]
+    error = assert_error(response, 400, "malformed_json")
+    assert "JSON" in error["message"]
+    assert error["fields"] == []
 
 
 def test_a_body_that_is_not_an_object_is_422(client, booking):
