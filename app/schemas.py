@@ -287,6 +287,12 @@ class SiteIn(_Input):
     is_default: bool = Field(default=False, description="The site of a request that names none")
 
 
+class RouteChangeOut(BaseModel):
+    position_m: float = Field(description="Distance along the route [m]")
+    height_change_m: float = Field(description="Change of the ground level, + a rise [m]")
+    side: RouteSide
+
+
 class SiteOut(BaseModel):
     id: int
     site_key: str
@@ -305,7 +311,7 @@ class SiteOut(BaseModel):
     tol_cg_lateral_m: float
     tol_cg_along_m: float
     tol_mass_fraction: float
-    route: list[dict[str, Any]]
+    route: list[RouteChangeOut]
     note: str
     data_source: str
     created_by: str
@@ -665,10 +671,55 @@ class TrailerOptionOut(BaseModel):
     )
 
 
+class CargoSnapshot(BaseModel):
+    """The cargo values as assessed: a stored record's (with its id) or the request's (id null)."""
+
+    id: int | None
+    description: str
+    booking_ref: str | None
+    mass_kg: float
+    length_m: float
+    width_m: float
+    height_m: float
+    cg_lateral_offset_m: float
+    cg_from_rear_m: float
+    cg_height_above_deck_m: float
+    inertia_kgm2: list[float] | None
+    tol_cg_height_m: float | None
+    tol_cg_lateral_m: float | None
+    tol_cg_along_m: float | None
+    tol_mass_fraction: float | None
+
+
+class ValueSource(StrEnum):
+    """Where a condition's value came from: the site profile or the request's override."""
+
+    site = "site"
+    request = "request"
+
+
+class RequestedValue(BaseModel):
+    value: float | None = Field(description="In the field's unit; null: none (straight ahead, or the default)")
+    source: ValueSource
+
+
+class RequestedConditions(BaseModel):
+    """Each operating condition with where its value came from."""
+
+    heel_deg: RequestedValue
+    slope_deg: RequestedValue
+    turn_radius_m: RequestedValue
+    towing_speed_kmh: RequestedValue
+    wind_speed_ms: RequestedValue
+    wind_drag_coefficient: RequestedValue
+    wind_area_m2: RequestedValue
+    wind_centre_height_above_deck_m: RequestedValue
+
+
 class TrailerOptionsOut(BaseModel):
-    cargo: dict[str, Any]
+    cargo: CargoSnapshot
     site: SiteRef
-    conditions: dict[str, Any] = Field(description="The conditions as requested (site values and overrides)")
+    conditions: RequestedConditions = Field(description="The conditions as requested (site values and overrides)")
     design_bump_height_m: float = Field(description=DESIGN_DROP)
     safety_margin_deg: float
     formulation: Formulation
