@@ -16,7 +16,7 @@ from sqlalchemy.exc import IntegrityError, OperationalError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from app.http_rules import allowed_methods
-from app.schemas import ErrorCode
+from app.error_codes import ErrorCode
 from app.services.errors import FieldProblem, ServiceError, field_path
 from app.services.physics_inputs import with_consistency
 
