@@ -11,7 +11,7 @@ from datetime import datetime
 from enum import StrEnum
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, WithJsonSchema
 from pydantic_core import PydanticCustomError
 from rollover_core.bump import DEFAULT_FORMULATION
 
@@ -142,6 +142,16 @@ def figure(limit: Limit, description: str, **field_options: Any) -> Any:
 
 _INERTIA = limits.CARGO["inertia_kgm2"]
 InertiaFigure = Annotated[FiniteFloat, Field(**_INERTIA.field_bounds())]
+# Three numbers, each checked by its axis (a missing one is named: inertia_kgm2.Izz); in the
+# document an array of three, which generated clients and validators read better than a
+# fixed tuple.
+InertiaTriple = Annotated[
+    tuple[InertiaFigure, InertiaFigure, InertiaFigure],
+    WithJsonSchema({"type": "array", "minItems": 3, "maxItems": 3,
+                    "items": {"type": "number", **{("exclusiveMinimum" if key == "gt" else
+                                                    "minimum" if key == "ge" else "maximum"): value
+                                                   for key, value in _INERTIA.field_bounds().items()}}}),
+]
 _CARGO = limits.CARGO
 _TRAILER = limits.TRAILER_TYPE
 _CONDITIONS = limits.CONDITIONS
@@ -163,7 +173,7 @@ class CargoFigures(_Input):
     )
     cg_height_above_deck_m: FiniteFloat = figure(_CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]"
     )
-    inertia_kgm2: tuple[InertiaFigure, InertiaFigure, InertiaFigure] | None = Field(
+    inertia_kgm2: InertiaTriple | None = Field(
         default=None,
         description="Measured (Ixx, Iyy, Izz) about the cargo's own centre of gravity "
         "[kg·m²]; a uniform box is assumed when absent",
@@ -236,7 +246,7 @@ class RouteChangeIn(_Input):
 
 
 class SiteIn(_Input):
-    name: str = Field(min_length=1, max_length=200)
+    name: PlainText = Field(min_length=1, max_length=200)
     design_bump_height_m: FiniteFloat = _limited(SITE_LIMITS, "design_bump_height_m", "Design bump (edge) height [m]")
     safety_margin_deg: FiniteFloat = _limited(SITE_LIMITS, "safety_margin_deg", "Required tilt margin [deg]")
     heel_deg: FiniteFloat = _limited(CONDITION_LIMITS, "heel_deg", "Heel or cross-fall [deg]", default=0.0)
@@ -262,8 +272,8 @@ class SiteIn(_Input):
         default_factory=list, max_length=MAX_ROUTE_CHANGES,
         description="The route's level changes in the order the unit meets them; empty: no route",
     )
-    note: str = Field(default="", max_length=4000)
-    data_source: str = Field(
+    note: PlainText = Field(default="", max_length=4000)
+    data_source: PlainText = Field(
         min_length=1, max_length=2000, description="Where the figures come from, e.g. the ramp drawing"
     )
     is_default: bool = Field(default=False, description="The site of a request that names none")
@@ -317,7 +327,8 @@ class CargoOut(BaseModel):
     cg_lateral_offset_m: float
     cg_from_rear_m: float
     cg_height_above_deck_m: float
-    inertia_kgm2: tuple[float, float, float] | None
+    inertia_kgm2: Annotated[tuple[float, ...], Field(min_length=3, max_length=3)] | None = Field(
+        description="(Ixx, Iyy, Izz) [kg·m²]; null: a uniform box")
     tol_cg_height_m: float | None = None
     tol_cg_lateral_m: float | None = None
     tol_cg_along_m: float | None = None
@@ -719,14 +730,15 @@ class HealthOut(BaseModel):
 
 
 class WebhookEndpointIn(_Input):
-    url: str = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
-                     description="Where to POST the events: an http:// or https:// address")
+    url: PlainText = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
+                           json_schema_extra={"format": "uri"},
+                           description="Where to POST the events: an http:// or https:// address")
     events: list[WebhookEvent] = Field(min_length=1, description="The events this endpoint wants")
-    secret: str = Field(
+    secret: PlainText = Field(
         min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
         description="Shared with the receiver, which checks each delivery's signature with it; never shown again",
     )
-    description: str = Field(default="", max_length=webhook_limits.DESCRIPTION_MAX_LENGTH)
+    description: PlainText = Field(default="", max_length=webhook_limits.DESCRIPTION_MAX_LENGTH)
 
 
 class WebhookEndpointChange(_Input):
@@ -735,7 +747,7 @@ class WebhookEndpointChange(_Input):
 
 class WebhookEndpointOut(BaseModel):
     id: int
-    url: str
+    url: str = Field(json_schema_extra={"format": "uri"})
     events: list[WebhookEvent]
     description: str
     active: bool

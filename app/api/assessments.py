@@ -1,14 +1,12 @@
 from typing import Annotated
 
 from fastapi import APIRouter, Body, Query, Request, Response, status
-from starlette.responses import HTMLResponse
 
 from app.api.contract import IDEMPOTENCY_CONFLICT, errors, reading, with_headers
 from app.api.deps import ApproverActor, BookingActor, IdempotencyKey, PathId, SessionDep
 from app.api.evaluate import ASSESSING_CONFLICT, site_request, trailer_type_id
 from app.api.idempotent import answered, creating
-from app.api.routing import ApiRoute, matches
-from app.db import CommittingRoute
+from app.api.routing import ApiRoute, ContractRoute, matches
 from app.limits import BOOKING_REF_LENGTH, MAX_OFFSET, MAX_RECORD_ID
 from app.reports import RenderGate, RenderQueueFull, report_filename
 from app.schemas import (
@@ -29,7 +27,7 @@ from app.services.idempotency import run_once
 router = APIRouter(prefix="/assessments", tags=["assessments"], route_class=ApiRoute)
 # The reports take a second or more to render: in the default thread pool, as the pages'
 # reports, rather than in the API lane, where they would hold up every API request.
-reports_router = APIRouter(prefix="/assessments", tags=["assessments"], route_class=CommittingRoute)
+reports_router = APIRouter(prefix="/assessments", tags=["assessments"], route_class=ContractRoute)
 
 DECIDED = (
     "`conflict`: the assessment is already decided (a decided assessment never changes), or was "
@@ -214,7 +212,7 @@ def get_assessment_report_pdf(assessment_id: PathId, request: Request, session: 
                    {"Content-Disposition": f'attachment; filename="{report_filename(record)}"'})
 
 
-@reports_router.get("/{assessment_id}/report.html", response_class=HTMLResponse, summary="The assessment's report page",
+@reports_router.get("/{assessment_id}/report.html", response_class=Response, summary="The assessment's report page",
             description="The report page, as the pages serve it, for an API key.",
             responses=_document("text/html", "The report page"))
 def get_assessment_report_html(assessment_id: PathId, request: Request, session: SessionDep,

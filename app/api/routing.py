@@ -17,10 +17,13 @@ import hashlib
 
 from anyio import CapacityLimiter
 from anyio.lowlevel import RunVar
+from fastapi import params
+from fastapi.dependencies.utils import get_flat_params
 from starlette.requests import Request
 from starlette.responses import Response
 
 from app.db import CommittingRoute
+from app.services.errors import FieldProblem, InvalidInput
 
 # One lane per event loop, as anyio keeps its default thread pool.
 _api_lane: RunVar[CapacityLimiter] = RunVar("rollover_api_lane")
@@ -37,22 +40,33 @@ def api_lane() -> CapacityLimiter:
         return lane
 
 
-class ApiRoute(CommittingRoute):
-    """A JSON API route: it commits like any :class:`CommittingRoute`, and runs in the API lane.
-    A GET's answer has an ``ETag``, and is a 304 when ``If-None-Match`` names it."""
-
-    thread_limiter = staticmethod(api_lane)
+class ContractRoute(CommittingRoute):
+    """A route of the API's contract, in the default thread pool (the health check, the
+    reports): it commits like any :class:`CommittingRoute`. An unknown query parameter is a
+    422. A GET's answer has an ``ETag``, and is a 304 when ``If-None-Match`` names it."""
 
     def get_route_handler(self):
         handler = super().get_route_handler()
-        if "GET" not in self.methods:
-            return handler
+        known = {parameter.alias for parameter in get_flat_params(self.dependant)
+                 if isinstance(parameter.field_info, params.Query)}
+        reading = "GET" in self.methods
 
-        async def with_etag(request: Request) -> Response:
+        async def checked(request: Request) -> Response:
+            # An unknown query parameter is most likely a misspelt one ("categroy"): it would
+            # otherwise be ignored silently, and the answer not what was asked for.
+            unknown = sorted(set(request.query_params) - known)
+            if unknown:
+                raise InvalidInput([FieldProblem(f"query.{name}", "is not a known parameter") for name in unknown])
             response = await handler(request)
-            return not_modified_or(request, response)
+            return not_modified_or(request, response) if reading else response
 
-        return with_etag
+        return checked
+
+
+class ApiRoute(ContractRoute):
+    """A JSON API route, run in the API lane."""
+
+    thread_limiter = staticmethod(api_lane)
 
 
 def etag_of(content: bytes) -> str:
