@@ -73,7 +73,7 @@ CARGO = {
     "height_m": Limit(0.05, 8.0),
     "cg_from_rear_m": Limit(0.0, 30.0, above_minimum=True),
     "cg_lateral_offset_m": Limit(-3.0, 3.0),
-    "cg_height_above_deck_m": Limit(0.0, 8.0),
+    "cg_height_above_deck_m": Limit(0.0, 8.0, above_minimum=True),
     # Each of Ixx, Iyy, Izz; a uniform 1000 t box of 30 × 6 × 8 m has about 8·10⁷ kg·m².
     "inertia_kgm2": Limit(0.0, 1.0e9),
 }
