@@ -18,7 +18,9 @@ import asyncio
 import ctypes
 import ctypes.util
 import ipaddress
+import json
 import logging
+import uuid
 from typing import Any
 
 from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
@@ -89,6 +91,20 @@ class HeaderTimeoutProtocol(HttpToolsProtocol):
     def connection_lost(self, exc: Exception | None) -> None:
         self._cancel_header_deadline()
         super().connection_lost(exc)
+
+    def send_400_response(self, msg: str) -> None:
+        """A request that is not HTTP/1.1 at all (a broken request line or header) gets the
+        API's one error shape, not uvicorn's plain text: no route ever sees it."""
+        body = json.dumps({"error": {"status": 400, "code": "bad_request",
+                                     "message": f"the request is not valid HTTP/1.1 ({msg})", "fields": []}}).encode()
+        head = [b"HTTP/1.1 400 Bad Request\r\n"]
+        for name, value in self.server_state.default_headers:
+            head.append(name + b": " + value + b"\r\n")
+        head.append(b"x-request-id: " + uuid.uuid4().hex.encode() + b"\r\n")
+        head.append(b"content-type: application/json\r\ncontent-length: " + str(len(body)).encode()
+                    + b"\r\nconnection: close\r\n\r\n")
+        self.transport.write(b"".join(head) + body)
+        self.transport.close()
 
 
 def is_loopback(host: str) -> bool:

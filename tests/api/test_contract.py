@@ -193,3 +193,22 @@ def test_the_report_downloads_with_a_booking_key(client, booking, approver):
     assert client.get(path, headers={**booking, "If-None-Match": etag}).headers["ETag"] != etag
     assert_error(client.get(path), 401, "not_authenticated")
     assert_error(client.get("/api/v1/assessments/999999/report.pdf", headers=booking), 404, "not_found")
+
+
+def test_a_request_that_is_not_http_gets_the_error_shape_from_the_server(database_url):
+    import socket
+
+    from tests.conftest import served
+
+    with served(database_url) as base_url:
+        host, port = base_url.removeprefix("http://").split(":")
+        with socket.create_connection((host, int(port)), timeout=10) as connection:
+            connection.sendall(b"GET /api/v1/healthz HTTP/1.1\r\nHost: x\r\nBad Header Line\r\n\r\n")
+            answer = b""
+            while chunk := connection.recv(65536):
+                answer += chunk
+    head, _, body = answer.partition(b"\r\n\r\n")
+    assert head.startswith(b"HTTP/1.1 400 ")
+    assert b"content-type: application/json" in head.lower() and b"x-request-id: " in head.lower()
+    error = __import__("json").loads(body)["error"]
+    assert (error["status"], error["code"], error["fields"]) == (400, "bad_request", [])
