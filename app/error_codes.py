@@ -12,7 +12,6 @@ class ErrorCode(StrEnum):
     permission_denied = "permission_denied"
     not_found = "not_found"
     method_not_allowed = "method_not_allowed"
-    not_acceptable = "not_acceptable"
     conflict = "conflict"
     superseded = "superseded"
     unsafe_cannot_be_approved = "unsafe_cannot_be_approved"
