@@ -212,3 +212,17 @@ def test_a_request_that_is_not_http_gets_the_error_shape_from_the_server(databas
     assert b"content-type: application/json" in head.lower() and b"x-request-id: " in head.lower()
     error = __import__("json").loads(body)["error"]
     assert (error["status"], error["code"], error["fields"]) == (400, "bad_request", [])
+
+
+def test_an_unreachable_database_is_a_503_with_retry_after(tmp_path, settings_for):
+    from fastapi.testclient import TestClient
+
+    from app.main import create_app
+
+    blocker = tmp_path / "not-a-directory"
+    blocker.write_text("a file where the database directory should be")
+    app = create_app(settings_for(f"sqlite:///{blocker}/rollover.db"))
+    with TestClient(app) as client:
+        response = client.get("/api/v1/trailer-types", headers={"Authorization": "Bearer some-key"})
+    assert_error(response, 503, "service_unavailable")
+    assert int(response.headers["Retry-After"]) > 0
