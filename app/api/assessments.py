@@ -175,8 +175,7 @@ def _report_etag(record) -> str:
 REPORT = "The report as the pages serve it, for an API key: the same rendering, printed to A4."
 
 
-def _report(request: Request, session, assessment_id: int, render, media_type: str, headers: dict) -> Response:
-    record = assessments.get_assessment(session, assessment_id)
+def _report(request: Request, record, render, media_type: str, headers: dict) -> Response:
     etag = _report_etag(record)
     if matches(request, etag):
         return Response(status_code=304, headers={"ETag": etag})
@@ -208,7 +207,7 @@ def get_assessment_report_pdf(assessment_id: PathId, request: Request, session: 
     from app.pages.assessment_pages import report_pdf_of
 
     record = assessments.get_assessment(session, assessment_id)
-    return _report(request, session, assessment_id, report_pdf_of, "application/pdf",
+    return _report(request, record, report_pdf_of, "application/pdf",
                    {"Content-Disposition": f'attachment; filename="{report_filename(record)}"'})
 
 
@@ -219,4 +218,5 @@ def get_assessment_report_html(assessment_id: PathId, request: Request, session:
                                actor: BookingActor) -> Response:
     from app.pages.assessment_pages import report_html_of
 
-    return _report(request, session, assessment_id, report_html_of, "text/html; charset=utf-8", {})
+    return _report(request, assessments.get_assessment(session, assessment_id), report_html_of,
+                   "text/html; charset=utf-8", {})

@@ -8,7 +8,7 @@ import pytest
 from openapi_spec_validator import validate
 from sqlalchemy import func, select
 
-from app.models import Assessment, Cargo
+from app.models import Cargo
 
 from .helpers import GENERATOR, HOUCON_40FT, assert_error, assessment_body
 

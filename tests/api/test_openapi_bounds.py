@@ -131,9 +131,6 @@ class Requests:
     def _assessment(self) -> int:
         return self.client.post("/api/v1/assessments", json=assessment_body(), headers=self.keys["booking"]).json()["id"]
 
-    def _current(self, listing: str, original_id: int) -> int:
-        return original_id
-
     def path_values(self, operation_id: str, path: str) -> dict[str, int]:
         admin = self.keys["admin"]
         if operation_id == "updateTrailerType":
