@@ -538,14 +538,14 @@ class HealthOut(BaseModel):
 
 
 class WebhookEndpointIn(_Input):
-    url: str = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
+    url: PlainText = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
                      description="Where to POST the events: an http:// or https:// address")
     events: list[Literal[WEBHOOK_EVENTS]] = Field(min_length=1, description="The events this endpoint wants")
-    secret: str = Field(
+    secret: PlainText = Field(
         min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
         description="Shared with the receiver, which checks each delivery's signature with it; never shown again",
     )
-    description: str = Field(default="", max_length=webhook_limits.DESCRIPTION_MAX_LENGTH)
+    description: PlainText = Field(default="", max_length=webhook_limits.DESCRIPTION_MAX_LENGTH)
 
 
 class WebhookEndpointChange(_Input):

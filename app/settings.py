@@ -5,7 +5,7 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from app.limits import CONDITIONS, DEFAULT_MAX_BODY_BYTES
@@ -80,8 +80,24 @@ class Settings(BaseSettings):
     webhook_retry_max_seconds: float = Field(default=3600.0, gt=0.0, le=86400.0, allow_inf_nan=False)
     # Attempts before a delivery is given up as failed.
     webhook_max_attempts: int = Field(default=15, ge=1, le=100)
-    # How long the receiver has to answer one attempt [s].
+    # How long one attempt may take in all: connecting, sending and the answer [s].
     webhook_timeout_seconds: float = Field(default=10.0, gt=0.0, le=300.0, allow_inf_nan=False)
+    # Deliveries in flight at once, each to a different endpoint.
+    webhook_workers: int = Field(default=16, ge=1, le=256)
+    # Ports a webhook URL may use: "80,443" or with ranges, "80,443,8000-8099".
+    webhook_allowed_ports: str = "80,443"
+    # true lets webhooks reach loopback and private addresses (a terminal's own network);
+    # by default the sender only connects to public addresses.
+    webhook_allow_private: bool = False
+
+    @field_validator("webhook_allowed_ports")
+    @classmethod
+    def _ports_readable(cls, value: str) -> str:
+        from app.services.webhook_urls import parse_ports
+
+        if not parse_ports(value):
+            raise ValueError("name at least one port")
+        return value
 
     @model_validator(mode="after")
     def _refuse_default_secret_outside_development(self) -> "Settings":

@@ -31,13 +31,13 @@ from app import metrics
 from app.models import WebhookAttempt, WebhookDelivery, WebhookEndpoint, utcnow
 from app.services import webhooks
 from app.services.assessments import software_version
+from app.services.webhook_urls import UnusableUrl, parsed_url
 
 logger = logging.getLogger(__name__)
 
 BATCH_SIZE = 20
 # Longer than any one attempt can take, so a lease never runs out while its sender works.
 LEASE_MARGIN_S = 30.0
-_ERROR_TEXT_LIMIT = 500
 
 
 @dataclass(frozen=True)
@@ -64,6 +64,18 @@ class _Outcome:
     succeeded: bool
     error: str | None
     duration_ms: float
+
+
+def generic_reason(error: BaseException) -> str:
+    """What the delivery log says about a failed attempt: the kind of failure, never the
+    library's text, which would tell an admin what listens where."""
+    if isinstance(error, UnusableUrl):
+        return "invalid URL"
+    if isinstance(error, httpx.TimeoutException):
+        return "timed out"
+    if isinstance(error, (httpx.ConnectError, OSError)):
+        return "could not connect"
+    return "could not send"
 
 
 class WebhookSender:
@@ -110,6 +122,9 @@ class WebhookSender:
                 claimed.append(delivery_id)
         return claimed
 
+    def _post(self, url: str, body: bytes, headers: dict[str, str]) -> httpx.Response:
+        return self._http.post(parsed_url(url), content=body, headers=headers)
+
     def _send(self, url: str, secret: str, delivery: WebhookDelivery) -> _Outcome:
         body = orjson.dumps(delivery.payload)
         timestamp = int(time.time())
@@ -122,10 +137,10 @@ class WebhookSender:
         }
         started = time.perf_counter()
         try:
-            response = self._http.post(url, content=body, headers=headers)
-        except httpx.HTTPError as error:
-            text = f"{type(error).__name__}: {error}"[:_ERROR_TEXT_LIMIT]
-            return _Outcome(None, False, text, (time.perf_counter() - started) * 1000)
+            response = self._post(url, body, headers)
+        except Exception as error:
+            # Whatever one endpoint raises is its own failed attempt, never the round's.
+            return _Outcome(None, False, generic_reason(error), (time.perf_counter() - started) * 1000)
         duration_ms = (time.perf_counter() - started) * 1000
         if 200 <= response.status_code < 300:
             return _Outcome(response.status_code, True, None, duration_ms)

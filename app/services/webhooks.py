@@ -15,19 +15,18 @@ import uuid
 from dataclasses import dataclass
 from datetime import datetime
 from typing import Any
-from urllib.parse import urlsplit
 
 from sqlalchemy import insert, select
 from sqlalchemy.orm import Session
 
+from app import limits
 from app.db import insert_record
 from app.metrics import count_assessment_event_on_commit
 from app.models import WEBHOOK_EVENTS, Assessment, WebhookAttempt, WebhookDelivery, WebhookEndpoint
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import FieldProblem, InvalidInput, NotFound
-
-URL_MAX_LENGTH = 2000
+from app.services.webhook_urls import URL_MAX_LENGTH, UnusableUrl, parsed_url
 SECRET_MIN_LENGTH = 16
 SECRET_MAX_LENGTH = 200
 DESCRIPTION_MAX_LENGTH = 200
@@ -57,23 +56,23 @@ class DeliveryView:
 
 def _checked(values: EndpointValues) -> EndpointValues:
     problems = []
-    url = (values.url or "").strip()
-    parts = urlsplit(url)
-    if not url or len(url) > URL_MAX_LENGTH:
-        problems.append(FieldProblem("url", f"must be 1 to {URL_MAX_LENGTH} characters"))
-    elif parts.scheme not in ("http", "https") or not parts.hostname:
-        problems.append(FieldProblem("url", "must be an http:// or https:// address with a host"))
-    elif parts.username or parts.password:
-        problems.append(FieldProblem("url", "must not contain a user name or password; the secret signs each delivery"))
+    url = (values.url or "").strip(" ")
+    try:
+        parsed_url(url)
+    except UnusableUrl as error:
+        problems.append(FieldProblem("url", str(error)))
     events = tuple(dict.fromkeys(values.events or ()))
     if not events:
         problems.append(FieldProblem("events", f"choose at least one of {', '.join(WEBHOOK_EVENTS)}"))
     elif unknown := [event for event in events if event not in WEBHOOK_EVENTS]:
         problems.append(FieldProblem("events", f"unknown event {unknown[0]!r}; choose from {', '.join(WEBHOOK_EVENTS)}"))
     secret = values.secret or ""
+    description = (values.description or "").strip()
+    for name, text in (("secret", secret), ("description", description)):
+        if limits.has_control_characters(text):
+            problems.append(FieldProblem(name, limits.CONTROL_CHARACTERS_REASON))
     if not SECRET_MIN_LENGTH <= len(secret) <= SECRET_MAX_LENGTH:
         problems.append(FieldProblem("secret", f"must be {SECRET_MIN_LENGTH} to {SECRET_MAX_LENGTH} characters"))
-    description = (values.description or "").strip()
     if len(description) > DESCRIPTION_MAX_LENGTH:
         problems.append(FieldProblem("description", f"must be at most {DESCRIPTION_MAX_LENGTH} characters"))
     if problems:
@@ -111,7 +110,7 @@ def set_endpoint_active(session: Session, endpoint_id: int, *, active: bool, act
 
 
 def get_endpoint(session: Session, endpoint_id: int) -> WebhookEndpoint:
-    endpoint = session.get(WebhookEndpoint, endpoint_id)
+    endpoint = session.get(WebhookEndpoint, endpoint_id) if limits.is_record_id(endpoint_id) else None
     if endpoint is None:
         raise NotFound(f"webhook endpoint {endpoint_id} does not exist")
     return endpoint

@@ -6,9 +6,9 @@ from __future__ import annotations
 import time
 
 import pytest
-from sqlalchemy import func, select
+from sqlalchemy import func, select, update
 
-from app.models import WebhookDelivery
+from app.models import WebhookDelivery, WebhookEndpoint
 from app.services import webhooks
 from app.services.actors import Actor
 from app.services.assessments import create_assessment
@@ -94,7 +94,7 @@ def test_a_receiver_that_is_down_gets_the_event_when_it_is_back(client, admin, b
         [delivery] = client.get(f"/api/v1/webhooks/{endpoint['id']}/deliveries", headers=admin).json()
         assert delivery["status"] == "pending" and delivery["attempts"] == 1
         assert delivery["attempt_log"][0]["status_code"] is None
-        assert "ConnectError" in delivery["last_error"]
+        assert delivery["last_error"] == "could not connect"
 
         receiver.start()
         time.sleep(0.1)  # past the first retry's wait
@@ -224,3 +224,87 @@ def test_the_documented_verification_example_accepts_a_delivery_and_refuses_a_fo
     assert not verify("wrong-secret-wrong-secret", headers["rollover-timestamp"], headers["rollover-signature"], request.body)
     stale = str(int(headers["rollover-timestamp"]) - 3600)
     assert not verify(SECRET, stale, webhooks.signature(SECRET, int(stale), request.body), request.body)
+
+
+# URLs httpx cannot build a request for, or that break the request line.
+MALFORMED_URLS = [
+    "http://a..b/",
+    "http://127.0.0.1:abc/",
+    "http://example.org/hook\r\nX-Injected: 1",
+    "http://example.org/hook\nX-Injected: 1",
+    "http://[::1/",
+    "http://xn--/",
+    "http://exa mple.org/",
+    "http://example.org:99999/",
+]
+
+
+@pytest.mark.parametrize("url", MALFORMED_URLS)
+def test_a_url_the_sender_cannot_build_is_refused_naming_url(client, admin, url):
+    response = client.post("/api/v1/webhooks", headers=admin,
+                           json={"url": url, "events": ["assessment.created"], "secret": SECRET})
+    assert response.status_code == 422, response.text
+    assert [f["field"] for f in response.json()["error"]["fields"]] == ["url"]
+    assert client.get("/api/v1/webhooks", headers=admin).json() == []
+
+
+@pytest.mark.parametrize("field", ["url", "description", "secret"])
+def test_a_nul_in_a_webhook_field_is_refused_naming_it(client, admin, field):
+    body = {"url": "https://example.org/hooks", "events": ["assessment.created"], "secret": SECRET,
+            "description": "Booking system"}
+    body[field] = body[field][:5] + "\x00" + body[field][5:]
+    response = client.post("/api/v1/webhooks", headers=admin, json=body)
+    assert response.status_code == 422, response.text
+    assert [f["field"] for f in response.json()["error"]["fields"]] == [field]
+    assert client.get("/api/v1/webhooks", headers=admin).json() == []
+
+
+@pytest.mark.parametrize("endpoint_id", [2**31, 10**20])
+def test_an_endpoint_id_no_record_can_have_is_not_found(client, admin, app, endpoint_id):
+    assert client.get(f"/api/v1/webhooks/{endpoint_id}/deliveries", headers=admin).status_code in (404, 422)
+    with app.state.session_factory() as session, pytest.raises(webhooks.NotFound):
+        webhooks.get_endpoint(session, endpoint_id)
+
+
+@pytest.mark.parametrize("stored_url", ["http://a..b/", "http://127.0.0.1:abc/", "http://[::1/", "http://x.org/\r\n"])
+def test_an_endpoint_that_cannot_be_sent_to_fails_its_attempts_and_the_others_are_delivered(
+    client, admin, booking, app, receiver, stored_url
+):
+    poisoned = _register(client, admin, receiver.url + "/poisoned", events=["assessment.created"])
+    healthy = _register(client, admin, receiver.url, events=["assessment.created"])
+    # As an endpoint stored before its URL was checked at registration.
+    with app.state.session_factory.begin() as session:
+        session.execute(update(WebhookEndpoint).where(WebhookEndpoint.id == poisoned["id"]).values(url=stored_url))
+    for _ in range(3):
+        _assessment(client, booking)
+    sender = _sender(app)
+    try:
+        assert sender.deliver_due() == 3
+    finally:
+        sender.close()
+    assert len(receiver.received) == 3 and all(r.path == "/hooks/rollover" for r in receiver.received)
+    statuses = client.get(f"/api/v1/webhooks/{healthy['id']}/deliveries", headers=admin).json()
+    assert [d["status"] for d in statuses] == ["delivered"] * 3
+    failed = client.get(f"/api/v1/webhooks/{poisoned['id']}/deliveries", headers=admin).json()
+    assert [(d["status"], d["attempts"], d["last_error"]) for d in failed] == [("pending", 1, "invalid URL")] * 3
+    assert [[(a["succeeded"], a["error"]) for a in d["attempt_log"]] for d in failed] == [[(False, "invalid URL")]] * 3
+
+
+def test_any_exception_of_an_attempt_is_a_failed_attempt_with_a_generic_reason(
+    client, admin, booking, app, receiver, monkeypatch
+):
+    endpoint = _register(client, admin, receiver.url, events=["assessment.created"])
+    _assessment(client, booking)
+    sender = _sender(app)
+
+    def broken(*args, **kwargs):
+        raise UnicodeError("label empty or too long: secret internal detail")
+
+    monkeypatch.setattr(sender, "_post", broken)
+    try:
+        assert sender.deliver_due() == 0
+    finally:
+        sender.close()
+    [delivery] = client.get(f"/api/v1/webhooks/{endpoint['id']}/deliveries", headers=admin).json()
+    assert (delivery["status"], delivery["attempts"], delivery["last_error"]) == ("pending", 1, "could not send")
+    assert "internal detail" not in str(delivery)
