@@ -21,6 +21,7 @@ from app.server import tune_allocator
 from app.services.assessments import software_version
 from app.services.auth import VerifiedKeyCache
 from app.settings import Settings, get_settings
+from rollover_core.simulation.towing import set_branch_threads
 
 logger = logging.getLogger(__name__)
 
@@ -43,6 +44,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
     # Here, because every worker process builds its own app.
     tune_allocator(settings)
+    set_branch_threads(settings.towing_thread_count)
     engine = create_db_engine(settings.database_url, sqlite_busy_timeout_ms=settings.sqlite_busy_timeout_ms)
     count_database_errors(engine)
 

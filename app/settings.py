@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from typing import Literal
 
@@ -65,6 +66,10 @@ class Settings(BaseSettings):
     # Worker processes of `rollover serve` (uvicorn's process manager). More than one
     # wants PostgreSQL; SQLite allows it with one writer at a time.
     workers: int = Field(default=1, ge=1, le=64)
+    # Threads each worker process gives the towing simulation's speed sweep, whose speeds
+    # run at once. Unset: the machine's cores shared among the workers, at least one each,
+    # so that N workers do not start N × cores threads (towing_thread_count).
+    towing_threads: int | None = Field(default=None, ge=1, le=256)
     # One log event per request, as JSON lines for a log collector or as text for people.
     log_format: Literal["json", "text"] = "text"
     # GET /metrics answers loopback clients only, unless a token is set: then it answers
@@ -98,6 +103,13 @@ class Settings(BaseSettings):
         if self.session_cookie_secure is not None:
             return self.session_cookie_secure
         return self.environment != "development"
+
+    @property
+    def towing_thread_count(self) -> int:
+        """The towing sweep's threads per worker process: the setting, or cores ÷ workers."""
+        if self.towing_threads is not None:
+            return self.towing_threads
+        return max(1, (os.cpu_count() or 1) // self.workers)
 
     @property
     def uses_development_secret(self) -> bool:

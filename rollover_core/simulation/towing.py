@@ -432,14 +432,33 @@ def _runs_at_speeds(unit, profile_a, profile_b, speeds: list, contact, field, du
 
 
 _BRANCH_POOLS: dict[int, concurrent.futures.ThreadPoolExecutor] = {}
+_branch_threads: int | None = None
+
+
+def set_branch_threads(count: int | None) -> None:
+    """How many threads each process gives the branches of a speed sweep; None: one per
+    core. A server with several worker processes shares the cores among them."""
+    global _branch_threads
+    if count is not None:
+        count = int(checked_number("towing_threads", count, minimum=1.0, strictly=False))
+    if count != _branch_threads:
+        _branch_threads = count
+        for pool in _BRANCH_POOLS.values():
+            pool.shutdown(wait=False)
+        _BRANCH_POOLS.clear()
+
+
+def branch_threads() -> int:
+    """The threads of this process's branch pool."""
+    return _branch_threads if _branch_threads is not None else (os.cpu_count() or 1)
 
 
 def _branch_pool() -> concurrent.futures.ThreadPoolExecutor:
-    """This process's threads for the branches, one per core. By process, since a child
-    forked from a process with a pool has the pool but not its threads."""
+    """This process's threads for the branches (:func:`branch_threads`). By process, since
+    a child forked from a process with a pool has the pool but not its threads."""
     pid = os.getpid()
     if pid not in _BRANCH_POOLS:
-        _BRANCH_POOLS[pid] = concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1,
+        _BRANCH_POOLS[pid] = concurrent.futures.ThreadPoolExecutor(max_workers=branch_threads(),
                                                                    thread_name_prefix="towing-branch")
     return _BRANCH_POOLS[pid]
 

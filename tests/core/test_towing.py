@@ -239,6 +239,24 @@ def test_sweeps_at_once_in_several_threads_give_each_its_own_answer():
     assert alone[0] != alone[1]
 
 
+def test_the_sweep_runs_on_as_many_threads_as_set():
+    from rollover_core.simulation import towing
+
+    route = RoadProfile.steps([-0.03, -0.02], [1.0, 2.8])
+    speeds = np.array([1.0, 4.0, 13.0]) / KMH
+    on_all_cores = _phi_max_of_sweep(route, speeds)
+    try:
+        towing.set_branch_threads(1)
+        assert towing.branch_threads() == 1 and towing._branch_pool()._max_workers == 1
+        assert _phi_max_of_sweep(route, speeds) == on_all_cores
+        with pytest.raises(InputError) as error:
+            towing.set_branch_threads(0)
+        assert error.value.field == "towing_threads"
+    finally:
+        towing.set_branch_threads(None)
+    assert towing.branch_threads() == (os.cpu_count() or 1)
+
+
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
 def test_a_forked_process_sweeps_with_threads_of_its_own():
     route = RoadProfile.steps([-0.03, -0.02], [1.0, 2.8])

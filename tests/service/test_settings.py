@@ -47,3 +47,27 @@ def test_the_default_secret_key_is_refused_outside_development(clean_environment
         Settings()
     clean_environment.setenv("ROLLOVER_SECRET_KEY", "a-long-random-production-secret")
     assert Settings().secret_key == "a-long-random-production-secret"
+
+
+def test_the_towing_threads_share_the_cores_among_the_workers(clean_environment, monkeypatch):
+    monkeypatch.setattr("app.settings.os.cpu_count", lambda: 8)
+    assert Settings().towing_thread_count == 8
+    assert Settings(workers=3).towing_thread_count == 2
+    assert Settings(workers=16).towing_thread_count == 1
+    assert Settings(workers=4, towing_threads=6).towing_thread_count == 6
+    clean_environment.setenv("ROLLOVER_TOWING_THREADS", "3")
+    assert Settings().towing_thread_count == 3
+    with pytest.raises(ValidationError):
+        Settings(towing_threads=0)
+
+
+def test_the_app_sizes_the_towing_pool_from_the_settings(clean_environment, tmp_path):
+    from app.main import create_app
+    from rollover_core.simulation import towing
+
+    try:
+        create_app(Settings(database_url=f"sqlite:///{tmp_path / 'threads.db'}", towing_threads=3))
+        assert towing.branch_threads() == 3
+        assert towing._branch_pool()._max_workers == 3
+    finally:
+        towing.set_branch_threads(None)
