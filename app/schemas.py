@@ -456,7 +456,8 @@ class EvaluationOut(BaseModel):
     uncertainty: dict[str, Any] | None = Field(
         default=None,
         description="The worst case within the CG tolerances (which decides the category), p_rollover, "
-        "p_below_margin, samples and seed; null without tolerances",
+        "p_below_margin and their standard errors (p_rollover_standard_error, p_below_margin_standard_error), "
+        "samples and seed; null without tolerances",
     )
     nominal: dict[str, Any] | None = Field(
         default=None, description="The declared cargo's own result when the worst case within the tolerances decided"

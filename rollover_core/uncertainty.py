@@ -8,9 +8,13 @@ mass (as a fraction of the cargo's mass), this module finds
   tolerance box, the nominal point and the 8 points one tolerance away along each
   variable; and the smallest critical bump height over those points;
 - the probability of rollover at the design bump, and of a tilt margin below the required
-  one (a rollover counts as below), from N samples: each variable independently normal
-  with its tolerance as 2σ, truncated at ±3σ (samples outside are redrawn, not clipped),
-  drawn with a fixed seed so that the figures are reproducible.
+  one (a rollover counts as below), with its standard error: each variable independently
+  normal with its tolerance as 2σ, truncated at ±3σ. The N samples are randomised
+  quasi-Monte Carlo points: :data:`SCRAMBLINGS` independent scramblings of a Sobol
+  sequence (``scipy.stats.qmc``), mapped through the truncated normal's inverse
+  distribution function. They cover the tolerance box more evenly than independent
+  draws, so fewer of them give the same error; the spread of the scramblings' own
+  estimates states it. A fixed seed makes the figures reproducible.
 
 Everything runs on the batch path (:mod:`rollover_core.batch`): the points and the samples
 are evaluated together, in passes of at most :data:`PASS_POINTS`. What a "point" is (a
@@ -27,6 +31,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.special import ndtr, ndtri
+from scipy.stats import qmc
 
 from .batch import bump_batch, critical_bump_heights, thesis_arrays
 from .bump import DEFAULT_FORMULATION, check_formulation
@@ -37,7 +43,12 @@ VARIABLES = ("cg_height", "cg_lateral", "cg_along", "mass_fraction")
 """The uncertain variables, in this order everywhere: CG height [m], CG lateral offset
 [m], CG position along the trailer [m], cargo mass as a fraction of the declared one [-]."""
 
-DEFAULT_SAMPLES = 10_000
+DEFAULT_SAMPLES = 4096
+"""16 scramblings of 256 Sobol points: at most the standard error that 10 000 independent
+samples had (tests/core/test_uncertainty.py), at 0.41 of their cost."""
+SCRAMBLINGS = 16
+"""Independent scramblings of the Sobol points; the spread of their estimates gives the
+standard error (with 15 degrees of freedom)."""
 DEFAULT_SEED = 20130601
 HISTOGRAM_BINS = 30
 """Bins of the sampled ϕ2's histogram."""
@@ -119,6 +130,11 @@ class UncertaintyResult:
     worst_critical_bump_height_m: float | None
     p_rollover: float
     p_below_margin: float
+    p_rollover_standard_error: float
+    p_below_margin_standard_error: float
+    """Standard errors of the two probabilities [-], from the spread of the estimates of the
+    :data:`SCRAMBLINGS` independent scramblings, at least 1/samples; 0 without tolerances
+    (the probabilities are then exact)."""
     samples: int
     seed: int
     safety_margin_deg: float
@@ -145,39 +161,53 @@ def search_points(tolerances: Tolerances) -> np.ndarray:
     return np.array(points).T
 
 
-def truncated_normal_samples(tolerances: Tolerances, samples: int, seed: int) -> np.ndarray:
-    """Offsets from the declared values, (4, samples): normal with σ = tolerance/2, redrawn
-    beyond ±3σ. A variable without tolerance stays at 0."""
+def sample_count(samples: int) -> int:
+    """The points actually evaluated for ``samples`` asked: a whole number of points per
+    scrambling, at least ``samples``."""
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
         raise InputError("samples", "must be a whole number of at least 1")
+    return -(-samples // SCRAMBLINGS) * SCRAMBLINGS
+
+
+def truncated_normal_samples(tolerances: Tolerances, samples: int, seed: int) -> np.ndarray:
+    """Offsets from the declared values, (4, :func:`sample_count` (samples)): normal with
+    σ = tolerance/2, truncated at ±3σ. The columns are :data:`SCRAMBLINGS` blocks of equal
+    size, one independent scrambling of the Sobol points each. A variable without tolerance
+    stays at 0."""
+    count = sample_count(samples)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InputError("seed", "must be a whole number of at least 0")
-    draws = _kept_draws(samples, seed) if samples <= KEPT_DRAWS_SAMPLES else _standard_draws(samples, seed)
-    return draws * (np.array(tolerances.values) / 2.0)[:, None]
-
-
-KEPT_DRAWS_SAMPLES = 100_000
-"""Draws of up to this many samples are kept for the next assessment (a few, 3.2 MB each at
-most): they are the same for every cargo of a sample count and seed, and drawing them costs
-as much as a tenth of the Monte Carlo."""
+    return _kept_draws(count, seed) * (np.array(tolerances.values) / 2.0)[:, None]
 
 
 @functools.lru_cache(maxsize=4)
-def _kept_draws(samples: int, seed: int) -> np.ndarray:
-    return _standard_draws(samples, seed)
-
-
-def _standard_draws(samples: int, seed: int) -> np.ndarray:
-    """Standard normal draws (4, samples) redrawn beyond ±3σ, read-only."""
-    rng = np.random.default_rng(seed)
-    draws = rng.standard_normal((4, samples))
-    while True:
-        outside = np.abs(draws) > TRUNCATION_SIGMA
-        if not outside.any():
-            break
-        draws[outside] = rng.standard_normal(int(outside.sum()))
+def _kept_draws(count: int, seed: int) -> np.ndarray:
+    """Standard truncated normal points (4, count), read-only. They are the same for every
+    cargo of a sample count and seed, so a few are kept for the next assessment."""
+    per_scrambling = count // SCRAMBLINGS
+    low = ndtr(-TRUNCATION_SIGMA)
+    width = ndtr(TRUNCATION_SIGMA) - low
+    blocks = []
+    for stream in np.random.SeedSequence(seed).spawn(SCRAMBLINGS):
+        sobol = qmc.Sobol(d=4, scramble=True, seed=np.random.default_rng(stream))
+        # random_base2 needs a power of two; other counts take the first points of the next.
+        points = sobol.random_base2(max(0, math.ceil(math.log2(per_scrambling))))[:per_scrambling]
+        blocks.append(ndtri(low + width * points).T)
+    draws = np.concatenate(blocks, axis=1)
     draws.setflags(write=False)
     return draws
+
+
+def _estimate(hits: np.ndarray) -> tuple[float, float]:
+    """A probability and its standard error from hits (SCRAMBLINGS blocks of points).
+
+    The error is at least one point's worth, 1/N: when every scrambling gives the same
+    count (none or all of the points roll over) their spread says 0, although a rare
+    outcome may still have been missed."""
+    hits = np.asarray(hits, dtype=float)
+    per_scrambling = hits.reshape(SCRAMBLINGS, -1).mean(axis=1)
+    spread = float(per_scrambling.std(ddof=1) / math.sqrt(SCRAMBLINGS))
+    return float(per_scrambling.mean()), max(spread, 1.0 / hits.size)
 
 
 def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
@@ -225,14 +255,15 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
     if tolerances.any:
         rolls = np.asarray(sampled.rollover, dtype=bool)
         below = rolls | (np.asarray(sampled.tilt_margin_deg) < margin_required)
-        p_rollover, p_below = float(rolls.mean()), float(below.mean())
+        (p_rollover, p_rollover_error), (p_below, p_below_error) = _estimate(rolls), _estimate(below)
         sampled_phi2 = np.where(rolls, 90.0, np.asarray(sampled.phi2_deg, dtype=float))
     else:
         # Without tolerances every sample is the declared cargo: the probabilities are 0 or 1.
         rolls = bool(at_points.rollover[0])
         p_rollover = float(rolls)
         p_below = float(rolls or at_points.tilt_margin_deg[0] < margin_required)
-        sampled_phi2 = np.full(samples, 90.0 if rolls else float(at_points.phi2_deg[0]))
+        p_rollover_error = p_below_error = 0.0
+        sampled_phi2 = np.full(offsets.shape[1], 90.0 if rolls else float(at_points.phi2_deg[0]))
     return UncertaintyResult(
         worst_offsets=tuple(float(v) for v in points[:, worst]),
         worst_phi2_deg=float(at_points.phi2_deg[worst]),
@@ -241,7 +272,9 @@ def assess_uncertainty(evaluate: Callable[[np.ndarray], Evaluation],
         worst_critical_bump_height_m=lowest if math.isfinite(lowest) else None,
         p_rollover=p_rollover,
         p_below_margin=p_below,
-        samples=samples,
+        p_rollover_standard_error=p_rollover_error,
+        p_below_margin_standard_error=p_below_error,
+        samples=offsets.shape[1],
         seed=int(seed),
         safety_margin_deg=margin_required,
         phi2_histogram=phi2_histogram(sampled_phi2),

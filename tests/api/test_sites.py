@@ -156,7 +156,11 @@ def test_on_the_stern_ramp_the_worst_case_and_the_route_are_in_the_answer(client
     assert set(body["envelope"]) == {"max_heel_deg", "max_towing_speed_kmh", "max_wind_speed_ms"}
     assert body["envelope_words"].startswith(("stays safe up to", "not safe"))
     uncertainty = body["uncertainty"]
-    assert uncertainty["samples"] >= 10000 and 0.0 <= uncertainty["p_rollover"] <= uncertainty["p_below_margin"] <= 1.0
+    assert uncertainty["samples"] == 4096 and 0.0 <= uncertainty["p_rollover"] <= uncertainty["p_below_margin"] <= 1.0
+    # The answer states the error of each probability: 0 only when it is certain.
+    for name in ("p_rollover", "p_below_margin"):
+        error = uncertainty[f"{name}_standard_error"]
+        assert 0.0 <= error <= 0.5 and (error > 0.0 or uncertainty[name] in (0.0, 1.0))
     assert uncertainty["tolerances"] == {"cg_height_m": 0.2, "cg_lateral_m": 0.05, "cg_along_m": 0.25,
                                          "mass_fraction": 0.03}
     # The worst case within the tolerances decides; the declared cargo's own result stays beside it.
