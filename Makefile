@@ -3,6 +3,8 @@
 # make test  - create .venv if needed, install, run the whole test suite
 # make bench - throughput of POST /api/v1/assessments against GET /healthz, for 1 and 2
 #              workers on SQLite and PostgreSQL (BENCH_WORKERS, BENCH_DATABASES)
+# make validate - the drop in MuJoCo against the simulation and the analytic model; writes
+#              docs/validation.md (a few minutes; rerun whenever the physics changes)
 
 PYTHON_FOR_VENV ?= python3
 VENV := .venv
@@ -15,7 +17,7 @@ BENCH_WORKERS ?= 1 2
 # 'sqlite' is a temporary file; a PostgreSQL URL names the server the bench makes a temporary database on.
 BENCH_DATABASES ?= sqlite postgresql+psycopg://postgres@127.0.0.1:5432/test
 
-.PHONY: install run test bench
+.PHONY: install run test bench validate
 
 $(PYTHON):
 	$(PYTHON_FOR_VENV) -m venv $(VENV)
@@ -34,3 +36,6 @@ test: $(INSTALLED)
 
 bench: $(INSTALLED)
 	$(PYTHON) bench/bench_service.py --workers $(BENCH_WORKERS) $(addprefix --database-url ,$(BENCH_DATABASES))
+
+validate: $(INSTALLED)
+	$(PYTHON) bench/validate.py

@@ -4,7 +4,7 @@ Every data chart of the project comes from here — the tilt curve of an assessm
 (``tilt_curve_chart``), its envelope under the operating conditions (``envelope_chart``),
 the spread of ϕ2 under the CG tolerances (``phi2_histogram_chart``), towing over the
 site's route (``speed_sweep_chart``, ``tilt_run_chart``) and the command line's sweeps
-(``sweep_chart``) — so that they all
+(``sweep_chart``) and the validation's two engines (``engine_runs_chart``) — so that they all
 share one look (``style``) and one way out (``render``): an ``<svg>`` string with a title
 and a description for screen readers, text kept as text, and nothing the pages' content
 security policy would block (no ``<style>`` element, no ``style`` attribute, no external
@@ -26,16 +26,19 @@ from charts.sweep import sweep_chart
 from charts.tilt_curve import TiltCurve, tilt_curve_chart
 from charts.towing import SpeedSweep, TiltRun, speed_sweep_chart, tilt_run_chart
 from charts.uncertainty import Phi2Spread, phi2_histogram_chart
+from charts.validation import EngineRuns, engine_runs_chart
 
 __all__ = [
     "PRINT",
     "SCREEN",
+    "EngineRuns",
     "Envelope",
     "Phi2Spread",
     "Scan",
     "SpeedSweep",
     "TiltCurve",
     "TiltRun",
+    "engine_runs_chart",
     "envelope_chart",
     "phi2_histogram_chart",
     "speed_sweep_chart",

@@ -1,0 +1,134 @@
+"""The drop in MuJoCo against the project's simulation and the analytic model
+(docs/validation.md): the static loads and the rest tilt read from the engine, three
+cases of the matrix on its converged settings, and the document's freshness."""
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco")
+
+from rollover_core.bump import bump_response  # noqa: E402
+from rollover_core.conditions import effective_field  # noqa: E402
+from rollover_core.errors import InputError  # noqa: E402
+from rollover_core.statics import normal_forces  # noqa: E402
+from rollover_core.unit import Cargo, TrailerType, assemble_unit  # noqa: E402
+from rollover_core.validation import (  # noqa: E402
+    STANDARD,
+    STIFF,
+    DropCase,
+    EngineSettings,
+    compare,
+    engine_version,
+    mujoco_drop,
+    physics_hash,
+    physics_sources,
+)
+from rollover_core.validation.compare import IMPULSE_TOLERANCE_DEG, SIMULATION_TOLERANCE_DEG  # noqa: E402
+from rollover_core.validation.engine import prepared  # noqa: E402
+
+DOCUMENT = Path(__file__).resolve().parents[2] / "docs" / "validation.md"
+
+# The seeded catalogue's figures (migrations 0002 and 0003).
+HOUCON_40 = TrailerType(
+    name="Houcon RR-GC-40ft/120t", pivot_track_m=1.1, pivot_height_m=0.35, pivot_from_rear_m=1.5,
+    coupling_ahead_of_pivots_m=11.0, coupling_height_above_pivots_m=0.0, deck_height_m=0.8,
+    platform_length_m=12.2, platform_width_m=2.6, tare_mass_kg=9000.0, running_gear_set_mass_kg=1000.0,
+    swl_kg=120000.0, axle_oscillation_limit_deg=11.0, side_overhang_limit_m=1.0, rear_overhang_limit_m=1.0,
+    front_overhang_limit_m=0.5, running_gear_set_capacity_kg=45000.0, coupling_capacity_kg=60000.0,
+)
+CIMIC_62 = TrailerType(
+    name="CIMIC Rolltrailer 62'/90T", pivot_track_m=1.2, pivot_height_m=0.35, pivot_from_rear_m=2.0,
+    coupling_ahead_of_pivots_m=13.5, coupling_height_above_pivots_m=0.0, deck_height_m=0.8,
+    platform_length_m=18.9, platform_width_m=2.6, tare_mass_kg=10000.0, running_gear_set_mass_kg=1000.0,
+    swl_kg=90000.0, axle_oscillation_limit_deg=11.0, side_overhang_limit_m=1.0, rear_overhang_limit_m=1.0,
+    front_overhang_limit_m=0.5, running_gear_set_capacity_kg=30000.0, coupling_capacity_kg=60000.0,
+)
+GENERATOR = Cargo(mass_kg=60000.0, length_m=6.0, width_m=2.5, height_m=3.0, cg_lateral_offset_m=0.0,
+                  cg_from_rear_m=5.0, cg_height_above_deck_m=1.5)
+BOAT = Cargo(mass_kg=20000.0, length_m=12.0, width_m=4.0, height_m=5.0, cg_lateral_offset_m=0.0,
+             cg_from_rear_m=6.1, cg_height_above_deck_m=2.0)
+MACHINE = Cargo(mass_kg=25000.0, length_m=5.0, width_m=2.5, height_m=4.0, cg_lateral_offset_m=0.0,
+                cg_from_rear_m=4.0, cg_height_above_deck_m=2.2)
+HEEL = math.radians(2.0)
+
+
+@pytest.mark.parametrize("heel", [0.0, HEEL])
+def test_the_engine_holds_the_unit_on_the_static_loads_of_the_statics(heel):
+    # MuJoCo's own gravity moment about C, balanced at A and B, is eq. 37-41 under the field.
+    _, _, n_a, n_b = prepared(DropCase(HOUCON_40, GENERATOR, 0.0, heel_rad=heel), STANDARD.settings)
+    expected_a, expected_b, _ = normal_forces(assemble_unit(HOUCON_40, GENERATOR), effective_field(heel))
+    assert (n_a, n_b) == pytest.approx((expected_a, expected_b), rel=1e-9)
+
+
+def test_at_rest_the_unit_stays_at_the_analytic_rest_tilt():
+    unit = assemble_unit(CIMIC_62, MACHINE)
+    result = mujoco_drop(DropCase(CIMIC_62, MACHINE, 0.0), STANDARD.settings, run_length_s=0.3)
+    phi0 = bump_response(unit, 0.0).phi0_deg
+    assert math.degrees(result.phi_rad[0]) == pytest.approx(phi0, abs=1e-9)
+    assert np.degrees(np.abs(result.phi_rad - result.phi_rad[0])).max() < 1e-3
+    assert not result.rollover
+
+
+def test_items_of_one_box_split_in_two_are_the_same_unit():
+    # Two halves side by side: MuJoCo composes the same inertia about C, so the same drop.
+    halves = [Cargo(**{**vars(GENERATOR), "mass_kg": 30000.0, "width_m": 1.25, "cg_lateral_offset_m": side * 0.625})
+              for side in (-1.0, 1.0)]
+    whole = mujoco_drop(DropCase(HOUCON_40, GENERATOR, 0.03), STANDARD.settings, run_length_s=1.2)
+    split = mujoco_drop(DropCase(HOUCON_40, halves, 0.03), STANDARD.settings, run_length_s=1.2)
+    assert split.phi2_deg == pytest.approx(whole.phi2_deg, abs=1e-6)
+
+
+def test_a_pad_too_light_for_the_time_step_is_refused():
+    with pytest.raises(InputError) as error:
+        mujoco_drop(DropCase(HOUCON_40, GENERATOR, 0.05), EngineSettings(timestep_s=1e-4, pad_mass_kg=5.0))
+    assert error.value.field == "pad_mass_kg"
+
+
+# Three cases of the matrix on its settings (converged, see docs/validation.md).
+@pytest.mark.parametrize("trailer, cargo, drop, heel", [(HOUCON_40, GENERATOR, 0.02, 0.0),
+                                                        (CIMIC_62, MACHINE, 0.02, HEEL)])
+def test_mujoco_agrees_with_the_simulation_on_standard_tyres(trailer, cargo, drop, heel):
+    result = compare(trailer, cargo, drop, STANDARD, heel_rad=heel, run_length_s=1.5)
+    assert not result.mujoco_rollover and not result.simulation_rollover
+    assert abs(result.mujoco_minus_simulation) <= SIMULATION_TOLERANCE_DEG[STANDARD.name]
+    # The tyres give way: both well apart from the rigid impulse, so the check could fail.
+    assert abs(result.mujoco_minus_impulse) > 0.05
+
+
+def test_mujoco_agrees_with_impulse_on_stiff_tyres():
+    result = compare(HOUCON_40, BOAT, 0.05, STIFF, run_length_s=1.5)
+    assert not result.mujoco_rollover
+    assert abs(result.mujoco_minus_impulse) <= IMPULSE_TOLERANCE_DEG
+    assert abs(result.mujoco_minus_simulation) <= SIMULATION_TOLERANCE_DEG[STIFF.name]
+    # exact is another formulation, measurably apart: the tolerance separates them.
+    assert abs(result.mujoco_deg - result.exact_deg) > 0.1
+
+
+def test_the_validation_document_is_as_new_as_the_physics():
+    text = DOCUMENT.read_text(encoding="utf-8")
+    recorded = re.search(r"Physics sources hash: `([0-9a-f]{64})`", text)
+    assert recorded, "docs/validation.md records no physics hash"
+    assert recorded.group(1) == physics_hash(), (
+        "the physics changed since docs/validation.md was written: run `make validate`")
+    assert f"MuJoCo {engine_version()}" in text
+
+
+def test_the_covered_sources_are_the_model_not_the_service():
+    sources = physics_sources()
+    for needed in ("rollover_core/unit.py", "rollover_core/bump.py", "rollover_core/conditions.py",
+                   "rollover_core/statics.py", "rollover_core/simulation/run.py",
+                   "rollover_core/simulation/dynamics.py", "rollover_core/validation/engine.py"):
+        assert needed in sources
+    assert not [s for s in sources if not s.startswith("rollover_core/")]
+    assert "rollover_core/assessment.py" not in sources and "rollover_core/cli.py" not in sources
+
+
+def test_the_report_cites_the_engine_version_the_document_was_made_with():
+    report = (DOCUMENT.parents[1] / "templates" / "report" / "report.html").read_text(encoding="utf-8")
+    cited = re.search(r"validated against MuJoCo (\d+\.\d+), [^<]*see docs/validation\.md", report)
+    made_with = re.search(r"Engine: MuJoCo (\d+\.\d+)", DOCUMENT.read_text(encoding="utf-8"))
+    assert cited and made_with and cited.group(1) == made_with.group(1)
