@@ -56,11 +56,13 @@ MACHINE = Cargo(mass_kg=25000.0, length_m=5.0, width_m=2.5, height_m=4.0, cg_lat
 HEEL = math.radians(2.0)
 
 
-@pytest.mark.parametrize("heel", [0.0, HEEL])
-def test_the_engine_holds_the_unit_on_the_static_loads_of_the_statics(heel):
+@pytest.mark.parametrize("heel, slope", [(0.0, 0.0), (HEEL, 0.0), (-HEEL, math.radians(5.0))])
+def test_the_engine_holds_the_unit_on_the_static_loads_of_the_statics(heel, slope):
     # MuJoCo's own gravity moment about C, balanced at A and B, is eq. 37-41 under the field.
-    _, _, n_a, n_b = prepared(DropCase(HOUCON_40, GENERATOR, 0.0, heel_rad=heel), STANDARD.settings)
-    expected_a, expected_b, _ = normal_forces(assemble_unit(HOUCON_40, GENERATOR), effective_field(heel))
+    case = DropCase(HOUCON_40, GENERATOR, 0.0, heel_rad=heel, slope_rad=slope)
+    _, _, n_a, n_b = prepared(case, STANDARD.settings)
+    expected_a, expected_b, _ = normal_forces(assemble_unit(HOUCON_40, GENERATOR), effective_field(heel, slope))
+    np.testing.assert_allclose(case.field, effective_field(heel, slope), rtol=1e-12)
     assert (n_a, n_b) == pytest.approx((expected_a, expected_b), rel=1e-9)
 
 
