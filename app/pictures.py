@@ -11,7 +11,7 @@ inject markup. No external assets: each picture is one self-contained <svg> stri
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from html import escape
 from typing import Iterable, Sequence
 
@@ -243,12 +243,13 @@ def _standing(trailer, cargo, result, drop_on_right: bool):
     for an assessment stored before conditions existed): the heel turning the picture
     [rad, counter-clockwise], the effective vertical ê in the rear view's plane (x toward
     B, z up from the ground, pushing toward the drop side) and the conditions in words."""
-    from rollover_core.assessment import conditions_from_record, conditions_words, resolved_conditions
+    from rollover_core.assessment import resolved_conditions
+    from rollover_core.assessment.words import conditions_words
 
     record = getattr(result, "conditions", None)
     if not record:
         return None
-    conditions = conditions_from_record(record)
+    conditions = _conditions_from_record(record)
     resolved = resolved_conditions(trailer, cargo, conditions)
     if resolved.is_level:
         return None
@@ -675,20 +676,15 @@ def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMU
     from charts.tilt_curve import PRINT, SCREEN
     from rollover_core.unit import assemble_unit
 
-    from rollover_core.assessment import (
-        conditions_from_record,
-        conditions_words,
-        resolved_conditions,
-        uncertainty_words,
-        worst_case_inputs,
-    )
+    from rollover_core.assessment import CgOffsets, resolved_conditions, worst_case_inputs
+    from rollover_core.assessment.words import conditions_words, uncertainty_words
     from rollover_core.conditions import LEVEL
 
     sizes = PRINT_SIZES if for_print else SCREEN_SIZES
     chart_size = PRINT if for_print else SCREEN
     unit = assemble_unit(trailer, cargo)
     record = getattr(result, "conditions", None)
-    conditions = conditions_from_record(record) if record else LEVEL
+    conditions = _conditions_from_record(record) if record else LEVEL
     level = resolved_conditions(trailer, cargo, conditions).is_level
     # The curves are drawn for what decided: the worst case within the CG tolerances when it
     # did (the result's figures are its), the declared cargo otherwise.
@@ -696,11 +692,12 @@ def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMU
     worst_words = ""
     drawn_trailer, drawn_cargo = trailer, cargo
     if uncertainty and getattr(result, "nominal", None):
-        drawn_trailer, drawn_cargo = worst_case_inputs(trailer, cargo, uncertainty["worst_offsets"])
-        worst_words = uncertainty_words(uncertainty["worst_offsets"], cargo)
+        offsets = CgOffsets(**uncertainty["worst_offsets"])
+        drawn_trailer, drawn_cargo = worst_case_inputs(trailer, cargo, offsets)
+        worst_words = uncertainty_words(offsets)
     heights = curve_drop_heights(result)
-    curve = tilt_curve(drawn_trailer, drawn_cargo, heights, formulation=formulation, conditions=conditions)
-    level_curve = None if level else tilt_curve(drawn_trailer, drawn_cargo, heights, formulation=formulation)
+    curve = asdict(tilt_curve(drawn_trailer, drawn_cargo, heights, formulation=formulation, conditions=conditions))
+    level_curve = None if level else asdict(tilt_curve(drawn_trailer, drawn_cargo, heights, formulation=formulation))
     simulated = None
     if simulate:
         coarse = curve_drop_heights(result, samples=SIMULATION_SAMPLES)
@@ -721,6 +718,13 @@ def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMU
     if getattr(result, "towing", None):
         drawn.update(towing_svgs(result, _route_words(result.towing.get("route")), chart_size))
     return drawn
+
+
+def _conditions_from_record(record):
+    """The conditions a verdict's ``conditions`` (or their stored record) were made under."""
+    from rollover_core.assessment import AssessedConditions, conditions_of
+
+    return conditions_of(record if isinstance(record, AssessedConditions) else AssessedConditions(**record))
 
 
 def _route_words(route) -> str:

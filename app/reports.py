@@ -188,15 +188,15 @@ def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
 def condition_words(inputs: dict[str, Any], results: dict[str, Any]) -> tuple[str, str]:
     """The envelope and the worst case within the CG tolerances in words, "" where the
     assessment has none (stored before they existed)."""
-    from rollover_core.assessment import conditions_from_record, envelope_words, uncertainty_words
+    from rollover_core.assessment import CgOffsets
+    from rollover_core.assessment.words import uncertainty_words
 
-    envelope = ""
-    if results.get("envelope") and results.get("conditions"):
-        envelope = envelope_words(results["envelope"], conditions_from_record(results["conditions"]))
+    # The envelope's words are the verdict's own, stored with it.
+    envelope = (results.get("envelope_words") or "") if results.get("envelope") and results.get("conditions") else ""
     worst = ""
     uncertainty = results.get("uncertainty")
     if uncertainty:
-        worst = uncertainty_words(uncertainty["worst_offsets"], core_cargo(inputs["cargo"]))
+        worst = uncertainty_words(CgOffsets(**uncertainty["worst_offsets"]))
     return envelope, worst
 
 

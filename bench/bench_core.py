@@ -25,7 +25,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from rollover_core.assessment import assess, envelope  # noqa: E402
+from rollover_core.assessment import Criteria, Detail, Site, assess, dump_verdict, envelope  # noqa: E402
 from rollover_core.batch import bump_batch, critical_bump_heights, thesis_arrays  # noqa: E402
 from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS, bump_response  # noqa: E402
 from rollover_core.conditions import Conditions  # noqa: E402
@@ -122,9 +122,12 @@ def main() -> None:
     unit = assemble_unit(TRAILER, CARGO)
     one_bump = scalar_time / args.scalar_scenarios
     for label, work, calls in (
-        ("assess, level", lambda: assess(TRAILER, CARGO).to_dict(), 100),
-        ("assess, conditions", lambda: assess(TRAILER, CARGO, conditions=CONDITIONS).to_dict(), 100),
-        ("assess, tolerances", lambda: assess(TRAILER, CARGO, conditions=CONDITIONS, tolerances=TOLERANCES).to_dict(),
+        ("assess, level, no pictures", lambda: dump_verdict(assess(TRAILER, CARGO, detail=Detail.VERDICT)), 100),
+        ("assess, level", lambda: dump_verdict(assess(TRAILER, CARGO)), 100),
+        ("assess, conditions", lambda: dump_verdict(assess(TRAILER, CARGO, Criteria(), Site(conditions=CONDITIONS))),
+         100),
+        ("assess, tolerances",
+         lambda: dump_verdict(assess(TRAILER, CARGO, Criteria(), Site(conditions=CONDITIONS, tolerances=TOLERANCES))),
          10),
         ("envelope alone", lambda: envelope(TRAILER, CARGO, unit, CONDITIONS, 0.05, 5.0), 100),
     ):
@@ -145,8 +148,8 @@ def _tolerances_in_a_fresh_process(tuned: bool) -> float:
         "import sys; sys.path.insert(0, sys.argv[1]); import bench_core as b\n"
         "from app.server import tune_allocator; from app.settings import Settings\n"
         "if sys.argv[2] == 'tuned': assert tune_allocator(Settings(environment='development'))\n"
-        "print(b.per_call(lambda: b.assess(b.TRAILER, b.CARGO, conditions=b.CONDITIONS,"
-        " tolerances=b.TOLERANCES).to_dict(), 10))\n"
+        "print(b.per_call(lambda: b.dump_verdict(b.assess(b.TRAILER, b.CARGO, b.Criteria(),"
+        " b.Site(conditions=b.CONDITIONS, tolerances=b.TOLERANCES))), 10))\n"
     )
     done = subprocess.run([sys.executable, "-c", code, os.path.dirname(os.path.abspath(__file__)),
                            "tuned" if tuned else "default"], capture_output=True, text=True, check=True)

@@ -195,7 +195,7 @@ def _cpu_seconds(pid: int) -> float:
 
 def _physics_cost_ms(calls: int = 300) -> float:
     """The physics alone, as the service calls it (trailer type 2 of the seed, a generator)."""
-    from rollover_core.assessment import assess
+    from rollover_core.assessment import assess, dump_verdict
     from rollover_core.unit import Cargo, TrailerType
 
     trailer = TrailerType(
@@ -208,10 +208,10 @@ def _physics_cost_ms(calls: int = 300) -> float:
     cargo = Cargo(mass_kg=50000.0, length_m=6.0, width_m=2.4, height_m=3.0, cg_lateral_offset_m=0.0,
                   cg_from_rear_m=5.0, cg_height_above_deck_m=1.4)
     for _ in range(20):
-        assess(trailer, cargo).to_dict()
+        dump_verdict(assess(trailer, cargo))
     started = time.perf_counter()
     for _ in range(calls):
-        assess(trailer, cargo).to_dict()
+        dump_verdict(assess(trailer, cargo))
     return (time.perf_counter() - started) / calls * 1000
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
+from enum import StrEnum
 
 import numpy as np
 
@@ -31,7 +32,16 @@ from .geometry import (
 from .conditions import LEVEL_FIELD
 from .rigid_unit import GRAVITY, RigidUnit
 
-FORMULATIONS = ("impulse", "exact", "thesis")
+
+class Formulation(StrEnum):
+    """How the impact at B keeps energy; :data:`FORMULATIONS` says what each means."""
+
+    IMPULSE = "impulse"
+    EXACT = "exact"
+    THESIS = "thesis"
+
+
+FORMULATIONS = tuple(formulation.value for formulation in Formulation)
 """How the impact at B keeps energy (docs/model.md, "The impact: three formulations").
 
 - ``impulse`` (default): the impulses at B and C both lie on the line B–C, so the unit's

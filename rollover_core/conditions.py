@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -33,8 +34,39 @@ MAX_ANGLE_RAD = math.radians(30.0)
 MAX_LATERAL_ACCEL_M_PER_S2 = GRAVITY
 """Largest lateral acceleration accepted [m/s²]; a loaded rolltrailer tips long before 1 g."""
 
-LEVEL_FIELD = (0.0, 0.0, -GRAVITY)
+
+
+class Field(NamedTuple):
+    """The effective field f in the unit's frame [m/s²]: x right (toward B), y forward, z
+    normal to the ground plane. A tuple of three floats, so every model takes it as such.
+
+    An assessment passes the field pushing toward the side assessed; the unit and its
+    mirror see the same one, since heel, turn and wind are magnitudes."""
+
+    x: float
+    y: float
+    z: float
+
+    @property
+    def is_level(self) -> bool:
+        """Whether it is gravity alone, :data:`LEVEL_FIELD`."""
+        return self == LEVEL_FIELD
+
+    def mirrored(self) -> "Field":
+        """The field seen by the unit mirrored about its centreline (the bump under A)."""
+        return Field(-self.x, self.y, self.z)
+
+
+LEVEL_FIELD = Field(0.0, 0.0, -GRAVITY)
 """Level, still ground: gravity alone [m/s²]."""
+
+
+def level_as_none(field):
+    """None for a field that is :data:`LEVEL_FIELD` (or None), else the field as given: the
+    models take level, still ground on their own shorter path."""
+    if field is None or (isinstance(field, tuple) and field == LEVEL_FIELD):
+        return None
+    return field
 
 
 def _angle(name: str, value: float) -> float:
@@ -45,7 +77,7 @@ def _angle(name: str, value: float) -> float:
 
 
 def effective_field(heel_rad: float = 0.0, slope_rad: float = 0.0,
-                    lateral_accel_m_per_s2: float = 0.0) -> tuple[float, float, float]:
+                    lateral_accel_m_per_s2: float = 0.0) -> Field:
     """The effective field f in the unit's frame [m/s²].
 
     Parameters
@@ -59,7 +91,7 @@ def effective_field(heel_rad: float = 0.0, slope_rad: float = 0.0,
 
     Returns
     -------
-    (f_x, f_y, f_z) : tuple of float [m/s²]; exactly :data:`LEVEL_FIELD` when all are 0.
+    Field : (f_x, f_y, f_z) [m/s²]; exactly :data:`LEVEL_FIELD` when all are 0.
     """
     beta = _angle("heel_rad", heel_rad)
     alpha = _angle("slope_rad", slope_rad)
@@ -68,7 +100,7 @@ def effective_field(heel_rad: float = 0.0, slope_rad: float = 0.0,
         raise InputError("lateral_accel_m_per_s2", "must be within ±1 g")
     if beta == 0.0 and alpha == 0.0 and lateral == 0.0:
         return LEVEL_FIELD
-    return tuple(float(c) for c in effective_field_arrays(beta, alpha, lateral))
+    return Field(*(float(c) for c in effective_field_arrays(beta, alpha, lateral)))
 
 
 def effective_field_arrays(heel_rad, slope_rad, lateral_accel_m_per_s2):
@@ -228,7 +260,7 @@ class ResolvedConditions:
     wind_drag_coefficient: float
 
     @property
-    def field_toward_b(self) -> tuple[float, float, float]:
+    def field_toward_b(self) -> Field:
         return effective_field(self.heel_rad, self.slope_rad,
                                self.lateral_accel_m_per_s2 + self.wind_accel_m_per_s2)
 
@@ -284,3 +316,11 @@ def resolve(conditions: Conditions, *, mass_kg: float, cg_height_above_pivots_m:
         wind_centre_height_above_deck_m=centre,
         wind_drag_coefficient=conditions.wind_drag_coefficient,
     )
+
+
+def resolved_for(conditions: Conditions, trailer, cargo, unit) -> ResolvedConditions:
+    """:func:`resolve` for a trailer type carrying a cargo, assembled as ``unit``
+    (:func:`rollover_core.unit.assemble_unit`)."""
+    return resolve(conditions, mass_kg=unit.mass_G_kg, cg_height_above_pivots_m=unit.r_G_m[2],
+                   deck_height_above_pivots_m=trailer.deck_height_m - trailer.pivot_height_m,
+                   cargo_length_m=cargo.length_m, cargo_height_m=cargo.height_m)

@@ -18,6 +18,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .bump import DEFAULT_FORMULATION, check_formulation, excess_of_drop, excess_of_drop_arrays, unit_arrays
+from .conditions import level_as_none
 from .errors import InputError
 from .rigid_unit import RigidUnit
 
@@ -124,6 +125,7 @@ def critical_bump_height_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, formula
         The smallest drop d ∈ [0, max_height_m] at which the unit rolls over; 0 where it
         is unstable at rest; +inf where it survives every drop up to ``max_height_m``.
     """
+    field = level_as_none(field)
     vectors = (r_B, r_C, r_G) if field is None else (r_B, r_C, r_G, field)
     shape = np.broadcast_shapes(np.shape(m_G), np.shape(m_A), np.shape(m_B), _scenario_shape(inertia_G, 2),
                                 *(_scenario_shape(v, 1) for v in vectors))

@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 from .bump import DEFAULT_FORMULATION, check_formulation, impact_state, tilt_in_field, unit_arrays
+from .conditions import level_as_none
 from .errors import InputError
 from .geometry import SCALAR, delta_theta_components, rotate_components
 from .rigid_unit import RigidUnit
@@ -134,6 +135,7 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
     if not math.isfinite(theta01):
         # No rotation about A–C brings B down by d: the unit tips over A–C instead.
         return GroundContact(side, False, "cargo", None, None, lowest_before)
+    field = level_as_none(field)
     state = impact_state(**unit_arrays(unit), d=d, formulation=formulation, field=field)
     up = None
     if field is not None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .conditions import LEVEL_FIELD
+from .conditions import LEVEL_FIELD, level_as_none
 from .errors import InputError, checked_number
 from .rigid_unit import GRAVITY, RigidUnit
 
@@ -31,6 +31,7 @@ def normal_forces(unit: RigidUnit, field: tuple[float, float, float] | None = No
     -------
     (N_A, N_B, N_C) : tuple of float [N]
     """
+    field = level_as_none(field)
     if field is None and r_G_m is None:
         (x_C, y_C, _), (x_G, y_G, _) = unit.r_C_m, unit.r_G_m
         weight = unit.mass_G_kg * GRAVITY

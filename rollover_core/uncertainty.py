@@ -33,7 +33,7 @@ from .bump import DEFAULT_FORMULATION, check_formulation
 from .errors import InputError, checked_number
 from .rigid_unit import THESIS_STANDARD
 
-VARIABLES = ("cg_height", "cg_lateral", "cg_along", "mass_fraction")
+VARIABLES = ("cg_height_m", "cg_lateral_m", "cg_along_m", "mass_fraction")
 """The uncertain variables, in this order everywhere: CG height [m], CG lateral offset
 [m], CG position along the trailer [m], cargo mass as a fraction of the declared one [-]."""
 
@@ -72,7 +72,7 @@ class Tolerances:
     mass_fraction: float = 0.0
 
     def __post_init__(self):
-        for name in ("cg_height_m", "cg_lateral_m", "cg_along_m", "mass_fraction"):
+        for name in VARIABLES:
             checked_number(name, getattr(self, name), minimum=0.0, strictly=False)
         if self.mass_fraction * TRUNCATION_SIGMA / 2.0 >= 1.0:
             raise InputError("mass_fraction", f"must be below {2.0 / TRUNCATION_SIGMA:.3g} (a cargo keeps some mass)")

@@ -6,6 +6,7 @@ rejected it never changes.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -14,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import rollover_core
-from rollover_core.assessment import assess, envelope_words
+from rollover_core.assessment import Criteria, Detail, Site, assess, dump_verdict
 from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS
 from rollover_core.errors import InputError
 from sqlalchemy import func, select, update
@@ -113,26 +114,22 @@ def _resolve_cargo(
 
 
 def _run_physics(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSettings, formulation: str,
-                 *, with_route: bool = True):
+                 *, with_route: bool = True, detail: Detail = Detail.PICTURES):
     try:
         return assess(
             trailer_service.to_core(trailer),
             cargo.core,
-            design_bump_height_m=site.design_bump_height_m,
-            safety_margin_deg=site.safety_margin_deg,
-            formulation=formulation,
-            conditions=site.conditions,
-            tolerances=site.tolerances,
-            route=site.route if with_route else None,
+            Criteria(design_bump_height_m=site.design_bump_height_m, safety_margin_deg=site.safety_margin_deg,
+                     formulation=formulation),
+            Site(conditions=site.conditions, tolerances=site.tolerances, route=site.route if with_route else None),
+            detail,
         )
     except InputError as error:
         raise input_error_to_invalid(error) from None
 
 
 def _results(result, site: SiteSettings) -> dict[str, Any]:
-    results = result.to_dict()
-    results["envelope_words"] = envelope_words(result.envelope, site.conditions)
-    return results
+    return dump_verdict(result)
 
 
 def _inputs_snapshot(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSettings, formulation: str,
@@ -144,7 +141,7 @@ def _inputs_snapshot(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: Si
         "safety_margin_deg": site.safety_margin_deg,
         "formulation": formulation,
         **site.snapshot(),
-        "conditions": dict(result.conditions),
+        "conditions": dataclasses.asdict(result.conditions),
     }
 
 
@@ -245,12 +242,12 @@ def create_assessment(
         site_id=settings.site.id,
         cargo_id=record.id,
         booking_ref=record.booking_ref,
-        category=result.category,
-        rule=result.rule,
+        category=result.category.value,
+        rule=result.rule.value,
         tilt_margin_deg=result.tilt_margin_deg,
         status="pending",
         model=result.model,
-        formulation=result.formulation,
+        formulation=result.formulation.value,
         software_version=software_version(),
         safety_margin_deg=settings.safety_margin_deg,
         design_bump_height_m=settings.design_bump_height_m,
@@ -573,12 +570,11 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSet
         result = assess(
             trailer_service.to_core(trailer),
             cargo.core,
-            design_bump_height_m=site.design_bump_height_m,
-            safety_margin_deg=site.safety_margin_deg,
-            formulation=formulation,
-            conditions=site.conditions,
-            tolerances=site.tolerances,
-            route=site.route if towing_assessed else None,
+            Criteria(design_bump_height_m=site.design_bump_height_m, safety_margin_deg=site.safety_margin_deg,
+                     formulation=formulation),
+            Site(conditions=site.conditions, tolerances=site.tolerances,
+                 route=site.route if towing_assessed else None),
+            Detail.VERDICT,
         )
     except InputError as error:
         if error.field.split(".", 1)[0] not in CARGO_FIGURE_FIELDS:
@@ -602,8 +598,8 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSet
     return {
         **base,
         "fits": True,
-        "category": result.category,
-        "rule": result.rule,
+        "category": result.category.value,
+        "rule": result.rule.value,
         "reason": result.reason,
         "field": None,
         "tilt_margin_deg": result.tilt_margin_deg,
@@ -612,7 +608,7 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSet
         if result.critical_bump_height_m is None
         else float(result.critical_bump_height_m),
         "phi2_deg": float(result.phi2_deg),
-        "worse_side": result.worse_side,
+        "worse_side": result.worse_side.value,
         "static_rollover_threshold_g": float(result.statics.static_rollover_threshold_g),
         "towing_assessed": towing_assessed,
     }

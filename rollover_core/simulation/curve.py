@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-
-from ..assessment import resolved_conditions
 from ..bump import check_bump_heights
-from ..conditions import LEVEL, Conditions, mirrored_field
+from ..conditions import LEVEL, Conditions, mirrored_field, resolved_for
 from ..errors import InputError
 from ..unit import Cargo, TrailerType, assemble_unit
 from .run import ContactLaw, simulate_bump
@@ -24,7 +22,7 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, side: str = "
                conditions: Conditions = LEVEL, **options) -> dict:
     """Largest simulated tilt against bump height, on the trailer's own tyres.
 
-    The multibody counterpart of :func:`rollover_core.assessment.tilt_curve` for one side:
+    The multibody counterpart of :func:`rollover_core.assessment.curves.tilt_curve` for one side:
     each height is one run of :func:`simulate_bump` (a few milliseconds each).
 
     Parameters
@@ -50,7 +48,7 @@ def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, side: str = "
     heights = check_bump_heights(bump_heights_m)
     unit = assemble_unit(trailer, cargo)
     contact = trailer_contact(trailer)
-    resolved = resolved_conditions(trailer, cargo, conditions)
+    resolved = resolved_for(conditions, trailer, cargo, unit)
     if not resolved.is_level:
         field = resolved.field_toward_b
         options = {**options, "field": field if side == "right" else mirrored_field(field)}

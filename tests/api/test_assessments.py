@@ -34,7 +34,7 @@ def test_create_evaluates_stores_and_answers_with_everything(client, booking, db
     body = response.json()
     assert RESULT_FIELDS <= set(body)
     assert body["category"] == "safe" and body["rule"] == "within_margins"
-    assert "tips" in body["reason"]
+    assert "would tip at" in body["reason"] and "from rest" in body["reason"]
     assert body["status"] == "pending"
     assert body["model"] == "3d-analytic" and body["formulation"] == "impulse"
     assert body["safety_margin_deg"] == 5.0 and body["design_bump_height_m"] == 0.05

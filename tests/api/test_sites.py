@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import pytest
 from sqlalchemy import select
 
-from rollover_core.assessment import assess
+from rollover_core.assessment import Criteria, Site, assess, dump_verdict
 from rollover_core.unit import Cargo as Core_Cargo
 
 from app.models import Assessment, Cargo
@@ -129,13 +129,11 @@ def test_the_default_site_gives_todays_answer(client, booking):
     # The README's generator on the Houcon 40 ft as the core assesses it on level, still
     # ground with the former settings' 5 cm bump and 5° margin.
     trailer = client.get(f"/api/v1/trailer-types/{HOUCON_40FT}", headers=booking).json()
-    today = assess(trailer_to_core(SimpleNamespace(**trailer)),
-                   Core_Cargo(**{k: v for k, v in cargo().items() if k not in ("description", "booking_ref")}),
-                   design_bump_height_m=0.05, safety_margin_deg=5.0)
+    today = assess(trailer_to_core(SimpleNamespace(**trailer)), Core_Cargo(**{k: v for k, v in cargo().items() if k not in ("description", "booking_ref")}), Criteria(design_bump_height_m=0.05, safety_margin_deg=5.0))
     assert (body["category"], body["rule"], body["reason"]) == (today.category, today.rule, today.reason)
     assert body["critical_bump_height_m"] == today.critical_bump_height_m
     assert body["tilt_margin_deg"] == today.tilt_margin_deg and body["phi2_deg"] == today.phi2_deg
-    assert body["category"] == "safe" and body["reason"].startswith("At a 0.050 m drop")
+    assert body["category"] == "safe" and body["reason"].startswith("After a 5 cm drop")
     assert body["uncertainty"] is None and body["nominal"] is None and body["towing"] is None
     assert body["conditions"]["lateral_accel_g"] == 0.0 and body["conditions"]["heel_deg"] == 0.0
     assert body["site"] == {"id": LEVEL_QUAY, "version": 1, "name": "Level quay, still air"}
@@ -154,7 +152,9 @@ def test_on_the_stern_ramp_the_worst_case_and_the_route_are_in_the_answer(client
     assert conditions["lateral_accel_g"] == pytest.approx((5 / 3.6) ** 2 / 15.0 / 9.80665, rel=1e-2)
     assert conditions["wind_accel_g"] > 0.0
     assert set(body["envelope"]) == {"max_heel_deg", "max_towing_speed_kmh", "max_wind_speed_ms"}
-    assert body["envelope_words"].startswith(("stays safe up to", "not safe"))
+    # The envelope's words never contradict the category.
+    assert body["envelope_words"].startswith({"safe": "stays safe up to", "critical": ("critical", "stays critical"),
+                                              "unsafe": "unsafe"}[body["category"]])
     uncertainty = body["uncertainty"]
     assert uncertainty["samples"] >= 10000 and 0.0 <= uncertainty["p_rollover"] <= uncertainty["p_below_margin"] <= 1.0
     assert uncertainty["tolerances"] == {"cg_height_m": 0.2, "cg_lateral_m": 0.05, "cg_along_m": 0.25,

@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from rollover_core.assessment import assess, tilt_curve
+from rollover_core.assessment import Criteria, assess, dump_verdict, load_verdict, tilt_curve
 from rollover_core.bump import bump_response
 from rollover_core.errors import InputError
 from rollover_core.unit import Cargo, assemble_unit
@@ -18,7 +18,13 @@ def test_low_cargo_is_safe_with_the_reason_in_words():
     result = assess(HOUCON_40, CARGO)
     assert result.category == "safe"
     assert result.rule == "within_margins"
-    assert "required: 5.0°" in result.reason
+    assert "5.0° are left" not in result.reason and "(required 5.0°)" in result.reason
+    # In roll from rest: what it rolls, where it would tip, what is left.
+    assert f"rolls {result.phi2_deg - result.phi0_deg:.1f}° from rest" in result.reason
+    assert f"it would tip at {90.0 - result.phi0_deg:.1f}°" in result.reason
+    assert f"{result.tilt_margin_deg:.1f}° are left" in result.reason
+    assert result.roll_from_rest_deg == pytest.approx(result.phi2_deg - result.phi0_deg)
+    assert result.roll_to_tip_deg - result.roll_from_rest_deg == pytest.approx(result.tilt_margin_deg)
     assert result.tilt_margin_deg >= 5.0
     assert result.tilt_margin_deg == pytest.approx(90.0 - result.phi2_deg)
     assert result.bump_margin_m == pytest.approx(result.critical_bump_height_m - 0.05)
@@ -33,7 +39,7 @@ def test_high_cargo_is_critical():
     assert 0.0 < result.tilt_margin_deg < 5.0
     assert "less than the required 5.0°" in result.reason
     # A smaller required margin makes the same cargo safe.
-    assert assess(HOUCON_40, cargo, safety_margin_deg=result.tilt_margin_deg - 0.1).category == "safe"
+    assert assess(HOUCON_40, cargo, Criteria(safety_margin_deg=result.tilt_margin_deg - 0.1)).category == "safe"
 
 
 def test_rollover_at_the_design_bump_is_unsafe():
@@ -66,17 +72,17 @@ def test_offset_cargo_is_worse_on_its_own_side():
     cargo = dataclasses.replace(CARGO, cg_lateral_offset_m=0.1)
     result = assess(HOUCON_40, cargo)
     assert result.worse_side == "right"
-    assert result.sides["right"].phi2_deg > result.sides["left"].phi2_deg
+    assert result.sides.right.phi2_deg > result.sides.left.phi2_deg
     left = assess(HOUCON_40, dataclasses.replace(cargo, cg_lateral_offset_m=-0.1))
     assert left.worse_side == "left"
     assert left.phi2_deg == pytest.approx(result.phi2_deg, abs=1e-9)
 
 
 def test_sides_match_the_bump_model():
-    result = assess(HOUCON_40, CARGO, design_bump_height_m=0.03, formulation="thesis")
+    result = assess(HOUCON_40, CARGO, Criteria(design_bump_height_m=0.03, formulation="thesis"))
     unit = assemble_unit(HOUCON_40, CARGO)
-    assert result.sides["right"].phi2_deg == pytest.approx(bump_response(unit, 0.03, "thesis").phi2_deg, abs=1e-9)
-    assert result.sides["left"].phi2_deg == pytest.approx(bump_response(unit.mirrored(), 0.03, "thesis").phi2_deg,
+    assert result.sides.right.phi2_deg == pytest.approx(bump_response(unit, 0.03, "thesis").phi2_deg, abs=1e-9)
+    assert result.sides.left.phi2_deg == pytest.approx(bump_response(unit.mirrored(), 0.03, "thesis").phi2_deg,
                                                           abs=1e-9)
 
 
@@ -90,21 +96,39 @@ def test_statics_in_the_assessment():
     assert statics.static_tilt_angle_left_deg == pytest.approx(statics.static_tilt_angle_right_deg)
 
 
-def test_to_dict_is_json():
-    data = json.loads(json.dumps(assess(HOUCON_40, CARGO).to_dict(), allow_nan=False))
+def test_the_verdict_dumps_to_json_and_loads_back_equal():
+    result = assess(HOUCON_40, CARGO)
+    data = json.loads(json.dumps(dump_verdict(result), allow_nan=False))
     assert data["sides"]["left"]["side"] == "left"
     assert data["statics"]["stable_at_rest"] is True
+    assert data["category"] == "safe" and data["rule"] == "within_margins"
+    assert load_verdict(data) == result
 
 
-def test_to_dict_holds_what_asdict_holds_and_shares_nothing_mutable():
-    import dataclasses
+def test_the_verdict_is_frozen_and_typed_without_mappings():
+    import typing
+
+    from rollover_core.assessment import types
 
     result = assess(HOUCON_40, CARGO)
-    data = result.to_dict()
-    assert data == {**dataclasses.asdict(result), "findings": list(result.findings)}
-    data["sides"]["left"]["phi2_deg"] = -1.0
-    data["statics"]["zeta_eff"] = -1.0
-    assert result.sides["left"].phi2_deg != -1.0 and result.statics.zeta_eff != -1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.category = "unsafe"
+    seen = set()
+
+    def walk(kind):
+        if kind in seen or not dataclasses.is_dataclass(kind):
+            return
+        seen.add(kind)
+        hints = typing.get_type_hints(kind, vars(types))
+        for name, hint in hints.items():
+            text = repr(hint)
+            assert "dict" not in text and "Any" not in text and "list" not in text, (kind.__name__, name, text)
+            for part in typing.get_args(hint) or (hint,):
+                for inner in typing.get_args(part) or (part,):
+                    walk(inner)
+
+    walk(types.Verdict)
+    assert types.Pictures in seen and types.Geometry in seen and types.Box in seen and len(seen) > 20
 
 
 @pytest.mark.parametrize("kwargs, field", [
@@ -117,7 +141,7 @@ def test_to_dict_holds_what_asdict_holds_and_shares_nothing_mutable():
 ])
 def test_assessment_settings_are_validated(kwargs, field):
     with pytest.raises(InputError) as error:
-        assess(HOUCON_40, CARGO, **kwargs)
+        assess(HOUCON_40, CARGO, Criteria(**kwargs))
     assert error.value.field == field
 
 
@@ -125,10 +149,10 @@ def test_tilt_curve_rises_to_rollover_at_the_critical_height():
     result = assess(HOUCON_40, CARGO)
     critical = result.critical_bump_height_m
     curve = tilt_curve(HOUCON_40, CARGO, [0.0, 0.05, critical * 0.999, critical * 1.001])
-    assert curve["phi2_right_deg"][0] == pytest.approx(result.phi0_deg)
-    assert curve["phi2_right_deg"][1] == pytest.approx(result.phi2_deg)
-    assert 89.0 < curve["phi2_right_deg"][2] < 90.0
-    assert curve["phi2_right_deg"][3] == 90.0
+    assert curve.phi2_right_deg[0] == pytest.approx(result.phi0_deg)
+    assert curve.phi2_right_deg[1] == pytest.approx(result.phi2_deg)
+    assert 89.0 < curve.phi2_right_deg[2] < 90.0
+    assert curve.phi2_right_deg[3] == 90.0
     with pytest.raises(InputError):
         tilt_curve(HOUCON_40, CARGO, [-0.1])
 

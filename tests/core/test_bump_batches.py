@@ -6,12 +6,14 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from rollover_core.assessment import _standing_map, _varied_evaluation, envelope
+from rollover_core.assessment.envelope import _standing_map, envelope
+from rollover_core.assessment.types import Bound, EnvelopeLimit
+from rollover_core.assessment.worst_case import varied_evaluation
 from rollover_core.batch import thesis_arrays
 from rollover_core.bump import (bump_and_excess, bump_arrays, bump_of_side, bump_of_sides, bump_response,
                                 excess_of_drop, excess_of_drop_arrays, impact_state, prepare_sides, side_parts,
                                 unit_arrays)
-from rollover_core.conditions import Conditions, effective_field, effective_field_arrays
+from rollover_core.conditions import LEVEL_FIELD, Conditions, effective_field, effective_field_arrays
 from rollover_core.critical import critical_bump_height, critical_bump_height_arrays
 from rollover_core.statics import normal_forces
 from rollover_core.uncertainty import Evaluation, Tolerances, _in_passes, search_points
@@ -103,14 +105,14 @@ def test_varied_units_are_the_variants_assembled_one_by_one():
         for side, oriented in enumerate((variant.mirrored(), variant)):
             assert math.degrees(out["phi2"][side, k]) == pytest.approx(
                 bump_response(oriented, 0.04, field=field).phi2_deg, abs=1e-9)
-    _, critical = _varied_evaluation(HOUCON_40, OFFSET_CARGO, 0.04, "impulse", field)
+    _, critical = varied_evaluation(HOUCON_40, OFFSET_CARGO, 0.04, "impulse", field)
     assert critical(offsets[:, :1])[0] == pytest.approx(
         min(critical_bump_height(u, field=field) for u in (UNIT, UNIT.mirrored())), abs=2e-9)
 
 
 def test_an_evaluation_in_passes_is_the_evaluation_at_once(monkeypatch):
     monkeypatch.setattr("rollover_core.uncertainty.PASS_POINTS", 4)
-    evaluate, _ = _varied_evaluation(HOUCON_40, OFFSET_CARGO, 0.05, "impulse", None)
+    evaluate, _ = varied_evaluation(HOUCON_40, OFFSET_CARGO, 0.05, "impulse", LEVEL_FIELD)
     offsets = search_points(Tolerances(0.3, 0.1, 0.25, 0.05))[:, :11]
     sizes = []
 
@@ -150,8 +152,7 @@ def test_the_standing_map_gives_the_normal_forces_of_both_sides():
 def test_straight_ahead_the_towing_speed_is_safe_over_its_range_or_not_at_all():
     safe = envelope(HOUCON_40, OFFSET_CARGO, UNIT, Conditions(heel_rad=math.radians(0.5)), 0.05, 5.0)
     unsafe = envelope(HOUCON_40, OFFSET_CARGO, UNIT, Conditions(heel_rad=math.radians(3.0)), 0.05, 5.0)
-    assert safe["max_towing_speed_kmh"] == {"value": 30.0, "bounded_by": "range"}
-    assert safe["max_heel_deg"]["value"] > 0.5
-    assert unsafe["max_towing_speed_kmh"] == {"value": 0.0, "bounded_by": "safe_limit"}
-    assert unsafe["max_heel_deg"]["value"] < 3.0
-    assert list(unsafe) == ["max_heel_deg", "max_towing_speed_kmh", "max_wind_speed_ms"]
+    assert safe.max_towing_speed_kmh == EnvelopeLimit(30.0, Bound.RANGE)
+    assert safe.max_heel_deg.value > 0.5
+    assert unsafe.max_towing_speed_kmh == EnvelopeLimit(0.0, Bound.SAFE_LIMIT)
+    assert unsafe.max_heel_deg.value < 3.0

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from rollover_core.assessment import assess
+from rollover_core.assessment import Criteria, Site, assess, dump_verdict
 from rollover_core.bump import bump_response
 from rollover_core.errors import InputError
 from rollover_core.ground_contact import ground_contact
@@ -56,7 +56,7 @@ def test_the_boat_overhangs_the_deck_on_both_sides_and_is_assessed():
     assert result.overhang.right_m == pytest.approx(0.7)
     assert result.overhang.rear_m == 0.0 and result.overhang.front_m == 0.0
     assert "The cargo overhangs the deck by 0.70 m on the left, 0.70 m on the right." in result.findings
-    assert result.ground_contact["right"].clearance_at_rest_m > 0.0
+    assert result.ground_contact.right.clearance_at_rest_m > 0.0
 
 
 @pytest.mark.parametrize("change, field, words", [
@@ -113,11 +113,11 @@ def test_clearance_before_the_bump_is_the_platform_underside():
 
 
 def test_wide_flat_cargo_on_a_low_deck_touches_the_ground_and_is_critical():
-    result = assess(LOW_DECK, FLAT, design_bump_height_m=0.11)
+    result = assess(LOW_DECK, FLAT, Criteria(design_bump_height_m=0.11))
     assert not result.rollover
-    assert result.ground_contact["right"].touches and result.ground_contact["left"].touches
-    assert result.ground_contact["right"].body == "cargo"
-    assert result.ground_contact["right"].clearance_at_rest_m < 0.0
+    assert result.ground_contact.right.touches and result.ground_contact.left.touches
+    assert result.ground_contact.right.body == "cargo"
+    assert result.ground_contact.right.clearance_at_rest_m < 0.0
     assert result.category == "critical" and result.rule == "ground_contact"
     assert "lower right edge touches the ground at a tilt of" in result.reason
     assert "drop model no longer holds" in result.reason
@@ -162,7 +162,7 @@ def test_135_t_over_the_pivot_line_overloads_the_houcon_30ft_running_gear():
                   cg_from_rear_m=1.5, cg_height_above_deck_m=1.0)
     result = assess(HOUCON_30, cargo)
     assert result.category == "unsafe" and result.rule == "running_gear_over_capacity"
-    load = result.load_checks["running_gear_b"].load_kg
+    load = result.load_checks.running_gear_b.load_kg
     # Half the cargo, the platform's share and the set's own tonne, over the pivots.
     assert load == pytest.approx(67500.0 + 8000.0 * (1 - 3.05 / 9.0) / 2 + 1000.0)
     excess = (load - 55000.0) / 1000.0
@@ -174,7 +174,7 @@ def test_135_t_over_the_pivot_line_overloads_the_houcon_30ft_running_gear():
 def test_the_readme_generator_is_within_every_capacity():
     result = assess(HOUCON_40, GENERATOR)
     assert result.category == "safe"
-    assert all(check.excess_kg == 0.0 and check.utilisation < 1.0 for check in result.load_checks.values())
+    assert all(check.excess_kg == 0.0 and check.utilisation < 1.0 for check in result.load_checks)
 
 
 def test_an_overloaded_coupling_is_unsafe():
@@ -187,7 +187,7 @@ def test_an_overloaded_coupling_is_unsafe():
 def test_no_capacity_stated_is_not_checked():
     trailer = dataclasses.replace(HOUCON_30, running_gear_set_capacity_kg=None, coupling_capacity_kg=None)
     cargo = dataclasses.replace(GENERATOR, mass_kg=135000.0, cg_from_rear_m=3.0, length_m=3.0)
-    assert assess(trailer, cargo).load_checks["running_gear_a"].utilisation is None
+    assert assess(trailer, cargo).load_checks.running_gear_a.utilisation is None
 
 
 # --- Statics on compliant tyres -------------------------------------------------------
@@ -255,7 +255,7 @@ def test_an_offset_cargo_names_its_worse_side_and_the_offset_as_a_finding():
 
 
 def test_a_rollover_has_no_tilt_margin():
-    result = assess(HOUCON_40, GENERATOR, design_bump_height_m=0.08)
+    result = assess(HOUCON_40, GENERATOR, Criteria(design_bump_height_m=0.08))
     assert result.rollover and result.tilt_margin_deg is None
     assert "rolls over" in result.reason
-    assert result.to_dict()["tilt_margin_deg"] is None
+    assert dump_verdict(result)["tilt_margin_deg"] is None

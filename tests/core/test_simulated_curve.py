@@ -25,7 +25,7 @@ DROPS = [0.02, 0.03]
 def test_the_simulated_curve_follows_the_analytic_one_under_the_conditions(side):
     simulated = simulated_tilt_curve(HOUCON_40FT, CARGO, DROPS, side=side, conditions=RAMP)["phi2_deg"]
     level = simulated_tilt_curve(HOUCON_40FT, CARGO, DROPS, side=side)["phi2_deg"]
-    analytic = tilt_curve(HOUCON_40FT, CARGO, DROPS, conditions=RAMP)[f"phi2_{side}_deg"]
+    analytic = getattr(tilt_curve(HOUCON_40FT, CARGO, DROPS, conditions=RAMP), f"phi2_{side}_deg")
     for under, flat, expected in zip(simulated, level, analytic):
         # The conditions push toward the side assessed, so they tilt it further.
         assert under > flat + 0.5

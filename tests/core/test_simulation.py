@@ -476,7 +476,7 @@ def test_trailer_tilt_curve_follows_the_analytic_curve_on_stiff_tyres():
     assert simulated["bump_height_m"] == heights
     assert simulated["rollover"] == [False, False, False, True]
     assert simulated["phi2_deg"][3] == 90.0
-    for sim, ana in zip(simulated["phi2_deg"][:3], analytic["phi2_left_deg"][:3]):
+    for sim, ana in zip(simulated["phi2_deg"][:3], analytic.phi2_left_deg[:3]):
         assert abs(sim - ana) < 1.0
     assert simulated["phi2_deg"][0] < simulated["phi2_deg"][1] < simulated["phi2_deg"][2]
 

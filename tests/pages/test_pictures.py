@@ -8,7 +8,7 @@ import re
 import xml.etree.ElementTree as ET
 
 import pytest
-from rollover_core.assessment import assess, tilt_curve
+from rollover_core.assessment import Criteria, Site, assess, dump_verdict, tilt_curve
 from rollover_core.unit import Cargo, TrailerType, assemble_unit
 
 from app import pictures
@@ -60,7 +60,7 @@ def _circle_centre(root: ET.Element, name: str) -> tuple[float, float]:
 @pytest.mark.parametrize("name", CASES)
 def test_all_pictures_are_well_formed_svg_for_every_kind_of_result(name):
     result = assess(HOUCON_40FT, CASES[name])
-    drawn = pictures.assessment_pictures(HOUCON_40FT, CASES[name], result)
+    drawn = pictures.assessment_pictures(HOUCON_40FT, CASES[name], _stored(result))
     assert set(drawn) == {"rear_view", "plan_view", "tilt_curve"}
     for svg in drawn.values():
         root = _parse(svg)
@@ -172,7 +172,7 @@ def test_tilt_curve_runs_past_the_critical_height_and_marks_it():
     heights = pictures.curve_drop_heights(result)
     assert heights[0] == 0.0
     assert heights[-1] > result.critical_bump_height_m
-    curve = tilt_curve(HOUCON_40FT, load, heights)
+    curve = dataclasses.asdict(tilt_curve(HOUCON_40FT, load, heights))
     root = _parse(pictures.tilt_curve_svg(curve, result))
     assert _with_class(root, "critical-point")
     assert _with_class(root, "design-point")
@@ -192,7 +192,7 @@ def test_tilt_curve_without_a_critical_height_has_no_critical_mark():
     assert result.critical_bump_height_m is None
     heights = pictures.curve_drop_heights(result)
     assert heights[-1] >= 4 * result.design_bump_height_m
-    root = _parse(pictures.tilt_curve_svg(tilt_curve(wide, load, heights), result))
+    root = _parse(pictures.tilt_curve_svg(dataclasses.asdict(tilt_curve(wide, load, heights)), result))
     assert not _with_class(root, "critical-point")
     assert "does not roll over" in root.find(f"{SVG}desc").text
 
@@ -201,7 +201,7 @@ def test_a_simulation_curve_is_drawn_when_given():
     load = CASES["critical"]
     result = assess(HOUCON_40FT, load)
     heights = pictures.curve_drop_heights(result)
-    curve = tilt_curve(HOUCON_40FT, load, heights)
+    curve = dataclasses.asdict(tilt_curve(HOUCON_40FT, load, heights))
     simulated = {"bump_height_m": heights, "phi2_deg": [p + 1.0 for p in curve["phi2_right_deg"]]}
     root = _parse(pictures.tilt_curve_svg(curve, result, simulation_curve=simulated))
     assert _with_class(root, "curve-simulation")
@@ -211,9 +211,9 @@ def test_a_simulation_curve_is_drawn_when_given():
 def test_assessment_pictures_draw_the_simulation_on_the_worse_side():
     load = CASES["critical"]
     result = assess(HOUCON_40FT, load)
-    drawn = pictures.assessment_pictures(HOUCON_40FT, load, result, simulate=True)
+    drawn = pictures.assessment_pictures(HOUCON_40FT, load, _stored(result), simulate=True)
     assert 'class="curve-simulation"' in drawn["tilt_curve"]
-    plain = pictures.assessment_pictures(HOUCON_40FT, load, result, simulate=False)
+    plain = pictures.assessment_pictures(HOUCON_40FT, load, _stored(result), simulate=False)
     assert 'class="curve-simulation"' not in plain["tilt_curve"]
 
 
@@ -262,7 +262,7 @@ def _stored(result) -> Values:
     """An assessment's results as the database gives them back."""
     import json
 
-    return Values(json.loads(json.dumps(result.to_dict())))
+    return Values(json.loads(json.dumps(dump_verdict(result))))
 
 
 def _ground_angle_deg(root, drop_on_right: bool = True) -> float:
@@ -277,7 +277,7 @@ def _ground_angle_deg(root, drop_on_right: bool = True) -> float:
 @pytest.mark.parametrize("offset, side_sign", [(0.05, 1.0), (-0.05, -1.0)])
 def test_the_rear_view_stands_on_the_heeled_ground_toward_the_worse_side(offset, side_sign):
     loaded = cargo(cg_lateral_offset_m=offset)
-    result = assess(HOUCON_40FT, loaded, conditions=RAMP)
+    result = assess(HOUCON_40FT, loaded, Criteria(), Site(conditions=RAMP))
     assert result.worse_side == ("right" if side_sign > 0 else "left")
     root = _parse(pictures.rear_view_svg(HOUCON_40FT, loaded, assemble_unit(HOUCON_40FT, loaded), _stored(result)))
     # Heeled toward the drop side: that side lower, by the heel.
@@ -288,7 +288,7 @@ def test_the_rear_view_stands_on_the_heeled_ground_toward_the_worse_side(offset,
 
 def test_the_effective_vertical_leans_by_the_turn_and_the_wind_not_by_the_heel():
     loaded = cargo(cg_lateral_offset_m=0.05)
-    result = assess(HOUCON_40FT, loaded, conditions=RAMP)
+    result = assess(HOUCON_40FT, loaded, Criteria(), Site(conditions=RAMP))
     root = _parse(pictures.rear_view_svg(HOUCON_40FT, loaded, assemble_unit(HOUCON_40FT, loaded), _stored(result)))
     [line] = _with_class(root, "effective-vertical")
     x1, y1, x2, y2 = (float(line.get(k)) for k in ("x1", "y1", "x2", "y2"))
@@ -296,7 +296,7 @@ def test_the_effective_vertical_leans_by_the_turn_and_the_wind_not_by_the_heel()
     conditions = result.conditions
     # Drawn on the heeled ground, true gravity is the picture's vertical: ê leans by the
     # lateral accelerations alone (the slope only shortens its projection).
-    expected = math.degrees(math.atan2(conditions["lateral_accel_g"] + conditions["wind_accel_g"],
+    expected = math.degrees(math.atan2(conditions.lateral_accel_g + conditions.wind_accel_g,
                                        math.cos(math.radians(7.0))))
     assert lean == pytest.approx(expected, abs=0.05)
     [ninety] = _with_class(root, "ninety-degree-line")
@@ -307,7 +307,7 @@ def test_the_effective_vertical_leans_by_the_turn_and_the_wind_not_by_the_heel()
 def test_a_level_assessment_and_an_old_one_draw_no_conditions():
     loaded = CASES["safe"]
     result = assess(HOUCON_40FT, loaded)
-    old = {k: v for k, v in result.to_dict().items()
+    old = {k: v for k, v in dump_verdict(result).items()
            if k not in ("conditions", "envelope", "uncertainty", "nominal", "towing")}
     for stored in (_stored(result), Values(old)):
         root = _parse(pictures.rear_view_svg(HOUCON_40FT, loaded, assemble_unit(HOUCON_40FT, loaded), stored))
@@ -319,8 +319,7 @@ def test_a_level_assessment_and_an_old_one_draw_no_conditions():
 
 def test_every_picture_of_an_assessment_with_conditions_tolerances_and_a_route():
     loaded = cargo(cg_lateral_offset_m=0.05)
-    result = assess(HOUCON_40FT, loaded, conditions=RAMP, tolerances=Tolerances(0.2, 0.05, 0.25, 0.03),
-                    route=ROUTE, samples=2000)
+    result = assess(HOUCON_40FT, loaded, Criteria(samples=2000), Site(conditions=RAMP, tolerances=Tolerances(0.2, 0.05, 0.25, 0.03), route=ROUTE))
     drawn = pictures.assessment_pictures(HOUCON_40FT, loaded, _stored(result))
     assert set(drawn) == {"rear_view", "plan_view", "tilt_curve", "envelope", "phi2_histogram",
                           "towing_speeds", "towing_run"}
@@ -331,21 +330,20 @@ def test_every_picture_of_an_assessment_with_conditions_tolerances_and_a_route()
     envelope = _parse(drawn["envelope"])
     assert _with_class(envelope, "site-heel") and _with_class(envelope, "site-speed")
     histogram = _parse(drawn["phi2_histogram"])
-    assert len(_with_class(histogram, "histogram-bar")) == len(result.uncertainty["phi2_histogram"]["counts"])
+    assert len(_with_class(histogram, "histogram-bar")) == len(result.uncertainty.phi2_histogram.counts)
     assert _with_class(_parse(drawn["towing_speeds"]), "site-speed")
     assert "cm drop at 1.8 m under the right side" in _parse(drawn["towing_speeds"]).find(f"{SVG}desc").text
 
 
 def test_without_a_turn_the_envelope_has_no_speed_panel():
-    result = assess(HOUCON_40FT, CASES["safe"], conditions=Conditions(heel_rad=math.radians(1.0)))
+    result = assess(HOUCON_40FT, CASES["safe"], Criteria(), Site(conditions=Conditions(heel_rad=math.radians(1.0))))
     envelope = _parse(pictures.assessment_pictures(HOUCON_40FT, CASES["safe"], _stored(result))["envelope"])
     assert _with_class(envelope, "curve-heel") and not _with_class(envelope, "curve-speed")
 
 
 def test_when_the_worst_case_decides_the_curves_are_the_worst_cases():
     loaded = cargo(cg_lateral_offset_m=0.05)
-    result = assess(HOUCON_40FT, loaded, conditions=RAMP, tolerances=Tolerances(0.2, 0.05, 0.25, 0.03),
-                    samples=500)
+    result = assess(HOUCON_40FT, loaded, Criteria(samples=500), Site(conditions=RAMP, tolerances=Tolerances(0.2, 0.05, 0.25, 0.03)))
     assert result.nominal is not None
     drawn = pictures.assessment_pictures(HOUCON_40FT, loaded, _stored(result))
     for name in ("tilt_curve", "envelope"):
@@ -353,10 +351,10 @@ def test_when_the_worst_case_decides_the_curves_are_the_worst_cases():
         description = root.find(f"{SVG}desc").text
         assert "worst case within the CG tolerances, with the CG up to 0.20 m higher" in description, name
         assert "worst case within the cg tolerances" in "".join(root.itertext()).lower(), name
-    declared = _stored(assess(HOUCON_40FT, loaded, conditions=RAMP))
+    declared = _stored(assess(HOUCON_40FT, loaded, Criteria(), Site(conditions=RAMP)))
     plain = pictures.assessment_pictures(HOUCON_40FT, loaded, declared)
     assert "worst case" not in _parse(plain["tilt_curve"]).find(f"{SVG}desc").text
     # The critical point is the worst case's, not the declared cargo's.
-    worst, declared_height = result.critical_bump_height_m, result.nominal["critical_bump_height_m"]
+    worst, declared_height = result.critical_bump_height_m, result.nominal.critical_bump_height_m
     assert f"{worst:.3f}" != f"{declared_height:.3f}"
     assert f"rolls over from a drop of {worst:.3f} m" in _parse(drawn["tilt_curve"]).find(f"{SVG}desc").text
