@@ -129,7 +129,7 @@ def main() -> None:
         ("assess, tolerances",
          lambda: dump_verdict(assess(TRAILER, CARGO, Criteria(), Site(conditions=CONDITIONS, tolerances=TOLERANCES))),
          10),
-        ("envelope alone", lambda: envelope(TRAILER, CARGO, unit, CONDITIONS, 0.05, 5.0), 100),
+        ("envelope alone", lambda: envelope(TRAILER, CARGO, unit, CONDITIONS, Criteria()), 100),
     ):
         seconds = per_call(work, calls)
         print(f"{label:<27} {seconds * 1e3:11.2f} ms  = {seconds / one_bump:8,.0f} scalar bump_response calls")

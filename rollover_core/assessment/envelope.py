@@ -14,16 +14,20 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..bump import (DEFAULT_FORMULATION, bump_of_side, bump_of_sides, check_bump_height, check_formulation,
+from ..bump import (DEFAULT_FORMULATION, bump_arrays, bump_of_side, bump_of_sides, check_bump_height, check_formulation,
                     impact_state, prepare_sides, side_parts, unit_arrays)
-from ..conditions import MAX_LATERAL_ACCEL_M_PER_S2, Conditions, resolved_for
+from ..conditions import MAX_LATERAL_ACCEL_M_PER_S2, Conditions, Field, resolved_for
 from ..critical import first_crossing_scalar
 from ..errors import InputError
 from ..geometry import ARRAY, SCALAR
 from ..rigid_unit import GRAVITY, RigidUnit
-from ..statics import normal_forces
+from ..statics import normal_forces, stable_at_rest
 from ..unit import Cargo, TrailerType, assemble_unit
-from .types import Bound, Envelope, EnvelopeLimit, Formulation
+from .evaluation import ground_contacts, load_checks
+from .rules import decide
+from ..uncertainty import Tolerances
+from .types import Bound, Category, Criteria, Envelope, EnvelopeLimit, Formulation, Side, SideResult, Towing
+from .worst_case import worst_case_inputs, worst_point
 
 KMH_PER_M_PER_S = 3.6
 ENVELOPE_RANGES = {"max_heel_deg": 10.0, "max_towing_speed_kmh": 30.0, "max_wind_speed_ms": 40.0}
@@ -154,18 +158,21 @@ def _refined(shortfall_at, lo: float, hi: float, short_lo: float, short_hi: floa
     return lo
 
 
-def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Conditions, d: float,
-             safety_margin_deg: float, formulation: Formulation = Formulation.IMPULSE) -> Envelope:
-    """How much heel, towing speed on the turn and wind the unit takes and stays safe.
+def tilt_envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Conditions, d: float,
+                  safety_margin_deg: float, formulation: Formulation = Formulation.IMPULSE, *,
+                  resolved_by: tuple[Cargo, RigidUnit] | None = None) -> Envelope:
+    """How much heel, towing speed on the turn and wind the unit takes and keeps the tilt
+    criterion: it stands, neither side rolls over at the design bump, and both keep the
+    tilt margin ``safety_margin_deg`` (0: only that it does not roll over).
 
     Each is searched over :data:`ENVELOPE_RANGES` from 0 with the other conditions held at
     their values: the largest heel toward the worse side, the largest towing speed on the
-    conditions' turn radius (any speed while driving straight), the largest wind speed.
-    Safe here is the tilt criterion: the unit stands, neither side rolls over at the design
-    bump, and both keep the required tilt margin (the load checks and the ground contact
-    are the assessment's own). Returns ``{name: {"value": ..., "bounded_by":
-    "safe_limit" | "range"}}``; a value of 0 bounded by the safe limit means it is not safe
-    even without that condition.
+    conditions' turn radius (any speed while driving straight), the largest wind speed. A
+    value of 0 bounded by the safe limit means the criterion fails even without that
+    condition. :func:`envelope` adds the assessment's other rules. ``resolved_by``: the
+    cargo and unit whose conditions the field is (the declared ones, where ``cargo`` is the
+    worst case within the CG tolerances, as the assessment takes them); ``cargo`` and
+    ``unit`` by default.
 
     Only the field's direction matters (docs/model.md), and with the slope held each of
     the three only leans it sideways, toward the side assessed: all three are one search in
@@ -174,12 +181,13 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
     start is narrowed on the unit alone. The value is one that was found safe, within
     :data:`ENVELOPE_RESOLUTION` of its range below the limit.
     """
-    resolved = resolved_for(conditions, trailer, cargo, unit)
+    field_cargo, field_unit = resolved_by or (cargo, unit)
+    resolved = resolved_for(conditions, trailer, field_cargo, field_unit)
     lateral, wind = resolved.lateral_accel_m_per_s2, resolved.wind_accel_m_per_s2
     # The wind's acceleration grows with the square of its speed, the turn's with the speed's.
     # Resolved at 1 m/s: dividing by the speed squared fails for a speed whose square is 0.
-    wind_per_speed_sq = resolved_for(conditions.replaced(wind_speed_m_per_s=1.0), trailer, cargo,
-                                  unit).wind_accel_m_per_s2
+    wind_per_speed_sq = resolved_for(conditions.replaced(wind_speed_m_per_s=1.0), trailer, field_cargo,
+                                     field_unit).wind_accel_m_per_s2
     searches = _lean_searches(conditions, lateral, wind, wind_per_speed_sq)
     spans = {name: (search.lean_of(0.0), search.lean_of(ENVELOPE_RANGES[name])) for name, search in searches.items()}
 
@@ -229,6 +237,139 @@ def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
         found[name] = EnvelopeLimit(min(end, max(0.0, search.value_of(refined[first]))), Bound.SAFE_LIMIT)
     return Envelope(**found)
 
+
+
+
+SEARCHED = {
+    "max_heel_deg": lambda conditions, value: conditions.replaced(heel_rad=math.radians(value)),
+    "max_towing_speed_kmh": lambda conditions, value: conditions.replaced(towing_speed_m_per_s=value / KMH_PER_M_PER_S),
+    "max_wind_speed_ms": lambda conditions, value: conditions.replaced(wind_speed_m_per_s=value),
+}
+"""The conditions with one searched value in place of the site's [°, km/h, m/s]."""
+FULL_GRID = 8
+"""Steps of the scan with every rule, where another rule than the tilt binds first."""
+
+
+def category_at(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, field: Field, d: float,
+                safety_margin_deg: float, formulation: Formulation) -> Category:
+    """The category the bump's rules give under ``field`` (the SWL, standing, the load
+    capacities, rollover, the ground contact of the cargo's box, the tilt margin), without
+    the critical heights and the words an assessment adds."""
+    sides = []
+    for side, oriented in zip(Side, (unit.mirrored(), unit)):
+        out = bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation, field=field)
+        sides.append(out)
+    worse = _worse_of_states(sides)
+    stable = stable_at_rest(unit, field) and stable_at_rest(unit.mirrored(), field)
+    category, _ = decide(cargo_mass_kg=cargo.mass_kg, swl_kg=trailer.swl_kg, stable=stable, worse=worse,
+                         safety_margin_deg=safety_margin_deg, checks=tuple(load_checks(trailer, unit, field)),
+                         contacts=tuple(ground_contacts(unit, trailer, cargo, d, formulation, field)))
+    return category
+
+
+def _worse_of_states(states) -> SideResult:
+    """The worse side of two bump states as far as :func:`decide` reads it."""
+    results = [SideResult(side=side, phi0_deg=math.degrees(out["phi0"]), phi1_deg=math.degrees(out["phi1"]),
+                          phi2_deg=math.degrees(out["phi2"]), rollover=bool(out["rollover"]),
+                          critical_bump_height_m=None, energy_released_j=0.0, energy_after_impact_j=0.0,
+                          energy_absorbed_j=0.0, energy_to_tip_j=0.0)
+               for side, out in zip(Side, states)]
+    return max(reversed(results), key=lambda s: (s.rollover, s.phi2_deg))
+
+
+def _route_speed_limit(towing: Towing, target: Category, safety_margin_deg: float) -> float | None:
+    """The largest towing speed of the route's sweep below the first whose run is worse
+    than ``target`` [km/h]; None when every speed of the sweep keeps it."""
+    for index, (speed, phi_max) in enumerate(zip(towing.speeds_kmh, towing.phi_max_by_speed_deg)):
+        rolls = phi_max >= 90.0
+        worse = rolls if target == Category.CRITICAL else rolls or 90.0 - phi_max < safety_margin_deg
+        if worse:
+            return towing.speeds_kmh[index - 1] if index else 0.0
+    return None
+
+
+def envelope(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Conditions, criteria: Criteria, *,
+             target: Category = Category.SAFE, tolerances: Tolerances = Tolerances(),
+             deciding: tuple[Cargo, RigidUnit] | None = None, towing: Towing | None = None) -> Envelope:
+    """How much heel, towing speed on the site's turn and wind the unit takes with its
+    category no worse than ``target`` (the verdict's own), each with the others held.
+
+    Every rule that decides the category counts: the SWL, standing, the load capacities,
+    rollover and, for a safe target, the ground contact and the tilt margin, each for the
+    worst case within the CG ``tolerances`` as the assessment finds it at that value
+    (``deciding``: the worst case at the site's conditions, cargo and unit). A route
+    (``towing``, the verdict's run over it) bounds the towing speed by its sweep (1 km/h
+    steps up to 20 km/h at the site's heel and wind); heel and wind are not run on the
+    route again, since each would be a multibody run.
+
+    The tilt criterion of ``deciding`` is searched first (:func:`tilt_envelope`, with the
+    required margin for a safe target and none for a critical one); just above the value
+    it finds, the worst case fails it too. Where the category at that value is worse than
+    the target all the same (another rule, or another worst case), the span below it is
+    scanned in :data:`FULL_GRID` steps and the first failing step halved to
+    :data:`ENVELOPE_RESOLUTION`. Each value is one at which the category was found no worse
+    than the target, and just above it (by the resolution, or the route's step) worse,
+    unless it is the range's end. For an unsafe target every value is the range's end.
+    """
+    if target == Category.UNSAFE:
+        return Envelope(**{name: EnvelopeLimit(float(end), Bound.RANGE) for name, end in ENVELOPE_RANGES.items()})
+    d, margin, formulation = criteria.design_bump_height_m, criteria.safety_margin_deg, criteria.formulation
+    decided_cargo, decided_unit = deciding or (cargo, unit)
+    tilt = tilt_envelope(trailer, decided_cargo, decided_unit, conditions, d,
+                         margin if target == Category.SAFE else 0.0, formulation, resolved_by=(cargo, unit))
+
+    def keeps(name: str, value: float) -> bool:
+        field = resolved_for(SEARCHED[name](conditions, value), trailer, cargo, unit).field_toward_b
+        return _worst_category(trailer, cargo, unit, field, criteria, tolerances).rank <= target.rank
+
+    found = {}
+    for name, end in ENVELOPE_RANGES.items():
+        limit = getattr(tilt, name)
+        if limit.value > 0.0 and not keeps(name, limit.value):
+            limit = _narrowed(lambda value, name=name: keeps(name, value), limit.value, end)
+        found[name] = limit
+    if towing is not None:
+        speed = _route_speed_limit(towing, target, margin)
+        if speed is not None and speed < found["max_towing_speed_kmh"].value:
+            found["max_towing_speed_kmh"] = EnvelopeLimit(speed, Bound.SAFE_LIMIT)
+    return Envelope(**found)
+
+
+def _worst_category(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, field: Field, criteria: Criteria,
+                    tolerances: Tolerances) -> Category:
+    """The category under ``field`` of what decides there: the worst point of the CG
+    tolerances' search (:func:`.worst_case.worst_point`) or the declared cargo."""
+    d, margin, formulation = criteria.design_bump_height_m, criteria.safety_margin_deg, criteria.formulation
+    if tolerances.any:
+        offsets = worst_point(trailer, cargo, d, formulation, tolerances, field)
+        if offsets is None:
+            return Category.UNSAFE
+        if offsets.any:
+            worst_trailer, worst_cargo = worst_case_inputs(trailer, cargo, offsets)
+            return category_at(trailer, worst_cargo, assemble_unit(worst_trailer, worst_cargo), field, d, margin,
+                               formulation)
+    return category_at(trailer, cargo, unit, field, d, margin, formulation)
+
+
+def _narrowed(keeps: Callable[[float], bool], failing: float, end: float) -> EnvelopeLimit:
+    """The largest value found to keep the category below ``failing`` (which does not): the
+    first failing step of a scan from 0, halved to the resolution; 0 where 0 fails too."""
+    steps = np.linspace(0.0, failing, FULL_GRID + 1)
+    lo = None
+    for value in steps[:-1]:
+        if not keeps(float(value)):
+            break
+        lo = float(value)
+    if lo is None:
+        return EnvelopeLimit(0.0, Bound.SAFE_LIMIT)
+    hi = float(steps[np.searchsorted(steps, lo) + 1])
+    while hi - lo > ENVELOPE_RESOLUTION * end:
+        middle = 0.5 * (lo + hi)
+        if keeps(middle):
+            lo = middle
+        else:
+            hi = middle
+    return EnvelopeLimit(lo, Bound.SAFE_LIMIT)
 
 
 

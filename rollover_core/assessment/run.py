@@ -15,7 +15,7 @@ from .curves import assessed_conditions, pictures
 from .envelope import envelope
 from .evaluation import Evaluation, evaluate
 from .route import towing as towing_run
-from .types import MODEL, Category, Criteria, Detail, Nominal, Site, Verdict
+from .types import MODEL, Category, Criteria, Detail, Nominal, Rule, Site, Verdict
 from .worst_case import worst_case, worst_case_inputs
 
 
@@ -74,12 +74,14 @@ def assess(trailer: TrailerType, cargo: Cargo, criteria: Criteria = Criteria(), 
         if worse is not None:
             category, rule = worse
             reason = words.route_reason(rule, site.route.words(), towing, margin)
+    bare_reason = reason
     if rule == deciding.rule:
         # The bump's own rule decided: say under which conditions and which CG.
         worst_words = words.uncertainty_words(uncertainty.worst_offsets) if deciding is not nominal else ""
         reason = words.prefixed(" and ".join(w for w in (words.conditions_words(conditions), worst_words) if w),
                                 reason)
-    found = envelope(trailer, deciding_cargo, deciding_unit, conditions, d, margin, formulation)
+    found = envelope(trailer, cargo, unit, conditions, criteria, target=category, tolerances=site.tolerances,
+                     deciding=(deciding_cargo, deciding_unit), towing=towing)
     level = None
     if not resolved.is_level and category != Category.SAFE:
         level = evaluate(trailer, deciding_cargo, deciding_unit, d, margin, formulation,
@@ -114,8 +116,7 @@ def assess(trailer: TrailerType, cargo: Cargo, criteria: Criteria = Criteria(), 
         conditions=assessed_conditions(conditions, resolved),
         envelope=found,
         envelope_words=words.envelope_words(found, conditions, category,
-                                            None if level is None else level.category,
-                                            reason if level is None else level.reason),
+                                            *_why(category, rule, bare_reason, deciding, level, margin)),
         criteria=criteria,
         pictures=None if detail == Detail.VERDICT else pictures(
             trailer, cargo, unit, conditions, resolved, criteria, drawn_trailer=deciding_trailer,
@@ -140,3 +141,17 @@ def _nominal(nominal: Evaluation, d: float) -> Nominal:
         bump_margin_m=None if nominal.critical_height is None else nominal.critical_height - d,
         worse_side=nominal.worse_side,
     )
+
+
+def _why(category: Category, rule: Rule, reason: str, deciding: Evaluation, level: Evaluation | None,
+         safety_margin_deg: float) -> tuple[str, bool]:
+    """What the envelope's words give as the cause (the rule's reason when unsafe, a short
+    one when critical) and whether level, still ground is already as bad (``level``: the
+    deciding cargo there, None when the site is level or the verdict safe)."""
+    already = level is None or level.category == category
+    source = level if level is not None and already else None
+    if category == Category.UNSAFE:
+        return (reason if source is None else source.reason), already
+    if source is None:
+        return words.short_reason(rule, deciding.tilt_margin_deg, safety_margin_deg), already
+    return words.short_reason(source.rule, source.tilt_margin_deg, safety_margin_deg), already

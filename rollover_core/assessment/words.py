@@ -193,24 +193,35 @@ def route_reason(rule: Rule, route_words: str, towing: Towing, safety_margin_deg
 ENVELOPE_QUANTITIES = ("max_heel_deg", "max_towing_speed_kmh", "max_wind_speed_ms")
 
 
-def envelope_words(envelope: Envelope, conditions: Conditions, category: Category,
-                   level_category: Category | None = None, level_reason: str = "") -> str:
+def short_reason(rule: Rule, tilt_margin_deg: float | None, safety_margin_deg: float) -> str:
+    """A critical rule in a few words, for the envelope: "3.4° are left after the drop,
+    5.0° required", "an outer edge touches the ground after the drop"."""
+    if rule == Rule.GROUND_CONTACT:
+        return "an outer edge touches the ground after the drop"
+    if rule == Rule.TILT_MARGIN_BELOW_SAFETY_MARGIN_ON_ROUTE:
+        return f"less than the required {safety_margin_deg:.1f}° are left on the site's route"
+    if rule == Rule.TILT_MARGIN_BELOW_SAFETY_MARGIN and tilt_margin_deg is not None:
+        return f"{tilt_margin_deg:.1f}° are left after the drop, {safety_margin_deg:.1f}° required"
+    return rule.value.replace("_", " ")
+
+
+def envelope_words(envelope: Envelope, conditions: Conditions, category: Category, why: str,
+                   already_on_level_ground: bool) -> str:
     """The envelope as a planner reads it, never contradicting the category.
 
     - safe: "stays safe up to 2.3° heel, 9 km/h on a 15 m turn, 18 m/s wind" ("+" where the
       search range ended first);
-    - critical: "stays critical, not unsafe, up to …", after "critical already on level
-      ground (reason)" when it is critical without any condition;
-    - unsafe: "unsafe already on level ground: reason", or "unsafe at the site's conditions";
-    - a value of 0: "not at any heel" (speed, wind).
+    - critical: "critical already on level ground (why); stays critical, not unsafe, up to
+      …", or "critical at the site's conditions (why); …" where level ground is better;
+    - unsafe: "unsafe already on level ground: why" (the rule's own words), or "unsafe at
+      the site's conditions: why";
+    - a value of 0: "not at any heel" (towing speed, wind).
 
-    ``level_category`` and ``level_reason``: the category and reason on level, still
-    ground (None when the site is level, where the verdict's own are those)."""
-    level = level_category if level_category is not None else category
+    ``why``: the deciding rule's reason (unsafe) or :func:`short_reason` (critical);
+    ``already_on_level_ground``: whether level, still ground gives the same category."""
+    where = "already on level ground" if already_on_level_ground else "at the site's conditions"
     if category == Category.UNSAFE:
-        if level == Category.UNSAFE:
-            return "unsafe already on level ground: " + _lowered(level_reason)
-        return "unsafe at the site's conditions"
+        return f"unsafe {where}: {_lowered(why)}"
     turn = (f"km/h on a {conditions.turn_radius_m:g} m turn" if conditions.turn_radius_m is not None
             else "km/h straight ahead")
     names = {"max_heel_deg": ("° heel", 1, "heel"), "max_towing_speed_kmh": (" " + turn, 0, "towing speed"),
@@ -224,15 +235,15 @@ def envelope_words(envelope: Envelope, conditions: Conditions, category: Categor
         else:
             more = "+" if limit.bounded_by == Bound.RANGE else ""
             up_to.append(f"{limit.value:.{digits}f}{more}{unit_words}")
-    stays = "stays safe" if category == Category.SAFE else "stays critical, not unsafe,"
+    safe = category == Category.SAFE
     parts = []
     if up_to:
-        parts.append(f"{stays} up to " + ", ".join(up_to))
+        parts.append(("stays safe" if safe else "stays critical, not unsafe,") + " up to " + ", ".join(up_to))
     if never:
         parts.append("not at any " + " / ".join(never))
     words = "; ".join(parts)
-    if category == Category.CRITICAL and level == Category.CRITICAL:
-        words = f"critical already on level ground ({_lowered(level_reason).rstrip('.')}); " + words
+    if not safe:
+        words = f"critical {where} ({_lowered(why).rstrip('.')}); {words}"
     return words
 
 

@@ -13,7 +13,7 @@ import numpy as np
 from ..bump import bump_arrays
 from ..conditions import Field
 from ..critical import critical_bump_height_arrays
-from ..uncertainty import Evaluation, Tolerances, assess_uncertainty
+from ..uncertainty import Evaluation, Tolerances, assess_uncertainty, search_points
 from ..unit import Cargo, TrailerType, varied_unit_arrays
 from .types import CgOffsets, Criteria, Histogram, Uncertainty
 
@@ -87,3 +87,18 @@ def worst_case(trailer: TrailerType, cargo: Cargo, criteria: Criteria, tolerance
                                  counts=tuple(found.phi2_histogram["counts"])),
         tolerances=tolerances,
     )
+
+
+def worst_point(trailer: TrailerType, cargo: Cargo, d: float, formulation: str, tolerances: Tolerances,
+                field: Field) -> CgOffsets | None:
+    """The worst of the search's points under ``field`` as the uncertainty picks it (the
+    smallest tilt margin), kept inside the box and over the deck; None where one of them
+    rolls over (the category is unsafe whichever does). Without the Monte Carlo, for the
+    envelope, which asks this at many conditions."""
+    evaluate, _ = varied_evaluation(trailer, cargo, d, formulation, field)
+    points = search_points(tolerances)
+    found = evaluate(points)
+    if np.any(found.rollover):
+        return None
+    worst = int(np.argmin(found.tilt_margin_deg))
+    return bounded_offsets(trailer, cargo, CgOffsets(*(float(v) for v in points[:, worst])))

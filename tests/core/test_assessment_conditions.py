@@ -7,12 +7,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rollover_core.assessment import ENVELOPE_RANGES, ENVELOPE_RESOLUTION, Criteria, Site, assess, dump_verdict
+from rollover_core.assessment.envelope import tilt_envelope
 from rollover_core.assessment.types import Bound, EnvelopeLimit
 from rollover_core.conditions import LEVEL, Conditions
 from rollover_core.errors import InputError
 from rollover_core.simulation import LevelChange, Route
 from rollover_core.uncertainty import Tolerances
-from rollover_core.unit import Cargo
+from rollover_core.unit import Cargo, assemble_unit
 
 from .test_unit import HOUCON_40
 
@@ -92,7 +93,7 @@ def test_the_envelope_brackets_the_limits_it_reports():
 
 
 def keeps_the_tilt_criterion(cargo, conditions, d, margin_deg):
-    """What the envelope calls safe, from the assessment's own two sides and statics."""
+    """What the tilt envelope keeps, from the assessment's own two sides and statics."""
     result = assess(HOUCON_40, cargo, Criteria(design_bump_height_m=d, safety_margin_deg=margin_deg), Site(conditions=conditions))
     sides = tuple(result.sides)
     return (result.statics.stable_at_rest and not any(side.rollover for side in sides)
@@ -109,13 +110,13 @@ SEARCHED = {"max_heel_deg": lambda value: {"heel_rad": math.radians(value)},
        heel_deg=st.floats(0.0, 2.0), slope_deg=st.floats(-7.0, 7.0), radius_m=st.sampled_from([None, 15.0, 40.0]),
        speed_kmh=st.floats(0.0, 10.0), wind_ms=st.floats(0.0, 20.0), d=st.sampled_from([0.03, 0.05]),
        margin_deg=st.sampled_from([0.0, 5.0]))
-def test_each_envelope_limit_is_safe_and_a_little_more_is_not(mass_kg, cg_height_m, offset_m, heel_deg, slope_deg,
+def test_each_tilt_envelope_limit_keeps_the_tilt_criterion_and_a_little_more_does_not(mass_kg, cg_height_m, offset_m, heel_deg, slope_deg,
                                                               radius_m, speed_kmh, wind_ms, d, margin_deg):
     cargo = Cargo(**{**vars(GENERATOR), "mass_kg": mass_kg, "cg_height_above_deck_m": cg_height_m,
                      "cg_lateral_offset_m": offset_m})
     conditions = Conditions(heel_rad=math.radians(heel_deg), slope_rad=math.radians(slope_deg), turn_radius_m=radius_m,
                             towing_speed_m_per_s=speed_kmh / 3.6, wind_speed_m_per_s=wind_ms)
-    limits = assess(HOUCON_40, cargo, Criteria(design_bump_height_m=d, safety_margin_deg=margin_deg), Site(conditions=conditions)).envelope
+    limits = tilt_envelope(HOUCON_40, cargo, assemble_unit(HOUCON_40, cargo), conditions, d, margin_deg)
     for name in ENVELOPE_RANGES:
         limit = getattr(limits, name)
         end = ENVELOPE_RANGES[name]
@@ -137,11 +138,17 @@ def test_each_envelope_limit_is_safe_and_a_little_more_is_not(mass_kg, cg_height
 
 def test_the_envelope_of_the_speed_on_a_turn():
     turn = Conditions(turn_radius_m=15.0, towing_speed_m_per_s=5 / 3.6)
-    limit = assess(HOUCON_40, GENERATOR, Criteria(), Site(conditions=turn)).envelope.max_towing_speed_kmh
-    assert limit.bounded_by == "safe_limit" and 0.0 < limit.value < 10.0
-    just_safe = turn.replaced(towing_speed_m_per_s=limit.value / 3.6)
-    assert assess(HOUCON_40, GENERATOR, Criteria(), Site(conditions=just_safe)).category == "safe"
-    assert assess(HOUCON_40, GENERATOR, Criteria(), Site(conditions=turn.replaced(towing_speed_m_per_s=(limit.value + 0.3) / 3.6))).category != "safe"
+    result = assess(HOUCON_40, GENERATOR, Criteria(), Site(conditions=turn))
+    # Critical at 5 km/h on the turn: the envelope is where it stays critical, not unsafe.
+    assert result.category == "critical"
+    limit = result.envelope.max_towing_speed_kmh
+    assert limit.bounded_by == "safe_limit" and 5.0 < limit.value < 10.0
+    at_limit = turn.replaced(towing_speed_m_per_s=limit.value / 3.6)
+    assert assess(HOUCON_40, GENERATOR, Criteria(), Site(conditions=at_limit)).category == "critical"
+    faster = turn.replaced(towing_speed_m_per_s=(limit.value + 0.3) / 3.6)
+    assert assess(HOUCON_40, GENERATOR, Criteria(), Site(conditions=faster)).category == "unsafe"
+    slower = turn.replaced(towing_speed_m_per_s=1.0 / 3.6)
+    assert assess(HOUCON_40, GENERATOR, Criteria(), Site(conditions=slower)).category == "safe"
 
 
 def test_the_worst_case_within_the_tolerances_decides_and_the_nominal_stays():

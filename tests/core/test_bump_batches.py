@@ -6,7 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from rollover_core.assessment.envelope import _standing_map, envelope
+from rollover_core.assessment.envelope import _standing_map, tilt_envelope
 from rollover_core.assessment.types import Bound, EnvelopeLimit
 from rollover_core.assessment.worst_case import varied_evaluation
 from rollover_core.batch import thesis_arrays
@@ -150,8 +150,8 @@ def test_the_standing_map_gives_the_normal_forces_of_both_sides():
 
 
 def test_straight_ahead_the_towing_speed_is_safe_over_its_range_or_not_at_all():
-    safe = envelope(HOUCON_40, OFFSET_CARGO, UNIT, Conditions(heel_rad=math.radians(0.5)), 0.05, 5.0)
-    unsafe = envelope(HOUCON_40, OFFSET_CARGO, UNIT, Conditions(heel_rad=math.radians(3.0)), 0.05, 5.0)
+    safe = tilt_envelope(HOUCON_40, OFFSET_CARGO, UNIT, Conditions(heel_rad=math.radians(0.5)), 0.05, 5.0)
+    unsafe = tilt_envelope(HOUCON_40, OFFSET_CARGO, UNIT, Conditions(heel_rad=math.radians(3.0)), 0.05, 5.0)
     assert safe.max_towing_speed_kmh == EnvelopeLimit(30.0, Bound.RANGE)
     assert safe.max_heel_deg.value > 0.5
     assert unsafe.max_towing_speed_kmh == EnvelopeLimit(0.0, Bound.SAFE_LIMIT)
