@@ -72,7 +72,7 @@ def test_check_shows_the_result_on_the_same_page_and_stores_nothing(planner_clie
     assert _category(html) == "safe"
     banner = html[html.index('class="banner safe"'):]
     assert ">Safe<" in banner[:200]
-    assert "leaving" in banner and "before it tips" in banner
+    assert "from rest" in banner and "it would tip at" in banner and "are left" in banner
     for words in ("Tilt margin 90° − ϕ2", "Critical drop height", "Worse side", "Drop margin"):
         assert words in html
     assert html[html.index("id=\"result\""):].count("<svg") == 3
