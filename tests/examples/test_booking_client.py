@@ -85,7 +85,7 @@ def test_the_client_waits_for_the_approval(live_api):
 
     status, lines, err = _finish(client)
     assert status == 0, err
-    assert lines[0].startswith(f"assessment {assessment_id}: safe (within_margins) - At a 0.050 m drop")
+    assert lines[0].startswith(f"assessment {assessment_id}: safe (within_margins) - After a 5 cm drop")
     assert lines[-1].startswith(f"assessment {assessment_id}: approved by api-key:superintendent at ")
     assert lines[-1].endswith("(Lashing plan LP-17 checked)")
 
