@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import pytest
 from sqlalchemy import select
 
-from rollover_core.assessment import Criteria, Site, assess, dump_verdict
+from rollover_core.assessment import Criteria, assess
 from rollover_core.unit import Cargo as Core_Cargo
 
 from app.models import Assessment, Cargo

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from rollover_core.assessment import Criteria, Site, assess, dump_verdict
+from rollover_core.assessment import Criteria, assess, dump_verdict
 from rollover_core.bump import bump_response
 from rollover_core.errors import InputError
 from rollover_core.ground_contact import ground_contact
