@@ -26,7 +26,7 @@ from ..unit import Cargo, TrailerType, assemble_unit
 from .evaluation import ground_contacts, load_checks
 from .rules import decide
 from ..uncertainty import Tolerances
-from .types import Bound, Category, Criteria, Envelope, EnvelopeLimit, Formulation, Side, SideResult, Towing
+from .types import Bound, Category, Criteria, Envelope, EnvelopeLimit, Formulation, Rule, Side, SideResult, Towing
 from .worst_case import worst_case_inputs, worst_point
 
 KMH_PER_M_PER_S = 3.6
@@ -255,16 +255,30 @@ def category_at(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, field: Fiel
     """The category the bump's rules give under ``field`` (the SWL, standing, the load
     capacities, rollover, the ground contact of the cargo's box, the tilt margin), without
     the critical heights and the words an assessment adds."""
+    return decision_at(trailer, cargo, unit, field, d, safety_margin_deg, formulation)[0]
+
+
+def decision_at(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, field: Field, d: float,
+                safety_margin_deg: float, formulation: Formulation, *,
+                exact_rule: bool = False) -> tuple[Category, Rule, float | None]:
+    """:func:`category_at` with the rule that decided and the tilt margin 90° − ϕ2 of the
+    worse side (None where it rolls over).
+
+    The ground contact, the dearest check, can only make a safe unit critical, so it is
+    followed only where the category is safe without it, or where ``exact_rule`` asks which
+    of the two critical rules decided."""
     sides = []
     for side, oriented in zip(Side, (unit.mirrored(), unit)):
         out = bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation, field=field)
         sides.append(out)
     worse = _worse_of_states(sides)
     stable = stable_at_rest(unit, field) and stable_at_rest(unit.mirrored(), field)
-    category, _ = decide(cargo_mass_kg=cargo.mass_kg, swl_kg=trailer.swl_kg, stable=stable, worse=worse,
-                         safety_margin_deg=safety_margin_deg, checks=tuple(load_checks(trailer, unit, field)),
-                         contacts=tuple(ground_contacts(unit, trailer, cargo, d, formulation, field)))
-    return category
+    rules = dict(cargo_mass_kg=cargo.mass_kg, swl_kg=trailer.swl_kg, stable=stable, worse=worse,
+                 safety_margin_deg=safety_margin_deg, checks=tuple(load_checks(trailer, unit, field)))
+    category, rule = decide(**rules)
+    if category == Category.SAFE or (exact_rule and category == Category.CRITICAL):
+        category, rule = decide(**rules, contacts=tuple(ground_contacts(unit, trailer, cargo, d, formulation, field)))
+    return category, rule, None if worse.rollover else 90.0 - worse.phi2_deg
 
 
 def _worse_of_states(states) -> SideResult:

@@ -12,7 +12,7 @@ from ..conditions import LEVEL, resolved_for
 from ..unit import Cargo, TrailerType, assemble_unit, check_cargo_fits
 from . import rules, words
 from .curves import assessed_conditions, pictures
-from .envelope import envelope
+from .envelope import decision_at, envelope
 from .evaluation import Evaluation, evaluate
 from .route import towing as towing_run
 from .types import MODEL, Category, Criteria, Detail, Nominal, Rule, Site, Verdict
@@ -82,10 +82,17 @@ def assess(trailer: TrailerType, cargo: Cargo, criteria: Criteria = Criteria(), 
                                 reason)
     found = envelope(trailer, cargo, unit, conditions, criteria, target=category, tolerances=site.tolerances,
                      deciding=(deciding_cargo, deciding_unit), towing=towing)
-    level = None
+    why, already = _why(category, rule, bare_reason, deciding.tilt_margin_deg, margin)
     if not resolved.is_level and category != Category.SAFE:
-        level = evaluate(trailer, deciding_cargo, deciding_unit, d, margin, formulation,
-                         resolved_for(LEVEL, trailer, deciding_cargo, deciding_unit).field_toward_b)
+        # Whether level, still ground is already as bad, and why there.
+        level_field = resolved_for(LEVEL, trailer, deciding_cargo, deciding_unit).field_toward_b
+        level, level_rule, level_margin = decision_at(trailer, deciding_cargo, deciding_unit, level_field, d, margin,
+                                                      formulation, exact_rule=True)
+        already = level == category
+        if already and category == Category.UNSAFE:
+            why = evaluate(trailer, deciding_cargo, deciding_unit, d, margin, formulation, level_field).reason
+        elif already:
+            why = words.short_reason(level_rule, level_margin, margin)
     worse = deciding.worse
     return Verdict(
         category=category,
@@ -115,8 +122,7 @@ def assess(trailer: TrailerType, cargo: Cargo, criteria: Criteria = Criteria(), 
         findings=words.findings(cargo.cg_lateral_offset_m, overhang, deciding.contacts, deciding.checks),
         conditions=assessed_conditions(conditions, resolved),
         envelope=found,
-        envelope_words=words.envelope_words(found, conditions, category,
-                                            *_why(category, rule, bare_reason, deciding, level, margin)),
+        envelope_words=words.envelope_words(found, conditions, category, why, already),
         criteria=criteria,
         pictures=None if detail == Detail.VERDICT else pictures(
             trailer, cargo, unit, conditions, resolved, criteria, drawn_trailer=deciding_trailer,
@@ -143,15 +149,11 @@ def _nominal(nominal: Evaluation, d: float) -> Nominal:
     )
 
 
-def _why(category: Category, rule: Rule, reason: str, deciding: Evaluation, level: Evaluation | None,
+def _why(category: Category, rule: Rule, reason: str, tilt_margin_deg: float | None,
          safety_margin_deg: float) -> tuple[str, bool]:
-    """What the envelope's words give as the cause (the rule's reason when unsafe, a short
-    one when critical) and whether level, still ground is already as bad (``level``: the
-    deciding cargo there, None when the site is level or the verdict safe)."""
-    already = level is None or level.category == category
-    source = level if level is not None and already else None
+    """The cause the envelope's words give for the site's category (the rule's reason when
+    unsafe, a short one otherwise), as on level ground: the caller asks level ground where
+    the site is not level."""
     if category == Category.UNSAFE:
-        return (reason if source is None else source.reason), already
-    if source is None:
-        return words.short_reason(rule, deciding.tilt_margin_deg, safety_margin_deg), already
-    return words.short_reason(source.rule, source.tilt_margin_deg, safety_margin_deg), already
+        return reason, True
+    return words.short_reason(rule, tilt_margin_deg, safety_margin_deg), True
