@@ -10,6 +10,7 @@ from fastapi import Depends, FastAPI
 
 from app.api import api_router
 from app.api import health
+from app.api import webhooks as webhook_routes
 from app.api.routing import api_lane
 from app.db import create_db_engine, create_session_factory
 from app.errors import install_error_handlers
@@ -68,6 +69,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     install_error_handlers(app)
     app.include_router(api_router)
+    webhook_routes.describe_events(app)
     app.include_router(health.router)
 
     from app.pages import install as install_pages

@@ -343,6 +343,9 @@ class WebhookEndpoint(Base):
     # Kept in clear: the sender needs it to sign every delivery (HMAC), as the receiver
     # does to check them. Never shown again after registration.
     secret: Mapped[str] = mapped_column(String(200))
+    # After a rotation the old secret signs too, beside the new one, until then.
+    previous_secret: Mapped[str | None] = mapped_column(String(200))
+    previous_secret_until: Mapped[datetime | None] = mapped_column()
     description: Mapped[str] = mapped_column(Text, default="")
     active: Mapped[bool] = mapped_column(Boolean, default=True)
     created_by: Mapped[str] = mapped_column(String(200))
@@ -358,6 +361,7 @@ class WebhookDelivery(Base):
         UniqueConstraint("event_id", "endpoint_id"),
         CheckConstraint(_in("status", WEBHOOK_DELIVERY_STATUSES), name="status_known"),
         Index("ix_webhook_outbox_status_next_attempt_at", "status", "next_attempt_at"),
+        Index("ix_webhook_outbox_endpoint_id_status", "endpoint_id", "status"),
     )
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
@@ -371,6 +375,8 @@ class WebhookDelivery(Base):
     next_attempt_at: Mapped[datetime] = mapped_column(default=utcnow)
     # A sender that took the delivery holds it until then; after that another may.
     locked_until: Mapped[datetime | None] = mapped_column()
+    # Which sender's lease that is: its completion counts only while it still holds it.
+    lease_token: Mapped[str | None] = mapped_column(String(32))
     delivered_at: Mapped[datetime | None] = mapped_column()
     last_error: Mapped[str | None] = mapped_column(Text)
     created_at: Mapped[datetime] = mapped_column(default=utcnow)

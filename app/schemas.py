@@ -24,7 +24,7 @@ FORMULATION_HELP = (
     "energy heuristic (eq. 17); 'thesis' reproduces the thesis' published figures"
 )
 
-from app.models import WEBHOOK_EVENTS
+from app.models import ASSESSMENT_STATUSES, CATEGORIES, WEBHOOK_EVENTS
 from app.services import webhooks as webhook_limits
 
 # JSON allows NaN and Infinity through Python's parser; no physical input is either.
@@ -537,13 +537,21 @@ class HealthOut(BaseModel):
     version: str
 
 
+WebhookEvent = Literal[WEBHOOK_EVENTS]
+WEBHOOK_SECRET_HELP = (
+    "Shared with the receiver, which checks each delivery's signature with it; never shown again. "
+    "Either Standard Webhooks' form, 'whsec_' and the base64 of 24 to 64 random bytes, or any "
+    f"{webhook_limits.SECRET_MIN_LENGTH} to {webhook_limits.SECRET_MAX_LENGTH} characters (whose UTF-8 bytes are the key)"
+)
+
+
 class WebhookEndpointIn(_Input):
     url: PlainText = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
-                     description="Where to POST the events: an http:// or https:// address")
-    events: list[Literal[WEBHOOK_EVENTS]] = Field(min_length=1, description="The events this endpoint wants")
+                           description="Where to POST the events: an http:// or https:// address")
+    events: list[WebhookEvent] = Field(min_length=1, description="The events this endpoint wants")
     secret: PlainText = Field(
         min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
-        description="Shared with the receiver, which checks each delivery's signature with it; never shown again",
+        description=WEBHOOK_SECRET_HELP,
     )
     description: PlainText = Field(default="", max_length=webhook_limits.DESCRIPTION_MAX_LENGTH)
 
@@ -552,14 +560,28 @@ class WebhookEndpointChange(_Input):
     active: bool = Field(description="false pauses the endpoint (its deliveries wait); true resumes it")
 
 
+class WebhookSecretRotation(_Input):
+    secret: PlainText = Field(
+        min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
+        description="The new secret. " + WEBHOOK_SECRET_HELP,
+    )
+    overlap_seconds: int = Field(
+        default=webhook_limits.ROTATION_OVERLAP_S, ge=0, le=webhook_limits.ROTATION_OVERLAP_MAX_S, strict=True,
+        description="How long the old secret keeps signing beside the new one [s]; 0 ends it at once",
+    )
+
+
 class WebhookEndpointOut(BaseModel):
     id: int
     url: str
-    events: list[str]
+    events: list[WebhookEvent]
     description: str
     active: bool
     created_by: str
     created_at: datetime
+    previous_secret_until: datetime | None = Field(
+        description="During a secret rotation, until when the old secret signs beside the new one"
+    )
 
 
 class WebhookAttemptOut(BaseModel):
@@ -568,20 +590,69 @@ class WebhookAttemptOut(BaseModel):
     duration_ms: float
     status_code: int | None = Field(description="The receiver's HTTP status; null when it did not answer")
     succeeded: bool
-    error: str | None
+    error: str | None = Field(
+        description="Why it failed, in general terms: 'HTTP 5xx', 'timed out', 'could not connect', "
+        "'could not resolve the name', 'invalid URL', 'refused: ...' (the address policy)"
+    )
+
+
+class WebhookAssessment(BaseModel):
+    """The assessment as it was when the event happened."""
+
+    id: int
+    href: str = Field(description="The whole record over the API")
+    status: Literal[ASSESSMENT_STATUSES]
+    category: Literal[CATEGORIES]
+    rule: str
+    reason: str | None
+    tilt_margin_deg: float | None
+    critical_bump_height_m: float | None
+    booking_ref: str | None
+    trailer_type_id: int
+    site_id: int | None
+    cargo_id: int | None
+    created_by: str
+    created_at: datetime
+    decided_by: str | None
+    decided_at: datetime | None
+    decision_comment: str | None
+
+
+class AssessmentEvent(BaseModel):
+    """The body of an assessment event; its ``id`` is also the ``webhook-id`` header."""
+
+    id: str = Field(description="The event's id: the same for every endpoint and every retry; deduplicate on it")
+    type: WebhookEvent
+    occurred_at: datetime
+    assessment: WebhookAssessment
+
+
+class WebhookEndpointRef(BaseModel):
+    id: int
+    href: str
+
+
+class TestEvent(BaseModel):
+    """The body of a test event, sent when an admin asks for one."""
+
+    __test__ = False  # not a test class, for pytest
+    id: str
+    type: Literal["webhook.test"]
+    occurred_at: datetime
+    endpoint: WebhookEndpointRef
 
 
 class WebhookDeliveryOut(BaseModel):
     id: int
     event_id: str
-    event_type: str
+    event_type: WebhookEvent | Literal["webhook.test"]
     status: Literal["pending", "delivered", "failed"]
     attempts: int
     next_attempt_at: datetime | None = Field(description="When a pending delivery is tried next")
     delivered_at: datetime | None
     last_error: str | None
     created_at: datetime
-    payload: dict[str, Any]
+    payload: AssessmentEvent | TestEvent
     attempt_log: list[WebhookAttemptOut]
 
 
@@ -708,6 +779,7 @@ def webhook_endpoint_out(endpoint) -> WebhookEndpointOut:
     return WebhookEndpointOut(
         id=endpoint.id, url=endpoint.url, events=list(endpoint.events), description=endpoint.description,
         active=endpoint.active, created_by=endpoint.created_by, created_at=endpoint.created_at,
+        previous_secret_until=webhook_limits.rotation_ends_at(endpoint),
     )
 
 

@@ -1,43 +1,75 @@
 """The webhook sender: delivers what the outbox holds, signed, with retries.
 
 It runs as a thread of ``rollover serve`` (one per server, however many workers it has),
-or on its own as ``rollover webhooks run``. Several senders may run against one database
-(several machines): each takes a delivery by a conditional UPDATE that sets a lease
-(``locked_until``), so only one sends it at a time, and a sender that dies mid-way leaves
-a lease that runs out, after which another sender retries. A delivery is therefore sent
-at least once; it is sent twice only when a sender dies after the receiver accepted it and
-before the result was stored, so receivers deduplicate on the event id.
+or on its own as ``rollover webhooks run``. Endpoints are served concurrently and
+independently: a bounded pool of workers, at most one delivery in flight per endpoint, and
+each endpoint's deliveries in the order they are due. An endpoint that hangs, trickles or
+cannot be reached holds one worker for at most one attempt's deadline, never the others.
+
+Several senders may run against one database (several machines). A worker takes a
+delivery just before it sends it, by a conditional UPDATE that sets a lease
+(``locked_until`` and a ``lease_token`` of its own) and counts the attempt; the result is
+stored by an UPDATE that matches that token, so it only counts while the lease is held. A
+sender that dies mid-way leaves a lease that runs out, after which another sender retries.
+A delivery is therefore sent at least once; it is sent twice only when a sender dies (or
+stalls past its lease) after the receiver accepted it and before the result was stored,
+so receivers deduplicate on the event id.
 
 A 2xx answer is a success. Anything else (another status, a refused connection, no answer
-within the timeout) is a failed attempt; the next one waits base, 2·base, 4·base, ... up
-to the cap, and after the last allowed attempt the delivery is marked failed.
+within the deadline, an address the policy refuses) is a failed attempt; the next one waits
+base, 2·base, 4·base, ... up to the cap, each ±10 %, and after the last allowed attempt the
+delivery is marked failed.
+
+Every attempt has one deadline for everything: resolving, connecting, TLS, sending and the
+answer. The network layer (httpcore) is given the time that is left for every single
+socket operation, so a receiver that trickles one byte a second is cut off at the deadline
+like one that never answers.
 """
 
 from __future__ import annotations
 
 import logging
+import random
+import socket
+import ssl
 import threading
 import time
+import uuid
 from collections.abc import Callable
+from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass
-from datetime import timedelta
+from datetime import datetime, timedelta
 
+import httpcore
 import httpx
 import orjson
-from sqlalchemy import insert, or_, select, update
+from sqlalchemy import func, insert, or_, select, update
 from sqlalchemy.orm import Session, sessionmaker
 
 from app import metrics
 from app.models import WebhookAttempt, WebhookDelivery, WebhookEndpoint, utcnow
 from app.services import webhooks
 from app.services.assessments import software_version
-from app.services.webhook_urls import UnusableUrl, parsed_url
+from app.services.webhook_urls import (
+    AddressPolicy,
+    RefusedAddress,
+    UnusableUrl,
+    parsed_url,
+    port_of,
+    resolve,
+)
 
 logger = logging.getLogger(__name__)
 
-BATCH_SIZE = 20
-# Longer than any one attempt can take, so a lease never runs out while its sender works.
+# Longer than any one attempt can take (its deadline), so a lease never runs out while its
+# sender works, unless the database itself stalls that long.
 LEASE_MARGIN_S = 30.0
+# An answer's body is read up to this much, so that the connection can be kept; the
+# status is all that counts.
+_ANSWER_READ_LIMIT = 64 * 1024
+# Retries are spread by this fraction either way, so that endpoints that failed together
+# do not all come back at the same second.
+RETRY_JITTER = 0.1
 
 
 @dataclass(frozen=True)
@@ -45,6 +77,7 @@ class RetryPolicy:
     base_s: float
     max_s: float
     max_attempts: int
+    jitter: float = RETRY_JITTER
 
     @classmethod
     def from_settings(cls, settings) -> "RetryPolicy":
@@ -55,7 +88,8 @@ class RetryPolicy:
         )
 
     def delay_after(self, attempts_made: int) -> float:
-        return webhooks.retry_delay_s(attempts_made, base_s=self.base_s, max_s=self.max_s)
+        scheduled = webhooks.retry_delay_s(attempts_made, base_s=self.base_s, max_s=self.max_s)
+        return scheduled * random.uniform(1.0 - self.jitter, 1.0 + self.jitter)
 
 
 @dataclass(frozen=True)
@@ -66,135 +100,353 @@ class _Outcome:
     duration_ms: float
 
 
+class AttemptTimedOut(Exception):
+    """The attempt's deadline passed."""
+
+
 def generic_reason(error: BaseException) -> str:
     """What the delivery log says about a failed attempt: the kind of failure, never the
     library's text, which would tell an admin what listens where."""
     if isinstance(error, UnusableUrl):
         return "invalid URL"
-    if isinstance(error, httpx.TimeoutException):
+    if isinstance(error, RefusedAddress):
+        return f"refused: {error}"
+    if isinstance(error, socket.gaierror):
+        return "could not resolve the name"
+    if isinstance(error, (AttemptTimedOut, httpcore.TimeoutException, httpx.TimeoutException, TimeoutError)):
         return "timed out"
-    if isinstance(error, (httpx.ConnectError, OSError)):
+    if isinstance(error, (httpcore.NetworkError, httpcore.ProtocolError, httpx.TransportError, OSError)):
         return "could not connect"
     return "could not send"
+
+
+def status_reason(status_code: int) -> str:
+    return f"HTTP {status_code // 100}xx"
+
+
+class _Deadline:
+    def __init__(self, seconds: float) -> None:
+        self._at = time.monotonic() + seconds
+
+    def left(self, timeout: float | None = None) -> float:
+        """The time a socket operation may take: what is left, at most ``timeout`` [s]."""
+        remaining = self._at - time.monotonic()
+        if remaining <= 0:
+            raise AttemptTimedOut()
+        return remaining if timeout is None else min(timeout, remaining)
+
+
+class _DeadlineStream(httpcore.NetworkStream):
+    def __init__(self, stream: httpcore.NetworkStream, backend: "_GuardedBackend") -> None:
+        self._stream = stream
+        self._backend = backend
+
+    def read(self, max_bytes: int, timeout: float | None = None) -> bytes:
+        return self._stream.read(max_bytes, self._backend.deadline.left(timeout))
+
+    def write(self, buffer: bytes, timeout: float | None = None) -> None:
+        self._stream.write(buffer, self._backend.deadline.left(timeout))
+
+    def close(self) -> None:
+        self._stream.close()
+
+    def start_tls(self, ssl_context: ssl.SSLContext, server_hostname: str | None = None,
+                  timeout: float | None = None) -> httpcore.NetworkStream:
+        tls = self._stream.start_tls(ssl_context, server_hostname, self._backend.deadline.left(timeout))
+        return _DeadlineStream(tls, self._backend)
+
+    def get_extra_info(self, info: str):
+        return self._stream.get_extra_info(info)
+
+
+class _GuardedBackend(httpcore.NetworkBackend):
+    """httpcore's sockets, connected to the address that was checked (the name is not looked
+    up again, so DNS rebinding cannot switch it) and bounded by the attempt's deadline. TLS
+    still checks the certificate against the URL's host name."""
+
+    def __init__(self) -> None:
+        self._sockets = httpcore.SyncBackend()
+        self.deadline = _Deadline(0.0)
+        self.address: str | None = None
+
+    def connect_tcp(self, host: str, port: int, timeout: float | None = None, local_address: str | None = None,
+                    socket_options=None) -> httpcore.NetworkStream:
+        if self.address is None:
+            raise RefusedAddress("no checked address")
+        stream = self._sockets.connect_tcp(self.address, port, self.deadline.left(timeout), local_address,
+                                           socket_options)
+        return _DeadlineStream(stream, self)
+
+    def connect_unix_socket(self, path: str, timeout: float | None = None, socket_options=None):
+        raise RefusedAddress("unix sockets are not webhook addresses")
+
+    def sleep(self, seconds: float) -> None:
+        time.sleep(seconds)
+
+
+class _Connections:
+    """One worker's keep-alive connections. Each worker thread has its own, so the checked
+    address and the deadline never leak from one attempt to another."""
+
+    def __init__(self, addresses: AddressPolicy) -> None:
+        self._addresses = addresses
+        self._backend = _GuardedBackend()
+        self._pool = httpcore.ConnectionPool(network_backend=self._backend, max_connections=64,
+                                             keepalive_expiry=30.0, retries=0)
+        self._user_agent = f"rollover-webhooks/{software_version()}".encode()
+
+    def post(self, url: httpx.URL, body: bytes, headers: dict[str, str], timeout_s: float) -> int:
+        deadline = _Deadline(timeout_s)
+        self._backend.deadline = deadline
+        self._backend.address = None
+        port = port_of(url)
+        self._backend.address = str(resolve(url.host, port, self._addresses))
+        deadline.left()
+        request_headers = [
+            (b"Host", url.netloc), (b"User-Agent", self._user_agent), (b"Content-Length", str(len(body)).encode()),
+            *((name.encode(), value.encode()) for name, value in headers.items()),
+        ]
+        target = httpcore.URL(scheme=url.raw_scheme, host=url.raw_host, port=port, target=url.raw_path)
+        per_operation = deadline.left()
+        extensions = {"timeout": {"connect": per_operation, "read": per_operation, "write": per_operation,
+                                  "pool": per_operation}}
+        with self._pool.stream("POST", target, headers=request_headers, content=body, extensions=extensions) as answer:
+            read = 0
+            for chunk in answer.iter_stream():
+                read += len(chunk)
+                if read > _ANSWER_READ_LIMIT:
+                    break
+            return answer.status
+
+    def close(self) -> None:
+        self._pool.close()
+
+
+@dataclass(frozen=True)
+class _Claimed:
+    delivery_id: int
+    token: str
+    number: int
+    event_id: str
+    event_type: str
+    payload: dict
+    url: str
+    secrets: tuple[str, ...]
 
 
 class WebhookSender:
     def __init__(
         self, session_factory: sessionmaker[Session], *, policy: RetryPolicy, timeout_s: float,
-        http: httpx.Client | None = None,
+        addresses: AddressPolicy | None = None, workers: int = 16,
     ) -> None:
         self._session_factory = session_factory
         self._policy = policy
         self._timeout_s = timeout_s
-        self._http = http or httpx.Client(
-            timeout=timeout_s, follow_redirects=False,
-            headers={"User-Agent": f"rollover-webhooks/{software_version()}"},
-        )
+        self._addresses = addresses or AddressPolicy()
+        self._workers = workers
+        self._pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="webhook-worker")
+        self._local = threading.local()
+        self._all_connections: list[_Connections] = []
+        self._connections_lock = threading.Lock()
 
     def close(self) -> None:
-        self._http.close()
+        self._pool.shutdown(wait=True)
+        with self._connections_lock:
+            for connections in self._all_connections:
+                connections.close()
+            self._all_connections.clear()
 
-    def _claim_due(self) -> list[int]:
-        """Take up to a batch of due deliveries of active endpoints, each with a fresh lease."""
+    # Choosing what to send -------------------------------------------------------------
+
+    def _next_due(self, *, due_by: datetime, busy: set[int], limit: int) -> list[tuple[int, int]]:
+        """(endpoint id, delivery id) of the first due delivery of up to ``limit`` active
+        endpoints, earliest first. An endpoint whose first due delivery is held by a lease
+        (in flight here or at another sender) waits, so that its order is kept."""
+        ranked = (
+            select(
+                WebhookDelivery.id, WebhookDelivery.endpoint_id, WebhookDelivery.next_attempt_at,
+                WebhookDelivery.locked_until,
+                func.row_number().over(
+                    partition_by=WebhookDelivery.endpoint_id,
+                    order_by=(WebhookDelivery.next_attempt_at, WebhookDelivery.id),
+                ).label("place"),
+            )
+            .join(WebhookEndpoint, WebhookEndpoint.id == WebhookDelivery.endpoint_id)
+            .where(WebhookDelivery.status == "pending", WebhookDelivery.next_attempt_at <= due_by,
+                   WebhookEndpoint.active)
+            .subquery()
+        )
         now = utcnow()
-        free = or_(WebhookDelivery.locked_until.is_(None), WebhookDelivery.locked_until < now)
+        query = (
+            select(ranked.c.endpoint_id, ranked.c.id)
+            .where(ranked.c.place == 1, or_(ranked.c.locked_until.is_(None), ranked.c.locked_until < now))
+            .order_by(ranked.c.next_attempt_at, ranked.c.id)
+            .limit(limit + len(busy))
+        )
+        with self._session_factory() as session:
+            rows = session.execute(query).all()
+        return [(endpoint_id, delivery_id) for endpoint_id, delivery_id in rows if endpoint_id not in busy][:limit]
+
+    # One attempt -----------------------------------------------------------------------
+
+    def _claim(self, delivery_id: int) -> _Claimed | None:
+        """Lease the delivery and count the attempt, just before sending it; None if it is
+        no longer pending, not due, or held by another sender."""
+        now = utcnow()
+        token = uuid.uuid4().hex
         with self._session_factory.begin() as session:
-            due = session.scalars(
-                select(WebhookDelivery.id)
+            taken = session.execute(
+                update(WebhookDelivery)
+                .where(WebhookDelivery.id == delivery_id, WebhookDelivery.status == "pending",
+                       WebhookDelivery.next_attempt_at <= now,
+                       or_(WebhookDelivery.locked_until.is_(None), WebhookDelivery.locked_until < now))
+                .values(locked_until=now + timedelta(seconds=self._timeout_s + LEASE_MARGIN_S), lease_token=token,
+                        attempts=WebhookDelivery.attempts + 1)
+                .execution_options(synchronize_session=False)
+            ).rowcount
+            if taken != 1:
+                return None
+            row = session.execute(
+                select(WebhookDelivery.attempts, WebhookDelivery.event_id, WebhookDelivery.event_type,
+                       WebhookDelivery.payload, WebhookEndpoint.url, WebhookEndpoint.secret,
+                       WebhookEndpoint.previous_secret, WebhookEndpoint.previous_secret_until)
                 .join(WebhookEndpoint, WebhookEndpoint.id == WebhookDelivery.endpoint_id)
-                .where(WebhookDelivery.status == "pending", WebhookDelivery.next_attempt_at <= now, free,
-                       WebhookEndpoint.active)
-                .order_by(WebhookDelivery.next_attempt_at, WebhookDelivery.id)
-                .limit(BATCH_SIZE)
-            ).all()
-        claimed = []
-        lease_until = now + timedelta(seconds=self._timeout_s + LEASE_MARGIN_S)
-        for delivery_id in due:
-            # One short transaction per claim: SQLite's write lock is held only briefly.
-            with self._session_factory.begin() as session:
-                taken = session.execute(
-                    update(WebhookDelivery)
-                    .where(WebhookDelivery.id == delivery_id, WebhookDelivery.status == "pending", free)
-                    .values(locked_until=lease_until)
-                    .execution_options(synchronize_session=False)
-                ).rowcount
-            if taken == 1:
-                claimed.append(delivery_id)
-        return claimed
+                .where(WebhookDelivery.id == delivery_id)
+            ).one()
+        return _Claimed(
+            delivery_id=delivery_id, token=token, number=row.attempts, event_id=row.event_id,
+            event_type=row.event_type, payload=row.payload, url=row.url,
+            secrets=webhooks.signing_secrets(row.secret, row.previous_secret, row.previous_secret_until, now),
+        )
 
-    def _post(self, url: str, body: bytes, headers: dict[str, str]) -> httpx.Response:
-        return self._http.post(parsed_url(url), content=body, headers=headers)
+    def _connections(self) -> _Connections:
+        connections = getattr(self._local, "connections", None)
+        if connections is None:
+            connections = self._local.connections = _Connections(self._addresses)
+            with self._connections_lock:
+                self._all_connections.append(connections)
+        return connections
 
-    def _send(self, url: str, secret: str, delivery: WebhookDelivery) -> _Outcome:
-        body = orjson.dumps(delivery.payload)
-        timestamp = int(time.time())
-        headers = {
-            "Content-Type": "application/json",
-            webhooks.EVENT_ID_HEADER: delivery.event_id,
-            webhooks.EVENT_TYPE_HEADER: delivery.event_type,
-            webhooks.TIMESTAMP_HEADER: str(timestamp),
-            webhooks.SIGNATURE_HEADER: webhooks.signature(secret, timestamp, body),
-        }
+    def _post(self, url: str, body: bytes, headers: dict[str, str]) -> int:
+        return self._connections().post(parsed_url(url), body, headers, self._timeout_s)
+
+    def _send(self, claimed: _Claimed) -> _Outcome:
+        body = orjson.dumps(claimed.payload)
+        headers = webhooks.delivery_headers(
+            secrets=claimed.secrets, event_id=claimed.event_id, event_type=claimed.event_type,
+            timestamp=int(time.time()), body=body,
+        )
         started = time.perf_counter()
         try:
-            response = self._post(url, body, headers)
+            status_code = self._post(claimed.url, body, headers)
         except Exception as error:
             # Whatever one endpoint raises is its own failed attempt, never the round's.
             return _Outcome(None, False, generic_reason(error), (time.perf_counter() - started) * 1000)
         duration_ms = (time.perf_counter() - started) * 1000
-        if 200 <= response.status_code < 300:
-            return _Outcome(response.status_code, True, None, duration_ms)
-        return _Outcome(response.status_code, False, f"HTTP {response.status_code}", duration_ms)
+        if 200 <= status_code < 300:
+            return _Outcome(status_code, True, None, duration_ms)
+        return _Outcome(status_code, False, status_reason(status_code), duration_ms)
 
-    def _deliver(self, delivery_id: int) -> bool:
-        with self._session_factory() as session:
-            delivery = session.get(WebhookDelivery, delivery_id)
-            endpoint = session.get(WebhookEndpoint, delivery.endpoint_id)
-            url, secret = endpoint.url, endpoint.secret
-            session.expunge_all()
-        outcome = self._send(url, secret, delivery)
-        number = delivery.attempts + 1
+    def _complete(self, claimed: _Claimed, outcome: _Outcome) -> str | None:
+        """Store the attempt and what follows from it, if the lease is still held; the
+        result for the metrics, or None when the lease was lost."""
         now = utcnow()
         if outcome.succeeded:
             values = {"status": "delivered", "delivered_at": now, "last_error": None}
-        elif number >= self._policy.max_attempts:
+        elif claimed.number >= self._policy.max_attempts:
             values = {"status": "failed", "last_error": outcome.error}
         else:
-            retry_at = now + timedelta(seconds=self._policy.delay_after(number))
+            retry_at = now + timedelta(seconds=self._policy.delay_after(claimed.number))
             values = {"status": "pending", "next_attempt_at": retry_at, "last_error": outcome.error}
         with self._session_factory.begin() as session:
+            held = session.execute(
+                update(WebhookDelivery)
+                .where(WebhookDelivery.id == claimed.delivery_id, WebhookDelivery.lease_token == claimed.token,
+                       WebhookDelivery.locked_until >= now)
+                .values(locked_until=None, lease_token=None, **values)
+                .execution_options(synchronize_session=False)
+            ).rowcount
+            if held != 1:
+                return None
             session.execute(
                 insert(WebhookAttempt.__table__),
-                {"delivery_id": delivery_id, "number": number, "at": now, "duration_ms": outcome.duration_ms,
-                 "status_code": outcome.status_code, "succeeded": outcome.succeeded, "error": outcome.error},
+                {"delivery_id": claimed.delivery_id, "number": claimed.number, "at": now,
+                 "duration_ms": outcome.duration_ms, "status_code": outcome.status_code,
+                 "succeeded": outcome.succeeded, "error": outcome.error},
             )
-            session.execute(
-                update(WebhookDelivery)
-                .where(WebhookDelivery.id == delivery_id)
-                .values(attempts=number, locked_until=None, **values)
-                .execution_options(synchronize_session=False)
-            )
-        result = {"delivered": "delivered", "failed": "given_up", "pending": "retry"}[values["status"]]
+        return {"delivered": "delivered", "failed": "given_up", "pending": "retry"}[values["status"]]
+
+    def _attempt(self, delivery_id: int) -> bool:
+        """Claim, send and store one delivery; whether it was delivered."""
+        claimed = self._claim(delivery_id)
+        if claimed is None:
+            return False
+        outcome = self._send(claimed)
+        result = self._complete(claimed, outcome)
+        context = {"delivery_id": delivery_id, "event_id": claimed.event_id}
+        if result is None:
+            logger.warning("webhook %s %s: attempt %d: the lease ran out before its result was stored; "
+                           "another sender has the delivery", claimed.event_type, claimed.event_id, claimed.number,
+                           extra=context)
+            return False
         metrics.record_webhook_attempt(result)
         log = logger.info if outcome.succeeded else logger.warning
-        log("webhook %s %s to %s: attempt %d: %s", delivery.event_type, delivery.event_id, url, number,
-            result if outcome.succeeded else f"{outcome.error}; {result}",
-            extra={"delivery_id": delivery_id, "event_id": delivery.event_id})
+        log("webhook %s %s: attempt %d: %s", claimed.event_type, claimed.event_id, claimed.number,
+            result if outcome.succeeded else f"{outcome.error}; {result}", extra=context)
         return outcome.succeeded
 
+    # Rounds ----------------------------------------------------------------------------
+
+    def _serve(self, stop: threading.Event | None, poll_s: float) -> int:
+        """Keep the workers busy with due deliveries, one per endpoint at a time. With
+        ``stop`` None: until nothing that was due when it started is left; else until stop."""
+        started = utcnow()
+        in_flight: dict[Future, int] = {}
+        delivered = 0
+        try:
+            while stop is None or not stop.is_set():
+                free = self._workers - len(in_flight)
+                found = []
+                if free > 0:
+                    found = self._next_due(due_by=started if stop is None else utcnow(),
+                                           busy=set(in_flight.values()), limit=free)
+                    for endpoint_id, delivery_id in found:
+                        in_flight[self._pool.submit(self._attempt, delivery_id)] = endpoint_id
+                if not in_flight:
+                    if stop is None:
+                        break
+                    stop.wait(poll_s)
+                    continue
+                done, _ = wait(in_flight, timeout=None if stop is None else poll_s, return_when=FIRST_COMPLETED)
+                for future in done:
+                    del in_flight[future]
+                    try:
+                        delivered += future.result()
+                    except Exception:
+                        # The database may be briefly unreachable; the outbox keeps everything.
+                        logger.exception("webhook sender: an attempt could not be stored; it is retried")
+        finally:
+            for future in wait(in_flight).done:
+                try:
+                    delivered += future.result()
+                except Exception:
+                    logger.exception("webhook sender: an attempt could not be stored; it is retried")
+        return delivered
+
     def deliver_due(self) -> int:
-        """Send every delivery that is due now; how many were delivered."""
-        return sum(self._deliver(delivery_id) for delivery_id in self._claim_due())
+        """Send every delivery that is due now (and what becomes due behind it on the same
+        endpoint); how many were delivered."""
+        return self._serve(None, 0.0)
 
     def run(self, stop: threading.Event, poll_s: float) -> None:
-        """Deliver until ``stop`` is set, looking for due deliveries every ``poll_s`` seconds."""
+        """Deliver until ``stop`` is set, looking for due deliveries at least every ``poll_s`` seconds."""
         while not stop.is_set():
             try:
-                self.deliver_due()
+                self._serve(stop, poll_s)
             except Exception:
                 # The database may be briefly unreachable; the outbox keeps everything.
                 logger.exception("webhook sender: a round failed; retrying in %g s", poll_s)
-            stop.wait(poll_s)
+                stop.wait(poll_s)
 
 
 def sender_for(settings) -> tuple[WebhookSender, Callable[[], None]]:
@@ -205,7 +457,8 @@ def sender_for(settings) -> tuple[WebhookSender, Callable[[], None]]:
     metrics.count_database_errors(engine)
     sender = WebhookSender(
         create_session_factory(engine), policy=RetryPolicy.from_settings(settings),
-        timeout_s=settings.webhook_timeout_seconds,
+        timeout_s=settings.webhook_timeout_seconds, addresses=AddressPolicy.from_settings(settings),
+        workers=settings.webhook_workers,
     )
 
     def dispose() -> None:

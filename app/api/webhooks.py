@@ -1,12 +1,15 @@
-from fastapi import APIRouter, Query, Response, status
+from fastapi import APIRouter, FastAPI, Query, Response, status
 
 from app.api.deps import AdminActor, PathId, SessionDep
 from app.api.routing import ApiRoute
 from app.schemas import (
+    AssessmentEvent,
+    TestEvent,
     WebhookDeliveryOut,
     WebhookEndpointChange,
     WebhookEndpointIn,
     WebhookEndpointOut,
+    WebhookSecretRotation,
     webhook_delivery_out,
     webhook_endpoint_out,
 )
@@ -15,7 +18,8 @@ from app.services import webhooks
 router = APIRouter(prefix="/webhooks", tags=["webhooks"], route_class=ApiRoute)
 
 
-@router.get("", response_model=list[WebhookEndpointOut], summary="Registered webhook endpoints (admin)")
+@router.get("", response_model=list[WebhookEndpointOut], operation_id="listWebhooks",
+            summary="Registered webhook endpoints (admin)")
 def list_endpoints(session: SessionDep, actor: AdminActor) -> list[WebhookEndpointOut]:
     return [webhook_endpoint_out(endpoint) for endpoint in webhooks.list_endpoints(session)]
 
@@ -24,9 +28,11 @@ def list_endpoints(session: SessionDep, actor: AdminActor) -> list[WebhookEndpoi
     "",
     response_model=WebhookEndpointOut,
     status_code=status.HTTP_201_CREATED,
+    operation_id="createWebhook",
     summary="Register a webhook endpoint (admin)",
     description="The endpoint gets the chosen events that happen from now on, each signed "
-    "with the secret (see the README for the payload and the signature check).",
+    "with the secret by the Standard Webhooks scheme (see docs/webhooks.md for the payload and "
+    "the signature check).",
 )
 def register_endpoint(
     body: WebhookEndpointIn, session: SessionDep, actor: AdminActor, response: Response
@@ -41,19 +47,107 @@ def register_endpoint(
     return webhook_endpoint_out(endpoint)
 
 
-@router.patch("/{endpoint_id}", response_model=WebhookEndpointOut, summary="Pause or resume an endpoint (admin)")
+@router.get("/{endpoint_id}", response_model=WebhookEndpointOut, operation_id="getWebhook",
+            summary="One webhook endpoint (admin)")
+def get_endpoint(endpoint_id: PathId, session: SessionDep, actor: AdminActor) -> WebhookEndpointOut:
+    return webhook_endpoint_out(webhooks.get_endpoint(session, endpoint_id))
+
+
+@router.patch("/{endpoint_id}", response_model=WebhookEndpointOut, operation_id="changeWebhook",
+              summary="Pause or resume an endpoint (admin)")
 def change_endpoint(
     endpoint_id: PathId, body: WebhookEndpointChange, session: SessionDep, actor: AdminActor
 ) -> WebhookEndpointOut:
     return webhook_endpoint_out(webhooks.set_endpoint_active(session, endpoint_id, active=body.active, actor=actor))
 
 
+@router.post(
+    "/{endpoint_id}/secret",
+    response_model=WebhookEndpointOut,
+    operation_id="rotateWebhookSecret",
+    summary="Rotate an endpoint's secret (admin)",
+    description="Deliveries are signed with the new secret from now on, and with the old one beside it "
+    "(two signatures in `webhook-signature`) until `previous_secret_until`.",
+)
+def rotate_secret(
+    endpoint_id: PathId, body: WebhookSecretRotation, session: SessionDep, actor: AdminActor
+) -> WebhookEndpointOut:
+    endpoint = webhooks.rotate_secret(session, endpoint_id, secret=body.secret, overlap_s=body.overlap_seconds,
+                                      actor=actor)
+    return webhook_endpoint_out(endpoint)
+
+
+@router.post(
+    "/{endpoint_id}/test",
+    response_model=WebhookDeliveryOut,
+    status_code=status.HTTP_202_ACCEPTED,
+    operation_id="sendTestWebhookEvent",
+    summary="Send a test event to an endpoint (admin)",
+    description="A `webhook.test` event goes through the outbox like any other; follow it in the deliveries.",
+)
+def send_test_event(endpoint_id: PathId, session: SessionDep, actor: AdminActor) -> WebhookDeliveryOut:
+    delivery = webhooks.send_test_event(session, endpoint_id, actor=actor)
+    return webhook_delivery_out(webhooks.DeliveryView(delivery=delivery, attempts=[]))
+
+
 @router.get(
     "/{endpoint_id}/deliveries",
     response_model=list[WebhookDeliveryOut],
+    operation_id="listWebhookDeliveries",
     summary="An endpoint's deliveries with every attempt, newest first (admin)",
 )
 def list_deliveries(
     endpoint_id: PathId, session: SessionDep, actor: AdminActor, limit: int = Query(50, ge=1, le=200)
 ) -> list[WebhookDeliveryOut]:
     return [webhook_delivery_out(view) for view in webhooks.list_deliveries(session, endpoint_id, limit=limit)]
+
+
+@router.post(
+    "/{endpoint_id}/deliveries/{delivery_id}/redeliver",
+    response_model=WebhookDeliveryOut,
+    status_code=status.HTTP_202_ACCEPTED,
+    operation_id="redeliverWebhookDelivery",
+    summary="Send a delivery again, now (admin)",
+    description="The same event (same `webhook-id`), signed anew. A failed delivery gets one more attempt; "
+    "a delivered or pending one the usual retries.",
+)
+def redeliver(endpoint_id: PathId, delivery_id: PathId, session: SessionDep, actor: AdminActor) -> WebhookDeliveryOut:
+    webhooks.redeliver(session, endpoint_id, delivery_id, actor=actor)
+    session.flush()
+    return webhook_delivery_out(webhooks.get_delivery(session, endpoint_id, delivery_id))
+
+
+def describe_events(app: FastAPI) -> None:
+    """The OpenAPI document's ``webhooks:`` section: what each event's POST carries."""
+    headers = (
+        "Headers: `webhook-id` (the event's id), `webhook-timestamp` (Unix seconds), `webhook-signature` "
+        "(`v1,<base64 HMAC-SHA256>`, space-separated when a rotation's two secrets sign), by the Standard "
+        "Webhooks scheme. Answer 2xx to accept."
+    )
+    words = {
+        "assessment.created": "An assessment was created (its category is known, the decision not yet).",
+        "assessment.approved": "An assessment was approved.",
+        "assessment.rejected": "An assessment was rejected.",
+    }
+    for event, summary in words.items():
+        app.webhooks.add_api_route(
+            event, _event_doc(AssessmentEvent), methods=["POST"], summary=summary, description=headers,
+            operation_id=_camel(event) + "Event", tags=["webhooks"], status_code=200,
+        )
+    app.webhooks.add_api_route(
+        webhooks.TEST_EVENT, _event_doc(TestEvent), methods=["POST"],
+        summary="A test event an admin asked for (POST /api/v1/webhooks/{id}/test).", description=headers,
+        operation_id="webhookTestEvent", tags=["webhooks"], status_code=200,
+    )
+
+
+def _camel(event: str) -> str:
+    first, *rest = event.split(".")
+    return first + "".join(word.capitalize() for word in rest)
+
+
+def _event_doc(model):
+    def event(body: model) -> None:  # type: ignore[valid-type]
+        """Documentation only: the service sends this, it does not receive it."""
+
+    return event

@@ -1,6 +1,9 @@
-"""Decision webhooks for admins: register endpoints, pause them, and see every delivery."""
+"""Decision webhooks for admins: register endpoints, pause them, rotate their secrets, send
+a test event, see every delivery and send any of them again."""
 
 from __future__ import annotations
+
+import math
 
 from fastapi import APIRouter, Depends, Request
 from fastapi.responses import RedirectResponse
@@ -21,6 +24,12 @@ EVENT_WORDS = {
     "assessment.created": "Assessment created",
     "assessment.approved": "Assessment approved",
     "assessment.rejected": "Assessment rejected",
+    "webhook.test": "Test event",
+}
+DONE_WORDS = {
+    "test": "A test event is on its way. It appears below once sent.",
+    "rotated": "The secret is rotated. Deliveries are signed with the new one from now on.",
+    "redelivered": "The delivery is sent again shortly.",
 }
 
 
@@ -68,9 +77,7 @@ def register(request: Request, user: User = Depends(current_user),
         )
     except InvalidInput as error:
         db.rollback()
-        errors = {}
-        for problem in error.fields:
-            errors.setdefault(problem.field, problem.reason[:1].upper() + problem.reason[1:] + ".")
+        errors = _field_errors(error)
         # The secret is not sent back into the page.
         return _list_page(request, db, user, raw=raw, errors=errors, status_code=422)
     return RedirectResponse("/catalogue/webhooks?saved=1", status_code=303)
@@ -84,16 +91,39 @@ def _endpoint_or_404(request: Request, db: Session, user: User, endpoint_id: int
                             message=f"Webhook endpoint {endpoint_id} does not exist.", back_url="/catalogue/webhooks")
 
 
+def _detail_page(request: Request, db: Session, user: User, endpoint, *, flash=None, raw=None, errors=None,
+                 status_code=200):
+    return render(request, "pages/webhook_detail.html", status_code=status_code, user=user, section="webhooks",
+                  endpoint=endpoint, deliveries=webhooks.list_deliveries(db, endpoint.id), event_words=EVENT_WORDS,
+                  rotation_ends_at=webhooks.rotation_ends_at(endpoint), limits=webhooks, flash=flash,
+                  raw=raw or {}, errors=errors or {})
+
+
+def _hours(text: str) -> float | None:
+    try:
+        value = float(text.strip().replace(",", "."))
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
+
+
+def _field_errors(error: InvalidInput, renamed: dict[str, str] | None = None) -> dict[str, str]:
+    errors: dict[str, str] = {}
+    for problem in error.fields:
+        field = (renamed or {}).get(problem.field, problem.field)
+        errors.setdefault(field, problem.reason[:1].upper() + problem.reason[1:] + ".")
+    return errors
+
+
 @router.get("/catalogue/webhooks/{endpoint_id}")
-def endpoint_detail(request: Request, endpoint_id: int, user: User = Depends(current_user),
+def endpoint_detail(request: Request, endpoint_id: int, done: str = "", user: User = Depends(current_user),
                     db: Session = Depends(get_session, scope="function")):
     if user.role != "admin":
         return _forbidden(request, user)
     endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
     if missing is not None:
         return missing
-    return render(request, "pages/webhook_detail.html", user=user, section="webhooks", endpoint=endpoint,
-                  deliveries=webhooks.list_deliveries(db, endpoint_id), event_words=EVENT_WORDS)
+    return _detail_page(request, db, user, endpoint, flash=DONE_WORDS.get(done))
 
 
 @router.post("/catalogue/webhooks/{endpoint_id}/active")
@@ -107,3 +137,54 @@ def change_active(request: Request, endpoint_id: int, user: User = Depends(curre
         return missing
     webhooks.set_endpoint_active(db, endpoint_id, active=form.get("active") == "true", actor=actor_of(user))
     return RedirectResponse(f"/catalogue/webhooks/{endpoint_id}", status_code=303)
+
+
+@router.post("/catalogue/webhooks/{endpoint_id}/test")
+def send_test_event(request: Request, endpoint_id: int, user: User = Depends(current_user),
+                    db: Session = Depends(get_session, scope="function"),
+                    form: FormData = Depends(forms.submitted_form)):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
+    if missing is not None:
+        return missing
+    webhooks.send_test_event(db, endpoint_id, actor=actor_of(user))
+    return RedirectResponse(f"/catalogue/webhooks/{endpoint_id}?done=test", status_code=303)
+
+
+@router.post("/catalogue/webhooks/{endpoint_id}/secret")
+def rotate_secret(request: Request, endpoint_id: int, user: User = Depends(current_user),
+                  db: Session = Depends(get_session, scope="function"),
+                  form: FormData = Depends(forms.submitted_form)):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
+    if missing is not None:
+        return missing
+    raw = {"overlap_hours": str(form.get("overlap_hours", ""))}
+    hours = _hours(raw["overlap_hours"])
+    try:
+        if hours is None:
+            raise InvalidInput.one("overlap_hours", "must be a number of hours, such as 24")
+        webhooks.rotate_secret(db, endpoint_id, secret=str(form.get("secret", "")), overlap_s=hours * 3600,
+                               actor=actor_of(user))
+    except InvalidInput as error:
+        db.rollback()
+        endpoint = webhooks.get_endpoint(db, endpoint_id)
+        errors = _field_errors(error, {"overlap_seconds": "overlap_hours"})
+        return _detail_page(request, db, user, endpoint, raw=raw, errors=errors, status_code=422)
+    return RedirectResponse(f"/catalogue/webhooks/{endpoint_id}?done=rotated", status_code=303)
+
+
+@router.post("/catalogue/webhooks/{endpoint_id}/deliveries/{delivery_id}/redeliver")
+def redeliver(request: Request, endpoint_id: int, delivery_id: int, user: User = Depends(current_user),
+              db: Session = Depends(get_session, scope="function"),
+              form: FormData = Depends(forms.submitted_form)):
+    if user.role != "admin":
+        return _forbidden(request, user)
+    try:
+        webhooks.redeliver(db, endpoint_id, delivery_id, actor=actor_of(user))
+    except NotFound as error:
+        return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
+                      message=str(error)[:1].upper() + str(error)[1:] + ".", back_url="/catalogue/webhooks")
+    return RedirectResponse(f"/catalogue/webhooks/{endpoint_id}?done=redelivered", status_code=303)

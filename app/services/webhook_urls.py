@@ -93,7 +93,7 @@ def parse_ports(text: str) -> frozenset[int]:
 
 
 def _plain(address: IPAddress) -> IPAddress:
-    """An IPv4-mapped or 6to4/NAT64-free IPv6 address as the IPv4 address it stands for."""
+    """An IPv4-mapped IPv6 address (``::ffff:127.0.0.1``) as the IPv4 address it stands for."""
     if isinstance(address, ipaddress.IPv6Address) and address.ipv4_mapped is not None:
         return address.ipv4_mapped
     return address
@@ -154,7 +154,7 @@ class RefusedAddress(Exception):
     """The URL leads where the sender may not go; the message is for the admin."""
 
 
-def resolve(host: str, port: int, policy: AddressPolicy, *, getaddrinfo=socket.getaddrinfo) -> IPAddress:
+def resolve(host: str, port: int, policy: AddressPolicy, *, getaddrinfo=None) -> IPAddress:
     """The address to connect to for ``host``: resolved once, every answer checked.
 
     Any refused answer refuses the whole name, so that a name cannot mix a public address
@@ -165,7 +165,7 @@ def resolve(host: str, port: int, policy: AddressPolicy, *, getaddrinfo=socket.g
     if refusal := policy.port_refusal(port):
         raise RefusedAddress(refusal)
     try:
-        answers = getaddrinfo(host.strip("[]"), port, type=socket.SOCK_STREAM)
+        answers = (getaddrinfo or socket.getaddrinfo)(host.strip("[]"), port, type=socket.SOCK_STREAM)
     except (OSError, UnicodeError) as error:
         raise socket.gaierror(str(error)) from error
     addresses = [ipaddress.ip_address(info[4][0].split("%")[0]) for info in answers]

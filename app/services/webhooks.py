@@ -9,12 +9,16 @@ backoff; every attempt is kept for the admin.
 
 from __future__ import annotations
 
+import base64
+import binascii
 import hashlib
 import hmac
 import uuid
 from dataclasses import dataclass
-from datetime import datetime
+from datetime import UTC, datetime, timedelta
 from typing import Any
+
+from standardwebhooks import Webhook
 
 from sqlalchemy import insert, select
 from sqlalchemy.orm import Session
@@ -22,7 +26,7 @@ from sqlalchemy.orm import Session
 from app import limits
 from app.db import insert_record
 from app.metrics import count_assessment_event_on_commit
-from app.models import WEBHOOK_EVENTS, Assessment, WebhookAttempt, WebhookDelivery, WebhookEndpoint
+from app.models import WEBHOOK_EVENTS, Assessment, WebhookAttempt, WebhookDelivery, WebhookEndpoint, utcnow
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import FieldProblem, InvalidInput, NotFound
@@ -31,11 +35,24 @@ SECRET_MIN_LENGTH = 16
 SECRET_MAX_LENGTH = 200
 DESCRIPTION_MAX_LENGTH = 200
 
+# Standard Webhooks (https://www.standardwebhooks.com): what every delivery is signed with.
+ID_HEADER = "webhook-id"
+STANDARD_TIMESTAMP_HEADER = "webhook-timestamp"
+STANDARD_SIGNATURE_HEADER = "webhook-signature"
+# The in-house headers of 0.1, sent beside the standard ones until 0.3 (docs/webhooks.md).
 SIGNATURE_HEADER = "Rollover-Signature"
 TIMESTAMP_HEADER = "Rollover-Timestamp"
 EVENT_ID_HEADER = "Rollover-Event-Id"
 EVENT_TYPE_HEADER = "Rollover-Event-Type"
 SIGNATURE_VERSION = "v1"
+
+# A secret in the standard's form: "whsec_" and the base64 of the key's bytes.
+STANDARD_SECRET_PREFIX = "whsec_"
+STANDARD_KEY_BYTES = (24, 64)
+TEST_EVENT = "webhook.test"
+# How long a rotated-out secret keeps signing beside the new one, by default and at most [s].
+ROTATION_OVERLAP_S = 24 * 3600
+ROTATION_OVERLAP_MAX_S = 7 * 24 * 3600
 
 _INSERT_DELIVERY = insert(WebhookDelivery.__table__)
 
@@ -68,16 +85,72 @@ def _checked(values: EndpointValues) -> EndpointValues:
         problems.append(FieldProblem("events", f"unknown event {unknown[0]!r}; choose from {', '.join(WEBHOOK_EVENTS)}"))
     secret = values.secret or ""
     description = (values.description or "").strip()
-    for name, text in (("secret", secret), ("description", description)):
-        if limits.has_control_characters(text):
-            problems.append(FieldProblem(name, limits.CONTROL_CHARACTERS_REASON))
-    if not SECRET_MIN_LENGTH <= len(secret) <= SECRET_MAX_LENGTH:
-        problems.append(FieldProblem("secret", f"must be {SECRET_MIN_LENGTH} to {SECRET_MAX_LENGTH} characters"))
-    if len(description) > DESCRIPTION_MAX_LENGTH:
+    if reason := secret_problem(secret):
+        problems.append(FieldProblem("secret", reason))
+    if limits.has_control_characters(description):
+        problems.append(FieldProblem("description", limits.CONTROL_CHARACTERS_REASON))
+    elif len(description) > DESCRIPTION_MAX_LENGTH:
         problems.append(FieldProblem("description", f"must be at most {DESCRIPTION_MAX_LENGTH} characters"))
     if problems:
         raise InvalidInput(problems)
     return EndpointValues(url=url, events=events, secret=secret, description=description)
+
+
+def secret_problem(secret: str) -> str | None:
+    """Why ``secret`` cannot sign deliveries; None if it can."""
+    if limits.has_control_characters(secret):
+        return limits.CONTROL_CHARACTERS_REASON
+    if not SECRET_MIN_LENGTH <= len(secret) <= SECRET_MAX_LENGTH:
+        return f"must be {SECRET_MIN_LENGTH} to {SECRET_MAX_LENGTH} characters"
+    if secret.startswith(STANDARD_SECRET_PREFIX):
+        low, high = STANDARD_KEY_BYTES
+        try:
+            key = base64.b64decode(secret.removeprefix(STANDARD_SECRET_PREFIX), validate=True)
+        except (binascii.Error, ValueError):
+            return f"after {STANDARD_SECRET_PREFIX} must be base64"
+        if not low <= len(key) <= high:
+            return f"after {STANDARD_SECRET_PREFIX} must be the base64 of {low} to {high} bytes"
+    return None
+
+
+def signing_key(secret: str) -> bytes:
+    """The HMAC key of a secret: a ``whsec_`` secret's decoded bytes, as the standard has
+    it; any other secret's UTF-8 bytes."""
+    if secret.startswith(STANDARD_SECRET_PREFIX):
+        return base64.b64decode(secret.removeprefix(STANDARD_SECRET_PREFIX))
+    return secret.encode()
+
+
+def signing_secrets(secret: str, previous: str | None, previous_until: datetime | None,
+                    now: datetime) -> tuple[str, ...]:
+    """The secrets a delivery is signed with now: the current one, and during a rotation's
+    overlap the previous one too."""
+    if previous and previous_until is not None and _aware(previous_until) > now:
+        return (secret, previous)
+    return (secret,)
+
+
+def _aware(moment: datetime) -> datetime:
+    # SQLite gives back naive UTC.
+    return moment if moment.tzinfo else moment.replace(tzinfo=UTC)
+
+
+def delivery_headers(*, secrets: tuple[str, ...], event_id: str, event_type: str, timestamp: int,
+                     body: bytes) -> dict[str, str]:
+    """Every header of one attempt: the Standard Webhooks signature with each secret
+    (space-separated, the current one first), and the in-house headers of 0.1."""
+    signed_at = datetime.fromtimestamp(timestamp, tz=UTC)
+    signatures = " ".join(Webhook(signing_key(secret)).sign(event_id, signed_at, body) for secret in secrets)
+    return {
+        "Content-Type": "application/json",
+        ID_HEADER: event_id,
+        STANDARD_TIMESTAMP_HEADER: str(timestamp),
+        STANDARD_SIGNATURE_HEADER: signatures,
+        EVENT_ID_HEADER: event_id,
+        EVENT_TYPE_HEADER: event_type,
+        TIMESTAMP_HEADER: str(timestamp),
+        SIGNATURE_HEADER: signature(secrets[0], timestamp, body),
+    }
 
 
 def register_endpoint(session: Session, *, values: EndpointValues, actor: Actor) -> WebhookEndpoint:
@@ -109,6 +182,68 @@ def set_endpoint_active(session: Session, endpoint_id: int, *, active: bool, act
     return endpoint
 
 
+def rotate_secret(session: Session, endpoint_id: int, *, secret: str, overlap_s: float, actor: Actor) -> WebhookEndpoint:
+    """Admin: sign with a new secret from now on, and with the old one beside it for
+    ``overlap_s`` seconds, so that the receiver can switch at any time within it."""
+    actor.require_role("admin", "Rotating a webhook secret")
+    endpoint = get_endpoint(session, endpoint_id)
+    problems = []
+    if reason := secret_problem(secret or ""):
+        problems.append(FieldProblem("secret", reason))
+    elif secret == endpoint.secret:
+        problems.append(FieldProblem("secret", "must differ from the current secret"))
+    if not 0 <= overlap_s <= ROTATION_OVERLAP_MAX_S:
+        problems.append(FieldProblem("overlap_seconds", f"must be 0 to {ROTATION_OVERLAP_MAX_S} seconds (7 days)"))
+    if problems:
+        raise InvalidInput(problems)
+    until = utcnow() + timedelta(seconds=overlap_s)
+    endpoint.previous_secret, endpoint.previous_secret_until = (endpoint.secret, until) if overlap_s > 0 else (None, None)
+    endpoint.secret = secret
+    record_event(
+        session, action="webhook_endpoint.secret_rotated", entity="webhook_endpoint", entity_id=endpoint.id,
+        actor=actor, details={"url": endpoint.url, "previous_secret_until": _timestamp(until) if overlap_s > 0 else None},
+    )
+    return endpoint
+
+
+def rotation_ends_at(endpoint: WebhookEndpoint, now: datetime | None = None) -> datetime | None:
+    """Until when the previous secret still signs; None when no rotation is under way."""
+    if endpoint.previous_secret is None or endpoint.previous_secret_until is None:
+        return None
+    until = _aware(endpoint.previous_secret_until)
+    return until if until > (now or utcnow()) else None
+
+
+def send_test_event(session: Session, endpoint_id: int, *, actor: Actor) -> WebhookDelivery:
+    """Admin: put a ``webhook.test`` event in the endpoint's outbox, to check the receiver
+    and its signature check. It is sent like any other, even to a paused endpoint once resumed."""
+    actor.require_role("admin", "Sending a test webhook event")
+    endpoint = get_endpoint(session, endpoint_id)
+    event_id = str(uuid.uuid4())
+    payload = {
+        "id": event_id, "type": TEST_EVENT, "occurred_at": _timestamp(utcnow()),
+        "endpoint": {"id": endpoint.id, "href": f"/api/v1/webhooks/{endpoint.id}"},
+    }
+    delivery = WebhookDelivery(endpoint_id=endpoint.id, event_id=event_id, event_type=TEST_EVENT, payload=payload)
+    insert_record(session, delivery)
+    record_event(session, action="webhook_endpoint.test_sent", entity="webhook_endpoint", entity_id=endpoint.id,
+                 actor=actor, details={"delivery_id": delivery.id})
+    return delivery
+
+
+def redeliver(session: Session, endpoint_id: int, delivery_id: int, *, actor: Actor) -> WebhookDelivery:
+    """Admin: send a delivery again, now, whatever became of it. The receiver gets the same
+    event (same ``webhook-id``), signed anew. A delivery that had used all its attempts
+    gets one more; one that was delivered or is still pending gets the usual retries."""
+    actor.require_role("admin", "Redelivering a webhook event")
+    delivery = get_delivery(session, endpoint_id, delivery_id).delivery
+    delivery.status = "pending"
+    delivery.next_attempt_at = utcnow()
+    record_event(session, action="webhook_delivery.redelivered", entity="webhook_delivery", entity_id=delivery.id,
+                 actor=actor, details={"endpoint_id": endpoint_id, "event_id": delivery.event_id})
+    return delivery
+
+
 def get_endpoint(session: Session, endpoint_id: int) -> WebhookEndpoint:
     endpoint = session.get(WebhookEndpoint, endpoint_id) if limits.is_record_id(endpoint_id) else None
     if endpoint is None:
@@ -129,6 +264,19 @@ def list_deliveries(session: Session, endpoint_id: int, *, limit: int = 50) -> l
         .order_by(WebhookDelivery.id.desc())
         .limit(limit)
     ).all()
+    return _with_attempts(session, deliveries)
+
+
+def get_delivery(session: Session, endpoint_id: int, delivery_id: int) -> DeliveryView:
+    get_endpoint(session, endpoint_id)
+    delivery = session.get(WebhookDelivery, delivery_id) if limits.is_record_id(delivery_id) else None
+    if delivery is None or delivery.endpoint_id != endpoint_id:
+        raise NotFound(f"delivery {delivery_id} of webhook endpoint {endpoint_id} does not exist")
+    [view] = _with_attempts(session, [delivery])
+    return view
+
+
+def _with_attempts(session: Session, deliveries) -> list[DeliveryView]:
     attempts: dict[int, list[WebhookAttempt]] = {delivery.id: [] for delivery in deliveries}
     if attempts:
         for attempt in session.scalars(

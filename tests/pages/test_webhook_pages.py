@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from app.webhook_sender import RetryPolicy, WebhookSender
+from tests.support.webhook_receiver import LOOPBACK_RECEIVERS, WebhookReceiver
 
 from .conftest import make_page_settings
 from .helpers import saved_assessment_id
@@ -35,7 +36,8 @@ def test_an_admin_registers_an_endpoint_and_sees_its_failed_attempts(login_as, p
     assert SECRET not in listing
 
     assessment_id = saved_assessment_id(login_as("pia"))
-    sender = WebhookSender(page_app.state.session_factory, policy=RetryPolicy(10.0, 3600.0, 15), timeout_s=2.0)
+    sender = WebhookSender(page_app.state.session_factory, policy=RetryPolicy(10.0, 3600.0, 15), timeout_s=2.0,
+                           addresses=LOOPBACK_RECEIVERS)
     try:
         assert sender.deliver_due() == 0  # nothing listens on port 9
     finally:
@@ -94,3 +96,67 @@ def test_an_endpoint_id_no_record_can_have_is_not_found(login_as, endpoint_id):
     assert admin.get(f"/catalogue/webhooks/{endpoint_id}").status_code == 404
     admin.get("/catalogue/webhooks")
     assert admin.post_form(f"/catalogue/webhooks/{endpoint_id}/active", {"active": "false"}).status_code == 404
+
+
+def _sender(page_app) -> WebhookSender:
+    return WebhookSender(page_app.state.session_factory, policy=RetryPolicy(10.0, 3600.0, 15), timeout_s=5.0,
+                         addresses=LOOPBACK_RECEIVERS)
+
+
+def test_an_admin_sends_a_test_event_and_sends_a_delivery_again_from_the_page(login_as, page_app):
+    receiver = WebhookReceiver().start()
+    try:
+        admin = login_as("adam")
+        admin.get("/catalogue/webhooks")
+        assert _register(admin, url=receiver.url).status_code == 303
+        admin.get("/catalogue/webhooks/1")
+        sent = admin.post_form("/catalogue/webhooks/1/test", {})
+        assert (sent.status_code, sent.headers["location"]) == (303, "/catalogue/webhooks/1?done=test")
+        assert "A test event is on its way" in admin.get("/catalogue/webhooks/1?done=test").text
+        sender = _sender(page_app)
+        try:
+            assert sender.deliver_due() == 1
+            detail = admin.get("/catalogue/webhooks/1").text
+            assert "Test event" in detail and 'data-status="delivered"' in detail
+            again = admin.post_form("/catalogue/webhooks/1/deliveries/1/redeliver", {})
+            assert again.status_code == 303
+            assert 'data-status="pending"' in admin.get("/catalogue/webhooks/1?done=redelivered").text
+            assert sender.deliver_due() == 1
+        finally:
+            sender.close()
+        assert admin.post_form("/catalogue/webhooks/1/deliveries/99/redeliver", {}).status_code == 404
+    finally:
+        receiver.stop()
+    first, second = receiver.received
+    assert first.event["type"] == "webhook.test" and first.headers["webhook-id"] == second.headers["webhook-id"]
+    assert first.verifies_with(SECRET.encode())
+
+
+def test_an_admin_rotates_the_secret_from_the_page(login_as, page_app):
+    receiver = WebhookReceiver().start()
+    new_secret = "the-next-shared-secret-4567"
+    try:
+        admin = login_as("adam")
+        admin.get("/catalogue/webhooks")
+        assert _register(admin, url=receiver.url).status_code == 303
+        admin.get("/catalogue/webhooks/1")
+        refused = admin.post_form("/catalogue/webhooks/1/secret", {"secret": "short", "overlap_hours": "2"})
+        assert refused.status_code == 422
+        assert 'id="secret-error" data-error-for="secret">Must be 16 to 200 characters.' in refused.text
+        refused = admin.post_form("/catalogue/webhooks/1/secret", {"secret": new_secret, "overlap_hours": "a day"})
+        assert 'id="overlap_hours-error" data-error-for="overlap_hours">Must be a number of hours' in refused.text
+        rotated = admin.post_form("/catalogue/webhooks/1/secret", {"secret": new_secret, "overlap_hours": "2"})
+        assert rotated.status_code == 303
+        detail = admin.get("/catalogue/webhooks/1?done=rotated").text
+        assert "The secret is rotated" in detail and 'data-rotation="under-way"' in detail
+        assert new_secret not in detail and SECRET not in detail
+        admin.post_form("/catalogue/webhooks/1/test", {})
+        sender = _sender(page_app)
+        try:
+            assert sender.deliver_due() == 1
+        finally:
+            sender.close()
+    finally:
+        receiver.stop()
+    [request] = receiver.received
+    assert request.verifies_with(new_secret.encode()) and request.verifies_with(SECRET.encode())

@@ -34,6 +34,9 @@ def server_environment(database_url: str, **overrides: str) -> dict[str, str]:
         ROLLOVER_SECRET_KEY=TEST_SECRET_KEY,
         ROLLOVER_LOG_FORMAT="json",
         ROLLOVER_WEBHOOK_POLL_SECONDS="0.2",
+        # The tests' webhook receivers listen on loopback ports.
+        ROLLOVER_WEBHOOK_ALLOW_PRIVATE="true",
+        ROLLOVER_WEBHOOK_ALLOWED_PORTS="1-65535",
     )
     environment.update(overrides)
     return environment
