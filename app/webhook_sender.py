@@ -38,12 +38,12 @@ import uuid
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass
-from datetime import datetime, timedelta
+from datetime import UTC, datetime, timedelta
 
 import httpcore
 import httpx
 import orjson
-from sqlalchemy import func, insert, or_, select, update
+from sqlalchemy import bindparam, func, insert, or_, select, update
 from sqlalchemy.orm import Session, sessionmaker
 
 from app import metrics
@@ -67,6 +67,9 @@ LEASE_MARGIN_S = 30.0
 # An answer's body is read up to this much, so that the connection can be kept; the
 # status is all that counts.
 _ANSWER_READ_LIMIT = 64 * 1024
+# How many of an endpoint's due deliveries one worker takes in turn before the
+# sender looks again.
+BATCH_PER_ENDPOINT = 50
 # Retries are spread by this fraction either way, so that endpoints that failed together
 # do not all come back at the same second.
 RETRY_JITTER = 0.1
@@ -222,6 +225,40 @@ class _Connections:
         self._pool.close()
 
 
+_OUTBOX = WebhookDelivery.__table__
+_LEASE_FREE = or_(_OUTBOX.c.locked_until.is_(None), _OUTBOX.c.locked_until < bindparam("now"))
+# Built once: building a statement costs more than running it.
+_CLAIM = (
+    update(_OUTBOX)
+    .where(_OUTBOX.c.id == bindparam("delivery_id"), _OUTBOX.c.status == "pending",
+           _OUTBOX.c.next_attempt_at <= bindparam("due_by"), _LEASE_FREE)
+    .values(locked_until=bindparam("lease_until"), lease_token=bindparam("token"), attempts=_OUTBOX.c.attempts + 1)
+    .returning(_OUTBOX.c.attempts, _OUTBOX.c.event_id, _OUTBOX.c.event_type, _OUTBOX.c.payload)
+)
+_HELD = (_OUTBOX.c.id == bindparam("delivery_id")) & (_OUTBOX.c.lease_token == bindparam("token")) & (
+    _OUTBOX.c.locked_until >= bindparam("now"))
+_COMPLETE = {
+    "delivered": update(_OUTBOX).where(_HELD).values(
+        status="delivered", delivered_at=bindparam("now"), last_error=None, locked_until=None, lease_token=None),
+    "failed": update(_OUTBOX).where(_HELD).values(
+        status="failed", last_error=bindparam("error"), locked_until=None, lease_token=None),
+    "pending": update(_OUTBOX).where(_HELD).values(
+        status="pending", next_attempt_at=bindparam("retry_at"), last_error=bindparam("error"), locked_until=None,
+        lease_token=None),
+}
+_RECORD_ATTEMPT = insert(WebhookAttempt.__table__)
+
+
+@dataclass(frozen=True)
+class _EndpointBatch:
+    """The next due deliveries of one endpoint, in order, and what signing them needs."""
+
+    endpoint_id: int
+    url: str
+    secrets: tuple[str, ...]
+    delivery_ids: tuple[int, ...]
+
+
 @dataclass(frozen=True)
 class _Claimed:
     delivery_id: int
@@ -230,8 +267,6 @@ class _Claimed:
     event_id: str
     event_type: str
     payload: dict
-    url: str
-    secrets: tuple[str, ...]
 
 
 class WebhookSender:
@@ -240,6 +275,7 @@ class WebhookSender:
         addresses: AddressPolicy | None = None, workers: int = 16,
     ) -> None:
         self._session_factory = session_factory
+        self._engine = session_factory.kw["bind"]
         self._policy = policy
         self._timeout_s = timeout_s
         self._addresses = addresses or AddressPolicy()
@@ -258,10 +294,11 @@ class WebhookSender:
 
     # Choosing what to send -------------------------------------------------------------
 
-    def _next_due(self, *, due_by: datetime, busy: set[int], limit: int) -> list[tuple[int, int]]:
-        """(endpoint id, delivery id) of the first due delivery of up to ``limit`` active
-        endpoints, earliest first. An endpoint whose first due delivery is held by a lease
-        (in flight here or at another sender) waits, so that its order is kept."""
+    def _due_batches(self, *, due_by: datetime, busy: set[int], limit: int) -> list[_EndpointBatch]:
+        """Up to ``limit`` endpoints' next due deliveries (each at most ``BATCH_PER_ENDPOINT``,
+        earliest first), the endpoints whose first is due earliest first. An endpoint whose
+        first due delivery is held by a lease (in flight here or at another sender) waits,
+        so that its order is kept."""
         ranked = (
             select(
                 WebhookDelivery.id, WebhookDelivery.endpoint_id, WebhookDelivery.next_attempt_at,
@@ -278,46 +315,58 @@ class WebhookSender:
         )
         now = utcnow()
         query = (
-            select(ranked.c.endpoint_id, ranked.c.id)
-            .where(ranked.c.place == 1, or_(ranked.c.locked_until.is_(None), ranked.c.locked_until < now))
-            .order_by(ranked.c.next_attempt_at, ranked.c.id)
-            .limit(limit + len(busy))
+            select(ranked.c.endpoint_id, ranked.c.id, ranked.c.place, ranked.c.locked_until, ranked.c.next_attempt_at)
+            .where(ranked.c.place <= BATCH_PER_ENDPOINT)
+            .order_by(ranked.c.endpoint_id, ranked.c.place)
         )
         with self._session_factory() as session:
-            rows = session.execute(query).all()
-        return [(endpoint_id, delivery_id) for endpoint_id, delivery_id in rows if endpoint_id not in busy][:limit]
+            chosen: dict[int, list[int]] = {}
+            first_due: dict[int, tuple[datetime, int]] = {}
+            skipped = set(busy)
+            for endpoint_id, delivery_id, place, locked_until, next_attempt_at in session.execute(query):
+                if endpoint_id in skipped:
+                    continue
+                if place == 1:
+                    if locked_until is not None and _aware(locked_until) >= now:
+                        skipped.add(endpoint_id)
+                        continue
+                    first_due[endpoint_id] = (_aware(next_attempt_at), delivery_id)
+                chosen.setdefault(endpoint_id, []).append(delivery_id)
+            order = sorted(first_due, key=first_due.__getitem__)[:limit]
+            endpoints = {
+                endpoint.id: endpoint
+                for endpoint in session.execute(
+                    select(WebhookEndpoint.id, WebhookEndpoint.url, WebhookEndpoint.secret,
+                           WebhookEndpoint.previous_secret, WebhookEndpoint.previous_secret_until)
+                    .where(WebhookEndpoint.id.in_(order))
+                )
+            } if order else {}
+        return [
+            _EndpointBatch(
+                endpoint_id=endpoint_id, url=endpoints[endpoint_id].url,
+                secrets=webhooks.signing_secrets(endpoints[endpoint_id].secret, endpoints[endpoint_id].previous_secret,
+                                                 endpoints[endpoint_id].previous_secret_until, now),
+                delivery_ids=tuple(chosen[endpoint_id]),
+            )
+            for endpoint_id in order
+        ]
 
     # One attempt -----------------------------------------------------------------------
 
-    def _claim(self, delivery_id: int) -> _Claimed | None:
+    def _claim(self, delivery_id: int, due_by: datetime) -> _Claimed | None:
         """Lease the delivery and count the attempt, just before sending it; None if it is
         no longer pending, not due, or held by another sender."""
         now = utcnow()
         token = uuid.uuid4().hex
-        with self._session_factory.begin() as session:
-            taken = session.execute(
-                update(WebhookDelivery)
-                .where(WebhookDelivery.id == delivery_id, WebhookDelivery.status == "pending",
-                       WebhookDelivery.next_attempt_at <= now,
-                       or_(WebhookDelivery.locked_until.is_(None), WebhookDelivery.locked_until < now))
-                .values(locked_until=now + timedelta(seconds=self._timeout_s + LEASE_MARGIN_S), lease_token=token,
-                        attempts=WebhookDelivery.attempts + 1)
-                .execution_options(synchronize_session=False)
-            ).rowcount
-            if taken != 1:
-                return None
-            row = session.execute(
-                select(WebhookDelivery.attempts, WebhookDelivery.event_id, WebhookDelivery.event_type,
-                       WebhookDelivery.payload, WebhookEndpoint.url, WebhookEndpoint.secret,
-                       WebhookEndpoint.previous_secret, WebhookEndpoint.previous_secret_until)
-                .join(WebhookEndpoint, WebhookEndpoint.id == WebhookDelivery.endpoint_id)
-                .where(WebhookDelivery.id == delivery_id)
-            ).one()
-        return _Claimed(
-            delivery_id=delivery_id, token=token, number=row.attempts, event_id=row.event_id,
-            event_type=row.event_type, payload=row.payload, url=row.url,
-            secrets=webhooks.signing_secrets(row.secret, row.previous_secret, row.previous_secret_until, now),
-        )
+        with self._engine.begin() as connection:
+            row = connection.execute(_CLAIM, {
+                "delivery_id": delivery_id, "due_by": due_by, "now": now, "token": token,
+                "lease_until": now + timedelta(seconds=self._timeout_s + LEASE_MARGIN_S),
+            }).one_or_none()
+        if row is None:
+            return None
+        return _Claimed(delivery_id=delivery_id, token=token, number=row.attempts, event_id=row.event_id,
+                        event_type=row.event_type, payload=row.payload)
 
     def _connections(self) -> _Connections:
         connections = getattr(self._local, "connections", None)
@@ -330,15 +379,15 @@ class WebhookSender:
     def _post(self, url: str, body: bytes, headers: dict[str, str]) -> int:
         return self._connections().post(parsed_url(url), body, headers, self._timeout_s)
 
-    def _send(self, claimed: _Claimed) -> _Outcome:
-        body = orjson.dumps(claimed.payload)
-        headers = webhooks.delivery_headers(
-            secrets=claimed.secrets, event_id=claimed.event_id, event_type=claimed.event_type,
-            timestamp=int(time.time()), body=body,
-        )
+    def _send(self, batch: _EndpointBatch, claimed: _Claimed) -> _Outcome:
         started = time.perf_counter()
         try:
-            status_code = self._post(claimed.url, body, headers)
+            body = orjson.dumps(claimed.payload)
+            headers = webhooks.delivery_headers(
+                secrets=batch.secrets, event_id=claimed.event_id, event_type=claimed.event_type,
+                timestamp=int(time.time()), body=body,
+            )
+            status_code = self._post(batch.url, body, headers)
         except Exception as error:
             # Whatever one endpoint raises is its own failed attempt, never the round's.
             return _Outcome(None, False, generic_reason(error), (time.perf_counter() - started) * 1000)
@@ -352,36 +401,33 @@ class WebhookSender:
         result for the metrics, or None when the lease was lost."""
         now = utcnow()
         if outcome.succeeded:
-            values = {"status": "delivered", "delivered_at": now, "last_error": None}
+            status = "delivered"
         elif claimed.number >= self._policy.max_attempts:
-            values = {"status": "failed", "last_error": outcome.error}
+            status = "failed"
         else:
-            retry_at = now + timedelta(seconds=self._policy.delay_after(claimed.number))
-            values = {"status": "pending", "next_attempt_at": retry_at, "last_error": outcome.error}
-        with self._session_factory.begin() as session:
-            held = session.execute(
-                update(WebhookDelivery)
-                .where(WebhookDelivery.id == claimed.delivery_id, WebhookDelivery.lease_token == claimed.token,
-                       WebhookDelivery.locked_until >= now)
-                .values(locked_until=None, lease_token=None, **values)
-                .execution_options(synchronize_session=False)
-            ).rowcount
+            status = "pending"
+        retry_at = now + timedelta(seconds=self._policy.delay_after(claimed.number))
+        with self._engine.begin() as connection:
+            held = connection.execute(_COMPLETE[status], {
+                "delivery_id": claimed.delivery_id, "token": claimed.token, "now": now, "error": outcome.error,
+                "retry_at": retry_at,
+            }).rowcount
             if held != 1:
                 return None
-            session.execute(
-                insert(WebhookAttempt.__table__),
-                {"delivery_id": claimed.delivery_id, "number": claimed.number, "at": now,
-                 "duration_ms": outcome.duration_ms, "status_code": outcome.status_code,
-                 "succeeded": outcome.succeeded, "error": outcome.error},
-            )
-        return {"delivered": "delivered", "failed": "given_up", "pending": "retry"}[values["status"]]
+            connection.execute(_RECORD_ATTEMPT, {
+                "delivery_id": claimed.delivery_id, "number": claimed.number, "at": now,
+                "duration_ms": outcome.duration_ms, "status_code": outcome.status_code,
+                "succeeded": outcome.succeeded, "error": outcome.error,
+            })
+        return {"delivered": "delivered", "failed": "given_up", "pending": "retry"}[status]
 
-    def _attempt(self, delivery_id: int) -> bool:
-        """Claim, send and store one delivery; whether it was delivered."""
-        claimed = self._claim(delivery_id)
+    def _attempt(self, batch: _EndpointBatch, delivery_id: int, due_by: datetime) -> bool | None:
+        """Claim, send and store one delivery: whether it was delivered, None if another
+        sender had it."""
+        claimed = self._claim(delivery_id, due_by)
         if claimed is None:
-            return False
-        outcome = self._send(claimed)
+            return None
+        outcome = self._send(batch, claimed)
         result = self._complete(claimed, outcome)
         context = {"delivery_id": delivery_id, "event_id": claimed.event_id}
         if result is None:
@@ -395,47 +441,62 @@ class WebhookSender:
             result if outcome.succeeded else f"{outcome.error}; {result}", extra=context)
         return outcome.succeeded
 
+    def _serve_endpoint(self, batch: _EndpointBatch, due_by: datetime, stop: threading.Event | None) -> int:
+        """One worker's turn at one endpoint: its batch in order, until the end, a failed
+        attempt (the rest wait their retry behind it, not a worker each) or ``stop``."""
+        delivered = 0
+        for delivery_id in batch.delivery_ids:
+            if stop is not None and stop.is_set():
+                break
+            succeeded = self._attempt(batch, delivery_id, due_by)
+            if succeeded is None:
+                # Another sender has it (or it is no longer due): its order is that sender's now.
+                break
+            if not succeeded:
+                break
+            delivered += 1
+        return delivered
+
     # Rounds ----------------------------------------------------------------------------
 
     def _serve(self, stop: threading.Event | None, poll_s: float) -> int:
-        """Keep the workers busy with due deliveries, one per endpoint at a time. With
-        ``stop`` None: until nothing that was due when it started is left; else until stop."""
+        """Keep the workers busy, one endpoint each. With ``stop`` None: until nothing that
+        was due when it started is left; else until ``stop`` is set."""
         started = utcnow()
         in_flight: dict[Future, int] = {}
         delivered = 0
+
+        def collect(futures) -> None:
+            nonlocal delivered
+            for future in futures:
+                in_flight.pop(future, None)
+                try:
+                    delivered += future.result()
+                except Exception:
+                    # The database may be briefly unreachable; the outbox keeps everything.
+                    logger.exception("webhook sender: an attempt could not be stored; it is retried")
+
         try:
             while stop is None or not stop.is_set():
                 free = self._workers - len(in_flight)
-                found = []
                 if free > 0:
-                    found = self._next_due(due_by=started if stop is None else utcnow(),
-                                           busy=set(in_flight.values()), limit=free)
-                    for endpoint_id, delivery_id in found:
-                        in_flight[self._pool.submit(self._attempt, delivery_id)] = endpoint_id
+                    due_by = started if stop is None else utcnow()
+                    for batch in self._due_batches(due_by=due_by, busy=set(in_flight.values()), limit=free):
+                        future = self._pool.submit(self._serve_endpoint, batch, due_by, stop)
+                        in_flight[future] = batch.endpoint_id
                 if not in_flight:
                     if stop is None:
                         break
                     stop.wait(poll_s)
                     continue
                 done, _ = wait(in_flight, timeout=None if stop is None else poll_s, return_when=FIRST_COMPLETED)
-                for future in done:
-                    del in_flight[future]
-                    try:
-                        delivered += future.result()
-                    except Exception:
-                        # The database may be briefly unreachable; the outbox keeps everything.
-                        logger.exception("webhook sender: an attempt could not be stored; it is retried")
+                collect(done)
         finally:
-            for future in wait(in_flight).done:
-                try:
-                    delivered += future.result()
-                except Exception:
-                    logger.exception("webhook sender: an attempt could not be stored; it is retried")
+            collect(wait(list(in_flight)).done)
         return delivered
 
     def deliver_due(self) -> int:
-        """Send every delivery that is due now (and what becomes due behind it on the same
-        endpoint); how many were delivered."""
+        """Send every delivery that is due now, each endpoint's in order; how many were delivered."""
         return self._serve(None, 0.0)
 
     def run(self, stop: threading.Event, poll_s: float) -> None:
@@ -447,6 +508,11 @@ class WebhookSender:
                 # The database may be briefly unreachable; the outbox keeps everything.
                 logger.exception("webhook sender: a round failed; retrying in %g s", poll_s)
                 stop.wait(poll_s)
+
+
+def _aware(moment: datetime) -> datetime:
+    # SQLite gives back naive UTC.
+    return moment if moment.tzinfo else moment.replace(tzinfo=UTC)
 
 
 def sender_for(settings) -> tuple[WebhookSender, Callable[[], None]]:

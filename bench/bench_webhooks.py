@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import socket
+import subprocess
 import sys
 import tempfile
 import threading
@@ -50,34 +51,62 @@ LOOPBACK = AddressPolicy(allowed_ports=frozenset(range(1, 65536)), allow_private
 WORKERS = 16
 
 
+_RECEIVER = r"""
+import sys, threading
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+count = 0
+lock = threading.Lock()
+
+
+class Handler(BaseHTTPRequestHandler):
+    protocol_version = "HTTP/1.1"
+
+    def do_POST(self):
+        global count
+        self.rfile.read(int(self.headers.get("Content-Length", "0")))
+        with lock:
+            count += 1
+        self.send_response(204)
+        self.send_header("Content-Length", "0")
+        self.end_headers()
+
+    def do_GET(self):
+        body = str(count).encode()
+        self.send_response(200)
+        self.send_header("Content-Length", str(len(body)))
+        self.end_headers()
+        self.wfile.write(body)
+
+    def log_message(self, *args):
+        pass
+
+
+server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+server.daemon_threads = True
+print(server.server_address[1], flush=True)
+server.serve_forever()
+"""
+
+
 class FastReceiver:
+    """A receiver in a process of its own (as a booking system is), answering 204 at once,
+    with keep-alive; GET tells how many POSTs it has had."""
+
     def __init__(self) -> None:
-        self.count = 0
-        self._lock = threading.Lock()
-        receiver = self
+        self._process = subprocess.Popen([sys.executable, "-c", _RECEIVER], stdout=subprocess.PIPE, text=True)
+        port = int(self._process.stdout.readline())
+        self.url = f"http://127.0.0.1:{port}/hooks"
+        self._http = httpx.Client()
 
-        class Handler(BaseHTTPRequestHandler):
-            protocol_version = "HTTP/1.1"
-
-            def do_POST(self) -> None:  # noqa: N802
-                self.rfile.read(int(self.headers.get("Content-Length", "0")))
-                with receiver._lock:
-                    receiver.count += 1
-                self.send_response(204)
-                self.send_header("Content-Length", "0")
-                self.end_headers()
-
-            def log_message(self, *args) -> None:
-                pass
-
-        self._server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
-        self._server.daemon_threads = True
-        self.url = f"http://127.0.0.1:{self._server.server_address[1]}/hooks"
-        threading.Thread(target=self._server.serve_forever, daemon=True).start()
+    @property
+    def count(self) -> int:
+        return int(self._http.get(self.url).text)
 
     def stop(self) -> None:
-        self._server.shutdown()
-        self._server.server_close()
+        self._http.close()
+        self._process.terminate()
+        self._process.wait(10)
 
 
 class HangingReceiver:
@@ -161,7 +190,7 @@ def sender_run(database_url: str, endpoints: int, events: int) -> tuple[float, i
         thread.start()
         deadline = time.monotonic() + 120
         while fast.count < expected and time.monotonic() < deadline:
-            time.sleep(0.01)
+            time.sleep(0.02)
         elapsed = time.perf_counter() - started
         got = fast.count
         stop.set()

@@ -1,6 +1,6 @@
 from fastapi import APIRouter, FastAPI, Query, Response, status
 
-from app.api.deps import AdminActor, PathId, SessionDep
+from app.api.deps import AdminActor, PathId, SessionDep, SettingsDep
 from app.api.routing import ApiRoute
 from app.schemas import (
     AssessmentEvent,
@@ -14,6 +14,7 @@ from app.schemas import (
     webhook_endpoint_out,
 )
 from app.services import webhooks
+from app.services.webhook_urls import AddressPolicy
 
 router = APIRouter(prefix="/webhooks", tags=["webhooks"], route_class=ApiRoute)
 
@@ -35,13 +36,13 @@ def list_endpoints(session: SessionDep, actor: AdminActor) -> list[WebhookEndpoi
     "the signature check).",
 )
 def register_endpoint(
-    body: WebhookEndpointIn, session: SessionDep, actor: AdminActor, response: Response
+    body: WebhookEndpointIn, session: SessionDep, actor: AdminActor, settings: SettingsDep, response: Response
 ) -> WebhookEndpointOut:
     endpoint = webhooks.register_endpoint(
         session,
         values=webhooks.EndpointValues(url=body.url, events=tuple(body.events), secret=body.secret,
                                        description=body.description),
-        actor=actor,
+        addresses=AddressPolicy.from_settings(settings), actor=actor,
     )
     response.headers["Location"] = f"/api/v1/webhooks/{endpoint.id}"
     return webhook_endpoint_out(endpoint)

@@ -16,6 +16,7 @@ from app.pages import forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import render
 from app.services import webhooks
+from app.services.webhook_urls import AddressPolicy
 from app.services.errors import InvalidInput, NotFound
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
@@ -73,7 +74,7 @@ def register(request: Request, user: User = Depends(current_user),
             db,
             values=webhooks.EndpointValues(url=raw["url"], events=tuple(raw["events"]),
                                            secret=str(form.get("secret", "")), description=raw["description"]),
-            actor=actor_of(user),
+            addresses=AddressPolicy.from_settings(request.app.state.settings), actor=actor_of(user),
         )
     except InvalidInput as error:
         db.rollback()

@@ -12,6 +12,7 @@ checked, not to a second lookup of the name, so DNS rebinding cannot switch it.
 
 from __future__ import annotations
 
+import functools
 import ipaddress
 import re
 import socket
@@ -75,6 +76,7 @@ def port_of(url: httpx.URL) -> int:
     return url.port or (443 if url.scheme == "https" else 80)
 
 
+@functools.lru_cache(maxsize=8)
 def parse_ports(text: str) -> frozenset[int]:
     """``"80,443,8000-8099"`` as a set of ports; a ``ValueError`` naming the bad part."""
     ports: set[int] = set()
@@ -138,6 +140,7 @@ def _ports_words(ports: Iterable[int]) -> str:
     return ", ".join(map(str, ports[:5])) + (", ..." if len(ports) > 5 else "")
 
 
+@functools.lru_cache(maxsize=1)
 def own_addresses() -> frozenset[IPAddress]:
     """The addresses this machine's name resolves to: the service must not call itself."""
     found: set[IPAddress] = set()
@@ -152,6 +155,23 @@ def own_addresses() -> frozenset[IPAddress]:
 
 class RefusedAddress(Exception):
     """The URL leads where the sender may not go; the message is for the admin."""
+
+
+def registration_refusal(url: httpx.URL, policy: AddressPolicy) -> str | None:
+    """What can be told of a URL before any lookup: its port, and its host if that is an
+    address in any numeric spelling (``2130706433``, ``0x7f000001``, ``127.1``). Names
+    are judged when the sender resolves them."""
+    port = port_of(url)
+    if refusal := policy.port_refusal(port):
+        return refusal
+    try:
+        answers = socket.getaddrinfo(url.host, port, type=socket.SOCK_STREAM, flags=socket.AI_NUMERICHOST)
+    except (OSError, UnicodeError):
+        return None  # a name
+    for info in answers:
+        if refusal := policy.refusal(ipaddress.ip_address(info[4][0].split("%")[0])):
+            return refusal + " (ROLLOVER_WEBHOOK_ALLOW_PRIVATE)"
+    return None
 
 
 def resolve(host: str, port: int, policy: AddressPolicy, *, getaddrinfo=None) -> IPAddress:

@@ -30,7 +30,13 @@ from app.models import WEBHOOK_EVENTS, Assessment, WebhookAttempt, WebhookDelive
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import FieldProblem, InvalidInput, NotFound
-from app.services.webhook_urls import URL_MAX_LENGTH, UnusableUrl, parsed_url
+from app.services.webhook_urls import (
+    URL_MAX_LENGTH,
+    AddressPolicy,
+    UnusableUrl,
+    parsed_url,
+    registration_refusal,
+)
 SECRET_MIN_LENGTH = 16
 SECRET_MAX_LENGTH = 200
 DESCRIPTION_MAX_LENGTH = 200
@@ -71,13 +77,16 @@ class DeliveryView:
     attempts: list[WebhookAttempt]
 
 
-def _checked(values: EndpointValues) -> EndpointValues:
+def _checked(values: EndpointValues, addresses: AddressPolicy) -> EndpointValues:
     problems = []
     url = (values.url or "").strip(" ")
     try:
-        parsed_url(url)
+        refusal = registration_refusal(parsed_url(url), addresses)
     except UnusableUrl as error:
         problems.append(FieldProblem("url", str(error)))
+    else:
+        if refusal:
+            problems.append(FieldProblem("url", f"is refused: {refusal}"))
     events = tuple(dict.fromkeys(values.events or ()))
     if not events:
         problems.append(FieldProblem("events", f"choose at least one of {', '.join(WEBHOOK_EVENTS)}"))
@@ -153,10 +162,12 @@ def delivery_headers(*, secrets: tuple[str, ...], event_id: str, event_type: str
     }
 
 
-def register_endpoint(session: Session, *, values: EndpointValues, actor: Actor) -> WebhookEndpoint:
-    """Admin: add an endpoint. It gets the events that happen from now on."""
+def register_endpoint(session: Session, *, values: EndpointValues, addresses: AddressPolicy,
+                      actor: Actor) -> WebhookEndpoint:
+    """Admin: add an endpoint. It gets the events that happen from now on. A URL whose port
+    or numeric host ``addresses`` refuses is refused now; a name is judged at send time."""
     actor.require_role("admin", "Registering a webhook endpoint")
-    values = _checked(values)
+    values = _checked(values, addresses)
     endpoint = WebhookEndpoint(
         url=values.url, events=list(values.events), secret=values.secret, description=values.description,
         active=True, created_by=actor.label,

@@ -16,7 +16,7 @@ SECRET = "booking-system-shared-secret-0123"
 @pytest.fixture
 def page_settings(database_url):
     # The webhook pages take ids and text straight to the database: both backends.
-    return make_page_settings(database_url)
+    return make_page_settings(database_url, webhook_allow_private=True, webhook_allowed_ports="1-65535")
 
 
 def _register(client, **changes):
@@ -160,3 +160,14 @@ def test_an_admin_rotates_the_secret_from_the_page(login_as, page_app):
         receiver.stop()
     [request] = receiver.received
     assert request.verifies_with(new_secret.encode()) and request.verifies_with(SECRET.encode())
+
+
+def test_by_default_an_internal_address_gets_its_message_next_to_the_field(login_as, page_app):
+    page_app.state.settings = page_app.state.settings.model_copy(
+        update={"webhook_allow_private": False, "webhook_allowed_ports": "80,443"})
+    admin = login_as("adam")
+    admin.get("/catalogue/webhooks")
+    response = _register(admin, url="http://169.254.169.254/latest/meta-data/")
+    assert response.status_code == 422
+    assert 'id="url-error" data-error-for="url">Is refused: the address is not public' in response.text
+    assert "No endpoint is registered." in response.text

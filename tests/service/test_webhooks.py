@@ -30,6 +30,12 @@ ALL_EVENTS = ["assessment.created", "assessment.approved", "assessment.rejected"
 
 
 @pytest.fixture
+def settings(database_url):
+    # The receivers listen on loopback ports: this terminal opts in to its own network.
+    return make_settings(database_url, webhook_allow_private=True, webhook_allowed_ports="1-65535")
+
+
+@pytest.fixture
 def receiver():
     server = WebhookReceiver().start()
     yield server
@@ -477,6 +483,31 @@ def test_only_ports_80_and_443_unless_configured(port, allowed):
     assert (refusal is None) is allowed
     wider = webhook_urls.AddressPolicy.from_settings(make_settings("sqlite://", webhook_allowed_ports="80,443,8000-8999"))
     assert wider.port_refusal(8443) is None and wider.port_refusal(9000) is not None
+
+
+@pytest.mark.parametrize("url", [
+    "http://127.0.0.1:5432/", "http://localhost:22/", "http://[::1]/", "http://0.0.0.0/", "http://2130706433/",
+    "http://0x7f000001/", "http://127.1/", "http://169.254.169.254/latest/meta-data/", "http://[::ffff:127.0.0.1]/",
+    "http://10.0.0.8/hooks", "https://192.168.1.20/hooks", "https://example.org:8443/hooks",
+])
+def test_by_default_a_url_with_an_internal_address_or_another_port_is_refused_at_registration(database_url, url):
+    from fastapi.testclient import TestClient
+
+    from app.main import create_app
+    from tests.conftest import create_api_key_headers
+
+    app = create_app(make_settings(database_url))
+    with TestClient(app) as client:
+        admin = create_api_key_headers(app, "catalogue-admin", "admin")
+        response = client.post("/api/v1/webhooks", headers=admin,
+                               json={"url": url, "events": ["assessment.created"], "secret": SECRET})
+        assert response.status_code == 422, response.text
+        [problem] = response.json()["error"]["fields"]
+        assert problem["field"] == "url" and problem["reason"].startswith("is refused: ")
+        assert client.get("/api/v1/webhooks", headers=admin).json() == []
+        allowed = client.post("/api/v1/webhooks", headers=admin, json={
+            "url": "https://booking.example.org/hooks", "events": ["assessment.created"], "secret": SECRET})
+        assert allowed.status_code == 201
 
 
 def test_by_default_the_sender_refuses_loopback_without_connecting(client, admin, booking, app, receiver):
