@@ -133,13 +133,20 @@ def describe_events(app: FastAPI) -> None:
     for event, summary in words.items():
         app.webhooks.add_api_route(
             event, _event_doc(AssessmentEvent), methods=["POST"], summary=summary, description=headers,
-            operation_id=_camel(event) + "Event", tags=["webhooks"], status_code=200,
+            operation_id=_camel(event) + "Event", tags=["webhooks"], **_ANSWER,
         )
     app.webhooks.add_api_route(
         webhooks.TEST_EVENT, _event_doc(TestEvent), methods=["POST"],
         summary="A test event an admin asked for (POST /api/v1/webhooks/{id}/test).", description=headers,
-        operation_id="webhookTestEvent", tags=["webhooks"], status_code=200,
+        operation_id="webhookTestEvent", tags=["webhooks"], **_ANSWER,
     )
+
+
+# What the receiver answers: any 2xx, no body needed.
+_ANSWER = {
+    "status_code": 204, "response_class": Response,
+    "responses": {204: {"description": "Accepted: any 2xx status; anything else is a failed attempt, retried"}},
+}
 
 
 def _camel(event: str) -> str:

@@ -16,8 +16,8 @@ from app.pages import forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import render
 from app.services import webhooks
-from app.services.webhook_urls import AddressPolicy
 from app.services.errors import InvalidInput, NotFound
+from app.services.webhook_urls import AddressPolicy
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 

@@ -18,10 +18,9 @@ from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
 from typing import Any
 
-from standardwebhooks import Webhook
-
 from sqlalchemy import insert, select
 from sqlalchemy.orm import Session
+from standardwebhooks import Webhook
 
 from app import limits
 from app.db import insert_record
@@ -31,12 +30,12 @@ from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import FieldProblem, InvalidInput, NotFound
 from app.services.webhook_urls import (
-    URL_MAX_LENGTH,
     AddressPolicy,
     UnusableUrl,
     parsed_url,
     registration_refusal,
 )
+
 SECRET_MIN_LENGTH = 16
 SECRET_MAX_LENGTH = 200
 DESCRIPTION_MAX_LENGTH = 200
