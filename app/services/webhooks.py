@@ -29,12 +29,8 @@ from app.models import WEBHOOK_EVENTS, Assessment, WebhookAttempt, WebhookDelive
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import FieldProblem, InvalidInput, NotFound
-from app.services.webhook_urls import (
-    AddressPolicy,
-    UnusableUrl,
-    parsed_url,
-    registration_refusal,
-)
+from app.services.webhook_urls import URL_MAX_LENGTH as URL_MAX_LENGTH  # the schema's and the form's limit too
+from app.services.webhook_urls import AddressPolicy, UnusableUrl, parsed_url, registration_refusal
 
 SECRET_MIN_LENGTH = 16
 SECRET_MAX_LENGTH = 200
