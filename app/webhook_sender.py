@@ -201,8 +201,8 @@ class _Connections:
     def post(self, url: httpx.URL, body: bytes, headers: dict[str, str], timeout_s: float) -> int:
         deadline = _Deadline(timeout_s)
         self._backend.deadline = deadline
-        self._backend.address = None
         port = port_of(url)
+        self._backend.address = None  # until this attempt's answer is checked
         self._backend.address = str(resolve(url.host, port, self._addresses))
         deadline.left()
         request_headers = [
