@@ -52,6 +52,7 @@ WORKERS = 16
 
 _RECEIVER = r"""
 import sys, threading
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 count = 0
 lock = threading.Lock()
