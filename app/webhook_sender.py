@@ -353,16 +353,15 @@ class WebhookSender:
 
     # One attempt -----------------------------------------------------------------------
 
-    def _claim(self, delivery_id: int, due_by: datetime) -> _Claimed | None:
+    def _claim(self, connection, delivery_id: int, due_by: datetime) -> _Claimed | None:
         """Lease the delivery and count the attempt, just before sending it; None if it is
         no longer pending, not due, or held by another sender."""
         now = utcnow()
         token = uuid.uuid4().hex
-        with self._engine.begin() as connection:
-            row = connection.execute(_CLAIM, {
-                "delivery_id": delivery_id, "due_by": due_by, "now": now, "token": token,
-                "lease_until": now + timedelta(seconds=self._timeout_s + LEASE_MARGIN_S),
-            }).one_or_none()
+        row = connection.execute(_CLAIM, {
+            "delivery_id": delivery_id, "due_by": due_by, "now": now, "token": token,
+            "lease_until": now + timedelta(seconds=self._timeout_s + LEASE_MARGIN_S),
+        }).one_or_none()
         if row is None:
             return None
         return _Claimed(delivery_id=delivery_id, token=token, number=row.attempts, event_id=row.event_id,
@@ -396,7 +395,7 @@ class WebhookSender:
             return _Outcome(status_code, True, None, duration_ms)
         return _Outcome(status_code, False, status_reason(status_code), duration_ms)
 
-    def _complete(self, claimed: _Claimed, outcome: _Outcome) -> str | None:
+    def _complete(self, connection, claimed: _Claimed, outcome: _Outcome) -> str | None:
         """Store the attempt and what follows from it, if the lease is still held; the
         result for the metrics, or None when the lease was lost."""
         now = utcnow()
@@ -406,55 +405,52 @@ class WebhookSender:
             status = "failed"
         else:
             status = "pending"
-        retry_at = now + timedelta(seconds=self._policy.delay_after(claimed.number))
-        with self._engine.begin() as connection:
-            held = connection.execute(_COMPLETE[status], {
-                "delivery_id": claimed.delivery_id, "token": claimed.token, "now": now, "error": outcome.error,
-                "retry_at": retry_at,
-            }).rowcount
-            if held != 1:
-                return None
-            connection.execute(_RECORD_ATTEMPT, {
-                "delivery_id": claimed.delivery_id, "number": claimed.number, "at": now,
-                "duration_ms": outcome.duration_ms, "status_code": outcome.status_code,
-                "succeeded": outcome.succeeded, "error": outcome.error,
-            })
+        held = connection.execute(_COMPLETE[status], {
+            "delivery_id": claimed.delivery_id, "token": claimed.token, "now": now, "error": outcome.error,
+            "retry_at": now + timedelta(seconds=self._policy.delay_after(claimed.number)),
+        }).rowcount
+        if held != 1:
+            return None
+        connection.execute(_RECORD_ATTEMPT, {
+            "delivery_id": claimed.delivery_id, "number": claimed.number, "at": now,
+            "duration_ms": outcome.duration_ms, "status_code": outcome.status_code,
+            "succeeded": outcome.succeeded, "error": outcome.error,
+        })
         return {"delivered": "delivered", "failed": "given_up", "pending": "retry"}[status]
 
-    def _attempt(self, batch: _EndpointBatch, delivery_id: int, due_by: datetime) -> bool | None:
-        """Claim, send and store one delivery: whether it was delivered, None if another
-        sender had it."""
-        claimed = self._claim(delivery_id, due_by)
-        if claimed is None:
-            return None
-        outcome = self._send(batch, claimed)
-        result = self._complete(claimed, outcome)
-        context = {"delivery_id": delivery_id, "event_id": claimed.event_id}
+    def _log(self, claimed: _Claimed, outcome: _Outcome, result: str | None) -> None:
+        context = {"delivery_id": claimed.delivery_id, "event_id": claimed.event_id}
         if result is None:
             logger.warning("webhook %s %s: attempt %d: the lease ran out before its result was stored; "
                            "another sender has the delivery", claimed.event_type, claimed.event_id, claimed.number,
                            extra=context)
-            return False
+            return
         metrics.record_webhook_attempt(result)
         log = logger.info if outcome.succeeded else logger.warning
         log("webhook %s %s: attempt %d: %s", claimed.event_type, claimed.event_id, claimed.number,
             result if outcome.succeeded else f"{outcome.error}; {result}", extra=context)
-        return outcome.succeeded
 
     def _serve_endpoint(self, batch: _EndpointBatch, due_by: datetime, stop: threading.Event | None) -> int:
         """One worker's turn at one endpoint: its batch in order, until the end, a failed
-        attempt (the rest wait their retry behind it, not a worker each) or ``stop``."""
+        attempt (the rest wait their retry behind it, not a worker each), a delivery another
+        sender holds, or ``stop``. Each result is stored in the transaction that leases the
+        next delivery, just before that one is sent."""
         delivered = 0
-        for delivery_id in batch.delivery_ids:
-            if stop is not None and stop.is_set():
-                break
-            succeeded = self._attempt(batch, delivery_id, due_by)
-            if succeeded is None:
-                # Another sender has it (or it is no longer due): its order is that sender's now.
-                break
-            if not succeeded:
+        upcoming = iter(batch.delivery_ids)
+        with self._engine.begin() as connection:
+            claimed = self._claim(connection, next(upcoming), due_by)
+        while claimed is not None:
+            outcome = self._send(batch, claimed)
+            following = next(upcoming, None) if outcome.succeeded and not (stop and stop.is_set()) else None
+            with self._engine.begin() as connection:
+                result = self._complete(connection, claimed, outcome)
+                lease_held = result is not None
+                next_claimed = self._claim(connection, following, due_by) if lease_held and following else None
+            self._log(claimed, outcome, result)
+            if not (outcome.succeeded and lease_held):
                 break
             delivered += 1
+            claimed = next_claimed
         return delivered
 
     # Rounds ----------------------------------------------------------------------------
