@@ -12,6 +12,7 @@ checked, not to a second lookup of the name, so DNS rebinding cannot switch it.
 
 from __future__ import annotations
 
+import functools
 import ipaddress
 import re
 import socket
@@ -75,6 +76,7 @@ def port_of(url: httpx.URL) -> int:
     return url.port or (443 if url.scheme == "https" else 80)
 
 
+@functools.lru_cache(maxsize=8)
 def parse_ports(text: str) -> frozenset[int]:
     """``"80,443,8000-8099"`` as a set of ports; a ``ValueError`` naming the bad part."""
     ports: set[int] = set()
@@ -93,7 +95,7 @@ def parse_ports(text: str) -> frozenset[int]:
 
 
 def _plain(address: IPAddress) -> IPAddress:
-    """An IPv4-mapped or 6to4/NAT64-free IPv6 address as the IPv4 address it stands for."""
+    """An IPv4-mapped IPv6 address (``::ffff:127.0.0.1``) as the IPv4 address it stands for."""
     if isinstance(address, ipaddress.IPv6Address) and address.ipv4_mapped is not None:
         return address.ipv4_mapped
     return address
@@ -138,6 +140,7 @@ def _ports_words(ports: Iterable[int]) -> str:
     return ", ".join(map(str, ports[:5])) + (", ..." if len(ports) > 5 else "")
 
 
+@functools.lru_cache(maxsize=1)
 def own_addresses() -> frozenset[IPAddress]:
     """The addresses this machine's name resolves to: the service must not call itself."""
     found: set[IPAddress] = set()
@@ -154,7 +157,24 @@ class RefusedAddress(Exception):
     """The URL leads where the sender may not go; the message is for the admin."""
 
 
-def resolve(host: str, port: int, policy: AddressPolicy, *, getaddrinfo=socket.getaddrinfo) -> IPAddress:
+def registration_refusal(url: httpx.URL, policy: AddressPolicy) -> str | None:
+    """What can be told of a URL before any lookup: its port, and its host if that is an
+    address in any numeric spelling (``2130706433``, ``0x7f000001``, ``127.1``). Names
+    are judged when the sender resolves them."""
+    port = port_of(url)
+    if refusal := policy.port_refusal(port):
+        return refusal
+    try:
+        answers = socket.getaddrinfo(url.host, port, type=socket.SOCK_STREAM, flags=socket.AI_NUMERICHOST)
+    except (OSError, UnicodeError):
+        return None  # a name
+    for info in answers:
+        if refusal := policy.refusal(ipaddress.ip_address(info[4][0].split("%")[0])):
+            return refusal + " (ROLLOVER_WEBHOOK_ALLOW_PRIVATE)"
+    return None
+
+
+def resolve(host: str, port: int, policy: AddressPolicy, *, getaddrinfo=None) -> IPAddress:
     """The address to connect to for ``host``: resolved once, every answer checked.
 
     Any refused answer refuses the whole name, so that a name cannot mix a public address
@@ -165,7 +185,7 @@ def resolve(host: str, port: int, policy: AddressPolicy, *, getaddrinfo=socket.g
     if refusal := policy.port_refusal(port):
         raise RefusedAddress(refusal)
     try:
-        answers = getaddrinfo(host.strip("[]"), port, type=socket.SOCK_STREAM)
+        answers = (getaddrinfo or socket.getaddrinfo)(host.strip("[]"), port, type=socket.SOCK_STREAM)
     except (OSError, UnicodeError) as error:
         raise socket.gaierror(str(error)) from error
     addresses = [ipaddress.ip_address(info[4][0].split("%")[0]) for info in answers]
