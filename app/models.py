@@ -145,10 +145,11 @@ class Cargo(Base):
     cg_lateral_offset_m: Mapped[float] = mapped_column(Float)
     cg_from_rear_m: Mapped[float] = mapped_column(Float)
     cg_height_above_deck_m: Mapped[float] = mapped_column(Float)
-    # A measured inertia about the cargo's own CG; a uniform box is assumed when absent.
-    inertia_xx_kgm2: Mapped[float | None] = mapped_column(Float)
-    inertia_yy_kgm2: Mapped[float | None] = mapped_column(Float)
-    inertia_zz_kgm2: Mapped[float | None] = mapped_column(Float)
+    # A measured inertia about the cargo's own CG, by axis: roll about the longitudinal,
+    # pitch about the lateral, yaw about the vertical one; a uniform box when absent.
+    inertia_roll_kgm2: Mapped[float | None] = mapped_column(Float)
+    inertia_pitch_kgm2: Mapped[float | None] = mapped_column(Float)
+    inertia_yaw_kgm2: Mapped[float | None] = mapped_column(Float)
     # ± on the declared CG and mass; NULL: the site's default tolerance applies.
     tol_cg_height_m: Mapped[float | None] = mapped_column(Float)
     tol_cg_lateral_m: Mapped[float | None] = mapped_column(Float)

@@ -17,6 +17,7 @@ from typing import Any
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
 
+from app.inertia import LEGACY_INERTIA_ORDER, core_inertia
 from app.metrics import pdf_render_timer
 from app.pictures import assessment_pictures
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
@@ -130,10 +131,24 @@ def core_trailer(snapshot: dict[str, Any]) -> CoreTrailerType:
     return CoreTrailerType(name=snapshot["name"], **{f: snapshot[f] for f in TRAILER_FIGURE_FIELDS if f in snapshot})
 
 
+def named_inertia(snapshot: dict[str, Any]) -> dict[str, float] | None:
+    """The snapshot's measured inertia by axis (roll, pitch, yaw) [kg·m²]; None for a uniform box."""
+    inertia = core_inertia_of(snapshot)
+    if inertia is None:
+        return None
+    return {name.removeprefix("inertia_").removesuffix("_kgm2"): value
+            for name, value in zip(LEGACY_INERTIA_ORDER, inertia)}
+
+
+def core_inertia_of(snapshot: dict[str, Any]) -> tuple[float, float, float] | None:
+    # Snapshots before the inertia was named by axis hold the core's (Ixx, Iyy, Izz).
+    legacy = snapshot.get("inertia_kgm2")
+    return tuple(legacy) if legacy is not None else core_inertia(snapshot)
+
+
 def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
     values = {f: snapshot[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"}
-    inertia = snapshot.get("inertia_kgm2")
-    return CoreCargo(**values, inertia_kgm2=tuple(inertia) if inertia is not None else None)
+    return CoreCargo(**values, inertia_kgm2=core_inertia_of(snapshot))
 
 
 def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: bool = False,
@@ -163,6 +178,7 @@ class AssessmentView:
     cargo: Values
     result: Values
     pictures: dict[str, Any]
+    inertia: dict[str, float] | None
     created_by_name: str
     decided_by_name: str | None
 
@@ -180,6 +196,7 @@ def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
         cargo=Values(inputs["cargo"]),
         result=Values(results),
         pictures=pictures_for(inputs, results, for_print=for_print, simulate=True),
+        inertia=named_inertia(inputs["cargo"]),
         created_by_name=actor_name(record.created_by),
         decided_by_name=actor_name(record.decided_by) if record.decided_by else None,
     )

@@ -14,6 +14,7 @@ from pydantic_core import PydanticCustomError
 from rollover_core.bump import DEFAULT_FORMULATION
 
 from app import limits
+from app.inertia import CORE_INERTIA_AXES, INERTIA_FIELDS, LEGACY_INERTIA_ORDER, core_inertia, inertia_problems
 from app.limits import MAX_RECORD_ID, Limit
 from app.limits import CONDITION_LIMITS, MAX_ROUTE_CHANGES, ROUTE_LIMITS, SITE_LIMITS, TOLERANCE_LIMITS
 
@@ -72,11 +73,40 @@ class CargoFigures(_Input):
     )
     cg_height_above_deck_m: FiniteFloat = figure(_CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]"
     )
+    inertia_roll_kgm2: InertiaFigure | None = Field(
+        default=None,
+        description="Measured roll inertia: about the longitudinal axis through the cargo's own centre of "
+        "gravity [kg·m²]; give roll, pitch and yaw together, or none for a uniform box",
+    )
+    inertia_pitch_kgm2: InertiaFigure | None = Field(
+        default=None,
+        description="Measured pitch inertia: about the lateral axis through the cargo's own centre of "
+        "gravity [kg·m²]",
+    )
+    inertia_yaw_kgm2: InertiaFigure | None = Field(
+        default=None,
+        description="Measured yaw inertia: about the vertical axis through the cargo's own centre of "
+        "gravity [kg·m²]",
+    )
     inertia_kgm2: tuple[InertiaFigure, InertiaFigure, InertiaFigure] | None = Field(
         default=None,
-        description="Measured (Ixx, Iyy, Izz) about the cargo's own centre of gravity "
-        "[kg·m²]; a uniform box is assumed when absent",
+        description="Deprecated, accepted for one more release: use inertia_roll_kgm2, inertia_pitch_kgm2 "
+        "and inertia_yaw_kgm2. The measured inertia about the cargo's own centre of gravity "
+        "[kg·m²] in the physics core's axis order (Ixx, Iyy, Izz): Ixx about the lateral axis "
+        "(pitch), Iyy about the longitudinal axis (roll), Izz about the vertical axis (yaw)",
+        json_schema_extra={"deprecated": True},
     )
+
+    def named_inertia(self) -> dict[str, float | None]:
+        """The inertia by axis name, from the named fields or the deprecated tuple."""
+        if self.inertia_kgm2 is not None:
+            return dict(zip(LEGACY_INERTIA_ORDER, self.inertia_kgm2))
+        return {name: getattr(self, name) for name in INERTIA_FIELDS}
+
+    def core_inertia(self) -> tuple[float, float, float] | None:
+        """The inertia as the physics core takes it, (Ixx, Iyy, Izz); None for a uniform box
+        (or an incomplete one, which ``inertia_problems`` reports)."""
+        return core_inertia(self.named_inertia())
 
 
 def _limited(limits, name: str, description: str, **extra):
@@ -215,7 +245,13 @@ class CargoOut(BaseModel):
     cg_lateral_offset_m: float
     cg_from_rear_m: float
     cg_height_above_deck_m: float
-    inertia_kgm2: tuple[float, float, float] | None
+    inertia_roll_kgm2: float | None = Field(description="About the longitudinal axis [kg·m²]; null: a uniform box")
+    inertia_pitch_kgm2: float | None = Field(description="About the lateral axis [kg·m²]")
+    inertia_yaw_kgm2: float | None = Field(description="About the vertical axis [kg·m²]")
+    inertia_kgm2: tuple[float, float, float] | None = Field(
+        description="Deprecated, given for one more release: (Ixx, Iyy, Izz) = (pitch, roll, yaw) [kg·m²]",
+        json_schema_extra={"deprecated": True},
+    )
     tol_cg_height_m: float | None = None
     tol_cg_lateral_m: float | None = None
     tol_cg_along_m: float | None = None
@@ -679,9 +715,7 @@ def assessment_out(assessment) -> AssessmentOut:
 
 
 def cargo_out(cargo) -> CargoOut:
-    inertia = None
-    if cargo.inertia_xx_kgm2 is not None:
-        inertia = (cargo.inertia_xx_kgm2, cargo.inertia_yy_kgm2, cargo.inertia_zz_kgm2)
+    named = {name: getattr(cargo, name) for name in INERTIA_FIELDS}
     return CargoOut(
         id=cargo.id,
         description=cargo.description,
@@ -693,7 +727,8 @@ def cargo_out(cargo) -> CargoOut:
         cg_lateral_offset_m=cargo.cg_lateral_offset_m,
         cg_from_rear_m=cargo.cg_from_rear_m,
         cg_height_above_deck_m=cargo.cg_height_above_deck_m,
-        inertia_kgm2=inertia,
+        **named,
+        inertia_kgm2=core_inertia(named),
         **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         created_by=cargo.created_by,
         created_at=cargo.created_at,

@@ -16,6 +16,7 @@ from fastapi import Request
 from starlette.datastructures import FormData
 
 from app import limits
+from app.inertia import CORE_INERTIA_AXES
 from app.services.errors import NotFound
 from app.services.physics_inputs import cargo_consistency
 from app.limits import Limit
@@ -188,12 +189,13 @@ CARGO_NUMBER_FIELDS = (
 )
 
 CARGO_INERTIA_FIELDS = (
-    NumberField("inertia_xx_kgm2", "Ixx (roll)", "kg·m²",
-                "About the lateral axis through the cargo's CG. Leave all three empty for a uniform box.",
+    NumberField("inertia_roll_kgm2", "Roll (about the longitudinal axis)", "kg·m²",
+                "About the axis along the trailer through the cargo's CG. Leave all three empty for a uniform box.",
                 limits.CARGO["inertia_kgm2"], required=False),
-    NumberField("inertia_yy_kgm2", "Iyy (pitch)", "kg·m²",
-                "About the longitudinal axis through the cargo's CG.", limits.CARGO["inertia_kgm2"], required=False),
-    NumberField("inertia_zz_kgm2", "Izz (yaw)", "kg·m²",
+    NumberField("inertia_pitch_kgm2", "Pitch (about the lateral axis)", "kg·m²",
+                "About the axis across the trailer through the cargo's CG.", limits.CARGO["inertia_kgm2"],
+                required=False),
+    NumberField("inertia_yaw_kgm2", "Yaw (about the vertical axis)", "kg·m²",
                 "About the vertical axis through the cargo's CG.", limits.CARGO["inertia_kgm2"], required=False),
 )
 
@@ -218,10 +220,8 @@ _SERVICE_TO_FORM = {
 }
 _SERVICE_TO_FORM.update({spec.name: spec.name for spec in CARGO_TEXT_FIELDS})
 _SERVICE_TO_FORM.update({
-    "inertia_kgm2": "inertia_xx_kgm2",
-    "inertia_kgm2.Ixx": "inertia_xx_kgm2",
-    "inertia_kgm2.Iyy": "inertia_yy_kgm2",
-    "inertia_kgm2.Izz": "inertia_zz_kgm2",
+    "inertia_kgm2": "inertia_roll_kgm2",
+    **{f"inertia_kgm2.{axis}": name for axis, name in CORE_INERTIA_AXES.items()},
     "trailer_type_id": "trailer_type_id",
 })
 
@@ -262,7 +262,7 @@ def parse_assessment_form(form: Mapping[str, Any]) -> ParsedForm:
             if not present:
                 parsed.errors[spec.name] = "Give all three inertias, or none for a uniform box."
     # The figures' own problems and those between them, all at once.
-    values = {**parsed.values, "inertia_kgm2": inertia if all(given) else None}
+    values = dict(parsed.values)
     for problem in cargo_consistency(values, prefix=""):
         name = form_field_for(problem.field)
         parsed.errors.setdefault(name, problem.reason[0].upper() + problem.reason[1:] + ".")
@@ -277,8 +277,7 @@ def assessment_request(parsed: ParsedForm) -> dict[str, Any]:
         "booking_ref": values.get("booking_ref") or None,
         **{spec.service_name: values[spec.service_name] for spec in CARGO_NUMBER_FIELDS},
     }
-    inertia = [values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS]
-    cargo["inertia_kgm2"] = tuple(inertia) if all(v is not None for v in inertia) else None
+    cargo.update({spec.service_name: values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS})
     return {"trailer_type_id": values["trailer_type_id"], "cargo": cargo}
 
 

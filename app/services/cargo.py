@@ -16,6 +16,7 @@ from pydantic import ValidationError
 from app import limits
 from app.db import insert_record
 from app.models import Cargo
+from app.inertia import INERTIA_FIELDS, core_inertia, inertia_problems
 from app.schemas import TOLERANCE_FIELDS, CargoFigures, CargoIn
 from app.services.actors import Actor
 from app.services.audit import record_event
@@ -31,10 +32,16 @@ def validate_cargo(values: Mapping[str, Any] | CargoIn, *, field_prefix: str = "
     Whether the cargo fits a particular deck is checked when it is assessed."""
     parsed = parse_values(CargoIn, values, prefix=field_prefix)
     assert isinstance(parsed, CargoIn)
+    halves = inertia_problems(parsed.model_dump())
+    if halves:
+        raise InvalidInput([FieldProblem(f"{field_prefix}.{name}" if field_prefix else name, reason)
+                            for name, reason in halves])
     try:
-        core = CoreCargo(**{field: getattr(parsed, field) for field in CARGO_FIGURE_FIELDS})
+        core = CoreCargo(**{field: getattr(parsed, field) for field in _SCALAR_FIGURES},
+                         inertia_kgm2=parsed.core_inertia())
     except InputError as error:
-        raise input_error_to_invalid(error, cargo_prefix=field_prefix) from None
+        raise input_error_to_invalid(error, cargo_prefix=field_prefix,
+                                     named_inertia=parsed.inertia_kgm2 is None) from None
     return parsed, core
 
 
@@ -46,7 +53,7 @@ def stored_to_core(cargo: Cargo) -> CoreCargo:
     """A stored cargo for assessment, checked against today's limits: a record stored
     before they existed is refused with the reason, not assessed."""
     figures = {field: getattr(cargo, field) for field in _SCALAR_FIGURES}
-    figures["inertia_kgm2"] = inertia_of(cargo)
+    figures.update(named_inertia(cargo))
     try:
         CargoFigures.model_validate(figures)
         return to_core(cargo)
@@ -60,10 +67,13 @@ def stored_to_core(cargo: Cargo) -> CoreCargo:
     raise InvalidInput(problems)
 
 
+def named_inertia(cargo: Cargo) -> dict[str, float | None]:
+    return {name: getattr(cargo, name) for name in INERTIA_FIELDS}
+
+
 def inertia_of(cargo: Cargo) -> tuple[float, float, float] | None:
-    if cargo.inertia_xx_kgm2 is None:
-        return None
-    return (cargo.inertia_xx_kgm2, cargo.inertia_yy_kgm2, cargo.inertia_zz_kgm2)
+    """The stored inertia in the core's (Ixx, Iyy, Izz); None for a uniform box."""
+    return core_inertia(named_inertia(cargo))
 
 
 def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, Any]:
@@ -74,7 +84,7 @@ def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, An
             "description": cargo.description,
             "booking_ref": cargo.booking_ref,
             **{field: getattr(cargo, field) for field in _SCALAR_FIGURES},
-            "inertia_kgm2": list(inertia_of(cargo)) if cargo.inertia_xx_kgm2 is not None else None,
+            **named_inertia(cargo),
             **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         }
     assert values is not None
@@ -84,21 +94,18 @@ def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, An
         "description": data["description"],
         "booking_ref": data["booking_ref"],
         **{field: data[field] for field in _SCALAR_FIGURES},
-        "inertia_kgm2": list(data["inertia_kgm2"]) if data["inertia_kgm2"] is not None else None,
+        **values.named_inertia(),
         **{name: data[name] for name in TOLERANCE_FIELDS},
     }
 
 
 def new_cargo_record(values: CargoIn, actor: Actor) -> Cargo:
     """A cargo row for already validated values, not yet added to a session."""
-    inertia = values.inertia_kgm2
     return Cargo(
         description=values.description,
         booking_ref=values.booking_ref,
         **{field: getattr(values, field) for field in _SCALAR_FIGURES},
-        inertia_xx_kgm2=inertia[0] if inertia else None,
-        inertia_yy_kgm2=inertia[1] if inertia else None,
-        inertia_zz_kgm2=inertia[2] if inertia else None,
+        **values.named_inertia(),
         **{name: getattr(values, name) for name in TOLERANCE_FIELDS},
         created_by=actor.label,
     )

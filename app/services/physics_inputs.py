@@ -13,6 +13,7 @@ from rollover_core.unit import TrailerType as CoreTrailerType
 from rollover_core.unit import cargo_consistency_problems
 
 from app import limits
+from app.inertia import CORE_INERTIA_AXES, INERTIA_FIELDS, core_inertia
 from app.services.errors import FieldProblem, InvalidInput, field_path
 
 TRAILER_FIGURE_FIELDS: tuple[str, ...] = tuple(
@@ -25,10 +26,22 @@ def _prefixed(prefix: str, field: str) -> str:
     return f"{prefix}.{field}" if prefix else field
 
 
-def input_error_to_invalid(error: InputError, *, cargo_prefix: str = "cargo", trailer_prefix: str = "trailer_type") -> InvalidInput:
-    """Name the request field a core InputError is about (e.g. ``cargo.length_m``)."""
+def named_inertia_field(core_field: str) -> str:
+    """A core error's inertia field (``inertia_kgm2`` or ``inertia_kgm2.Iyy``) as the
+    request's field named by axis; the whole inertia is reported on the roll."""
+    _, _, axis = core_field.partition(".")
+    return CORE_INERTIA_AXES.get(axis, INERTIA_FIELDS[0])
+
+
+def input_error_to_invalid(error: InputError, *, cargo_prefix: str = "cargo", trailer_prefix: str = "trailer_type",
+                           named_inertia: bool = True) -> InvalidInput:
+    """Name the request field a core InputError is about (e.g. ``cargo.length_m``); an
+    inertia problem names the inertia as the request gave it (by axis, or the deprecated
+    tuple)."""
     root = error.field.split(".", 1)[0]
-    if root in CARGO_FIGURE_FIELDS:
+    if root == "inertia_kgm2" and named_inertia:
+        field = _prefixed(cargo_prefix, named_inertia_field(error.field))
+    elif root in CARGO_FIGURE_FIELDS:
         field = _prefixed(cargo_prefix, error.field)
     elif root in TRAILER_FIGURE_FIELDS or root == "name":
         field = _prefixed(trailer_prefix, error.field)
@@ -54,8 +67,13 @@ def cargo_consistency(values: Any, prefix: str = "cargo") -> list[FieldProblem]:
     request fields, from raw values, so that they are reported beside the fields' own."""
     if not isinstance(values, Mapping):
         return []
-    return [FieldProblem(_prefixed(prefix, problem.field), problem.reason) for problem in cargo_consistency_problems(
-        values.get("height_m"), values.get("cg_height_above_deck_m"), values.get("inertia_kgm2"))]
+    legacy = values.get("inertia_kgm2")
+    inertia = legacy if legacy is not None else core_inertia(values)
+    problems = cargo_consistency_problems(values.get("height_m"), values.get("cg_height_above_deck_m"), inertia)
+    return [FieldProblem(_prefixed(prefix, named_inertia_field(problem.field)
+                                   if legacy is None and problem.field.startswith("inertia_kgm2") else problem.field),
+                         problem.reason)
+            for problem in problems]
 
 
 def with_consistency(problems: list[FieldProblem], cargo_values: Any, prefix: str = "cargo") -> list[FieldProblem]:

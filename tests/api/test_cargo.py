@@ -11,6 +11,8 @@ def test_store_and_read_a_cargo(client, booking, db_session):
     assert response.status_code == 201, response.text
     stored = response.json()
     assert stored["mass_kg"] == 60000.0 and stored["booking_ref"] == "BK-1001"
+    # The deprecated tuple is the core's (Ixx, Iyy, Izz): pitch, roll, yaw.
+    assert (stored["inertia_pitch_kgm2"], stored["inertia_roll_kgm2"], stored["inertia_yaw_kgm2"]) == (9.0e4, 5.0e4, 8.0e4)
     assert stored["inertia_kgm2"] == [9.0e4, 5.0e4, 8.0e4]
     assert stored["created_by"] == "api-key:booking-system"
     assert response.headers["Location"] == f"/api/v1/cargo/{stored['id']}"
@@ -44,6 +46,11 @@ def test_unknown_cargo_is_404(client, booking):
         ({"length_m": 0.0}, "length_m"),
         ({"inertia_kgm2": [1.0, -1.0, 1.0]}, "inertia_kgm2.Iyy"),
         ({"inertia_kgm2": [1.0, 1.0]}, "inertia_kgm2.Izz"),  # the third value is missing
+        ({"inertia_roll_kgm2": -1.0, "inertia_pitch_kgm2": 1.0, "inertia_yaw_kgm2": 1.0}, "inertia_roll_kgm2"),
+        ({"inertia_roll_kgm2": 1.0, "inertia_pitch_kgm2": 1.0}, "inertia_yaw_kgm2"),
+        ({"inertia_roll_kgm2": 1.0, "inertia_pitch_kgm2": 1.0, "inertia_yaw_kgm2": 5.0}, "inertia_roll_kgm2"),
+        ({"inertia_roll_kgm2": 1.0, "inertia_pitch_kgm2": 1.0, "inertia_yaw_kgm2": 1.0,
+          "inertia_kgm2": [1.0, 1.0, 1.0]}, "inertia_kgm2"),
         ({"booking_ref": ""}, "booking_ref"),
         ({"booking_ref": "x" * 65}, "booking_ref"),
     ],

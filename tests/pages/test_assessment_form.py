@@ -146,12 +146,12 @@ def test_missing_trailer_and_values_are_listed(planner_client):
 
 
 def test_only_all_three_inertias_or_none(planner_client):
-    response = planner_client.post_form("/assessments/new", {**form(inertia_xx_kgm2="1000"), "action": "check"})
+    response = planner_client.post_form("/assessments/new", {**form(inertia_roll_kgm2="1000"), "action": "check"})
     assert response.status_code == 422
-    assert "all three" in field_error(response.text, "inertia_yy_kgm2")
+    assert "all three" in field_error(response.text, "inertia_pitch_kgm2")
     complete = planner_client.post_form(
         "/assessments/new",
-        {**form(inertia_xx_kgm2="150000", inertia_yy_kgm2="80000", inertia_zz_kgm2="150000"), "action": "check"},
+        {**form(inertia_roll_kgm2="80000", inertia_pitch_kgm2="150000", inertia_yaw_kgm2="150000"), "action": "check"},
     )
     assert complete.status_code == 200
     assert _category(complete.text) is not None
@@ -160,10 +160,10 @@ def test_only_all_three_inertias_or_none(planner_client):
 def test_an_impossible_inertia_is_reported_by_the_physics(planner_client):
     response = planner_client.post_form(
         "/assessments/new",
-        {**form(inertia_xx_kgm2="1", inertia_yy_kgm2="1", inertia_zz_kgm2="100"), "action": "check"},
+        {**form(inertia_roll_kgm2="1", inertia_pitch_kgm2="1", inertia_yaw_kgm2="100"), "action": "check"},
     )
     assert response.status_code == 422
-    assert "No rigid body has these inertias" in field_error(response.text, "inertia_xx_kgm2")
+    assert "No rigid body has these inertias" in field_error(response.text, "inertia_roll_kgm2")
 
 
 def test_save_stores_a_pending_assessment_and_shows_it(planner_client, db):
@@ -325,3 +325,42 @@ def test_a_wrong_mass_and_a_cg_above_the_top_are_both_shown(planner_client):
                                                                     cg_height_above_deck_m="3.5"), "action": "check"})
     assert field_error(response.text, "mass_t").startswith("Must be")
     assert "inside the cargo" in field_error(response.text, "cg_height_above_deck_m")
+
+
+def test_the_inertia_fields_say_which_axis_they_are_about(planner_client):
+    html = planner_client.get("/assessments/new").text
+    labels = {e.attrs["for"]: e for e in elements(html) if e.tag == "label" and "for" in e.attrs}
+    assert {"inertia_roll_kgm2", "inertia_pitch_kgm2", "inertia_yaw_kgm2"} <= set(labels)
+    assert "Roll (about the longitudinal axis)" in html
+    assert "Pitch (about the lateral axis)" in html
+    assert "Ixx" not in html and "Iyy" not in html
+
+
+def test_a_roll_inertia_entered_in_the_roll_field_is_the_cores_roll_inertia(planner_client, db):
+    from rollover_core.assessment import assess
+    from rollover_core.unit import Cargo as CoreCargo
+
+    from app.models import TrailerType
+    from app.services import trailers as trailer_service
+
+    roll, pitch, yaw = 6.0e4, 1.5e5, 1.4e5
+    saved = []
+    for entered in ({"inertia_roll_kgm2": roll, "inertia_pitch_kgm2": pitch},
+                    {"inertia_roll_kgm2": pitch, "inertia_pitch_kgm2": roll}):
+        values = {name: f"{value:g}" for name, value in entered.items()}
+        response = planner_client.post_form(
+            "/assessments/new", {**form(**values, inertia_yaw_kgm2=f"{yaw:g}"), "action": "save"})
+        assert response.status_code == 303, response.text
+        saved.append(int(re.fullmatch(r"/assessments/(\d+)\?saved=1", response.headers["location"]).group(1)))
+    db.expire_all()
+    as_roll, as_pitch = (db.get(Assessment, assessment_id) for assessment_id in saved)
+    trailer = trailer_service.to_core(db.get(TrailerType, HOUCON_40FT))
+    # The generator as the form gives it (40 t, 6 × 2.4 × 3.2 m); Ixx is pitch, Iyy roll.
+    cargo = CoreCargo(mass_kg=40000.0, length_m=6.0, width_m=2.4, height_m=3.2, cg_lateral_offset_m=0.0,
+                      cg_from_rear_m=4.0, cg_height_above_deck_m=1.2, inertia_kgm2=(pitch, roll, yaw))
+    expected = assess(trailer, cargo, 0.05, 5.0)
+    assert as_roll.results["phi2_deg"] == pytest.approx(expected.phi2_deg, abs=1e-9)
+    assert as_roll.inputs["cargo"]["inertia_roll_kgm2"] == roll
+    assert abs(as_pitch.results["phi2_deg"] - expected.phi2_deg) > 0.01
+    detail = planner_client.get(f"/assessments/{saved[0]}").text
+    assert "roll 60\u202f000, pitch 150\u202f000, yaw 140\u202f000" in detail
