@@ -8,6 +8,7 @@ from typing import Any
 from sqlalchemy import (
     JSON,
     Boolean,
+    LargeBinary,
     CheckConstraint,
     DateTime,
     Float,
@@ -253,6 +254,23 @@ def _decided_assessments_are_read_only(_mapper, _connection, target: Assessment)
     status_before = status_history.deleted[0] if status_history.deleted else target.status
     if status_before != "pending":
         raise Conflict(f"assessment {target.id} is {status_before} and cannot change")
+
+
+class Rendering(Base):
+    """An assessment drawn once and kept: its pictures (SVG) or its report (PDF), as one
+    software version drew them. Later views serve the stored body; a new version draws
+    the same stored verdict again, once."""
+
+    __tablename__ = "renderings"
+    __table_args__ = (UniqueConstraint("assessment_id", "software_version", "kind"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    assessment_id: Mapped[int] = mapped_column(ForeignKey("assessments.id"))
+    software_version: Mapped[str] = mapped_column(String(32))
+    kind: Mapped[str] = mapped_column(String(32))
+    media_type: Mapped[str] = mapped_column(String(64))
+    body: Mapped[bytes] = mapped_column(LargeBinary)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
 
 
 class ApiKey(Base):

@@ -17,61 +17,11 @@ from typing import Any
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
 
+from app.words import CATEGORY_RULES, FORMULATION_NOTES, MODEL_NOTES, handling_rules
 from app.inertia import LEGACY_INERTIA_ORDER, core_inertia
 from app.metrics import pdf_render_timer
 from app.pictures import assessment_pictures
 from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
-
-# The operators' own handling rules (docs/design.md), printed on every approval.
-HANDLING_RULES = (
-    "Drive at walking pace (about 5 km/h).",
-    "Meet ramps, edges and rails straight on.",
-)
-# A note while the cargo's CG is on the centreline; an offset is a finding instead.
-CENTRELINE_RULE = "Keep the cargo's transverse centre of gravity on the centreline."
-
-
-def handling_rules(cargo: dict[str, Any], results: dict[str, Any]) -> tuple[str, ...]:
-    """The handling rules this approval assumes, for the cargo as assessed. (Assessments
-    made before findings existed keep the rule.)"""
-    if cargo.get("cg_lateral_offset_m", 0.0) == 0.0 or "findings" not in results:
-        return HANDLING_RULES + (CENTRELINE_RULE,)
-    return HANDLING_RULES
-
-FORMULATION_NOTES = {
-    "impulse": (
-        "The landing keeps the unit's angular momentum about the new tipping axis, as a rigid "
-        "body does (the default)."
-    ),
-    "exact": (
-        "The thesis' energy heuristic (eq. 17), with perpendicular distances: it keeps more "
-        "energy through the landing than a rigid body can."
-    ),
-    "thesis": (
-        "Energy terms use the full lengths |r_AG| and |r_AB| as printed in the thesis, "
-        "to reproduce its published curves."
-    ),
-}
-
-MODEL_NOTES = {
-    "3d-analytic": (
-        "Three-dimensional analytic bump model (Huss, KTH 2013, sec. 2.8): the ground drops "
-        "by the design drop height under one running-gear set; the unit turns about the axis "
-        "through the other pivot and the coupling, hits the ground, and turns on about the "
-        "new axis until its kinetic energy is spent. ϕ2 is the tilt at that turning point; "
-        "90° means the centre of gravity is over the tipping axis and the unit rolls over. "
-        "Both sides are evaluated and the worse one decides."
-    ),
-}
-
-CATEGORY_RULES = (
-    "Unsafe: rollover at the design drop, unstable at rest, over the SWL, or a running-gear set or "
-    "the coupling over its capacity.",
-    "Critical: cargo or platform touches the ground before the unit comes to rest, or the tilt "
-    "margin 90° − ϕ2 is below the safety margin.",
-    "Safe: otherwise.",
-)
-
 
 class RenderQueueFull(Exception):
     """Every render slot is busy and the queue for them is full."""

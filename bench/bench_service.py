@@ -9,6 +9,11 @@ p99 latency, error counts, and how many health checks one assessment costs (by
 throughput, by median latency, and by the server's CPU time per request; the target is at
 most 3, by throughput), then one summary table of all runs.
 
+Then the detail-view phase: a planner logged in to the pages opens stored assessments' detail
+pages (each opened once before, as a person returns to one), against a health-check phase
+of its own (target at most 3 health checks: a view renders the stored verdict, it runs no
+physics).
+
 Then, on the same server, three site phases: assessments on a site with the seeded stern
 ramp's conditions only (heel, slope, turn, wind: the envelope under conditions; target at
 most 4 health checks), the same with its CG tolerances (the Monte Carlo; target at most 5),
@@ -19,7 +24,9 @@ site's ratio is the median of its rounds', its p95 that of all its answers.
 
     .venv/bin/python bench/bench_service.py [--workers 1 2] [--database-url sqlite]
         [--database-url postgresql+psycopg://postgres@127.0.0.1:5432/test] [--requests 2000] [--clients 8]
-        [--rounds 3]
+        [--rounds 3] [--views 200]
+
+``--rounds 0`` leaves out the site phases, for a short run.
 """
 
 from __future__ import annotations
@@ -278,10 +285,51 @@ class Run:
     assessment_cpu_ms: float
     health_cpu_ms: float
     sites: list[SitePhase] = field(default_factory=list)
+    views: SiteRound | None = None
 
     @property
     def ratio(self) -> float:
         return self.health.requests_per_s / self.assessments.requests_per_s
+
+
+TARGET_VIEW_RATIO = 3.0
+VIEWER = ("bench-viewer", "bench-viewer-password-0123456789")
+
+
+def _page_login(base_url: str, environment: dict) -> dict:
+    """A planner's page session: the headers (cookies) a logged-in browser sends."""
+    subprocess.run([ROLLOVER, "user", "create", VIEWER[0], "--role", "planner", "--password", VIEWER[1]],
+                   env=environment, capture_output=True, text=True, check=True)
+    with httpx.Client(base_url=base_url, timeout=30) as browser:
+        browser.get("/login")
+        token = browser.cookies["csrftoken"]
+        response = browser.post("/login", data={"username": VIEWER[0], "password": VIEWER[1], "csrftoken": token})
+        if response.status_code != 303:
+            raise SystemExit(f"the bench user could not log in: {response.status_code}")
+        return {"Cookie": "; ".join(f"{name}={value}" for name, value in browser.cookies.items())}
+
+
+def _view_phase(base_url: str, environment: dict, headers: dict, pid: int, args: argparse.Namespace) -> SiteRound:
+    """Detail pages of stored assessments, each opened once first, against health checks."""
+    listed = httpx.get(f"{base_url}/api/v1/assessments?limit=50", headers=headers, timeout=30).json()["items"]
+    ids = [item["id"] for item in listed]
+    browser = _page_login(base_url, environment)
+
+    def opening(client: httpx.Client, rng: random.Random) -> httpx.Response:
+        return client.get(f"/assessments/{rng.choice(ids)}")
+
+    with httpx.Client(base_url=base_url, headers=browser, timeout=120) as client:
+        for assessment_id in ids:
+            if client.get(f"/assessments/{assessment_id}").status_code != 200:
+                raise SystemExit(f"the detail page of assessment {assessment_id} did not open")
+    requests = args.views
+    health_requests = max(1, args.health_requests // 2)
+    cpu = [_cpu_seconds(pid)]
+    health = _run_phase("GET /healthz", base_url, headers, args.clients, health_requests, _health)
+    cpu.append(_cpu_seconds(pid))
+    views = _run_phase(f"GET /assessments/{{id}} ({len(ids)} stored)", base_url, browser, args.clients, requests, opening)
+    cpu.append(_cpu_seconds(pid))
+    return SiteRound(health, views, 1000 * (cpu[2] - cpu[1]) / requests, 1000 * (cpu[1] - cpu[0]) / health_requests)
 
 
 @contextmanager
@@ -341,7 +389,8 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
         cpu.append(_cpu_seconds(server.pid))
         health_after = _run_phase("GET /healthz (after)", base_url, headers, args.clients, args.health_requests, _health)
         cpu.append(_cpu_seconds(server.pid))
-        site_phases = _site_phases(base_url, environment, headers, trailer_ids, server.pid, args)
+        views = _view_phase(base_url, environment, headers, server.pid, args)
+        site_phases = _site_phases(base_url, environment, headers, trailer_ids, server.pid, args) if args.rounds else []
     finally:
         server.terminate()
         server.wait(timeout=30)
@@ -359,13 +408,19 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
     # the server's own CPU time per request is the cost without them.
     health_cpu_ms = 1000 * (cpu[1] - cpu[0] + cpu[3] - cpu[2]) / (2 * args.health_requests)
     assessment_cpu_ms = 1000 * (cpu[2] - cpu[1]) / args.requests
-    run = Run(label, workers, baseline, assessments, assessment_cpu_ms, health_cpu_ms, site_phases)
+    run = Run(label, workers, baseline, assessments, assessment_cpu_ms, health_cpu_ms, site_phases, views)
     latency_ratio = assessments.percentile_ms(50) / baseline.percentile_ms(50)
     mean_ratio = statistics.fmean(assessments.latencies_s) / statistics.fmean(baseline.latencies_s)
     print(f"cost of an assessment in health checks: {run.ratio:.2f} by throughput, "
           f"{latency_ratio:.2f} by p50 latency, {mean_ratio:.2f} by mean latency (target <= {TARGET_RATIO:g})")
     print(f"server CPU per request: assessment {assessment_cpu_ms:.2f} ms, health check {health_cpu_ms:.2f} ms, "
           f"ratio {assessment_cpu_ms / health_cpu_ms:.2f}")
+    print(f"\ndetail view of a stored assessment, opened again (target <= {TARGET_VIEW_RATIO:g} health checks)")
+    print(views.health.line())
+    print(views.assessments.line())
+    print(f"cost of a detail view in health checks: {views.ratio:.2f} by throughput; server CPU "
+          f"{views.assessment_cpu_ms:.2f} ms against {views.health_cpu_ms:.2f} ms "
+          f"(ratio {views.assessment_cpu_ms / views.health_cpu_ms:.2f})")
     for phase in site_phases:
         print(f"\n{phase.name}")
         for number, one in enumerate(phase.rounds, start=1):
@@ -428,8 +483,10 @@ def main() -> int:
     parser.add_argument("--requests", type=int, default=2000, help="POST /api/v1/assessments requests")
     parser.add_argument("--health-requests", type=int, default=2000, help="GET /healthz requests per phase (the site phases' rounds share them)")
     parser.add_argument("--clients", type=int, default=8)
+    parser.add_argument("--views", type=int, default=400, help="GET /assessments/{id} requests of the detail-view phase")
     parser.add_argument("--rounds", type=int, default=3,
-                        help="rounds of the site phases, each with its share of the requests (the ratio is their median)")
+                        help="rounds of the site phases, each with its share of the requests (the ratio is their "
+                        "median); 0 leaves them out")
     parser.add_argument("--workers", type=int, nargs="+", default=[1], help="worker counts to run, e.g. 1 2")
     parser.add_argument(
         "--database-url", action="append", dest="databases",
@@ -437,8 +494,8 @@ def main() -> int:
         "made; repeat for several (default: sqlite)",
     )
     args = parser.parse_args()
-    if args.rounds < 1:
-        parser.error("--rounds must be at least 1")
+    if args.rounds < 0:
+        parser.error("--rounds must be 0 or more")
     databases = args.databases or ["sqlite"]
 
     runs: list[Run] = []
@@ -460,6 +517,15 @@ def main() -> int:
               f"{run.health.requests_per_s:>9.1f} {run.health.percentile_ms(50):>11.2f} "
               f"{run.health.percentile_ms(99):>11.2f} | {run.ratio:>5.2f} "
               f"{run.assessments.errors + run.health.errors:>6}")
+    print(f"\n{'database':<11} {'workers':>7} | {'detail view, opened again':^33} | {'GET /healthz':^33} | "
+          f"{'ratio':>5} {'errors':>6}")
+    for run in runs:
+        views = run.views
+        print(f"{run.database:<11} {run.workers:>7} | {views.assessments.requests_per_s:>9.1f} "
+              f"{views.assessments.percentile_ms(50):>11.2f} {views.assessments.percentile_ms(99):>11.2f} | "
+              f"{views.health.requests_per_s:>9.1f} {views.health.percentile_ms(50):>11.2f} "
+              f"{views.health.percentile_ms(99):>11.2f} | {views.ratio:>5.2f} "
+              f"{views.assessments.errors + views.health.errors:>6}")
     print(f"\n{'database':<11} {'workers':>7} | {'site phase':<72} | {'ratio':>5} {'rounds':>17} {'p95 ms':>8} "
           f"{'errors':>6}")
     for run in runs:
@@ -471,6 +537,7 @@ def main() -> int:
     print(f"physics: rollover_core assess() costs {physics_ms:.2f} ms per call in-process")
     errors = sum(run.assessments.errors + run.health.errors for run in runs)
     errors += sum(phase.errors for run in runs for phase in run.sites)
+    errors += sum(run.views.assessments.errors + run.views.health.errors for run in runs)
     return 1 if errors else 0
 
 

@@ -24,6 +24,7 @@ from app.services import audit as audit_service
 from app.services import sites as site_service
 from app.services import trailers as trailer_service
 from app.services.errors import InvalidInput, ServiceError
+from app.words import SAVED, WHY_NOT_APPROVE, decided as decided_words
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
@@ -291,16 +292,6 @@ def _stored_assessment(db: Session, assessment_id: str):
     return forms.stored_record(db, assessment_id, assessment_service.get_assessment)
 
 
-# The decision rules are the service's; these say to a person why the Approve button is missing.
-WHY_NOT_APPROVE = {
-    "role": "Waiting for an approver. Planners cannot approve or reject assessments.",
-    "own": "You created this assessment, so another approver must approve or reject it.",
-    "unsafe": "This assessment is unsafe, so it cannot be approved. Reject it, and assess the cargo "
-              "on another trailer type or under other conditions (a lower or centred centre of "
-              "gravity, or a site with a lower design drop).",
-}
-
-
 def _detail_page(request: Request, db: Session, user: User, record, status_code: int = 200,
                  decision_error: str | None = None, comment: str = "", flash: str | None = None):
     events, _ = audit_service.list_events(db, entity="assessment", entity_id=record.id)
@@ -321,9 +312,9 @@ def assessment_detail(request: Request, assessment_id: str, saved: str = "", dec
         return _not_found(request, user, f"Assessment {assessment_id[:40]}")
     flash = None
     if saved == "1":
-        flash = "Saved. The assessment is pending until an approver approves or rejects it."
+        flash = SAVED
     elif decided in ("approved", "rejected"):
-        flash = f"Assessment {decided}. It can no longer be changed."
+        flash = decided_words(decided)
     return _detail_page(request, db, user, record, flash=flash)
 
 

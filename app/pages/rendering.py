@@ -13,24 +13,12 @@ from markupsafe import Markup
 from starlette.requests import Request
 
 from app.limits import DECISION_COMMENT_LENGTH
+from app import words
 from app.reports import actor_name
 from app.web_security import CSRF_FORM_FIELD, csp_nonce, csrf_token
+from app.words import CATEGORY_ADVICE, CATEGORY_WORDS, ROLE_WORDS, SIDE_WORDS, STATUS_WORDS
 
 TEMPLATES_DIR = Path(__file__).resolve().parents[2] / "templates"
-
-CATEGORY_WORDS = {
-    "safe": "Safe",
-    "critical": "Critical",
-    "unsafe": "Unsafe",
-}
-CATEGORY_ADVICE = {
-    "safe": "May be loaded as planned.",
-    "critical": "Close to the limit: only with the approver's explicit consent and extra care.",
-    "unsafe": "Do not load this unit as planned.",
-}
-STATUS_WORDS = {"pending": "Pending approval", "approved": "Approved", "rejected": "Rejected"}
-ROLE_WORDS = {"planner": "Planner", "approver": "Approver", "admin": "Admin"}
-SIDE_WORDS = {"left": "left (drop under A)", "right": "right (drop under B)"}
 
 
 def number(value: Any, digits: int = 2, unit: str = "") -> str:
@@ -81,6 +69,8 @@ def _environment() -> Environment:
         STATUS_WORDS=STATUS_WORDS,
         ROLE_WORDS=ROLE_WORDS,
         SIDE_WORDS=SIDE_WORDS,
+        REPORT_WORDS=words.REPORT_WORDS,
+        WORDS=words,
         CSRF_FORM_FIELD=CSRF_FORM_FIELD,
         DECISION_COMMENT_LENGTH=DECISION_COMMENT_LENGTH,
         actor_name=actor_name,

@@ -56,9 +56,12 @@ def test_report_names_the_conditions_and_the_envelope(planner_client, approved_i
 def test_report_names_the_site_version_and_the_conditions_entered_for_the_assessment(planner_client):
     assessment_id = saved_assessment_id(planner_client, site_id="2", wind_speed_ms="8")
     html = planner_client.get(f"/assessments/{assessment_id}/report").text
+    signing = html[html.index("<h2>Site and conditions</h2>"):html.index("<strong>Handling rules</strong>")]
+    assert "<strong>Stern ramp, loading</strong>" in signing
+    assert "site profile version 1; wind speed ms entered for this assessment)" in signing
+    assert "8.0\xa0m/s" in signing
     conditions = html[html.index("<h2>Operating conditions</h2>"):html.index("<h2>Pictures</h2>")]
-    assert "<strong>Stern ramp, loading</strong>" in conditions
-    assert "site profile version 1; wind speed ms entered for this assessment; source: representative" in conditions
+    assert "Site figures: representative" in conditions
     assert "8.0\xa0m/s / 1.20" in conditions
 
 
@@ -151,3 +154,42 @@ def test_a_rejected_report_says_the_unit_must_not_be_loaded(planner_client, appr
     assert "REJECTED — this unit must not be loaded as assessed." in html
     assert "Rejected by anna" in html and "CG height not documented" in html
     assert _pdf(planner_client, assessment_id).startswith(b"%PDF-")
+
+
+def _page_texts(pdf: bytes) -> list[str]:
+    document = pypdfium2.PdfDocument(pdf)
+    return [document[i].get_textpage().get_text_range() for i in range(len(document))]
+
+
+def test_page_one_holds_the_decision_its_conditions_the_site_and_the_signatures(planner_client, approver_client, db):
+    """However long the reason, what is signed is on page 1, with conditions of approval of
+    a good length (a fifteen-line paragraph)."""
+    from app.models import Assessment
+
+    assessment_id = saved_assessment_id(planner_client, cg_height_above_deck_m="2.0")
+    stored = db.get(Assessment, assessment_id)
+    assert stored.category == "critical"
+    long_reason = " ".join([stored.results["reason"]] * 4)
+    stored.results = {**stored.results, "reason": long_reason, "findings": [long_reason[:200]] * 8}
+    db.commit()
+    conditions = ("Chock the cradle on both sides and lash it with eight chains of 10 t; tow at walking pace. "
+                  * 16).rstrip() + " END"
+    approver_client.get(f"/assessments/{assessment_id}")
+    response = approver_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": conditions})
+    assert response.status_code == 303, response.text
+    pages = _page_texts(_pdf(planner_client, assessment_id))
+    first = " ".join(pages[0].split())
+    for text in ("CRITICAL", "Approved by anna", "Conditions of approval", "tow at walking pace. END",
+                 "Level quay, still air", "Heel (toward either side)", "Handling rules",
+                 "Drive at walking pace", "Planner", "Approver", "date and signature"):
+        assert text in first, text
+    # The findings, with the rest of the explanation, follow on the next pages.
+    assert "Findings" in pages[1]
+
+
+def test_no_page_carries_only_the_handling_rules(planner_client, approved_id):
+    pages = _page_texts(_pdf(planner_client, approved_id))
+    holding = [text for text in pages if "Handling rules" in text]
+    assert len(holding) == 1 and "date and signature" in holding[0]
+    # Every page has more on it than a few lines.
+    assert all(len(text.split()) > 60 for text in pages), [len(text.split()) for text in pages]
