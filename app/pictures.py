@@ -1,24 +1,24 @@
 """Inline SVG pictures of an assessment, drawn from the model's own numbers.
 
 The rear view, the plan view and the drop sketch are schematics drawn by hand here; the
-tilt curve is a data chart and comes from the ``charts`` package. Every coordinate comes from rollover_core: the rigid unit of ``assemble_unit`` (model frame:
-origin at pivot A, x to the right, y forward, z up from the pivot height), the angles of
-``assess`` and the curve of ``tilt_curve``. Nothing here computes physics; it only scales,
-rotates for display, and labels. Text is escaped, so trailer names and the like cannot
+curves are data charts from the ``charts`` package. Every coordinate comes from the
+verdict that ``rollover_core.assessment.assess`` returned and the service stored: the
+geometry of ``verdict.pictures`` (model frame: origin at pivot A, x to the right, y
+forward, z up from the pivot height), its angles, its curves and scans. Nothing here
+computes physics or calls it; it only scales, rotates for display, and labels. Text is escaped, so trailer names and the like cannot
 inject markup. No external assets: each picture is one self-contained <svg> string.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from html import escape
 from typing import Iterable, Sequence
 
 from charts import style
-from rollover_core.assessment import tilt_curve
-from rollover_core.bump import DEFAULT_FORMULATION
-from rollover_core.simulation import tilt_curve as simulated_tilt_curve
+from rollover_core.assessment import Bound, Verdict, WorseSide, conditions_of
+from rollover_core.assessment.words import conditions_words, uncertainty_words
 
 # The charts' palette, so that schematics and charts read alike. Colours are paired with
 # words and line styles everywhere, so nothing depends on colour.
@@ -45,7 +45,7 @@ def _fmt(value: float) -> str:
 def _drawn_side(result) -> str:
     """The side whose bump a picture shows: the worse one, the right (the thesis' case) when
     both sides are alike."""
-    return "right" if result.worse_side == "either" else result.worse_side
+    return "right" if result.worse_side == WorseSide.EITHER else str(result.worse_side)
 
 
 def _worse_words(result) -> str:
@@ -198,21 +198,6 @@ def _rotate_about(point, centre, angle_rad):
     return (centre[0] + c * dx - s * dy, centre[1] + s * dx + c * dy)
 
 
-def _cargo_box_lateral(trailer, cargo) -> tuple[float, float]:
-    """Lateral extent of the cargo box in the model frame [m].
-
-    The box is placed centred on its centre of gravity, as the core assumes for a box.
-    """
-    centre = trailer.pivot_track_m / 2.0 + cargo.cg_lateral_offset_m
-    return centre - cargo.width_m / 2.0, centre + cargo.width_m / 2.0
-
-
-def _cargo_box_longitudinal(trailer, cargo) -> tuple[float, float]:
-    """Longitudinal extent of the cargo box, y ahead of the pivot line [m]."""
-    centre = cargo.cg_from_rear_m - trailer.pivot_from_rear_m
-    return centre - cargo.length_m / 2.0, centre + cargo.length_m / 2.0
-
-
 def _margin_arc(svg: _Svg, pivot, g, margin_deg: float, vertical: float = math.pi / 2) -> None:
     """The arc between the line pivot→G and the 90° line (at ``vertical``, counter-clockwise
     from the picture's x axis [rad]), labelled with the tilt margin."""
@@ -238,26 +223,19 @@ def _margin_arc(svg: _Svg, pivot, g, margin_deg: float, vertical: float = math.p
              anchor="end" if math.cos(middle) < 0 else "start")
 
 
-def _standing(trailer, cargo, result, drop_on_right: bool):
-    """The operating conditions as the rear view draws them, None on level, still ground (or
-    for an assessment stored before conditions existed): the heel turning the picture
-    [rad, counter-clockwise], the effective vertical ê in the rear view's plane (x toward
-    B, z up from the ground, pushing toward the drop side) and the conditions in words."""
-    from rollover_core.assessment import resolved_conditions
-    from rollover_core.assessment.words import conditions_words
-
-    record = getattr(result, "conditions", None)
-    if not record:
+def _standing(result: Verdict, drop_on_right: bool):
+    """The operating conditions as the rear view draws them, None on level, still ground:
+    the heel turning the picture [rad, counter-clockwise], the effective vertical ê in the
+    rear view's plane (x toward B, z up from the ground, pushing toward the drop side) and
+    the conditions in words."""
+    geometry = result.pictures.geometry
+    x, _, z = geometry.effective_vertical
+    if geometry.heel_deg == 0.0 and x == 0.0:
         return None
-    conditions = _conditions_from_record(record)
-    resolved = resolved_conditions(trailer, cargo, conditions)
-    if resolved.is_level:
-        return None
-    x, _, z = resolved.effective_vertical
     norm = math.hypot(x, z)
     toward = 1.0 if drop_on_right else -1.0
-    words = conditions_words(conditions)
-    return (-toward * conditions.heel_rad, (toward * x / norm, z / norm), words[:1].upper() + words[1:])
+    words = conditions_words(conditions_of(result.conditions))
+    return (-toward * math.radians(geometry.heel_deg), (toward * x / norm, z / norm), words[:1].upper() + words[1:])
 
 
 def _caption_lines(words: str, width: float) -> list[str]:
@@ -271,7 +249,7 @@ def _caption_lines(words: str, width: float) -> list[str]:
     return [words[:cut + 1].rstrip(), words[cut + 1:].strip()]
 
 
-def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 360) -> str:
+def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
     """Rear view (looking forward): pivots A and B, deck, cargo box, G, the pose at ϕ2.
 
     The rest pose is drawn dashed. The tilted pose turns the drawing about the pivot on the
@@ -281,17 +259,19 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     ground is drawn heeled by the heel toward the drop side, the effective vertical ê
     (gravity with the turn and the wind) is drawn through G, and a caption names them.
     """
-    w = unit.pivot_track_m
-    ground = -trailer.pivot_height_m
-    deck_top = trailer.deck_height_m - trailer.pivot_height_m
-    wheel_radius = trailer.pivot_height_m
-    half_width = trailer.platform_width_m / 2.0
+    geometry = result.pictures.geometry
+    w = geometry.pivot_track_m
+    ground = -geometry.pivot_height_m
+    deck_top = geometry.deck_height_above_pivots_m
+    wheel_radius = geometry.pivot_height_m
+    platform = geometry.platform
     centreline = w / 2.0
     # The model's platform is a slab from pivot height up to the deck surface.
     deck_bottom = 0.0
-    cargo_left, cargo_right = _cargo_box_lateral(trailer, cargo)
-    cargo_top = deck_top + cargo.height_m
-    g = (unit.r_G_m[0], unit.r_G_m[2])
+    cargo = geometry.cargo[0]
+    cargo_left, cargo_right = cargo.x_min_m, cargo.x_max_m
+    cargo_top = cargo.z_max_m
+    g = (geometry.cg_m[0], geometry.cg_m[2])
     drop = result.design_bump_height_m
     drop_on_right = _drawn_side(result) == "right"
     pivot = (w, 0.0) if drop_on_right else (0.0, 0.0)
@@ -303,14 +283,14 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
         x, z = _rotate_about(point, pivot, angle)
         return (x, z - drop)
 
-    deck = [(centreline - half_width, deck_bottom), (centreline + half_width, deck_bottom),
-            (centreline + half_width, deck_top), (centreline - half_width, deck_top)]
-    cargo_box = [(cargo_left, deck_top), (cargo_right, deck_top),
+    deck = [(platform.x_min_m, deck_bottom), (platform.x_max_m, deck_bottom),
+            (platform.x_max_m, deck_top), (platform.x_min_m, deck_top)]
+    cargo_box = [(cargo_left, cargo.z_min_m), (cargo_right, cargo.z_min_m),
                  (cargo_right, cargo_top), (cargo_left, cargo_top)]
     tilted_g = pose(g)
     tilted_pivot = pose(pivot)
 
-    standing = _standing(trailer, cargo, result, drop_on_right)
+    standing = _standing(result, drop_on_right)
     heel_turn, vertical, conditions_caption = standing or (0.0, (0.0, 1.0), "")
     turn_centre = (centreline, ground)
 
@@ -419,27 +399,28 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     return svg.render()
 
 
-def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 260) -> str:
+def plan_view_svg(result: Verdict, width: int = 720, height: int = 260) -> str:
     """Plan view from above, front to the right: triangle A-B-C, G's projection, tipping lines.
 
     A (left) is at the top because the trailer's left side is up when its front points
     right. The unit tips over the line A–C or B–C; the drop side's line is drawn in red.
     """
-    w = unit.pivot_track_m
-    c = (unit.r_C_m[0], unit.r_C_m[1])
-    g = (unit.r_G_m[0], unit.r_G_m[1])
-    rear = -trailer.pivot_from_rear_m
-    front = trailer.platform_length_m - trailer.pivot_from_rear_m
-    half_width = trailer.platform_width_m / 2.0
+    geometry = result.pictures.geometry
+    w = geometry.pivot_track_m
+    c = (geometry.coupling_m[0], geometry.coupling_m[1])
+    g = (geometry.cg_m[0], geometry.cg_m[1])
+    platform = geometry.platform
+    rear, front = platform.y_min_m, platform.y_max_m
     centreline = w / 2.0
-    cargo_rear, cargo_front = _cargo_box_longitudinal(trailer, cargo)
-    cargo_left, cargo_right = _cargo_box_lateral(trailer, cargo)
+    cargo = geometry.cargo[0]
+    cargo_rear, cargo_front = cargo.y_min_m, cargo.y_max_m
+    cargo_left, cargo_right = cargo.x_min_m, cargo.x_max_m
 
     # Picture axes: horizontal = y (forward), vertical = x (lateral, A at the top).
     y_min = min(rear, 0.0) - 0.6
     y_max = max(front, c[1]) + 0.8
-    x_min = min(centreline - half_width, cargo_left) - 0.5
-    x_max = max(centreline + half_width, cargo_right) + 0.5
+    x_min = min(platform.x_min_m, cargo_left) - 0.5
+    x_max = max(platform.x_max_m, cargo_right) + 0.5
     frame = _fit((y_min, y_max, x_min, x_max), width, height - 34, 14, flip_vertical=False)
 
     def at(x, y):
@@ -455,8 +436,8 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
             f"tips about line A-C or B-C; {_worse_words(result)}."
         ),
     )
-    deck = [at(centreline - half_width, rear), at(centreline - half_width, front),
-            at(centreline + half_width, front), at(centreline + half_width, rear)]
+    deck = [at(platform.x_min_m, rear), at(platform.x_min_m, front),
+            at(platform.x_max_m, front), at(platform.x_max_m, rear)]
     svg.polygon(deck, fill="#f5f7fa", stroke=DECK, width=1.5)
     cargo_box = [at(cargo_left, cargo_rear), at(cargo_left, cargo_front),
                  at(cargo_right, cargo_front), at(cargo_right, cargo_rear)]
@@ -535,59 +516,39 @@ def drop_sketch_svg(width: int = 300, height: int = 130) -> str:
     return svg.render()
 
 
-def curve_drop_heights(result, samples: int = 121) -> list[float]:
-    """Drop heights from 0 to past the critical height (or well past the design drop) [m]."""
-    design = result.design_bump_height_m
-    critical = result.critical_bump_height_m
-    if critical is not None:
-        upper = max(1.3 * critical, 1.5 * design)
-    else:
-        upper = max(4.0 * design, 0.2)
-    upper = min(upper, 1.0)
-    return [upper * i / (samples - 1) for i in range(samples)]
-
-
-def tilt_curve_svg(curve: dict, result, simulation_curve: dict | None = None, size=None,
-                   level_curve: dict | None = None, conditions_words: str = "", worst_case_words: str = "") -> str:
-    """ϕ2 against drop height for both sides, with the design drop and the critical point.
-
-    ``curve`` is what ``rollover_core.assessment.tilt_curve`` returns; ``simulation_curve``
-    ({"bump_height_m": [...], "phi2_deg": [...]}) adds the multibody simulation's curve;
-    ``level_curve``, the same on level, still ground when ``curve`` is under the operating
-    conditions ``conditions_words``, is drawn fainter beside it; ``worst_case_words`` says
-    how the cargo drawn differs from the declared one when the worst case decided.
+def tilt_curve_svg(result: Verdict, size=None, conditions_caption: str = "", worst_case_words: str = "") -> str:
+    """ϕ2 against drop height for both sides, with the design drop and the critical point,
+    from the verdict's stored curves: under the site's conditions, fainter on level, still
+    ground beside it when they differ, and the multibody simulation's when it was run.
     The chart itself is the charts package's, in the one style of all data charts.
     """
     from charts.tilt_curve import SCREEN, TiltCurve, tilt_curve_chart
 
+    pictures = result.pictures
+    curve, level_curve, simulated = pictures.tilt_curve, pictures.level_tilt_curve, pictures.simulated_curve
     drawn = _drawn_side(result)
     other_side = "left" if drawn == "right" else "right"
     return tilt_curve_chart(
         TiltCurve(
-            drop_heights_m=list(curve["bump_height_m"]),
-            phi2_worse_deg=list(curve[f"phi2_{drawn}_deg"]),
-            phi2_other_deg=list(curve[f"phi2_{other_side}_deg"]),
+            drop_heights_m=list(curve.bump_height_m),
+            phi2_worse_deg=list(getattr(curve, f"phi2_{drawn}_deg")),
+            phi2_other_deg=list(getattr(curve, f"phi2_{other_side}_deg")),
             worse_side=drawn,
-            sides_alike=result.worse_side == "either",
+            sides_alike=result.worse_side == WorseSide.EITHER,
             design_drop_height_m=result.design_bump_height_m,
             phi2_deg=result.phi2_deg,
             rollover=result.rollover,
             critical_drop_height_m=result.critical_bump_height_m,
             safety_margin_deg=result.safety_margin_deg,
-            simulation_drop_heights_m=None if simulation_curve is None else list(simulation_curve["bump_height_m"]),
-            simulation_phi2_deg=None if simulation_curve is None else list(simulation_curve["phi2_deg"]),
-            level_phi2_worse_deg=None if level_curve is None else list(level_curve[f"phi2_{drawn}_deg"]),
-            level_phi2_other_deg=None if level_curve is None else list(level_curve[f"phi2_{other_side}_deg"]),
-            conditions_words=conditions_words,
+            simulation_drop_heights_m=None if simulated is None else list(simulated.bump_height_m),
+            simulation_phi2_deg=None if simulated is None else list(simulated.phi2_deg),
+            level_phi2_worse_deg=None if level_curve is None else list(getattr(level_curve, f"phi2_{drawn}_deg")),
+            level_phi2_other_deg=None if level_curve is None else list(getattr(level_curve, f"phi2_{other_side}_deg")),
+            conditions_words=conditions_caption,
             worst_case_words=worst_case_words,
         ),
         size or SCREEN,
     )
-
-
-# Every simulated point is a run of a few milliseconds, so the simulation gets a coarser
-# grid than the analytic curve.
-SIMULATION_SAMPLES = 16
 
 
 SCREEN_SIZES = {"rear_view": (560, 360), "plan_view": (720, 260)}
@@ -595,150 +556,97 @@ SCREEN_SIZES = {"rear_view": (560, 360), "plan_view": (720, 260)}
 PRINT_SIZES = {"rear_view": (400, 300), "plan_view": (560, 210)}
 
 
-HEEL_SCAN_DEG = [0.25 * i for i in range(41)]
-"""The envelope picture's heel axis, 0–10° as the envelope searches it [°]."""
-SPEED_SCAN_KMH = [0.5 * i for i in range(61)]
-"""The envelope picture's towing speed axis on the turn, 0–30 km/h [km/h]."""
-
-
-def envelope_svg(trailer, cargo, result, conditions, formulation: str, size, worst_case_words: str = "") -> str:
-    """ϕ2 at the design drop against heel, and against towing speed on the site's turn,
-    from rollover_core, with the site's values and the envelope's limits marked;
-    ``worst_case_words`` when ``cargo`` is the worst case within the CG tolerances."""
+def envelope_svg(result: Verdict, size, worst_case_words: str = "") -> str:
+    """ϕ2 at the design drop against heel, and against towing speed on the site's turn, as
+    the verdict's stored scans, with the site's values and the envelope's limits marked;
+    ``worst_case_words`` when the scans are the worst case's within the CG tolerances."""
     from charts.envelope import Envelope, Scan, envelope_chart
-    from rollover_core.assessment import phi2_against
 
-    record, limits = result.conditions, result.envelope
-    d = result.design_bump_height_m
+    conditions, limits, pictures = result.conditions, result.envelope, result.pictures
 
-    def scan(quantity, unit, values, site_value, name, **axis):
-        phi2 = phi2_against(trailer, cargo, conditions, d, formulation, **axis)
-        limit = limits[name]
-        return Scan(quantity, unit, values, [float(v) for v in phi2], site_value, limit["value"],
-                    limit["bounded_by"] == "range")
+    def scan(quantity, unit, stored, site_value, limit):
+        return Scan(quantity, unit, list(stored.values), list(stored.phi2_deg), site_value, limit.value,
+                    limit.bounded_by == Bound.RANGE)
 
-    heel = scan("heel", "°", HEEL_SCAN_DEG, record["heel_deg"], "max_heel_deg", heel_deg=HEEL_SCAN_DEG)
+    heel = scan("heel", "°", pictures.heel_scan, conditions.heel_deg, limits.max_heel_deg)
     speed = None
-    if record["turn_radius_m"] is not None:
-        speed = scan("towing speed", "km/h", SPEED_SCAN_KMH, record["towing_speed_kmh"], "max_towing_speed_kmh",
-                     speed_kmh=SPEED_SCAN_KMH)
+    if pictures.speed_scan is not None:
+        speed = scan("towing speed", "km/h", pictures.speed_scan, conditions.towing_speed_kmh,
+                     limits.max_towing_speed_kmh)
     return envelope_chart(Envelope(heel=heel, speed=speed, safety_margin_deg=result.safety_margin_deg,
-                                   design_drop_height_m=d,
-                                   turn_words="" if speed is None else f"on a {record['turn_radius_m']:g} m turn",
+                                   design_drop_height_m=result.design_bump_height_m,
+                                   turn_words="" if speed is None else f"on a {conditions.turn_radius_m:g} m turn",
                                    worst_case_words=worst_case_words),
                           size)
 
 
-def phi2_histogram_svg(result, size) -> str:
-    """The Monte Carlo's ϕ2 histogram of the stored ``uncertainty``, bands and margin marked."""
+def phi2_histogram_svg(result: Verdict, size) -> str:
+    """The Monte Carlo's ϕ2 histogram of the verdict's uncertainty, bands and margin marked."""
     from charts.uncertainty import Phi2Spread, phi2_histogram_chart
 
     found = result.uncertainty
-    nominal = result.nominal["phi2_deg"] if getattr(result, "nominal", None) else result.phi2_deg
+    nominal = result.nominal.phi2_deg if result.nominal is not None else result.phi2_deg
     return phi2_histogram_chart(Phi2Spread(
-        edges_deg=found["phi2_histogram"]["edges_deg"], counts=found["phi2_histogram"]["counts"],
-        safety_margin_deg=found["safety_margin_deg"], nominal_phi2_deg=nominal,
-        worst_phi2_deg=found["worst_phi2_deg"], p_rollover=found["p_rollover"],
-        p_below_margin=found["p_below_margin"], samples=found["samples"]), size)
+        edges_deg=list(found.phi2_histogram.edges_deg), counts=list(found.phi2_histogram.counts),
+        safety_margin_deg=found.safety_margin_deg, nominal_phi2_deg=nominal,
+        worst_phi2_deg=found.worst_phi2_deg, p_rollover=found.p_rollover,
+        p_below_margin=found.p_below_margin, samples=found.samples), size)
 
 
-def towing_svgs(result, route_words: str, size) -> dict[str, str]:
-    """The stored ``towing``: the largest tilt against speed, and the tilt against time at
-    the site's speed when it was run."""
+def towing_svgs(result: Verdict, size) -> dict[str, str]:
+    """The verdict's towing run: the largest tilt against speed, and the tilt against time
+    at the site's speed when it was run."""
     from charts.towing import SpeedSweep, TiltRun, speed_sweep_chart, tilt_run_chart
+    from rollover_core.simulation import Route
 
     towing = result.towing
+    route_words = Route(towing.route).words() if towing.route else ""
     drawn = {"towing_speeds": speed_sweep_chart(SpeedSweep(
-        speeds_kmh=towing["speeds_kmh"], phi_max_deg=towing["phi_max_by_speed_deg"],
-        site_speed_kmh=towing["speed_kmh"], critical_speed_kmh=towing["critical_speed_kmh"],
+        speeds_kmh=list(towing.speeds_kmh), phi_max_deg=list(towing.phi_max_by_speed_deg),
+        site_speed_kmh=towing.speed_kmh, critical_speed_kmh=towing.critical_speed_kmh,
         safety_margin_deg=result.safety_margin_deg, route_words=route_words), size)}
-    if towing.get("time_s"):
+    if towing.time_s:
         drawn["towing_run"] = tilt_run_chart(TiltRun(
-            time_s=towing["time_s"], phi_deg=towing["phi_deg"], speed_kmh=towing["speed_kmh"],
-            phi_max_deg=towing["phi_max_deg"], t_peak_s=towing["t_peak_s"], rollover=towing["rollover"],
+            time_s=list(towing.time_s), phi_deg=list(towing.phi_deg), speed_kmh=towing.speed_kmh,
+            phi_max_deg=towing.phi_max_deg, t_peak_s=towing.t_peak_s, rollover=towing.rollover,
             safety_margin_deg=result.safety_margin_deg), size)
     return drawn
 
 
-def assessment_pictures(trailer, cargo, result, formulation: str = DEFAULT_FORMULATION,
-                        simulate: bool = False, for_print: bool = False) -> dict[str, str]:
-    """The pictures of one assessment, keyed rear_view, plan_view, tilt_curve, and each of
+def assessment_pictures(result: Verdict, for_print: bool = False) -> dict[str, str]:
+    """The pictures of one verdict, keyed rear_view, plan_view, tilt_curve, and each of
     envelope (under conditions that are not level), phi2_histogram, towing_speeds and
-    towing_run when the result has its data (assessments stored before the conditions,
-    the tolerances or routes existed lack it).
-
-    ``trailer`` and ``cargo`` are rollover_core's TrailerType and Cargo; ``result`` is the
-    Assessment that ``assess`` returned for them (or its stored dict as attributes).
-    ``simulate`` adds the multibody simulation's curve, a few milliseconds per point, so
-    it is for the saved assessment rather than the live form. ``for_print`` sizes the
-    pictures for the A4 report.
+    towing_run when the verdict has their data. Everything comes from the verdict (its
+    ``pictures`` must be there); ``for_print`` sizes the pictures for the A4 report.
     """
     from charts.tilt_curve import PRINT, SCREEN
-    from rollover_core.unit import assemble_unit
 
-    from rollover_core.assessment import CgOffsets, resolved_conditions, worst_case_inputs
-    from rollover_core.assessment.words import conditions_words, uncertainty_words
-    from rollover_core.conditions import LEVEL
-
+    if result.pictures is None:
+        raise ValueError("this verdict was made without its pictures' data")
     sizes = PRINT_SIZES if for_print else SCREEN_SIZES
     chart_size = PRINT if for_print else SCREEN
-    unit = assemble_unit(trailer, cargo)
-    record = getattr(result, "conditions", None)
-    conditions = _conditions_from_record(record) if record else LEVEL
-    level = resolved_conditions(trailer, cargo, conditions).is_level
-    # The curves are drawn for what decided: the worst case within the CG tolerances when it
-    # did (the result's figures are its), the declared cargo otherwise.
-    uncertainty = getattr(result, "uncertainty", None)
-    worst_words = ""
-    drawn_trailer, drawn_cargo = trailer, cargo
-    if uncertainty and getattr(result, "nominal", None):
-        offsets = CgOffsets(**uncertainty["worst_offsets"])
-        drawn_trailer, drawn_cargo = worst_case_inputs(trailer, cargo, offsets)
-        worst_words = uncertainty_words(offsets)
-    heights = curve_drop_heights(result)
-    curve = asdict(tilt_curve(drawn_trailer, drawn_cargo, heights, formulation=formulation, conditions=conditions))
-    level_curve = None if level else asdict(tilt_curve(drawn_trailer, drawn_cargo, heights, formulation=formulation))
-    simulated = None
-    if simulate:
-        coarse = curve_drop_heights(result, samples=SIMULATION_SAMPLES)
-        simulated = simulated_tilt_curve(drawn_trailer, drawn_cargo, coarse, side=_drawn_side(result),
-                                         conditions=conditions)
+    pictures = result.pictures
+    level = pictures.level_tilt_curve is None
+    # The curves are drawn for what decided: the worst case within the CG tolerances when it did.
+    worst_words = uncertainty_words(pictures.worst_case.offsets) if pictures.worst_case is not None else ""
+    caption = "" if level else conditions_words(conditions_of(result.conditions))
     drawn = {
-        "rear_view": rear_view_svg(trailer, cargo, unit, result, *sizes["rear_view"]),
-        "plan_view": plan_view_svg(trailer, cargo, unit, result, *sizes["plan_view"]),
-        "tilt_curve": tilt_curve_svg(curve, result, simulated, chart_size, level_curve,
-                                     conditions_words(conditions), worst_words),
+        "rear_view": rear_view_svg(result, *sizes["rear_view"]),
+        "plan_view": plan_view_svg(result, *sizes["plan_view"]),
+        "tilt_curve": tilt_curve_svg(result, chart_size, caption, worst_words),
     }
     # On level, still ground the envelope's words say enough; its picture is for a site's conditions.
-    if not level and getattr(result, "envelope", None):
-        drawn["envelope"] = envelope_svg(drawn_trailer, drawn_cargo, result, conditions, formulation, chart_size,
-                                         worst_words)
-    if uncertainty and uncertainty.get("phi2_histogram"):
+    if pictures.heel_scan is not None:
+        drawn["envelope"] = envelope_svg(result, chart_size, worst_words)
+    if result.uncertainty is not None and result.uncertainty.phi2_histogram is not None:
         drawn["phi2_histogram"] = phi2_histogram_svg(result, chart_size)
-    if getattr(result, "towing", None):
-        drawn.update(towing_svgs(result, _route_words(result.towing.get("route")), chart_size))
+    if result.towing is not None:
+        drawn.update(towing_svgs(result, chart_size))
     return drawn
-
-
-def _conditions_from_record(record):
-    """The conditions a verdict's ``conditions`` (or their stored record) were made under."""
-    from rollover_core.assessment import AssessedConditions, conditions_of
-
-    return conditions_of(record if isinstance(record, AssessedConditions) else AssessedConditions(**record))
-
-
-def _route_words(route) -> str:
-    """The stored route as its level changes in order, in the core's own words."""
-    if not route:
-        return ""
-    from rollover_core.simulation import Route
-
-    return Route.from_list(route).words()
 
 
 __all__: Sequence[str] = (
     "assessment_pictures",
-    "curve_drop_heights",
     "drop_sketch_svg",
     "plan_view_svg",
     "PRINT_SIZES",

@@ -1,12 +1,14 @@
 """The loading-approval report: what it shows of a stored assessment, as HTML and as PDF.
 
-Everything printed comes from the assessment's own snapshot (inputs as they were, results
-as computed then, the software version then), so a later catalogue edit changes nothing.
-The pictures are drawn from that snapshot too.
+Everything printed comes from the assessment's own snapshot (inputs as they were, the
+verdict as computed then, the software version then), so a later catalogue edit or a
+later release of the physics changes nothing. The pictures are drawn from the stored
+verdict's data, once per software version, and kept (app.services.renderings).
 """
 
 from __future__ import annotations
 
+import json
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -14,14 +16,11 @@ from dataclasses import dataclass
 from datetime import datetime, timezone
 from typing import Any
 
-from rollover_core.unit import Cargo as CoreCargo
-from rollover_core.unit import TrailerType as CoreTrailerType
-
 from app.words import CATEGORY_RULES, FORMULATION_NOTES, MODEL_NOTES, handling_rules
-from app.inertia import LEGACY_INERTIA_ORDER, core_inertia
+from app.inertia import LEGACY_INERTIA_ORDER
 from app.metrics import pdf_render_timer
 from app.pictures import assessment_pictures
-from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
+from app.services.physics_inputs import core_cargo, core_inertia_of, core_trailer
 
 class RenderQueueFull(Exception):
     """Every render slot is busy and the queue for them is full."""
@@ -76,11 +75,6 @@ def actor_name(label: str | None) -> str:
     return name or label
 
 
-def core_trailer(snapshot: dict[str, Any]) -> CoreTrailerType:
-    # Snapshots from before a figure existed lack it; the core's default is what held then.
-    return CoreTrailerType(name=snapshot["name"], **{f: snapshot[f] for f in TRAILER_FIGURE_FIELDS if f in snapshot})
-
-
 def named_inertia(snapshot: dict[str, Any]) -> dict[str, float] | None:
     """The snapshot's measured inertia by axis (roll, pitch, yaw) [kg·m²]; None for a uniform box."""
     inertia = core_inertia_of(snapshot)
@@ -90,33 +84,53 @@ def named_inertia(snapshot: dict[str, Any]) -> dict[str, float] | None:
             for name, value in zip(LEGACY_INERTIA_ORDER, inertia)}
 
 
-def core_inertia_of(snapshot: dict[str, Any]) -> tuple[float, float, float] | None:
-    # Snapshots before the inertia was named by axis hold the core's (Ixx, Iyy, Izz).
-    legacy = snapshot.get("inertia_kgm2")
-    return tuple(legacy) if legacy is not None else core_inertia(snapshot)
+@dataclass(frozen=True)
+class StoredPictures:
+    """An assessment's pictures as drawn once and kept, and, for one stored before its
+    pictures' data was, the software version that redrew them."""
+
+    pictures: dict[str, str]
+    has_simulation: bool = False
+    redrawn_by: str | None = None
+
+    def get(self, name: str, default=None):
+        return self.pictures.get(name, default)
+
+    def __getattr__(self, name: str) -> str:
+        try:
+            return self.pictures[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.pictures
 
 
-def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
-    values = {f: snapshot[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"}
-    return CoreCargo(**values, inertia_kgm2=core_inertia_of(snapshot))
+def verdict_pictures(verdict, *, for_print: bool = False) -> StoredPictures:
+    """The pictures of a verdict that has its pictures' data (the live preview's)."""
+    return StoredPictures(assessment_pictures(verdict, for_print=for_print),
+                          has_simulation=verdict.pictures.simulated_curve is not None)
 
 
-def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: bool = False,
-                 simulate: bool = False) -> dict[str, Any]:
-    """The three pictures of an assessment from its inputs snapshot and stored results,
-    and ``has_simulation``: whether the tilt curve carries the simulation's."""
-    pictures: dict[str, Any] = dict(
-        assessment_pictures(
-            core_trailer(inputs["trailer_type"]),
-            core_cargo(inputs["cargo"]),
-            Values(results),
-            formulation=inputs.get("formulation", results.get("formulation", "exact")),
-            simulate=simulate,
-            for_print=for_print,
-        )
-    )
-    pictures["has_simulation"] = simulate
-    return pictures
+def stored_pictures(session, record, *, for_print: bool = False) -> StoredPictures:
+    """The pictures of a stored assessment: drawn from its stored verdict at most once per
+    software version and kept. One stored before its pictures' data was is redrawn from
+    its inputs once (the redrawn verdict is kept too) and says so."""
+    from app.services import assessments as assessment_service
+    from app.services import renderings
+
+    version = assessment_service.software_version()
+
+    def draw() -> bytes:
+        verdict, redrawn_by = assessment_service.verdict_for_pictures(session, record)
+        return json.dumps({"pictures": assessment_pictures(verdict, for_print=for_print),
+                           "has_simulation": verdict.pictures.simulated_curve is not None,
+                           "redrawn_by": redrawn_by}).encode()
+
+    # A decision adds the simulated curve to the verdict: the pictures are kept per state.
+    kind = f"pictures-{'print' if for_print else 'screen'}-{record.status}"
+    stored = json.loads(renderings.drawn_once(session, record.id, version, kind, "application/json", draw))
+    return StoredPictures(stored["pictures"], stored["has_simulation"], stored["redrawn_by"])
 
 
 @dataclass(frozen=True)
@@ -127,7 +141,7 @@ class AssessmentView:
     trailer: Values
     cargo: Values
     result: Values
-    pictures: dict[str, Any]
+    pictures: StoredPictures
     inertia: dict[str, float] | None
     created_by_name: str
     decided_by_name: str | None
@@ -137,7 +151,7 @@ class AssessmentView:
         return self.record.status != "pending"
 
 
-def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
+def assessment_view(session, record, *, for_print: bool = False) -> AssessmentView:
     inputs = record.inputs
     results = record.results
     return AssessmentView(
@@ -145,7 +159,7 @@ def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
         trailer=Values(inputs["trailer_type"]),
         cargo=Values(inputs["cargo"]),
         result=Values(results),
-        pictures=pictures_for(inputs, results, for_print=for_print, simulate=True),
+        pictures=stored_pictures(session, record, for_print=for_print),
         inertia=named_inertia(inputs["cargo"]),
         created_by_name=actor_name(record.created_by),
         decided_by_name=actor_name(record.decided_by) if record.decided_by else None,
@@ -167,8 +181,8 @@ def condition_words(inputs: dict[str, Any], results: dict[str, Any]) -> tuple[st
     return envelope, worst
 
 
-def report_context(record, *, for_pdf: bool) -> dict[str, Any]:
-    view = assessment_view(record, for_print=True)
+def report_context(session, record, *, for_pdf: bool) -> dict[str, Any]:
+    view = assessment_view(session, record, for_print=True)
     envelope, worst = condition_words(record.inputs, record.results)
     return {
         "view": view,

@@ -106,3 +106,19 @@ def pictures_redrawn(version: str) -> str:
     """The note on an assessment stored before its pictures' data was kept."""
     return (f"Pictures redrawn by version {version}: this assessment was stored before its pictures' data "
             "was kept with it, so they were drawn once from its inputs by that version and kept since.")
+
+
+CAPTIONS = {
+    "rear_view": 'Rear view, looking forward: at rest (dashed) and tilted to ϕ2 at the design drop on the worse side. The red dashed line is the 90° line through the tipping axis.',
+    "plan_view": 'Plan view: the support triangle of pivots A, B and the coupling C, with the centre of gravity G of trailer platform and cargo. The unit tips about A–C or B–C.',
+    "tilt_curve": "Tilt after the drop ϕ2 against the drop height for a drop under either side, with the design drop, up to and past the critical drop height.",
+    "simulated": "Dotted: the multibody simulation (sec. 2.9 of the thesis) on the trailer's own tyre stiffness and damping, drop on the worse side.",
+    "simulated_when_decided": "The multibody simulation's curve is added to the record when the assessment is approved or rejected.",
+    "simulated_when_saved": "The multibody simulation's curve is added to the record when the saved assessment is approved or rejected.",
+    "envelope": "Envelope: ϕ2 at the design drop against heel, the other conditions at the site's values; dashed: the site's value, red: the safe limit.",
+    "envelope_with_speed": "Envelope: ϕ2 at the design drop against heel and against towing speed on the turn, the other conditions at the site's values; dashed: the site's value, red: the safe limit.",
+    "phi2_histogram": 'ϕ2 at the design drop over the Monte Carlo samples of the CG and mass within their tolerances, with the required margin, the declared cargo and the worst corner marked.',
+    "towing_speeds": "Largest tilt of the multibody simulation towed over the site's route, against towing speed, with the site's speed and the critical speed.",
+    "towing_run": "Simulated tilt against time over the site's route at the site's towing speed.",
+}
+"""The pictures' captions, the same on the pages and in the report."""

@@ -18,9 +18,19 @@ from app.pages import forms, site_forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import CATEGORY_WORDS, environment, page_context, render
 from app.pictures import drop_sketch_svg
-from app.reports import RenderGate, RenderQueueFull, Values, assessment_view, pictures_for, report_context, report_filename, report_pdf
+from app.reports import (
+    RenderGate,
+    RenderQueueFull,
+    Values,
+    assessment_view,
+    report_context,
+    report_filename,
+    report_pdf,
+    verdict_pictures,
+)
 from app.services import assessments as assessment_service
 from app.services import audit as audit_service
+from app.services import renderings
 from app.services import sites as site_service
 from app.services import trailers as trailer_service
 from app.services.errors import InvalidInput, ServiceError
@@ -123,7 +133,7 @@ def _result_context(db: Session, parsed: forms.ParsedForm, evaluation) -> dict[s
         "result": Values(evaluation.results),
         "inputs": evaluation.inputs,
         "cargo_mass_kg": evaluation.inputs["cargo"]["mass_kg"],
-        "pictures": pictures_for(evaluation.inputs, evaluation.results),
+        "pictures": verdict_pictures(evaluation.verdict),
         "options": _trailer_options(db, parsed, evaluation),
         "chosen_trailer_id": evaluation.trailer.id,
     }
@@ -298,7 +308,7 @@ def _detail_page(request: Request, db: Session, user: User, record, status_code:
     rights = assessment_service.decision_rights(actor_of(user), record)
     return render(
         request, "pages/assessment_detail.html", status_code=status_code, user=user, section="list",
-        view=assessment_view(record), record=record, events=events,
+        view=assessment_view(db, record), record=record, events=events,
         decision_error=decision_error, comment=comment, flash=flash, rights=rights,
         why_not=WHY_NOT_APPROVE.get(rights.approve_refused_by),
     )
@@ -359,7 +369,7 @@ def report(request: Request, assessment_id: str, user: User = Depends(current_us
     record = _stored_assessment(db, assessment_id)
     if record is None:
         return _not_found(request, user, f"Assessment {assessment_id[:40]}")
-    return render(request, "report/report.html", user=user, **report_context(record, for_pdf=False))
+    return render(request, "report/report.html", user=user, **report_context(db, record, for_pdf=False))
 
 
 @router.get("/assessments/{assessment_id}/report.pdf")
@@ -368,12 +378,17 @@ def report_download(request: Request, assessment_id: str, user: User = Depends(c
     record = _stored_assessment(db, assessment_id)
     if record is None:
         return _not_found(request, user, f"Assessment {assessment_id[:40]}")
-    html = environment.get_template("report/report.html").render(
-        page_context(request, user, **report_context(record, for_pdf=True))
-    )
-    try:
+    def draw() -> bytes:
+        html = environment.get_template("report/report.html").render(
+            page_context(request, user, **report_context(db, record, for_pdf=True))
+        )
         with request.app.state.pdf_renders.slot():
-            pdf = report_pdf(html)
+            return report_pdf(html)
+
+    # Drawn once per software version and state (pending, approved, rejected), then served as stored.
+    try:
+        pdf = renderings.drawn_once(db, record.id, assessment_service.software_version(),
+                                    f"report-pdf-{record.status}", "application/pdf", draw)
     except RenderQueueFull:
         response = _error_page(request, user, 503, "Busy rendering reports",
                                f"Too many PDF reports are being made right now. Try again in "

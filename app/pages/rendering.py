@@ -70,6 +70,7 @@ def _environment() -> Environment:
         ROLE_WORDS=ROLE_WORDS,
         SIDE_WORDS=SIDE_WORDS,
         REPORT_WORDS=words.REPORT_WORDS,
+        CAPTIONS=words.CAPTIONS,
         WORDS=words,
         CSRF_FORM_FIELD=CSRF_FORM_FIELD,
         DECISION_COMMENT_LENGTH=DECISION_COMMENT_LENGTH,

@@ -15,7 +15,8 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import rollover_core
-from rollover_core.assessment import Criteria, Detail, Site, assess, dump_verdict
+from pydantic import ValidationError
+from rollover_core.assessment import Criteria, Detail, Site, Verdict, assess, dump_verdict, load_verdict
 from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS
 from rollover_core.errors import InputError
 from sqlalchemy import func, select, update
@@ -66,6 +67,7 @@ class Evaluation:
     inputs: dict[str, Any]
     results: dict[str, Any]
     software_version: str
+    verdict: Verdict
 
 
 @dataclass(frozen=True)
@@ -208,6 +210,7 @@ def evaluate(
         inputs=_inputs_snapshot(trailer, resolved, settings, formulation, result),
         results=_results(result, settings),
         software_version=software_version(),
+        verdict=result,
     )
 
 
@@ -364,6 +367,93 @@ def create_assessment_once(
             "retry to get its assessment"
         ) from error
     return IdempotentCreation(assessment=assessment, replayed=False)
+
+
+# --- The stored verdict, for the views ------------------------------------------------------
+
+REDRAWN_VERDICT = "redrawn-verdict"
+"""The renderings' kind of the verdict redrawn for an assessment stored without its pictures' data."""
+
+
+def stored_verdict(record: Assessment) -> Verdict | None:
+    """The verdict stored with an assessment, None for one stored before verdicts held the
+    pictures' data."""
+    try:
+        verdict = load_verdict(record.results)
+    except (ValidationError, TypeError, ValueError):
+        return None
+    return verdict if verdict.pictures is not None else None
+
+
+def verdict_for_pictures(session: Session, record: Assessment) -> tuple[Verdict, str | None]:
+    """The verdict an assessment's pictures are drawn from, and None, or, for one stored
+    before its pictures' data was, a verdict redrawn from its inputs once (and kept) and
+    the software version that redrew it."""
+    from app.services import renderings
+
+    verdict = stored_verdict(record)
+    if verdict is not None:
+        return verdict, None
+    redrawn = renderings.any_version(session, record.id, REDRAWN_VERDICT)
+    if redrawn is not None:
+        version, body = redrawn
+        return load_verdict(json.loads(body)), version
+    verdict = _redrawn(record)
+    version = software_version()
+    renderings.drawn_once(session, record.id, version, REDRAWN_VERDICT, "application/json",
+                          lambda: json.dumps(dump_verdict(verdict)).encode())
+    return verdict, version
+
+
+def _redrawn(record: Assessment) -> Verdict:
+    """Today's verdict for an old assessment's inputs, as its pictures' data."""
+    from rollover_core.assessment import AssessedConditions, conditions_of
+    from rollover_core.conditions import LEVEL
+    from rollover_core.uncertainty import Tolerances
+
+    from app.services.physics_inputs import core_cargo, core_trailer
+
+    inputs, results = record.inputs, record.results
+    try:
+        conditions = conditions_of(AssessedConditions(**results["conditions"]))
+    except (KeyError, TypeError):
+        conditions = LEVEL
+    uncertainty = results.get("uncertainty") or {}
+    try:
+        tolerances = Tolerances(**uncertainty["tolerances"])
+    except (KeyError, TypeError):
+        tolerances = Tolerances()
+    towing = results.get("towing") or {}
+    route = site_service.route_of(towing.get("route") or [])
+    return assess(core_trailer(inputs["trailer_type"]), core_cargo(inputs["cargo"]),
+                  Criteria(design_bump_height_m=record.design_bump_height_m,
+                           safety_margin_deg=record.safety_margin_deg, formulation=record.formulation),
+                  Site(conditions=conditions, tolerances=tolerances, route=route), Detail.PICTURES)
+
+
+def with_simulated_curve(record: Assessment) -> dict[str, Any] | None:
+    """The stored verdict with the multibody simulation's tilt curve added to its pictures'
+    data, as JSON values; None when it has it already or has no stored verdict.
+
+    The curve is 16 multibody runs (some 70–125 ms), eight to thirteen times what creating
+    the assessment costs, so it is added once, when the assessment is decided, rather than
+    when it is created (docs/views.md)."""
+    from rollover_core.assessment import curves, worst_case_inputs
+
+    from app.services.physics_inputs import core_cargo, core_trailer
+
+    verdict = stored_verdict(record)
+    if verdict is None or verdict.pictures.simulated_curve is not None:
+        return None
+    trailer, cargo = core_trailer(record.inputs["trailer_type"]), core_cargo(record.inputs["cargo"])
+    if verdict.pictures.worst_case is not None:
+        trailer, cargo = worst_case_inputs(trailer, cargo, verdict.uncertainty.worst_offsets)
+    heights = curves.drop_heights(verdict.design_bump_height_m, verdict.critical_bump_height_m,
+                                  curves.SIMULATION_SAMPLES)
+    simulated = timed_physics(curves.simulated_curve)(trailer, cargo, heights, curves.drawn_side(verdict.worse_side),
+                                                      curves.conditions_of(verdict.conditions))
+    pictures = dataclasses.replace(verdict.pictures, simulated_curve=simulated)
+    return dump_verdict(dataclasses.replace(verdict, pictures=pictures))
 
 
 def get_assessment(session: Session, assessment_id: int) -> Assessment:
@@ -523,6 +613,7 @@ def _decide(
             "(they are printed on the report under 'Conditions of approval')",
         )
     now = utcnow()
+    completed = with_simulated_curve(assessment)
     # Conditional on still being pending, so two simultaneous decisions cannot both win.
     outcome = session.execute(
         update(Assessment)
@@ -533,6 +624,7 @@ def _decide(
             decided_at=now,
             decision_comment=comment,
             updated_at=now,
+            **({"results": completed} if completed is not None else {}),
         )
         .execution_options(synchronize_session=False)
     )

@@ -96,3 +96,19 @@ def parse_values(schema: type[BaseModel], values: Mapping[str, Any] | BaseModel,
         if "cg_height_above_deck_m" in schema.model_fields:
             invalid = InvalidInput(with_consistency(list(invalid.fields), values, prefix))
         raise invalid from None
+
+
+def core_inertia_of(snapshot: dict[str, Any]) -> tuple[float, float, float] | None:
+    # Snapshots before the inertia was named by axis hold the core's (Ixx, Iyy, Izz).
+    legacy = snapshot.get("inertia_kgm2")
+    return tuple(legacy) if legacy is not None else core_inertia(snapshot)
+
+
+def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
+    values = {f: snapshot[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"}
+    return CoreCargo(**values, inertia_kgm2=core_inertia_of(snapshot))
+
+
+def core_trailer(snapshot: dict[str, Any]) -> CoreTrailerType:
+    # Snapshots from before a figure existed lack it; the core's default is what held then.
+    return CoreTrailerType(name=snapshot["name"], **{f: snapshot[f] for f in TRAILER_FIGURE_FIELDS if f in snapshot})

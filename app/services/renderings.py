@@ -23,6 +23,14 @@ def stored(session: Session, assessment_id: int, software_version: str, kind: st
     ))
 
 
+def any_version(session: Session, assessment_id: int, kind: str) -> tuple[str, bytes] | None:
+    """The first stored rendering of a kind, whatever version drew it: (version, body)."""
+    row = session.execute(select(Rendering.software_version, Rendering.body).where(
+        Rendering.assessment_id == assessment_id, Rendering.kind == kind,
+    ).order_by(Rendering.id).limit(1)).first()
+    return None if row is None else (row[0], row[1])
+
+
 def drawn_once(session: Session, assessment_id: int, software_version: str, kind: str, media_type: str,
                draw: Callable[[], bytes]) -> bytes:
     """The stored rendering, or ``draw()``'s, stored. When two requests draw the same one at

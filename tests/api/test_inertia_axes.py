@@ -5,7 +5,7 @@ roll inertia, and a different one when the same figure is entered as pitch."""
 from __future__ import annotations
 
 import pytest
-from rollover_core.assessment import assess
+from rollover_core.assessment import Criteria, Detail, Site, assess
 from rollover_core.unit import Cargo as CoreCargo
 
 from app.models import TrailerType
@@ -24,7 +24,7 @@ def core_answer(db_session, *, roll: float, pitch: float, yaw: float):
     figures = {name: GENERATOR[name] for name in ("mass_kg", "length_m", "width_m", "height_m",
                                                   "cg_lateral_offset_m", "cg_from_rear_m", "cg_height_above_deck_m")}
     # Ixx is about the lateral axis (pitch), Iyy about the longitudinal axis (roll).
-    return assess(trailer, CoreCargo(**figures, inertia_kgm2=(pitch, roll, yaw)), 0.05, 5.0)
+    return assess(trailer, CoreCargo(**figures, inertia_kgm2=(pitch, roll, yaw)), Criteria(), Site(), Detail.VERDICT)
 
 
 def test_a_roll_inertia_entered_as_roll_is_the_cores_roll_inertia(client, booking, db_session):

@@ -337,7 +337,7 @@ def test_the_inertia_fields_say_which_axis_they_are_about(planner_client):
 
 
 def test_a_roll_inertia_entered_in_the_roll_field_is_the_cores_roll_inertia(planner_client, db):
-    from rollover_core.assessment import assess
+    from rollover_core.assessment import Criteria, Detail, Site, assess
     from rollover_core.unit import Cargo as CoreCargo
 
     from app.models import TrailerType
@@ -358,7 +358,7 @@ def test_a_roll_inertia_entered_in_the_roll_field_is_the_cores_roll_inertia(plan
     # The generator as the form gives it (40 t, 6 × 2.4 × 3.2 m); Ixx is pitch, Iyy roll.
     cargo = CoreCargo(mass_kg=40000.0, length_m=6.0, width_m=2.4, height_m=3.2, cg_lateral_offset_m=0.0,
                       cg_from_rear_m=4.0, cg_height_above_deck_m=1.2, inertia_kgm2=(pitch, roll, yaw))
-    expected = assess(trailer, cargo, 0.05, 5.0)
+    expected = assess(trailer, cargo, Criteria(), Site(), Detail.VERDICT)
     assert as_roll.results["phi2_deg"] == pytest.approx(expected.phi2_deg, abs=1e-9)
     assert as_roll.inputs["cargo"]["inertia_roll_kgm2"] == roll
     assert abs(as_pitch.results["phi2_deg"] - expected.phi2_deg) > 0.01

@@ -38,12 +38,30 @@ def test_detail_page_shows_inputs_result_pictures_and_history(planner_client):
     assert "Pending approval" in html
     assert 'data-category="safe"' in html
     assert html.count("<svg") == 3
-    assert 'class="curve-simulation"' in html
+    # The multibody simulation's curve joins the record when it is decided (docs/views.md).
+    assert 'class="curve-simulation"' not in html
+    assert "added to the record when the assessment is approved or rejected" in html
     assert "Diesel generator set" in html and "BK-2001" in html
     assert "Houcon RR-GC-40ft/120t" in html and "Data source:" in html
     assert f'href="/assessments/{assessment_id}/report"' in html
     assert f'href="/assessments/{assessment_id}/report.pdf"' in html
     assert "Created" in html and "pia" in html
+
+
+def test_the_decision_adds_the_simulated_curve_to_the_stored_verdict(planner_client, approver_client, db):
+    from rollover_core.assessment import load_verdict
+
+    from app.models import Assessment
+
+    assessment_id = saved_assessment_id(planner_client)
+    assert load_verdict(db.get(Assessment, assessment_id).results).pictures.simulated_curve is None
+    approver_client.get(f"/assessments/{assessment_id}")
+    approver_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": "Lashing as per plan L-7."})
+    db.expire_all()
+    simulated = load_verdict(db.get(Assessment, assessment_id).results).pictures.simulated_curve
+    assert simulated is not None and len(simulated.bump_height_m) == 16
+    html = planner_client.get(f"/assessments/{assessment_id}").text
+    assert 'class="curve-simulation"' in html
 
 
 def test_planners_see_no_decision_buttons_and_cannot_decide(planner_client, login_as, db):

@@ -8,8 +8,8 @@ import re
 import xml.etree.ElementTree as ET
 
 import pytest
-from rollover_core.assessment import Criteria, Site, assess, dump_verdict, tilt_curve
-from rollover_core.unit import Cargo, TrailerType, assemble_unit
+from rollover_core.assessment import Criteria, Detail, Site, SimulatedCurve, Side, assess, dump_verdict, load_verdict
+from rollover_core.unit import Cargo, TrailerType
 
 from app import pictures
 
@@ -60,7 +60,7 @@ def _circle_centre(root: ET.Element, name: str) -> tuple[float, float]:
 @pytest.mark.parametrize("name", CASES)
 def test_all_pictures_are_well_formed_svg_for_every_kind_of_result(name):
     result = assess(HOUCON_40FT, CASES[name])
-    drawn = pictures.assessment_pictures(HOUCON_40FT, CASES[name], _stored(result))
+    drawn = pictures.assessment_pictures(_stored(result))
     assert set(drawn) == {"rear_view", "plan_view", "tilt_curve"}
     for svg in drawn.values():
         root = _parse(svg)
@@ -109,7 +109,7 @@ def test_rear_view_turns_the_unit_about_the_bump_side_pivot_by_phi2_minus_phi0(n
     assert result.worse_side == side
     # Both sides alike: the drop under B, the thesis' case, is drawn.
     side = "right" if side == "either" else side
-    root = _parse(pictures.rear_view_svg(HOUCON_40FT, load, assemble_unit(HOUCON_40FT, load), result))
+    root = _parse(pictures.rear_view_svg(_stored(result)))
     pivot_label = "pivot-B" if side == "right" else "pivot-A"
     pivot = _circle_centre(root, pivot_label)
     other = _circle_centre(root, "pivot-A" if side == "right" else "pivot-B")
@@ -137,7 +137,7 @@ def _scale(root, pivot, other, trailer) -> float:
 def test_rollover_puts_g_on_the_ninety_degree_line_in_the_picture():
     load = CASES["unsafe_rollover"]
     result = assess(HOUCON_40FT, load)
-    root = _parse(pictures.rear_view_svg(HOUCON_40FT, load, assemble_unit(HOUCON_40FT, load), result))
+    root = _parse(pictures.rear_view_svg(_stored(result)))
     [line] = _with_class(root, "ninety-degree-line")
     g = _circle_centre(root, "cg-tilted")
     pivot = _circle_centre(root, "pivot-B")
@@ -151,8 +151,7 @@ def test_plan_view_marks_the_worse_tipping_line_and_the_cg_projection():
     for name, worse in (("unsafe_rollover", "right"), ("left_worse", "left")):
         load = CASES[name]
         result = assess(HOUCON_40FT, load)
-        unit = assemble_unit(HOUCON_40FT, load)
-        root = _parse(pictures.plan_view_svg(HOUCON_40FT, load, unit, result))
+        root = _parse(pictures.plan_view_svg(_stored(result)))
         lines = _with_class(root, "tipping-line")
         assert len(lines) == 2
         [worse_line] = _with_class(root, "worse")
@@ -169,11 +168,10 @@ def test_plan_view_marks_the_worse_tipping_line_and_the_cg_projection():
 def test_tilt_curve_runs_past_the_critical_height_and_marks_it():
     load = CASES["unsafe_rollover"]
     result = assess(HOUCON_40FT, load)
-    heights = pictures.curve_drop_heights(result)
+    heights = result.pictures.tilt_curve.bump_height_m
     assert heights[0] == 0.0
     assert heights[-1] > result.critical_bump_height_m
-    curve = dataclasses.asdict(tilt_curve(HOUCON_40FT, load, heights))
-    root = _parse(pictures.tilt_curve_svg(curve, result))
+    root = _parse(pictures.tilt_curve_svg(_stored(result)))
     assert _with_class(root, "critical-point")
     assert _with_class(root, "design-point")
     assert _vertices(root, "curve-worse-side") == len(heights)
@@ -190,9 +188,9 @@ def test_tilt_curve_without_a_critical_height_has_no_critical_mark():
     load = cargo(mass_kg=2000.0, height_m=0.5, cg_height_above_deck_m=0.2)
     result = assess(wide, load)
     assert result.critical_bump_height_m is None
-    heights = pictures.curve_drop_heights(result)
+    heights = result.pictures.tilt_curve.bump_height_m
     assert heights[-1] >= 4 * result.design_bump_height_m
-    root = _parse(pictures.tilt_curve_svg(dataclasses.asdict(tilt_curve(wide, load, heights)), result))
+    root = _parse(pictures.tilt_curve_svg(_stored(result)))
     assert not _with_class(root, "critical-point")
     assert "does not roll over" in root.find(f"{SVG}desc").text
 
@@ -200,20 +198,21 @@ def test_tilt_curve_without_a_critical_height_has_no_critical_mark():
 def test_a_simulation_curve_is_drawn_when_given():
     load = CASES["critical"]
     result = assess(HOUCON_40FT, load)
-    heights = pictures.curve_drop_heights(result)
-    curve = dataclasses.asdict(tilt_curve(HOUCON_40FT, load, heights))
-    simulated = {"bump_height_m": heights, "phi2_deg": [p + 1.0 for p in curve["phi2_right_deg"]]}
-    root = _parse(pictures.tilt_curve_svg(curve, result, simulation_curve=simulated))
+    curve = result.pictures.tilt_curve
+    simulated = SimulatedCurve(side=Side.RIGHT, bump_height_m=curve.bump_height_m,
+                               phi2_deg=tuple(p + 1.0 for p in curve.phi2_right_deg),
+                               rollover=tuple(False for _ in curve.bump_height_m))
+    with_simulation = dataclasses.replace(result, pictures=dataclasses.replace(result.pictures, simulated_curve=simulated))
+    root = _parse(pictures.tilt_curve_svg(_stored(with_simulation)))
     assert _with_class(root, "curve-simulation")
     assert "multibody simulation" in " ".join(t.text or "" for t in root.iter(f"{SVG}text"))
 
 
 def test_assessment_pictures_draw_the_simulation_on_the_worse_side():
     load = CASES["critical"]
-    result = assess(HOUCON_40FT, load)
-    drawn = pictures.assessment_pictures(HOUCON_40FT, load, _stored(result), simulate=True)
+    drawn = pictures.assessment_pictures(_stored(assess(HOUCON_40FT, load, Criteria(), Site(), Detail.SIMULATED)))
     assert 'class="curve-simulation"' in drawn["tilt_curve"]
-    plain = pictures.assessment_pictures(HOUCON_40FT, load, _stored(result), simulate=False)
+    plain = pictures.assessment_pictures(_stored(assess(HOUCON_40FT, load)))
     assert 'class="curve-simulation"' not in plain["tilt_curve"]
 
 
@@ -239,8 +238,7 @@ def test_non_finite_coordinates_are_refused():
 def test_a_rollover_is_drawn_as_rolling_over_not_as_a_zero_margin():
     load = CASES["unsafe_rollover"]
     result = assess(HOUCON_40FT, load)
-    texts = " ".join(t.text or "" for t in _parse(pictures.rear_view_svg(
-        HOUCON_40FT, load, assemble_unit(HOUCON_40FT, load), result)).iter(f"{SVG}text"))
+    texts = " ".join(t.text or "" for t in _parse(pictures.rear_view_svg(_stored(result))).iter(f"{SVG}text"))
     assert "rolls over" in texts and "tilt margin" not in texts
 
 
@@ -251,18 +249,17 @@ from rollover_core.simulation import Route  # noqa: E402
 from rollover_core.simulation.towing import LevelChange  # noqa: E402
 from rollover_core.uncertainty import Tolerances  # noqa: E402
 
-from app.reports import Values  # noqa: E402
 
 RAMP = Conditions(heel_rad=math.radians(2.0), slope_rad=math.radians(7.0), turn_radius_m=15.0,
                   towing_speed_m_per_s=5.0 / 3.6, wind_speed_m_per_s=15.0)
 ROUTE = Route((LevelChange(0.0, -0.03, "right"), LevelChange(1.8, -0.02, "right")))
 
 
-def _stored(result) -> Values:
-    """An assessment's results as the database gives them back."""
+def _stored(result):
+    """A verdict as the database gives it back and the views load it."""
     import json
 
-    return Values(json.loads(json.dumps(dump_verdict(result))))
+    return load_verdict(json.loads(json.dumps(dump_verdict(result))))
 
 
 def _ground_angle_deg(root, drop_on_right: bool = True) -> float:
@@ -279,7 +276,7 @@ def test_the_rear_view_stands_on_the_heeled_ground_toward_the_worse_side(offset,
     loaded = cargo(cg_lateral_offset_m=offset)
     result = assess(HOUCON_40FT, loaded, Criteria(), Site(conditions=RAMP))
     assert result.worse_side == ("right" if side_sign > 0 else "left")
-    root = _parse(pictures.rear_view_svg(HOUCON_40FT, loaded, assemble_unit(HOUCON_40FT, loaded), _stored(result)))
+    root = _parse(pictures.rear_view_svg(_stored(result)))
     # Heeled toward the drop side: that side lower, by the heel.
     assert _ground_angle_deg(root, side_sign > 0) == pytest.approx(side_sign * 2.0, abs=1e-2)
     caption = "".join(_with_class(root, "conditions-caption")[0].itertext())
@@ -289,7 +286,7 @@ def test_the_rear_view_stands_on_the_heeled_ground_toward_the_worse_side(offset,
 def test_the_effective_vertical_leans_by_the_turn_and_the_wind_not_by_the_heel():
     loaded = cargo(cg_lateral_offset_m=0.05)
     result = assess(HOUCON_40FT, loaded, Criteria(), Site(conditions=RAMP))
-    root = _parse(pictures.rear_view_svg(HOUCON_40FT, loaded, assemble_unit(HOUCON_40FT, loaded), _stored(result)))
+    root = _parse(pictures.rear_view_svg(_stored(result)))
     [line] = _with_class(root, "effective-vertical")
     x1, y1, x2, y2 = (float(line.get(k)) for k in ("x1", "y1", "x2", "y2"))
     lean = math.degrees(math.atan2(x2 - x1, y2 - y1))  # from the picture's vertical, toward B positive
@@ -304,23 +301,23 @@ def test_the_effective_vertical_leans_by_the_turn_and_the_wind_not_by_the_heel()
     assert math.degrees(math.atan2(x2 - x1, y1 - y2)) == pytest.approx(-expected, abs=0.05)
 
 
-def test_a_level_assessment_and_an_old_one_draw_no_conditions():
-    loaded = CASES["safe"]
-    result = assess(HOUCON_40FT, loaded)
-    old = {k: v for k, v in dump_verdict(result).items()
-           if k not in ("conditions", "envelope", "uncertainty", "nominal", "towing")}
-    for stored in (_stored(result), Values(old)):
-        root = _parse(pictures.rear_view_svg(HOUCON_40FT, loaded, assemble_unit(HOUCON_40FT, loaded), stored))
-        assert not _with_class(root, "effective-vertical") and not _with_class(root, "conditions-caption")
-        assert _ground_angle_deg(root) == pytest.approx(0.0, abs=1e-9)
-    assert set(pictures.assessment_pictures(HOUCON_40FT, loaded, Values(old))) == {"rear_view", "plan_view",
-                                                                                 "tilt_curve"}
+def test_a_level_assessment_draws_no_conditions():
+    result = assess(HOUCON_40FT, CASES["safe"])
+    root = _parse(pictures.rear_view_svg(_stored(result)))
+    assert not _with_class(root, "effective-vertical") and not _with_class(root, "conditions-caption")
+    assert _ground_angle_deg(root) == pytest.approx(0.0, abs=1e-9)
+    assert set(pictures.assessment_pictures(_stored(result))) == {"rear_view", "plan_view", "tilt_curve"}
+
+
+def test_a_verdict_without_its_pictures_data_is_not_drawn():
+    with pytest.raises(ValueError, match="pictures' data"):
+        pictures.assessment_pictures(assess(HOUCON_40FT, CASES["safe"], Criteria(), Site(), Detail.VERDICT))
 
 
 def test_every_picture_of_an_assessment_with_conditions_tolerances_and_a_route():
     loaded = cargo(cg_lateral_offset_m=0.05)
     result = assess(HOUCON_40FT, loaded, Criteria(samples=2000), Site(conditions=RAMP, tolerances=Tolerances(0.2, 0.05, 0.25, 0.03), route=ROUTE))
-    drawn = pictures.assessment_pictures(HOUCON_40FT, loaded, _stored(result))
+    drawn = pictures.assessment_pictures(_stored(result))
     assert set(drawn) == {"rear_view", "plan_view", "tilt_curve", "envelope", "phi2_histogram",
                           "towing_speeds", "towing_run"}
     for svg in drawn.values():
@@ -337,7 +334,7 @@ def test_every_picture_of_an_assessment_with_conditions_tolerances_and_a_route()
 
 def test_without_a_turn_the_envelope_has_no_speed_panel():
     result = assess(HOUCON_40FT, CASES["safe"], Criteria(), Site(conditions=Conditions(heel_rad=math.radians(1.0))))
-    envelope = _parse(pictures.assessment_pictures(HOUCON_40FT, CASES["safe"], _stored(result))["envelope"])
+    envelope = _parse(pictures.assessment_pictures(_stored(result))["envelope"])
     assert _with_class(envelope, "curve-heel") and not _with_class(envelope, "curve-speed")
 
 
@@ -345,14 +342,14 @@ def test_when_the_worst_case_decides_the_curves_are_the_worst_cases():
     loaded = cargo(cg_lateral_offset_m=0.05)
     result = assess(HOUCON_40FT, loaded, Criteria(samples=500), Site(conditions=RAMP, tolerances=Tolerances(0.2, 0.05, 0.25, 0.03)))
     assert result.nominal is not None
-    drawn = pictures.assessment_pictures(HOUCON_40FT, loaded, _stored(result))
+    drawn = pictures.assessment_pictures(_stored(result))
     for name in ("tilt_curve", "envelope"):
         root = _parse(drawn[name])
         description = root.find(f"{SVG}desc").text
         assert "worst case within the CG tolerances, with the CG up to 0.20 m higher" in description, name
         assert "worst case within the cg tolerances" in "".join(root.itertext()).lower(), name
     declared = _stored(assess(HOUCON_40FT, loaded, Criteria(), Site(conditions=RAMP)))
-    plain = pictures.assessment_pictures(HOUCON_40FT, loaded, declared)
+    plain = pictures.assessment_pictures(declared)
     assert "worst case" not in _parse(plain["tilt_curve"]).find(f"{SVG}desc").text
     # The critical point is the worst case's, not the declared cargo's.
     worst, declared_height = result.critical_bump_height_m, result.nominal.critical_bump_height_m
