@@ -28,11 +28,20 @@ def tilt_bands(axes, bottom_deg: float, safety_margin_deg: float, *, tilt_on_x: 
                 axes.text(at + 0.2, 0.98, text, transform=transform, ha="left", va="top", rotation=90,
                           color=colour, fontsize=style.SMALLEST_TEXT_PT)
     else:
+        from charts.drawing import movable
+
         transform = axes.get_yaxis_transform()
+        top = {90.0: TOP_DEG, threshold: 90.0}
         for text, at, colour in words:
             if at >= bottom_deg:
-                axes.text(0.99, at + (0.4 if at == bottom_deg else 0.3), text, transform=transform,
-                          ha="right", va="bottom", color=colour, fontsize=style.SMALLEST_TEXT_PT)
+                above = at + (0.4 if at == bottom_deg else 0.3)
+                below = top.get(at, threshold) - 0.3
+                # Named at the band's edge, on the right; elsewhere in the band where a curve is there.
+                movable(axes.text(0.99, above, text, transform=transform, ha="right", va="bottom", color=colour,
+                                  fontsize=style.SMALLEST_TEXT_PT),
+                        (0.99, above, "right", "bottom"), (0.01, above, "left", "bottom"),
+                        (0.99, below, "right", "top"), (0.01, below, "left", "top"),
+                        (0.5, above, "center", "bottom"), (0.5, below, "center", "top"))
 
 
 def tilt_bottom(values, safety_margin_deg: float) -> float:

@@ -59,8 +59,108 @@ def mark(artist, role: str):
     return artist
 
 
+def movable(text, *places):
+    """Let a label move to the first of ``places`` where it covers no curve, line or marker
+    and no other label, inside its axes (see :func:`keep_labels_clear`). A place is
+    ``(x, y, ha, va)``: offset points for an annotation, the text's own coordinates for
+    a text. The first place is the preferred one, and the one kept when none is clear."""
+    text.chart_places = places
+    return text
+
+
+def _place(text, place) -> None:
+    x, y, ha, va = place
+    if hasattr(text, "xyann"):
+        text.xyann = (x, y)
+    else:
+        text.set_position((x, y))
+    text.set_horizontalalignment(ha)
+    text.set_verticalalignment(va)
+
+
+def _line_points(axes):
+    """Every line's points in display coordinates, each segment filled in at 2 px or
+    closer, so that a label box can be tested against the lines as drawn."""
+    import numpy as np
+
+    points = []
+    for line in axes.get_lines():
+        if not line.get_visible():
+            continue
+        xy = line.get_transform().transform(np.asarray(line.get_xydata(), dtype=float))
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        if len(xy) == 0:
+            continue
+        points.append(xy)
+        for (x0, y0), (x1, y1) in zip(xy[:-1], xy[1:]):
+            steps = int(max(abs(x1 - x0), abs(y1 - y0)) / 2.0) + 1
+            t = np.linspace(0.0, 1.0, steps + 1)[:, None]
+            points.append((1 - t) * (x0, y0) + t * (x1, y1))
+    return np.concatenate(points) if points else np.empty((0, 2))
+
+
+def _hits(box, points, pad: float = 2.0) -> bool:
+    if len(points) == 0:
+        return False
+    inside = ((points[:, 0] >= box.x0 - pad) & (points[:, 0] <= box.x1 + pad)
+              & (points[:, 1] >= box.y0 - pad) & (points[:, 1] <= box.y1 + pad))
+    return bool(inside.any())
+
+
+def _text_boxes(axes, renderer, texts):
+    return [text.get_window_extent(renderer) for text in texts if text.get_visible() and text.get_text()]
+
+
+def _renderer(figure):
+    """A renderer that measures text as the figure will draw it (the layout done first)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if not hasattr(figure.canvas, "get_renderer"):
+        FigureCanvasAgg(figure)
+    figure.draw_without_rendering()
+    return figure.canvas.get_renderer()
+
+
+def keep_labels_clear(figure) -> None:
+    """Move each movable label (:func:`movable`) to its first place that covers no line and
+    no label placed before it; the layout is done first, so that places are final."""
+    renderer = _renderer(figure)
+    for axes in figure.axes:
+        points = _line_points(axes)
+        frame = axes.get_window_extent(renderer)
+        texts = list(axes.texts)
+        placed = _text_boxes(axes, renderer, [t for t in texts if not hasattr(t, "chart_places")])
+        for text in (t for t in texts if hasattr(t, "chart_places")):
+            for place in text.chart_places:
+                _place(text, place)
+                box = text.get_window_extent(renderer)
+                if (not _hits(box, points) and not any(box.overlaps(other) for other in placed)
+                        and frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1):
+                    break
+            else:
+                _place(text, text.chart_places[0])
+            placed.append(text.get_window_extent(renderer))
+
+
+def label_collisions(figure) -> list[str]:
+    """The labels of a drawn figure that cover a line or another label (for the tests)."""
+    renderer = _renderer(figure)
+    problems = []
+    for axes in figure.axes:
+        points = _line_points(axes)
+        texts = [t for t in axes.texts if t.get_visible() and t.get_text()]
+        boxes = _text_boxes(axes, renderer, texts)
+        for index, (text, box) in enumerate(zip(texts, boxes)):
+            if _hits(box, points, pad=0.0):
+                problems.append(f"{text.get_text()!r} covers a line")
+            problems += [f"{text.get_text()!r} covers {other.get_text()!r}"
+                         for other, other_box in zip(texts[index + 1:], boxes[index + 1:]) if box.overlaps(other_box)]
+    return problems
+
+
 def render(figure, title: str, description: str, css_class: str = "picture chart") -> str:
     """The figure as an inline SVG string with ``<title>`` and ``<desc>``."""
+    keep_labels_clear(figure)
     buffer = io.BytesIO()
     figure.savefig(buffer, format="svg", metadata={"Date": None, "Creator": None, "Format": None,
                                                    "Type": None})

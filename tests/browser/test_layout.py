@@ -222,7 +222,7 @@ def test_the_assessment_detail(page_at, approved_assessment, width):
     _check_layout(page, SCREEN_TEXT_PX)
     # The saved assessment draws the simulation beside the analytic curve.
     assert page.locator("svg .curve-simulation").count() == 1
-    screenshot(page, f"detail-{width}")
+    screenshot(page, f"detail-{width}", readme=True)
     if width == DESKTOP:
         screenshot(page, "assessment-approved", readme=True)
 
@@ -257,13 +257,53 @@ def test_the_pdf_report_for_the_readme(page_at, approved_assessment):
     assert response.ok and response.body().startswith(b"%PDF-")
     pdf = pypdfium2.PdfDocument(response.body())
     assert len(pdf) >= 2
+    # What is signed is on page 1.
+    first = pdf[0].get_textpage().get_text_range()
+    assert "Approved by anna" in first and "date and signature" in first and "Level quay" in first
     ARTIFACTS.mkdir(exist_ok=True)
-    image = pdf[0].render(scale=1.5).to_pil()
-    image.save(ARTIFACTS / "report-pdf-page-1.png")
     README_SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    image.save(README_SCREENSHOTS / "report-pdf-page-1.png")
-    pictures = pdf[1].render(scale=1.5).to_pil()
-    pictures.save(ARTIFACTS / "report-pdf-page-2.png")
+    for stale in README_SCREENSHOTS.glob("report-pdf-page-*.png"):
+        stale.unlink()
+    for number in range(len(pdf)):
+        image = pdf[number].render(scale=1.5).to_pil()
+        image.save(ARTIFACTS / f"report-pdf-page-{number + 1}.png")
+        image.save(README_SCREENSHOTS / f"report-pdf-page-{number + 1}.png")
+
+
+# The category word's box holds the word, with room before the text beside (or below) it.
+BANNER_GAP = """() => {
+  const word = document.querySelector("#result .banner .word");
+  const text = word.nextElementSibling;
+  const range = document.createRange(); range.selectNodeContents(word);
+  const inked = range.getBoundingClientRect(), box = word.getBoundingClientRect(), next = text.getBoundingClientRect();
+  return {inkRight: inked.right, boxRight: box.right, inkBottom: inked.bottom, nextLeft: next.left, nextTop: next.top};
+}"""
+
+
+@pytest.mark.parametrize("width", [PHONE, DESKTOP])
+def test_the_critical_banner_has_a_gap_before_its_text(page_at, width):
+    page = page_at(width, "pia")
+    page.goto("/assessments/new")
+    _fill_cargo(page, **{"#cg_height_above_deck_m": "2.0"})
+    page.locator("#result .banner[data-category=critical]").wait_for()
+    box = page.evaluate(BANNER_GAP)
+    assert box["inkRight"] <= box["boxRight"] + 0.5, box
+    if width == DESKTOP:
+        assert box["nextLeft"] - box["inkRight"] >= 8, box
+    else:
+        assert box["nextTop"] >= box["inkBottom"], box
+    screenshot(page, f"banner-critical-{width}")
+
+
+@pytest.mark.parametrize("path, name", [("/catalogue/trailer-types", "trailer-catalogue"), ("/catalogue/sites", "site-catalogue")])
+def test_the_catalogue_tables_scroll_inside_their_card_on_a_phone(page_at, path, name):
+    page = page_at(PHONE, "adam")
+    page.goto(path)
+    assert page.evaluate(OVERFLOWS) == []
+    scroller = page.evaluate("""() => { const s = document.querySelector(".card .table-scroll");
+        return {scroll: s.scrollWidth, client: s.clientWidth}; }""")
+    assert scroller["scroll"] > scroller["client"], scroller
+    screenshot(page, f"{name}-{PHONE}", readme=True)
 
 
 # Inputs of fields that share a row of a form, by the row: their tops must be one.

@@ -141,3 +141,41 @@ def test_a_namespace_prefix_registered_elsewhere_does_not_change_the_svg():
     finally:
         ET._namespace_map.clear()
         ET._namespace_map.update(registered)
+
+
+def _drawn_figure(monkeypatch, module, chart, *args):
+    """The matplotlib figure a chart function renders, as it was rendered."""
+    captured = []
+    real = module.render
+
+    def capturing(figure, *rest, **options):
+        svg = real(figure, *rest, **options)
+        captured.append(figure)
+        return svg
+
+    monkeypatch.setattr(module, "render", capturing)
+    chart(*args)
+    return captured[0]
+
+
+@pytest.mark.parametrize("size", [SCREEN, PRINT])
+@pytest.mark.parametrize("case", ["sample", "report", "rollover"])
+def test_the_tilt_curves_labels_sit_on_no_curve_and_on_no_other_label(monkeypatch, size, case):
+    import dataclasses
+
+    from charts import tilt_curve as module
+
+    curve = CURVE
+    if case == "report":
+        # The approved generator of the README's report: the design label used to sit on the curve.
+        heights = [0.0915 * 1.3 * i / 120 for i in range(121)]
+        rise = [73.3 + 5.5 * (d / 0.05) ** 1.6 for d in heights]
+        curve = dataclasses.replace(CURVE, drop_heights_m=heights, phi2_worse_deg=[min(p, 90.0) for p in rise],
+                                    phi2_other_deg=[min(p, 90.0) for p in rise], sides_alike=True,
+                                    phi2_deg=78.8, critical_drop_height_m=0.0915,
+                                    simulation_drop_heights_m=heights[::8],
+                                    simulation_phi2_deg=[min(p + 0.4, 90.0) for p in rise[::8]])
+    elif case == "rollover":
+        curve = dataclasses.replace(CURVE, phi2_deg=95.0, rollover=True, critical_drop_height_m=0.04)
+    figure = _drawn_figure(monkeypatch, module, tilt_curve_chart, curve, size)
+    assert drawing.label_collisions(figure) == []
