@@ -438,20 +438,25 @@ def with_simulated_curve(record: Assessment) -> dict[str, Any] | None:
     The curve is 16 multibody runs (some 70–125 ms), eight to thirteen times what creating
     the assessment costs, so it is added once, when the assessment is decided, rather than
     when it is created (docs/views.md)."""
-    from rollover_core.assessment import curves, worst_case_inputs
+    from rollover_core.assessment import (SIMULATION_SAMPLES, Side, SimulatedCurve, WorseSide, conditions_of,
+                                          drop_heights, worst_case_inputs)
+    from rollover_core.simulation import tilt_curve as simulated_tilt_curve
 
     from app.services.physics_inputs import core_cargo, core_trailer
 
     verdict = stored_verdict(record)
     if verdict is None or verdict.pictures.simulated_curve is not None:
         return None
+    # For what decided, as the other curves: the worst case within the CG tolerances when it did.
     trailer, cargo = core_trailer(record.inputs["trailer_type"]), core_cargo(record.inputs["cargo"])
     if verdict.pictures.worst_case is not None:
         trailer, cargo = worst_case_inputs(trailer, cargo, verdict.uncertainty.worst_offsets)
-    heights = curves.drop_heights(verdict.design_bump_height_m, verdict.critical_bump_height_m,
-                                  curves.SIMULATION_SAMPLES)
-    simulated = timed_physics(curves.simulated_curve)(trailer, cargo, heights, curves.drawn_side(verdict.worse_side),
-                                                      curves.conditions_of(verdict.conditions))
+    side = Side.RIGHT if verdict.worse_side == WorseSide.EITHER else Side(verdict.worse_side)
+    heights = drop_heights(verdict.design_bump_height_m, verdict.critical_bump_height_m, SIMULATION_SAMPLES)
+    curve = timed_physics(simulated_tilt_curve)(trailer, cargo, heights, side=side.value,
+                                                conditions=conditions_of(verdict.conditions))
+    simulated = SimulatedCurve(side=side, bump_height_m=tuple(curve["bump_height_m"]),
+                               phi2_deg=tuple(curve["phi2_deg"]), rollover=tuple(curve["rollover"]))
     pictures = dataclasses.replace(verdict.pictures, simulated_curve=simulated)
     return dump_verdict(dataclasses.replace(verdict, pictures=pictures))
 
