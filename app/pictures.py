@@ -198,6 +198,39 @@ def _rotate_about(point, centre, angle_rad):
     return (centre[0] + c * dx - s * dy, centre[1] + s * dx + c * dy)
 
 
+def _label_box(position, words: str, size: float, anchor: str = "start") -> tuple[float, float, float, float]:
+    """The box a label takes (about 0.62 em a character, baseline at the position) [px]."""
+    width = 0.62 * size * len(words)
+    x, y = position
+    left = x - width if anchor == "end" else x - width / 2 if anchor == "middle" else x
+    return (left, y - size, left + width, y + 0.25 * size)
+
+
+def _crosses(box, segments) -> bool:
+    """Whether any of the segments ((x0, y0), (x1, y1)) passes through the box."""
+    left, top, right, bottom = box
+    for (x0, y0), (x1, y1) in segments:
+        steps = int(max(abs(x1 - x0), abs(y1 - y0)) / 2.0) + 1
+        for i in range(steps + 1):
+            t = i / steps
+            x, y = x0 + t * (x1 - x0), y0 + t * (y1 - y0)
+            if left - 2 <= x <= right + 2 and top - 2 <= y <= bottom + 2:
+                return True
+    return False
+
+
+def _clear_of(point, words: str, size: float, segments, offsets=((10, -8), (10, 16), (-20, -8), (-20, 16),
+                                                                 (10, 5), (-20, 5), (-6, -14), (-6, 26),
+                                                                 (14, -20), (14, 28), (-24, -20), (-24, 28))):
+    """The first of the label positions around a point whose box no segment crosses
+    (the first when none is clear)."""
+    for dx, dy in offsets:
+        position = (point[0] + dx, point[1] + dy)
+        if not _crosses(_label_box(position, words, size), segments):
+            return position
+    return (point[0] + offsets[0][0], point[1] + offsets[0][1])
+
+
 def _margin_arc(svg: _Svg, pivot, g, margin_deg: float, vertical: float = math.pi / 2) -> None:
     """The arc between the line pivot→G and the 90° line (at ``vertical``, counter-clockwise
     from the picture's x axis [rad]), labelled with the tilt margin."""
@@ -378,7 +411,9 @@ def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
     svg.add("circle", cx=_fmt(frame(*g)[0]), cy=_fmt(frame(*g)[1]), r="3", fill=GHOST,
             class_="cg-at-rest")
     svg.cg_symbol(frame(*tilted_g), role="cg-tilted")
-    svg.text((frame(*tilted_g)[0] + 10, frame(*tilted_g)[1] - 8), "G", size=13, weight="bold")
+    # Beside G, clear of the 90° line and the line from the tipping axis to G.
+    g_at = frame(*tilted_g)
+    svg.text(_clear_of(g_at, "G", 13, [(pivot_at, top), (pivot_at, g_at)]), "G", size=13, weight="bold")
 
     # Pivot labels on the tilted pose.
     for label, px in (("A", 0.0), ("B", w)):
@@ -457,7 +492,9 @@ def plan_view_svg(result: Verdict, width: int = 720, height: int = 260) -> str:
         svg.text((at(*point)[0] - (0 if label == "C" else 10), at(*point)[1] + offset), label,
                  size=13, anchor="end" if label != "C" else "middle", weight="bold")
     svg.cg_symbol(at(*g), radius=6, role="cg-projection")
-    svg.text((at(*g)[0] + 9, at(*g)[1] - 8), "G", size=13, weight="bold")
+    # Beside G's projection, clear of the tipping lines.
+    svg.text(_clear_of(at(*g), "G", 13, [(at(0.0, 0.0), at(*c)), (at(w, 0.0), at(*c)), (at(0.0, 0.0), at(w, 0.0))]),
+             "G", size=13, weight="bold")
     svg.text((width - 12, 16), "front →", size=11, anchor="end", fill=MUTED)
     svg.text((12, 16), "left (A)", size=11, fill=MUTED)
     svg.text((12, height - 40), "right (B)", size=11, fill=MUTED)

@@ -355,3 +355,13 @@ def test_when_the_worst_case_decides_the_curves_are_the_worst_cases():
     worst, declared_height = result.critical_bump_height_m, result.nominal.critical_bump_height_m
     assert f"{worst:.3f}" != f"{declared_height:.3f}"
     assert f"rolls over from a drop of {worst:.3f} m" in _parse(drawn["tilt_curve"]).find(f"{SVG}desc").text
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_the_g_label_of_the_plan_view_sits_on_no_tipping_line(name):
+    root = _parse(pictures.plan_view_svg(_stored(assess(HOUCON_40FT, CASES[name]))))
+    [label] = [t for t in root.iter(f"{SVG}text") if t.text == "G"]
+    box = pictures._label_box((float(label.get("x")), float(label.get("y"))), "G", 13)
+    lines = [((float(line.get("x1")), float(line.get("y1"))), (float(line.get("x2")), float(line.get("y2"))))
+             for line in _with_class(root, "tipping-line")]
+    assert len(lines) == 2 and not pictures._crosses(box, lines)
