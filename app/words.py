@@ -8,6 +8,8 @@ pictures and the page's messages. Templates take their sentences from here.
 
 from __future__ import annotations
 
+from markupsafe import Markup, escape
+
 CATEGORY_WORDS = {
     "safe": "Safe",
     "critical": "Critical",
@@ -122,3 +124,29 @@ CAPTIONS = {
     "towing_run": "Simulated tilt against time over the site's route at the site's towing speed.",
 }
 """The pictures' captions, the same on the pages and in the report."""
+
+
+# The report's notes on the method.
+SAFETY_MARGIN_NOTE = ("The safety margin covers that on soft, lightly damped tyres a dynamic simulation can tilt "
+                      "the unit up to about 5° more than this analytic model.")
+
+
+def conditions_note(drag_coefficient: float) -> Markup:
+    return Markup(
+        "are quasi-static: heel, slope, the turn's v²/R and the wind act as one effective field in the unit's "
+        "frame; heights and the tilt are measured along it, the drop stays geometric, and heel, turn and wind "
+        "push toward each side as it is assessed. The wind is an equivalent lateral acceleration "
+        "F<sub>w</sub> h<sub>P</sub> / (m h<sub>G</sub>), F<sub>w</sub> = ½ ρ v² C<sub>d</sub> A, with "
+        "C<sub>d</sub> = {}."
+    ).format(escape(f"{drag_coefficient:.2f}"))
+
+
+def uncertainty_note(samples: int, seed: int) -> str:
+    return (f"the worst of the tolerance box's corners and axis points decides; the probabilities come from "
+            f"{samples} samples (seed {seed}), each variable normal with its tolerance as 2σ, truncated at 3σ.")
+
+
+def towing_note(slowest_kmh: float, fastest_kmh: float, roll_period_s: float) -> str:
+    return (f"the multibody simulation towed over the site's route on the trailer's own tyres, at the site's "
+            f"speed and over {slowest_kmh:.0f}–{fastest_kmh:.0f}\u00a0km/h for the critical speed; roll period "
+            f"{roll_period_s:.2f}\u00a0s.")
