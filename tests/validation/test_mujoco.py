@@ -130,7 +130,7 @@ def test_the_covered_sources_are_the_model_not_the_service():
 
 
 def test_the_report_cites_the_engine_version_the_document_was_made_with():
-    report = (DOCUMENT.parents[1] / "templates" / "report" / "report.html").read_text(encoding="utf-8")
+    report = (DOCUMENT.parents[1] / "app" / "words.py").read_text(encoding="utf-8")
     cited = re.search(r"validated against MuJoCo (\d+\.\d+), [^<]*see docs/validation\.md", report)
     made_with = re.search(r"Engine: MuJoCo (\d+\.\d+)", DOCUMENT.read_text(encoding="utf-8"))
     assert cited and made_with and cited.group(1) == made_with.group(1)
