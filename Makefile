@@ -1,6 +1,10 @@
 # make run   - create .venv if needed, install, migrate and seed, serve at http://127.0.0.1:8000
 #              (another address: make run HOST=0.0.0.0 PORT=8010)
-# make test  - create .venv if needed, install, run the whole test suite
+# make test-fast - the developer's loop: core and API tests on SQLite, in parallel; no server
+#              processes, no browser, no PostgreSQL (about a minute)
+# make test  - create .venv if needed, install, run the whole test suite in parallel (both
+#              databases, the real browser); TEST_WORKERS processes (default: one per core)
+# make screenshots - the README's screenshots in docs/screenshots/, taken by the browser tests
 # make bench - throughput of POST /api/v1/assessments against GET /healthz, for 1 and 2
 #              workers on SQLite and PostgreSQL (BENCH_WORKERS, BENCH_DATABASES)
 
@@ -11,11 +15,13 @@ PYTHON := $(VENV)/bin/python
 INSTALLED := $(VENV)/.installed
 HOST ?= 127.0.0.1
 PORT ?= 8000
+TEST_WORKERS ?= auto
+PYTEST := $(PYTHON) -m pytest -n $(TEST_WORKERS) --dist worksteal
 BENCH_WORKERS ?= 1 2
 # 'sqlite' is a temporary file; a PostgreSQL URL names the server the bench makes a temporary database on.
 BENCH_DATABASES ?= sqlite postgresql+psycopg://postgres@127.0.0.1:5432/test
 
-.PHONY: install run test bench
+.PHONY: install run test test-fast screenshots bench
 
 $(PYTHON):
 	$(PYTHON_FOR_VENV) -m venv $(VENV)
@@ -30,7 +36,15 @@ run: $(INSTALLED)
 	$(VENV)/bin/rollover serve --host $(HOST) --port $(PORT)
 
 test: $(INSTALLED)
-	$(PYTHON) -m pytest
+	$(PYTEST)
+
+test-fast: $(INSTALLED)
+	$(PYTEST) tests/core tests/api tests/docs -m "not postgresql"
+
+screenshots: $(INSTALLED)
+	rm -rf test-artifacts/readme
+	$(PYTHON) -m pytest tests/browser -q
+	cp test-artifacts/readme/*.png docs/screenshots/
 
 bench: $(INSTALLED)
 	$(PYTHON) bench/bench_service.py --workers $(BENCH_WORKERS) $(addprefix --database-url ,$(BENCH_DATABASES))

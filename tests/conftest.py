@@ -7,7 +7,16 @@ real migrations.
 
 PostgreSQL is expected at ROLLOVER_TEST_POSTGRES_URL (default
 postgresql+psycopg://postgres@127.0.0.1:5432/test). If it is unreachable its tests are
-skipped, except when CI=true, where that is a failure.
+skipped, except when CI=true, where that is a failure. The tests that run on it carry the
+``postgresql`` marker (``-m "not postgresql"`` is the SQLite half, as ``make test-fast`` runs).
+
+The suite runs in parallel (pytest-xdist): each worker process has its own RUN_ID, so its
+PostgreSQL template and databases have names of their own, and its temporary files are
+under its own basetemp.
+
+Passwords are hashed with cheap argon2 parameters in this process (the page tests log in
+hundreds of times); servers the tests start as processes keep the production default,
+which tests/service/test_auth_service.py checks.
 """
 
 from __future__ import annotations
@@ -26,6 +35,8 @@ from pathlib import Path
 
 import httpx
 import pytest
+from pwdlib import PasswordHash
+from pwdlib.hashers.argon2 import Argon2Hasher
 from sqlalchemy import create_engine, text
 from sqlalchemy.engine import make_url
 
@@ -37,8 +48,28 @@ POSTGRES_ADMIN_URL = os.environ.get(
 )
 TEST_SECRET_KEY = "test-secret-key-not-for-production-0123456789"
 RUN_ID = uuid.uuid4().hex[:10]
+"""Drawn once per process, so once per xdist worker too."""
 ROLLOVER = str(Path(sys.executable).parent / "rollover")
 """The ``rollover`` command of the environment the tests run in."""
+
+
+CHEAP_PASSWORD_HASH = PasswordHash((Argon2Hasher(time_cost=1, memory_cost=1024, parallelism=1),))
+"""argon2 at about a millisecond a hash, for the tests' own users; never for a server."""
+
+
+def pytest_configure(config):
+    from app.services import auth
+
+    auth._password_hash = CHEAP_PASSWORD_HASH
+    auth._DUMMY_PASSWORD_HASH = CHEAP_PASSWORD_HASH.hash("not-a-real-password")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        callspec = getattr(item, "callspec", None)
+        values = callspec.params.values() if callspec else ()
+        if any(isinstance(value, str) and value == "postgresql" for value in values):
+            item.add_marker(pytest.mark.postgresql)
 
 
 def _in_ci() -> bool:

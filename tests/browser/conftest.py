@@ -1,7 +1,9 @@
 """Browser tests: the real server in a subprocess, driven by Playwright through Debian's Chromium.
 
 Without /usr/bin/chromium (or ROLLOVER_TEST_CHROMIUM) the tests are skipped, except when CI=true: there a missing
-browser is a failure. Screenshots go to test-artifacts/.
+browser is a failure. Screenshots go to test-artifacts/; those the README shows also to
+test-artifacts/readme/, from where `make screenshots` copies them into docs/screenshots/
+(the tests themselves leave the checkout as they found it).
 """
 
 from __future__ import annotations
@@ -24,8 +26,8 @@ CHROMIUM_ARGS = [
     "--disable-component-update", "--no-first-run",
 ]
 ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
-README_SCREENSHOTS = Path(__file__).resolve().parents[2] / "docs" / "screenshots"
-"""The README's screenshots: written by the tests, so they show the pages as they are."""
+README_SCREENSHOTS = ARTIFACTS / "readme"
+"""The README's screenshots as this run took them; `make screenshots` publishes them."""
 ROLLOVER = [sys.executable, "-m", "app.cli"]
 
 USERS = {
@@ -34,10 +36,6 @@ USERS = {
     "otto": ("approver", "otto-approver-password"),
     "adam": ("admin", "adam-admin-password"),
 }
-
-
-def pytest_configure(config):
-    config.addinivalue_line("markers", "browser: drives a real browser against the real server")
 
 
 def pytest_collection_modifyitems(config, items):
@@ -140,7 +138,7 @@ def new_page(browser, live_server):
 
 
 def screenshot(page, name: str, full_page: bool = True, readme: bool = False) -> Path:
-    """A PNG in test-artifacts/, and with ``readme`` also the README's copy in docs/screenshots/."""
+    """A PNG in test-artifacts/, and with ``readme`` also in test-artifacts/readme/ for the README."""
     ARTIFACTS.mkdir(exist_ok=True)
     path = ARTIFACTS / f"{name}.png"
     page.screenshot(path=str(path), full_page=full_page)

@@ -1,7 +1,7 @@
 """The pages at phone and desktop width, and the report as printed: nothing spills out of
 its box, and the text in the pictures is big enough to read.
 
-These tests also write the README's screenshots (docs/screenshots/)."""
+They also take the README's screenshots (test-artifacts/readme/; `make screenshots` publishes them)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,7 @@
 import hashlib
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 from sqlalchemy import select
@@ -112,3 +115,18 @@ def test_revoking_a_key(session):
         revoke_api_key(session, name="never-existed", actor=CLI)
     actions = session.scalars(select(AuditEvent.action).where(AuditEvent.entity == "api_key")).all()
     assert actions == ["api_key.created", "api_key.revoked"]
+
+
+def test_a_server_hashes_passwords_with_the_production_argon2_parameters():
+    """The suite hashes with cheap parameters in its own process; a process of the service
+    itself keeps pwdlib's recommended ones (argon2id, 64 MiB, 3 passes, 4 lanes)."""
+    program = (
+        "from app.services.auth import _DUMMY_PASSWORD_HASH, _password_hash\n"
+        "print(_password_hash.hash('a-password-of-ten'))\n"
+        "print(_DUMMY_PASSWORD_HASH)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True, timeout=60,
+                          cwd=Path(__file__).resolve().parents[2], check=True)
+    hashed, dummy = done.stdout.split()
+    assert hashed.startswith("$argon2id$v=19$m=65536,t=3,p=4$")
+    assert dummy.startswith("$argon2id$v=19$m=65536,t=3,p=4$")
