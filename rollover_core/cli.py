@@ -375,8 +375,11 @@ def _towing_setup(args):
     assignments, contact = split_contact(args.assignments)
     unit, field = unit_and_field(_variables(assignments))
     law = contact_law(unit, contact, field)
+    if args.profile_a is None and args.profile_b is None:
+        raise UsageError("give --profile-a or --profile-b (or both); the other side is level")
     profile_a = parse_profile("--profile-a", args.profile_a) if args.profile_a is not None else None
-    return unit, field, law, profile_a, parse_profile("--profile-b", args.profile_b)
+    profile_b = parse_profile("--profile-b", args.profile_b) if args.profile_b is not None else None
+    return unit, field, law, profile_a, profile_b
 
 
 def run_drive(args) -> int:
@@ -491,8 +494,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     def towing(sub):
         sub.add_argument("--json", action="store_true", help="print JSON")
-        sub.add_argument("--profile-b", required=True, metavar="X:Z,…",
-                         help="ground under B: distance travelled [m] : height [m] pairs, first height 0")
+        sub.add_argument("--profile-b", metavar="X:Z,…",
+                         help="ground under B: distance travelled [m] : height [m] pairs, first height 0 "
+                              "(default level)")
         sub.add_argument("--profile-a", metavar="X:Z,…", help="ground under A, the same way (default level)")
         sub.add_argument("--duration-s", type=_positive_seconds, metavar="T",
                          help="simulated time [s] (default: to the profiles' end plus 3 s)")

@@ -346,6 +346,18 @@ def test_drive_takes_both_profiles_conditions_contact_and_duration(capsys):
     assert data["rollover"] is expected.rollover and expected.time_s[-1] == pytest.approx(2.5)
 
 
+@pytest.mark.parametrize("command", ["drive", "critical-speed"])
+def test_profile_a_alone_has_level_ground_under_b(capsys, command):
+    argv = [command, "--profile-a", "1:0,1:-0.05", "--json"]
+    argv += ["--speed-kmh", "7"] if command == "drive" else ["--speeds-kmh", "7:7:1"]
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 0, err
+    expected = towing_run(STANDARD, RoadProfile.steps([-0.05], [1.0]), None, 7.0 / KMH)
+    phi_max_deg = json.loads(out)["phi_max_deg"]
+    assert (phi_max_deg if command == "drive" else phi_max_deg[0]) == pytest.approx(expected.phi_max_deg, abs=1e-9)
+    assert expected.phi_max_deg > 0.5  # the drop under A tilts the unit
+
+
 def test_drive_text_reports_the_roll_period(capsys):
     code, out, _ = run_cli(capsys, "drive", "--profile-b", "1:0,1:-0.05", "--speed-kmh", "5")
     assert code == 0 and "phi_max" in out and "roll period    0.260 s" in out
@@ -370,7 +382,7 @@ def test_critical_speed_json_and_text(capsys):
 
 @pytest.mark.parametrize("argv, words", [
     (["drive", "--profile-b", "1:0,1:-0.05"], "--speed-kmh"),
-    (["drive", "--speed-kmh", "5"], "--profile-b"),
+    (["drive", "--speed-kmh", "5"], "--profile-a or --profile-b"),
     (["drive", "--profile-b", "1:0.1", "--speed-kmh", "5"], "--profile-b: the first height"),
     (["drive", "--profile-b", "1;0", "--speed-kmh", "5"], "x:z pairs"),
     (["drive", "--profile-b", "0:0,1:abc", "--speed-kmh", "5"], "not a number"),
