@@ -2,7 +2,9 @@
 
 - a body larger than ``ROLLOVER_MAX_BODY_BYTES`` gets 413, whether its size is declared
   (``Content-Length``) or not (chunked): an undeclared body is read up to the limit and no
-  further;
+  further. The rest of a refused body is read and thrown away, up to
+  :data:`DISCARDED_BODY_BYTES`, before the answer: a client that writes its whole body
+  before it reads would otherwise have its connection reset and never see the 413;
 - a body of the wrong type gets 415: JSON for the API, a form for the pages;
 - HEAD is answered on every GET route, as GET without the body;
 - a 405 lists every method the path allows (``allowed_methods``).
@@ -19,6 +21,9 @@ API_PREFIX = "/api/"
 JSON_TYPES = ("application/json",)
 FORM_TYPES = ("application/x-www-form-urlencoded", "multipart/form-data")
 _METHODS_WITH_BODY = {"POST", "PUT", "PATCH"}
+DISCARDED_BODY_BYTES = 64 * 1024 * 1024
+"""How much of a refused body is read (and dropped) so that the client can read the refusal;
+a larger one has its connection closed unread [bytes]."""
 
 
 def _header(scope: Scope, name: bytes) -> str | None:
@@ -60,7 +65,28 @@ async def _refuse(scope: Scope, send: Send, status: int, message: str, code: str
 
 
 class _BodyTooLarge(Exception):
-    pass
+    def __init__(self, more_body: bool) -> None:
+        super().__init__()
+        self.more_body = more_body
+
+
+async def _discard_body(scope: Scope, receive: Receive, declared_bytes: int | None = None) -> None:
+    """Read the rest of a refused body and drop it, up to :data:`DISCARDED_BODY_BYTES`.
+
+    Not when the client waits for ``100 Continue`` before it sends the body (it reads the
+    refusal first), nor when the declared size is beyond the bound."""
+    if "100-continue" in (_header(scope, b"expect") or "").lower():
+        return
+    if declared_bytes is not None and declared_bytes > DISCARDED_BODY_BYTES:
+        return
+    discarded = 0
+    while discarded <= DISCARDED_BODY_BYTES:
+        message = await receive()
+        if message["type"] != "http.request":
+            return
+        discarded += len(message.get("body", b""))
+        if not message.get("more_body", False):
+            return
 
 
 async def _read_at_most(receive: Receive, max_bytes: int) -> tuple[bytes, list[Message]]:
@@ -73,7 +99,7 @@ async def _read_at_most(receive: Receive, max_bytes: int) -> tuple[bytes, list[M
         chunk = message.get("body", b"")
         size += len(chunk)
         if size > max_bytes:
-            raise _BodyTooLarge()
+            raise _BodyTooLarge(more_body=message.get("more_body", False))
         chunks.append(chunk)
         if not message.get("more_body", False):
             return b"".join(chunks), []
@@ -96,6 +122,7 @@ class HttpRulesMiddleware:
                 await _refuse(scope, send, 400, "the Content-Length header is not a number", "bad_request")
                 return
             if int(declared) > self.max_body_bytes:
+                await _discard_body(scope, receive, int(declared))
                 await _refuse(scope, send, 413, self._too_large_message(), "payload_too_large")
                 return
         has_body = chunked or (declared is not None and int(declared) > 0)
@@ -107,7 +134,9 @@ class HttpRulesMiddleware:
         if chunked:
             try:
                 body, pending = await _read_at_most(receive, self.max_body_bytes)
-            except _BodyTooLarge:
+            except _BodyTooLarge as too_large:
+                if too_large.more_body:
+                    await _discard_body(scope, receive)
                 await _refuse(scope, send, 413, self._too_large_message(), "payload_too_large")
                 return
             receive = _replay(body, pending, receive)

@@ -206,6 +206,51 @@ def test_silent_and_half_sent_requests_are_closed(sqlite_database_url, server_fo
     assert httpx.get(f"{server.base_url}/healthz").status_code == 200
 
 
+def _post_whole_body_then_read(port: int, headers: dict[str, str], body: bytes, declared: bool) -> bytes:
+    """What a plain HTTP client does: write the request, all of its body, then read the answer."""
+    lines = [f"POST /api/v1/assessments HTTP/1.1", "Host: 127.0.0.1", "Content-Type: application/json",
+             *(f"{name}: {value}" for name, value in headers.items())]
+    if declared:
+        lines.append(f"Content-Length: {len(body)}")
+        payload = body
+    else:
+        lines.append("Transfer-Encoding: chunked")
+        payload = b"".join(b"%x\r\n%s\r\n" % (len(part), part) for part in (body[:65536], body[65536:])) + b"0\r\n\r\n"
+    with socket.create_connection(("127.0.0.1", port), timeout=120) as connection:
+        connection.sendall(("\r\n".join(lines) + "\r\n\r\n").encode() + payload)
+        answer = b""
+        while chunk := connection.recv(65536):
+            answer += chunk
+    return answer
+
+
+def test_eight_oversized_bodies_at_once_each_get_a_413_the_client_can_read(database_url, server_for):
+    """A client that writes its whole body before it reads gets the 413, also eight at once:
+    a server that answers and closes without reading the body resets the connection, and
+    the client's write fails before it could read anything."""
+    server = server_for(database_url)
+    port = int(server.base_url.rsplit(":", 1)[1])
+    headers = _api_key(database_url)
+    body = b'{"booking_ref": "' + b"x" * (10 * 1024 * 1024) + b'"}'
+    answers, failures = [], []
+
+    def send(declared: bool) -> None:
+        try:
+            answers.append(_post_whole_body_then_read(port, headers, body, declared))
+        except OSError as error:
+            failures.append(repr(error))
+
+    threads = [threading.Thread(target=send, args=(index % 2 == 0,)) for index in range(8)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert failures == []
+    assert [answer.split(b"\r\n", 1)[0] for answer in answers] == [b"HTTP/1.1 413 Request Entity Too Large"] * 8
+    assert all(b'"code": "payload_too_large"' in answer for answer in answers)
+    assert httpx.get(f"{server.base_url}/healthz").status_code == 200
+
+
 def test_the_development_secret_is_not_served_beyond_this_machine(tmp_path, monkeypatch, capsys):
     from app.cli import main
     from app.settings import get_settings
