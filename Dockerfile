@@ -25,9 +25,15 @@ COPY app ./app
 COPY charts ./charts
 COPY migrations ./migrations
 COPY templates ./templates
+# The integrator's machine code is compiled here, into numba's cache, so that the first
+# towing request after the container starts does not wait some 25 s for it. The cache is
+# keyed by the CPU: on a different kind of machine each process compiles once at start,
+# and /readyz answers 503 until it has.
+ENV NUMBA_CACHE_DIR=/srv/rollover/numba-cache
 RUN pip install . \
+    && PYTHONPATH=/srv/rollover python -m rollover_core warm \
     && mkdir -p var \
-    && chown rollover:rollover var
+    && chown -R rollover:rollover var numba-cache
 
 # The application reads its templates and migrations beside its packages, so the source
 # tree in the working directory is the one imported (the install provides the
@@ -42,8 +48,9 @@ USER rollover
 VOLUME ["/srv/rollover/var"]
 EXPOSE 8000
 
-HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \
-    CMD ["python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=4).status == 200 else 1)"]
+# Healthy once ready: warmed up and the database reachable (/healthz is liveness only).
+HEALTHCHECK --interval=30s --timeout=5s --start-period=60s --retries=3 \
+    CMD ["python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/readyz', timeout=4).status == 200 else 1)"]
 
 # The number of workers comes from ROLLOVER_WORKERS.
 CMD ["rollover", "serve", "--host", "0.0.0.0", "--port", "8000"]

@@ -1,4 +1,5 @@
-# make run   - create .venv if needed, install, migrate and seed, serve at http://127.0.0.1:8000
+# make install - create .venv if needed, install, and compile the integrator into numba's cache
+# make run   - install, warm, migrate and seed, serve at http://127.0.0.1:8000
 #              (another address: make run HOST=0.0.0.0 PORT=8010)
 # make test-fast - the developer's loop: core and API tests on SQLite, in parallel; no server
 #              processes, no browser, no PostgreSQL (about a minute)
@@ -21,7 +22,7 @@ BENCH_WORKERS ?= 1 2
 # 'sqlite' is a temporary file; a PostgreSQL URL names the server the bench makes a temporary database on.
 BENCH_DATABASES ?= sqlite postgresql+psycopg://postgres@127.0.0.1:5432/test
 
-.PHONY: install run test test-fast screenshots bench
+.PHONY: install warm run test test-fast screenshots bench
 
 $(PYTHON):
 	$(PYTHON_FOR_VENV) -m venv $(VENV)
@@ -30,15 +31,20 @@ $(INSTALLED): pyproject.toml | $(PYTHON)
 	$(PYTHON) -m pip install --quiet -e '.[test]'
 	touch $(INSTALLED)
 
-install: $(INSTALLED)
+install: warm
 
-run: $(INSTALLED)
+# numba keeps the compiled integrator in __pycache__ beside its source and compiles again
+# only when the source changes; with a full cache this takes a second or two.
+warm: $(INSTALLED)
+	$(PYTHON) -m rollover_core warm
+
+run: warm
 	$(VENV)/bin/rollover serve --host $(HOST) --port $(PORT)
 
-test: $(INSTALLED)
+test: warm
 	$(PYTEST)
 
-test-fast: $(INSTALLED)
+test-fast: warm
 	$(PYTEST) tests/core tests/api tests/docs -m "not postgresql"
 
 screenshots: $(INSTALLED)

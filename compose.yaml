@@ -27,7 +27,9 @@ services:
       ROLLOVER_LOG_FORMAT: json
       ROLLOVER_SESSION_COOKIE_SECURE: "${ROLLOVER_SESSION_COOKIE_SECURE:-true}"
     healthcheck:
-      test: ["CMD", "python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=4).status == 200 else 1)"]
+      # Healthy once ready (/readyz): the integrator is warmed up and the database answers.
+      # /healthz is liveness only: 200 as soon as the process serves.
+      test: ["CMD", "python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/readyz', timeout=4).status == 200 else 1)"]
       interval: 30s
       timeout: 5s
       retries: 3

@@ -21,6 +21,7 @@ from app.server import tune_allocator
 from app.services.assessments import software_version
 from app.services.auth import VerifiedKeyCache
 from app.settings import Settings, get_settings
+from app.warm_up import WarmUp
 
 logger = logging.getLogger(__name__)
 
@@ -50,6 +51,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(_app: FastAPI):
         to_thread.current_default_thread_limiter().total_tokens = settings.worker_threads
         api_lane().total_tokens = settings.api_threads
+        if settings.warm_up:
+            _app.state.warm_up.start()
+        else:
+            _app.state.warm_up.skip()
         yield
         engine.dispose()
 
@@ -64,6 +69,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.engine = engine
     app.state.session_factory = create_session_factory(engine)
     app.state.verified_api_keys = VerifiedKeyCache(ttl_s=settings.api_key_cache_seconds)
+    app.state.warm_up = WarmUp()
     app.state.pdf_renders = RenderGate(concurrent=settings.pdf_renders, queued=settings.pdf_render_queue)
 
     install_error_handlers(app)

@@ -537,6 +537,12 @@ class HealthOut(BaseModel):
     version: str
 
 
+class ReadyOut(BaseModel):
+    status: Literal["ready", "warming", "degraded"]
+    database: Literal["ok", "unreachable"]
+    version: str
+
+
 class WebhookEndpointIn(_Input):
     url: str = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
                      description="Where to POST the events: an http:// or https:// address")

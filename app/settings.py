@@ -62,6 +62,10 @@ class Settings(BaseSettings):
     # memory back): 0 in either leaves both as the C library has them [bytes].
     allocator_mmap_threshold_bytes: int = Field(default=1 << 20, ge=0, le=1 << 25)
     allocator_trim_threshold_bytes: int = Field(default=16 << 20, ge=0, le=1 << 30)
+    # Each server process runs the integrator once when it starts (app/warm_up.py), and
+    # /readyz answers 503 until it has. false: ready at once, and the first towing request
+    # waits for numba instead.
+    warm_up: bool = True
     # Worker processes of `rollover serve` (uvicorn's process manager). More than one
     # wants PostgreSQL; SQLite allows it with one writer at a time.
     workers: int = Field(default=1, ge=1, le=64)

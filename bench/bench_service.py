@@ -17,9 +17,16 @@ and on the seeded stern ramp itself, whose route is towed at 20 speeds (target: 
 round of a site against a health-check phase of its own with its share of the requests: a
 site's ratio is the median of its rounds', its p95 that of all its answers.
 
+Last, the cold start: one worker on SQLite with an empty numba cache (a fresh install whose
+cache was never filled), then restarted on the same, now filled, cache. For each it prints
+how long /readyz took to answer 200, the first towing request's time (the seeded stern
+ramp, whose route is towed) sent as soon as it is ready, and that time against the median
+of the next ``--cold-start-requests`` towing requests of the same server (1 is "as fast as
+the hundredth").
+
     .venv/bin/python bench/bench_service.py [--workers 1 2] [--database-url sqlite]
         [--database-url postgresql+psycopg://postgres@127.0.0.1:5432/test] [--requests 2000] [--clients 8]
-        [--rounds 3]
+        [--rounds 3] [--cold-start-requests 20] [--cold-start-only]
 """
 
 from __future__ import annotations
@@ -88,17 +95,19 @@ def _free_port() -> int:
         return probe.getsockname()[1]
 
 
-def _wait_for(base_url: str, server: subprocess.Popen, timeout_s: float = 60.0) -> None:
+def _wait_for(base_url: str, server: subprocess.Popen, timeout_s: float = 300.0, path: str = "/readyz") -> None:
+    """Until the server is ready: warmed up, so that no phase measures the compiler."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         if server.poll() is not None:
             raise SystemExit(f"the server exited with {server.returncode}")
         try:
-            if httpx.get(f"{base_url}/healthz", timeout=2).status_code == 200:
+            if httpx.get(f"{base_url}{path}", timeout=2).status_code == 200:
                 return
         except httpx.TransportError:
-            time.sleep(0.2)
-    raise SystemExit("the server did not become healthy")
+            pass
+        time.sleep(0.05)
+    raise SystemExit(f"the server did not answer {path} within {timeout_s:g} s")
 
 
 def _assessment_body(rng: random.Random, trailer_type_id: int) -> dict:
@@ -423,6 +432,71 @@ def _site_phases(base_url: str, environment: dict, headers: dict, trailer_ids: l
     return phases
 
 
+@dataclass
+class ColdStart:
+    name: str
+    ready_s: float
+    first_ms: float
+    steady_ms: float
+
+
+def _cold_starts(directory: str, args: argparse.Namespace) -> list[ColdStart]:
+    """One worker on SQLite with an empty numba cache, then restarted on the filled one."""
+    environment = {
+        **os.environ,
+        "ROLLOVER_DATABASE_URL": f"sqlite:///{Path(directory) / 'cold-start.db'}",
+        "ROLLOVER_ENVIRONMENT": "development",
+        "NUMBA_CACHE_DIR": str(Path(directory) / "numba-cache"),
+    }
+    results, headers, ramp_id, trailer_id = [], None, None, None
+    for name in ("fresh install (empty cache)", "restart (cache filled)"):
+        port = _free_port()
+        base_url = f"http://127.0.0.1:{port}"
+        started = time.perf_counter()
+        server = subprocess.Popen(
+            [ROLLOVER, "serve", "--host", "127.0.0.1", "--port", str(port), "--log-level", "warning", "--workers", "1"],
+            env=environment,
+        )
+        try:
+            _wait_for(base_url, server)
+            ready_s = time.perf_counter() - started
+            if headers is None:
+                keys = {}
+                for role in ("booking", "admin"):
+                    created = subprocess.run([ROLLOVER, "api-key", "create", f"cold-{role}", "--role", role],
+                                             env=environment, capture_output=True, text=True, check=True)
+                    keys[role] = {"Authorization": f"Bearer {created.stdout.splitlines()[-1]}"}
+                headers = keys["booking"]
+                sites = httpx.get(f"{base_url}/api/v1/sites", headers=keys["admin"]).json()
+                sites = sites["items"] if isinstance(sites, dict) else sites
+                ramp_id = next(site["id"] for site in sites if site["route"])
+                trailer_id = httpx.get(f"{base_url}/api/v1/trailer-types", headers=headers).json()[0]["id"]
+            rng = random.Random(7)
+            times_ms = []
+            with httpx.Client(base_url=base_url, headers=headers, timeout=300) as client:
+                for _ in range(1 + args.cold_start_requests):
+                    body = {**_assessment_body(rng, trailer_id), "site_id": ramp_id}
+                    start = time.perf_counter()
+                    response = client.post("/api/v1/assessments", json=body)
+                    times_ms.append(1000 * (time.perf_counter() - start))
+                    if response.status_code != 201:
+                        raise SystemExit(f"a towing request failed: {response.status_code} {response.text[:200]}")
+            results.append(ColdStart(name, ready_s, times_ms[0], statistics.median(times_ms[1:] or times_ms)))
+        finally:
+            server.terminate()
+            server.wait(timeout=30)
+    return results
+
+
+def _print_cold_starts(results: list[ColdStart]) -> None:
+    print(f"\nCold start: one worker on SQLite, the seeded stern ramp's route towed at 20 speeds")
+    print(f"{'start':<30} | {'ready after s':>13} | {'first towing ms':>15} | {'next ones, median ms':>20} | "
+          f"{'first / next':>12}")
+    for result in results:
+        print(f"{result.name:<30} | {result.ready_s:>13.1f} | {result.first_ms:>15.0f} | {result.steady_ms:>20.0f} | "
+              f"{result.first_ms / result.steady_ms:>12.2f}")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--requests", type=int, default=2000, help="POST /api/v1/assessments requests")
@@ -436,7 +510,14 @@ def main() -> int:
         help="'sqlite' (a temporary file) or a PostgreSQL server URL, on which a temporary database is "
         "made; repeat for several (default: sqlite)",
     )
+    parser.add_argument("--cold-start-requests", type=int, default=20,
+                        help="towing requests after the first one of each cold start, the baseline of its ratio")
+    parser.add_argument("--cold-start-only", action="store_true", help="run only the cold-start phase")
     args = parser.parse_args()
+    if args.cold_start_only:
+        with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
+            _print_cold_starts(_cold_starts(directory, args))
+        return 0
     if args.rounds < 1:
         parser.error("--rounds must be at least 1")
     databases = args.databases or ["sqlite"]
@@ -467,6 +548,8 @@ def main() -> int:
             spread = f"{min(phase.ratios):.2f}-{max(phase.ratios):.2f}"
             print(f"{run.database:<11} {run.workers:>7} | {phase.name:<72} | {phase.ratio:>5.2f} {spread:>17} "
                   f"{phase.assessments.percentile_ms(95):>8.1f} {phase.errors:>6}")
+    with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
+        _print_cold_starts(_cold_starts(directory, args))
     physics_ms = _physics_cost_ms()
     print(f"physics: rollover_core assess() costs {physics_ms:.2f} ms per call in-process")
     errors = sum(run.assessments.errors + run.health.errors for run in runs)

@@ -514,7 +514,16 @@ def build_parser() -> argparse.ArgumentParser:
                                 help="N evenly spaced towing speeds [km/h], both ends included")
     towing(critical_speed)
     critical_speed.set_defaults(run=run_critical_speed)
+    warm = commands.add_parser("warm", help="compile the integrator into numba's cache (or load it from there)")
+    warm.set_defaults(run=run_warm)
     return parser
+
+
+def run_warm(args) -> int:
+    from .simulation.warm import warm_up
+
+    print(f"integrator ready in {warm_up():.1f} s")
+    return 0
 
 
 def _positive_seconds(text: str) -> float:

@@ -167,7 +167,10 @@ def empty_database_url(request, tmp_path) -> Iterator[str]:
 
 
 def make_settings(database_url: str, **overrides) -> Settings:
-    values = {"database_url": database_url, "environment": "test", "secret_key": TEST_SECRET_KEY}
+    # The apps of the tests are not warmed up (tests/core/test_warm.py and the readiness
+    # tests check the warm-up); servers started as processes are.
+    values = {"database_url": database_url, "environment": "test", "secret_key": TEST_SECRET_KEY,
+              "warm_up": False}
     values.update(overrides)
     return Settings(**values)
 
@@ -275,7 +278,8 @@ def cli_environment(database_url: str) -> dict[str, str]:
 
 @contextmanager
 def served(database_url: str, **settings: str) -> Iterator[str]:
-    """``rollover serve`` in a subprocess on a free port; yields its base URL once healthy.
+    """``rollover serve`` in a subprocess on a free port; yields its base URL once ready
+    (/readyz: warmed up, so that no test's first towing request waits for the compiler).
 
     ``settings`` become ROLLOVER_* environment variables (``worker_threads="2"``).
     """
@@ -290,15 +294,17 @@ def served(database_url: str, **settings: str) -> Iterator[str]:
     )
     base = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.monotonic() + 60
+        deadline = time.monotonic() + 120
         while True:
             assert server.poll() is None, server.stdout.read()
             try:
-                health = httpx.get(f"{base}/healthz", timeout=2)
-                break
-            except httpx.TransportError:
-                assert time.monotonic() < deadline, "the server did not start within 60 s"
+                health = httpx.get(f"{base}/readyz", timeout=2)
+                if health.status_code == 200:
+                    break
                 time.sleep(0.2)
+            except httpx.TransportError:
+                time.sleep(0.2)
+            assert time.monotonic() < deadline, "the server was not ready within 120 s"
         assert health.status_code == 200 and health.json()["database"] == "ok"
         yield base
     finally:

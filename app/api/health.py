@@ -1,11 +1,11 @@
-from fastapi import APIRouter, Response
+from fastapi import APIRouter, Request, Response
 from sqlalchemy import text
 from sqlalchemy.orm import Session
 from sqlalchemy.exc import SQLAlchemyError
 
 from app.api.deps import SessionDep
 from app.db import CommittingRoute
-from app.schemas import HealthOut
+from app.schemas import HealthOut, ReadyOut
 from app.services.assessments import software_version
 
 router = APIRouter(tags=["health"], route_class=CommittingRoute)
@@ -26,3 +26,19 @@ def check_health(session: Session, response: Response) -> HealthOut:
 @router.get("/healthz", response_model=HealthOut, summary="Database reachability and version")
 def healthz(session: SessionDep, response: Response) -> HealthOut:
     return check_health(session, response)
+
+
+@router.get(
+    "/readyz", response_model=ReadyOut, summary="Ready for work: warmed up, database reachable",
+    responses={503: {"model": ReadyOut, "description": "Still warming up, or the database is unreachable"}},
+)
+def readyz(session: SessionDep, request: Request, response: Response) -> ReadyOut:
+    """503 until this server process has run the integrator once (ROLLOVER_WARM_UP), so
+    that a load balancer sends it no towing request that would wait for the compiler;
+    /healthz says only whether the process is alive."""
+    health = check_health(session, response)
+    warmed = request.app.state.warm_up.done
+    if not warmed:
+        response.status_code = 503
+    status = "degraded" if health.database != "ok" else "ready" if warmed else "warming"
+    return ReadyOut(status=status, database=health.database, version=health.version)

@@ -60,3 +60,32 @@ def test_openapi_documents_every_endpoint(client):
 def test_unknown_route_and_wrong_method_use_the_error_shape(client, booking):
     assert_error(client.get("/api/v1/no-such-thing", headers=booking), 404, "not_found")
     assert_error(client.delete("/api/v1/trailer-types", headers=booking), 405, "method_not_allowed")
+
+
+def test_readyz_is_503_while_the_integrator_warms_up_and_healthz_is_200(settings_for, database_url, monkeypatch):
+    import threading
+    import time
+
+    from fastapi.testclient import TestClient
+
+    import rollover_core.simulation.warm as warm
+
+    release = threading.Event()
+    monkeypatch.setattr(warm, "warm_up", lambda: release.wait(30) and 0.5)
+    with TestClient(create_app(settings_for(database_url, warm_up=True))) as client:
+        warming = client.get("/readyz")
+        assert warming.status_code == 503 and warming.json()["status"] == "warming"
+        assert client.get("/healthz").status_code == 200
+        release.set()
+        for _ in range(300):
+            ready = client.get("/readyz")
+            if ready.status_code == 200:
+                break
+            time.sleep(0.05)
+    assert ready.status_code == 200
+    assert ready.json()["status"] == "ready" and ready.json()["database"] == "ok"
+
+
+def test_readyz_without_a_warm_up_is_ready_at_once(client):
+    response = client.get("/readyz")
+    assert response.status_code == 200 and response.json()["status"] == "ready"

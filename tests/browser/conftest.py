@@ -80,17 +80,17 @@ def live_server(tmp_path_factory):
     )
     base_url = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.monotonic() + 60
+        deadline = time.monotonic() + 120
         while True:
             if server.poll() is not None:
                 raise RuntimeError(f"the server stopped: {(directory / 'server.log').read_text()}")
             try:
-                if httpx.get(f"{base_url}/healthz", timeout=2).status_code == 200:
+                if httpx.get(f"{base_url}/readyz", timeout=2).status_code == 200:
                     break
             except httpx.HTTPError:
                 pass
             if time.monotonic() > deadline:
-                raise RuntimeError("the server did not answer within 60 s")
+                raise RuntimeError("the server was not ready within 120 s")
             time.sleep(0.2)
         yield base_url
     finally:

@@ -19,7 +19,7 @@ TEST_SECRET_KEY = "page-tests-secret-key-0123456789abcdef"
 
 def make_page_settings(database_url: str, **overrides) -> Settings:
     # The test client speaks plain HTTP, so the cookies must not be HTTPS-only.
-    values = {"session_cookie_secure": False, **overrides}
+    values = {"session_cookie_secure": False, "warm_up": False, **overrides}
     return Settings(database_url=database_url, environment="test", secret_key=TEST_SECRET_KEY, **values)
 
 

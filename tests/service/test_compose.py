@@ -69,7 +69,9 @@ def test_the_service_port_is_the_one_the_image_serves_and_checks(compose):
     port = _dockerfile_port()
     service = compose["services"]["rollover"]
     assert service["ports"] == [f"{port}:{port}"]
-    assert f"127.0.0.1:{port}/healthz" in " ".join(service["healthcheck"]["test"])
+    # Healthy once ready: warmed up, so that the first towing request does not wait for numba.
+    assert f"127.0.0.1:{port}/readyz" in " ".join(service["healthcheck"]["test"])
+    assert f"127.0.0.1:{port}/readyz" in Path(ROOT, "Dockerfile").read_text().split("HEALTHCHECK", 1)[1]
 
 
 def test_every_setting_is_a_known_one_and_the_secrets_come_from_the_environment(compose):
