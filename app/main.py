@@ -7,6 +7,7 @@ from contextlib import asynccontextmanager
 
 from anyio import to_thread
 from fastapi import Depends, FastAPI
+from fastapi_offline import FastAPIOffline
 
 from app.api import api_router
 from app.api import health
@@ -58,7 +59,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         yield
         engine.dispose()
 
-    app = FastAPI(
+    # Swagger UI (/docs) and ReDoc (/redoc) from the scripts packaged with fastapi-offline,
+    # not from a CDN: a site's network often has no way out.
+    app = FastAPIOffline(
         title="Rollover assessment",
         version=software_version(),
         description=DESCRIPTION,
