@@ -6,6 +6,8 @@
 # make test  - create .venv if needed, install, run the whole test suite in parallel (both
 #              databases, the real browser); TEST_WORKERS processes (default: one per core)
 # make screenshots - the README's screenshots in docs/screenshots/, taken by the browser tests
+# make docs-examples - replay every request shown in README.md and docs/ against a fresh
+#              server and write the live answers in (tests/docs/test_examples.py checks them)
 # make bench - throughput of POST /api/v1/assessments against GET /healthz, for 1 and 2
 #              workers on SQLite and PostgreSQL (BENCH_WORKERS, BENCH_DATABASES)
 
@@ -22,7 +24,7 @@ BENCH_WORKERS ?= 1 2
 # 'sqlite' is a temporary file; a PostgreSQL URL names the server the bench makes a temporary database on.
 BENCH_DATABASES ?= sqlite postgresql+psycopg://postgres@127.0.0.1:5432/test
 
-.PHONY: install warm run test test-fast screenshots bench
+.PHONY: install warm run test test-fast screenshots docs-examples bench
 
 $(PYTHON):
 	$(PYTHON_FOR_VENV) -m venv $(VENV)
@@ -51,6 +53,9 @@ screenshots: $(INSTALLED)
 	rm -rf test-artifacts/readme
 	$(PYTHON) -m pytest tests/browser -q
 	cp test-artifacts/readme/*.png docs/screenshots/
+
+docs-examples: $(INSTALLED)
+	$(PYTHON) tools/docs_examples.py
 
 bench: $(INSTALLED)
 	$(PYTHON) bench/bench_service.py --workers $(BENCH_WORKERS) $(addprefix --database-url ,$(BENCH_DATABASES))
