@@ -10,6 +10,7 @@ import sys
 import tempfile
 import threading
 from contextlib import contextmanager
+from pathlib import Path
 
 from app.services.errors import ServiceError
 from app.settings import get_settings
@@ -113,6 +114,22 @@ def cmd_db_upgrade(args: argparse.Namespace) -> int:
 
     upgrade_database(get_settings().database_url, args.revision)
     print(f"database at revision {args.revision}")
+    return 0
+
+
+def cmd_db_backup(args: argparse.Namespace) -> int:
+    from app.backup import backup
+
+    backup(get_settings().database_url, args.path)
+    print(f"backed up to {args.path}")
+    return 0
+
+
+def cmd_db_restore(args: argparse.Namespace) -> int:
+    from app.backup import restore
+
+    restore(get_settings().database_url, args.path)
+    print(f"restored from {args.path}; `rollover db upgrade` (or serve) brings it to this version's schema")
     return 0
 
 
@@ -224,6 +241,12 @@ def build_parser() -> argparse.ArgumentParser:
     upgrade = db.add_parser("upgrade", help="apply the migrations (and the seed data)")
     upgrade.add_argument("revision", nargs="?", default="head")
     upgrade.set_defaults(handler=cmd_db_upgrade)
+    backup = db.add_parser("backup", help="a consistent copy of the database, also while servers write to it")
+    backup.add_argument("path", type=Path, help="the backup file to write (must not exist)")
+    backup.set_defaults(handler=cmd_db_backup)
+    restore = db.add_parser("restore", help="replace the database with a backup; refused while it is in use")
+    restore.add_argument("path", type=Path, help="a file written by rollover db backup")
+    restore.set_defaults(handler=cmd_db_restore)
 
     api_key = commands.add_parser("api-key", help="API keys").add_subparsers(dest="api_key_command", required=True)
     create_key = api_key.add_parser("create", help="create a key; it is printed once, on the last line")
