@@ -143,10 +143,15 @@ def differences(documented, live, where: str = "answer") -> list[str]:
 def reshaped(documented, live):
     """The live answer, shortened the way the page shortens it."""
     if isinstance(documented, dict) and isinstance(live, dict):
+        def value(key):
+            # An id or a time the page shows stays as it is, so that a rewrite changes only what changed.
+            if _ignored(key) and key in documented:
+                return documented[key]
+            return reshaped(documented.get(key), live[key])
+
         if ELLIPSIS not in documented:
-            return {key: reshaped(documented.get(key), value) for key, value in live.items()}
-        kept = {key: reshaped(documented[key], live[key]) for key in documented if key != ELLIPSIS and key in live}
-        return {**kept, ELLIPSIS: ELLIPSIS}
+            return {key: value(key) for key in live}
+        return {**{key: value(key) for key in documented if key != ELLIPSIS and key in live}, ELLIPSIS: ELLIPSIS}
     if isinstance(documented, list) and isinstance(live, list):
         if documented and documented[-1] == ELLIPSIS:
             shown = documented[:-1]
