@@ -574,6 +574,12 @@ class HealthOut(BaseModel):
     version: str
 
 
+class ReadyOut(BaseModel):
+    status: Literal["ready", "warming", "degraded"]
+    database: Literal["ok", "unreachable"]
+    version: str
+
+
 WebhookEvent = Literal[WEBHOOK_EVENTS]
 WEBHOOK_SECRET_HELP = (
     "Shared with the receiver, which checks each delivery's signature with it; never shown again. "

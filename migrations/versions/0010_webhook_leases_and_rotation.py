@@ -5,8 +5,8 @@ it, so a sender whose lease ran out cannot overwrite what another sender did sin
 ``previous_secret`` and ``previous_secret_until`` keep a rotated-out secret signing beside
 the new one until the overlap ends.
 
-Revision ID: 0008_webhooks
-Revises: 0007
+Revision ID: 0010
+Revises: 0009
 Create Date: 2026-12-22 11:10:00
 """
 
