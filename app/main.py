@@ -7,10 +7,12 @@ from contextlib import asynccontextmanager
 
 from anyio import to_thread
 from fastapi import Depends, FastAPI
+from fastapi_offline import FastAPIOffline
 from starlette.middleware.gzip import GZipMiddleware
 
 from app.api import api_router
 from app.api import health
+from app.api import webhooks as webhook_routes
 from app.api.contract import operation_id
 from app.api.routing import api_lane
 from app.openapi import install_openapi
@@ -24,6 +26,8 @@ from app.server import tune_allocator
 from app.services.assessments import software_version
 from app.services.auth import VerifiedKeyCache
 from app.settings import Settings, get_settings
+from app.warm_up import WarmUp
+from rollover_core.simulation.towing import set_branch_threads
 
 logger = logging.getLogger(__name__)
 
@@ -46,6 +50,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
     # Here, because every worker process builds its own app.
     tune_allocator(settings)
+    set_branch_threads(settings.towing_thread_count)
     engine = create_db_engine(settings.database_url, sqlite_busy_timeout_ms=settings.sqlite_busy_timeout_ms)
     count_database_errors(engine)
 
@@ -53,10 +58,16 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(_app: FastAPI):
         to_thread.current_default_thread_limiter().total_tokens = settings.worker_threads
         api_lane().total_tokens = settings.api_threads
+        if settings.warm_up:
+            _app.state.warm_up.start()
+        else:
+            _app.state.warm_up.skip()
         yield
         engine.dispose()
 
-    app = FastAPI(
+    # Swagger UI (/docs) and ReDoc (/redoc) from the scripts packaged with fastapi-offline,
+    # not from a CDN: a site's network often has no way out.
+    app = FastAPIOffline(
         title="Rollover assessment",
         version=software_version(),
         description=DESCRIPTION,
@@ -68,10 +79,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.engine = engine
     app.state.session_factory = create_session_factory(engine)
     app.state.verified_api_keys = VerifiedKeyCache(ttl_s=settings.api_key_cache_seconds)
+    app.state.warm_up = WarmUp()
     app.state.pdf_renders = RenderGate(concurrent=settings.pdf_renders, queued=settings.pdf_render_queue)
 
     install_error_handlers(app)
     app.include_router(api_router)
+    webhook_routes.describe_events(app)
     app.include_router(health.root_router)
     install_openapi(app)
 

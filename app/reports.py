@@ -1,12 +1,14 @@
 """The loading-approval report: what it shows of a stored assessment, as HTML and as PDF.
 
-Everything printed comes from the assessment's own snapshot (inputs as they were, results
-as computed then, the software version then), so a later catalogue edit changes nothing.
-The pictures are drawn from that snapshot too.
+Everything printed comes from the assessment's own snapshot (inputs as they were, the
+verdict as computed then, the software version then), so a later catalogue edit or a
+later release of the physics changes nothing. The pictures are drawn from the stored
+verdict's data, once per software version, and kept (app.services.renderings).
 """
 
 from __future__ import annotations
 
+import json
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -14,63 +16,11 @@ from dataclasses import dataclass
 from datetime import datetime, timezone
 from typing import Any
 
-from rollover_core.unit import Cargo as CoreCargo
-from rollover_core.unit import TrailerType as CoreTrailerType
-
+from app.words import CATEGORY_RULES, FORMULATION_NOTES, MODEL_NOTES, handling_rules
+from app.inertia import LEGACY_INERTIA_ORDER
 from app.metrics import pdf_render_timer
 from app.pictures import assessment_pictures
-from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
-
-# The operators' own handling rules (docs/design.md), printed on every approval.
-HANDLING_RULES = (
-    "Drive at walking pace (about 5 km/h).",
-    "Meet ramps, edges and rails straight on.",
-)
-# A note while the cargo's CG is on the centreline; an offset is a finding instead.
-CENTRELINE_RULE = "Keep the cargo's transverse centre of gravity on the centreline."
-
-
-def handling_rules(cargo: dict[str, Any], results: dict[str, Any]) -> tuple[str, ...]:
-    """The handling rules this approval assumes, for the cargo as assessed. (Assessments
-    made before findings existed keep the rule.)"""
-    if cargo.get("cg_lateral_offset_m", 0.0) == 0.0 or "findings" not in results:
-        return HANDLING_RULES + (CENTRELINE_RULE,)
-    return HANDLING_RULES
-
-FORMULATION_NOTES = {
-    "impulse": (
-        "The landing keeps the unit's angular momentum about the new tipping axis, as a rigid "
-        "body does (the default)."
-    ),
-    "exact": (
-        "The thesis' energy heuristic (eq. 17), with perpendicular distances: it keeps more "
-        "energy through the landing than a rigid body can."
-    ),
-    "thesis": (
-        "Energy terms use the full lengths |r_AG| and |r_AB| as printed in the thesis, "
-        "to reproduce its published curves."
-    ),
-}
-
-MODEL_NOTES = {
-    "3d-analytic": (
-        "Three-dimensional analytic bump model (Huss, KTH 2013, sec. 2.8): the ground drops "
-        "by the design drop height under one running-gear set; the unit turns about the axis "
-        "through the other pivot and the coupling, hits the ground, and turns on about the "
-        "new axis until its kinetic energy is spent. ϕ2 is the tilt at that turning point; "
-        "90° means the centre of gravity is over the tipping axis and the unit rolls over. "
-        "Both sides are evaluated and the worse one decides."
-    ),
-}
-
-CATEGORY_RULES = (
-    "Unsafe: rollover at the design drop, unstable at rest, over the SWL, or a running-gear set or "
-    "the coupling over its capacity.",
-    "Critical: cargo or platform touches the ground before the unit comes to rest, or the tilt "
-    "margin 90° − ϕ2 is below the safety margin.",
-    "Safe: otherwise.",
-)
-
+from app.services.physics_inputs import core_cargo, core_inertia_of, core_trailer
 
 class RenderQueueFull(Exception):
     """Every render slot is busy and the queue for them is full."""
@@ -125,33 +75,62 @@ def actor_name(label: str | None) -> str:
     return name or label
 
 
-def core_trailer(snapshot: dict[str, Any]) -> CoreTrailerType:
-    # Snapshots from before a figure existed lack it; the core's default is what held then.
-    return CoreTrailerType(name=snapshot["name"], **{f: snapshot[f] for f in TRAILER_FIGURE_FIELDS if f in snapshot})
+def named_inertia(snapshot: dict[str, Any]) -> dict[str, float] | None:
+    """The snapshot's measured inertia by axis (roll, pitch, yaw) [kg·m²]; None for a uniform box."""
+    inertia = core_inertia_of(snapshot)
+    if inertia is None:
+        return None
+    return {name.removeprefix("inertia_").removesuffix("_kgm2"): value
+            for name, value in zip(LEGACY_INERTIA_ORDER, inertia)}
 
 
-def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
-    values = {f: snapshot[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"}
-    inertia = snapshot.get("inertia_kgm2")
-    return CoreCargo(**values, inertia_kgm2=tuple(inertia) if inertia is not None else None)
+@dataclass(frozen=True)
+class StoredPictures:
+    """An assessment's pictures as drawn once and kept, and, for one stored before its
+    pictures' data was, the software version that redrew them."""
+
+    pictures: dict[str, str]
+    has_simulation: bool = False
+    redrawn_by: str | None = None
+
+    def get(self, name: str, default=None):
+        return self.pictures.get(name, default)
+
+    def __getattr__(self, name: str) -> str:
+        try:
+            return self.pictures[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.pictures
 
 
-def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: bool = False,
-                 simulate: bool = False) -> dict[str, Any]:
-    """The three pictures of an assessment from its inputs snapshot and stored results,
-    and ``has_simulation``: whether the tilt curve carries the simulation's."""
-    pictures: dict[str, Any] = dict(
-        assessment_pictures(
-            core_trailer(inputs["trailer_type"]),
-            core_cargo(inputs["cargo"]),
-            Values(results),
-            formulation=inputs.get("formulation", results.get("formulation", "exact")),
-            simulate=simulate,
-            for_print=for_print,
-        )
-    )
-    pictures["has_simulation"] = simulate
-    return pictures
+def verdict_pictures(verdict, *, for_print: bool = False) -> StoredPictures:
+    """The pictures of a verdict that has its pictures' data (the live preview's)."""
+    return StoredPictures(assessment_pictures(verdict, for_print=for_print),
+                          has_simulation=verdict.pictures.simulated_curve is not None)
+
+
+def stored_pictures(session, record, *, for_print: bool = False) -> StoredPictures:
+    """The pictures of a stored assessment: drawn from its stored verdict at most once per
+    software version and kept. One stored before its pictures' data was is redrawn from
+    its inputs once (the redrawn verdict is kept too) and says so."""
+    from app.services import assessments as assessment_service
+    from app.services import renderings
+
+    version = assessment_service.software_version()
+
+    def draw() -> bytes:
+        verdict, redrawn_by = assessment_service.verdict_for_pictures(session, record)
+        return json.dumps({"pictures": assessment_pictures(verdict, for_print=for_print),
+                           "has_simulation": verdict.pictures.simulated_curve is not None,
+                           "redrawn_by": redrawn_by}).encode()
+
+    # A decision adds the simulated curve to the verdict: the pictures are kept per state.
+    kind = f"pictures-{'print' if for_print else 'screen'}-{record.status}"
+    stored = json.loads(renderings.drawn_once(session, record.id, version, kind, "application/json", draw))
+    return StoredPictures(stored["pictures"], stored["has_simulation"], stored["redrawn_by"])
 
 
 @dataclass(frozen=True)
@@ -162,7 +141,8 @@ class AssessmentView:
     trailer: Values
     cargo: Values
     result: Values
-    pictures: dict[str, Any]
+    pictures: StoredPictures
+    inertia: dict[str, float] | None
     created_by_name: str
     decided_by_name: str | None
 
@@ -171,7 +151,7 @@ class AssessmentView:
         return self.record.status != "pending"
 
 
-def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
+def assessment_view(session, record, *, for_print: bool = False) -> AssessmentView:
     inputs = record.inputs
     results = record.results
     return AssessmentView(
@@ -179,7 +159,8 @@ def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
         trailer=Values(inputs["trailer_type"]),
         cargo=Values(inputs["cargo"]),
         result=Values(results),
-        pictures=pictures_for(inputs, results, for_print=for_print, simulate=True),
+        pictures=stored_pictures(session, record, for_print=for_print),
+        inertia=named_inertia(inputs["cargo"]),
         created_by_name=actor_name(record.created_by),
         decided_by_name=actor_name(record.decided_by) if record.decided_by else None,
     )
@@ -188,20 +169,20 @@ def assessment_view(record, *, for_print: bool = False) -> AssessmentView:
 def condition_words(inputs: dict[str, Any], results: dict[str, Any]) -> tuple[str, str]:
     """The envelope and the worst case within the CG tolerances in words, "" where the
     assessment has none (stored before they existed)."""
-    from rollover_core.assessment import conditions_from_record, envelope_words, uncertainty_words
+    from rollover_core.assessment import CgOffsets
+    from rollover_core.assessment.words import uncertainty_words
 
-    envelope = ""
-    if results.get("envelope") and results.get("conditions"):
-        envelope = envelope_words(results["envelope"], conditions_from_record(results["conditions"]))
+    # The envelope's words are the verdict's own, stored with it.
+    envelope = (results.get("envelope_words") or "") if results.get("envelope") and results.get("conditions") else ""
     worst = ""
     uncertainty = results.get("uncertainty")
     if uncertainty:
-        worst = uncertainty_words(uncertainty["worst_offsets"], core_cargo(inputs["cargo"]))
+        worst = uncertainty_words(CgOffsets(**uncertainty["worst_offsets"]))
     return envelope, worst
 
 
-def report_context(record, *, for_pdf: bool) -> dict[str, Any]:
-    view = assessment_view(record, for_print=True)
+def report_context(session, record, *, for_pdf: bool) -> dict[str, Any]:
+    view = assessment_view(session, record, for_print=True)
     envelope, worst = condition_words(record.inputs, record.results)
     return {
         "view": view,

@@ -16,6 +16,7 @@ from pydantic_core import PydanticCustomError
 from rollover_core.bump import DEFAULT_FORMULATION
 
 from app import limits
+from app.inertia import CORE_INERTIA_AXES, INERTIA_FIELDS, LEGACY_INERTIA_ORDER, core_inertia, inertia_problems
 from app.limits import MAX_RECORD_ID, Limit
 from app.limits import CONDITION_LIMITS, MAX_ROUTE_CHANGES, ROUTE_LIMITS, SITE_LIMITS, TOLERANCE_LIMITS
 
@@ -96,7 +97,7 @@ FORMULATION_HELP = (
     "energy heuristic (eq. 17); 'thesis' reproduces the thesis' published figures"
 )
 
-from app.models import WEBHOOK_EVENTS
+from app.models import ASSESSMENT_STATUSES, CATEGORIES, WEBHOOK_EVENTS
 from app.services import webhooks as webhook_limits
 
 WebhookEvent = StrEnum("WebhookEvent", {event.replace(".", "_"): event for event in WEBHOOK_EVENTS})
@@ -173,11 +174,40 @@ class CargoFigures(_Input):
     )
     cg_height_above_deck_m: FiniteFloat = figure(_CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]"
     )
-    inertia_kgm2: InertiaTriple | None = Field(
+    inertia_roll_kgm2: InertiaFigure | None = Field(
         default=None,
-        description="Measured (Ixx, Iyy, Izz) about the cargo's own centre of gravity "
-        "[kg·m²]; a uniform box is assumed when absent",
+        description="Measured roll inertia: about the longitudinal axis through the cargo's own centre of "
+        "gravity [kg·m²]; give roll, pitch and yaw together, or none for a uniform box",
     )
+    inertia_pitch_kgm2: InertiaFigure | None = Field(
+        default=None,
+        description="Measured pitch inertia: about the lateral axis through the cargo's own centre of "
+        "gravity [kg·m²]",
+    )
+    inertia_yaw_kgm2: InertiaFigure | None = Field(
+        default=None,
+        description="Measured yaw inertia: about the vertical axis through the cargo's own centre of "
+        "gravity [kg·m²]",
+    )
+    inertia_kgm2: tuple[InertiaFigure, InertiaFigure, InertiaFigure] | None = Field(
+        default=None,
+        description="Deprecated, accepted for one more release: use inertia_roll_kgm2, inertia_pitch_kgm2 "
+        "and inertia_yaw_kgm2. The measured inertia about the cargo's own centre of gravity "
+        "[kg·m²] in the physics core's axis order (Ixx, Iyy, Izz): Ixx about the lateral axis "
+        "(pitch), Iyy about the longitudinal axis (roll), Izz about the vertical axis (yaw)",
+        json_schema_extra={"deprecated": True},
+    )
+
+    def named_inertia(self) -> dict[str, float | None]:
+        """The inertia by axis name, from the named fields or the deprecated tuple."""
+        if self.inertia_kgm2 is not None:
+            return dict(zip(LEGACY_INERTIA_ORDER, self.inertia_kgm2))
+        return {name: getattr(self, name) for name in INERTIA_FIELDS}
+
+    def core_inertia(self) -> tuple[float, float, float] | None:
+        """The inertia as the physics core takes it, (Ixx, Iyy, Izz); None for a uniform box
+        (or an incomplete one, which ``inertia_problems`` reports)."""
+        return core_inertia(self.named_inertia())
 
 
 def _limited(limits, name: str, description: str, **extra):
@@ -327,8 +357,13 @@ class CargoOut(BaseModel):
     cg_lateral_offset_m: float
     cg_from_rear_m: float
     cg_height_above_deck_m: float
-    inertia_kgm2: Annotated[tuple[float, ...], Field(min_length=3, max_length=3)] | None = Field(
-        description="(Ixx, Iyy, Izz) [kg·m²]; null: a uniform box")
+    inertia_roll_kgm2: float | None = Field(description="About the longitudinal axis [kg·m²]; null: a uniform box")
+    inertia_pitch_kgm2: float | None = Field(description="About the lateral axis [kg·m²]")
+    inertia_yaw_kgm2: float | None = Field(description="About the vertical axis [kg·m²]")
+    inertia_kgm2: tuple[float, float, float] | None = Field(
+        description="Deprecated, given for one more release: (Ixx, Iyy, Izz) = (pitch, roll, yaw) [kg·m²]",
+        json_schema_extra={"deprecated": True},
+    )
     tol_cg_height_m: float | None = None
     tol_cg_lateral_m: float | None = None
     tol_cg_along_m: float | None = None
@@ -579,7 +614,8 @@ class EvaluationOut(BaseModel):
     uncertainty: dict[str, Any] | None = Field(
         default=None,
         description="The worst case within the CG tolerances (which decides the category), p_rollover, "
-        "p_below_margin, samples and seed; null without tolerances",
+        "p_below_margin and their standard errors (p_rollover_standard_error, p_below_margin_standard_error), "
+        "samples and seed; null without tolerances",
     )
     nominal: dict[str, Any] | None = Field(
         default=None, description="The declared cargo's own result when the worst case within the tolerances decided"
@@ -729,6 +765,19 @@ class HealthOut(BaseModel):
     version: str
 
 
+class ReadyOut(BaseModel):
+    status: Literal["ready", "warming", "degraded"]
+    database: Literal["ok", "unreachable"]
+    version: str
+
+
+WEBHOOK_SECRET_HELP = (
+    "Shared with the receiver, which checks each delivery's signature with it; never shown again. "
+    "Either Standard Webhooks' form, 'whsec_' and the base64 of 24 to 64 random bytes, or any "
+    f"{webhook_limits.SECRET_MIN_LENGTH} to {webhook_limits.SECRET_MAX_LENGTH} characters (whose UTF-8 bytes are the key)"
+)
+
+
 class WebhookEndpointIn(_Input):
     url: PlainText = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
                            json_schema_extra={"format": "uri"},
@@ -736,13 +785,24 @@ class WebhookEndpointIn(_Input):
     events: list[WebhookEvent] = Field(min_length=1, description="The events this endpoint wants")
     secret: PlainText = Field(
         min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
-        description="Shared with the receiver, which checks each delivery's signature with it; never shown again",
+        description=WEBHOOK_SECRET_HELP,
     )
     description: PlainText = Field(default="", max_length=webhook_limits.DESCRIPTION_MAX_LENGTH)
 
 
 class WebhookEndpointChange(_Input):
     active: bool = Field(description="false pauses the endpoint (its deliveries wait); true resumes it")
+
+
+class WebhookSecretRotation(_Input):
+    secret: PlainText = Field(
+        min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
+        description="The new secret. " + WEBHOOK_SECRET_HELP,
+    )
+    overlap_seconds: int = Field(
+        default=webhook_limits.ROTATION_OVERLAP_S, ge=0, le=webhook_limits.ROTATION_OVERLAP_MAX_S, strict=True,
+        description="How long the old secret keeps signing beside the new one [s]; 0 ends it at once",
+    )
 
 
 class WebhookEndpointOut(BaseModel):
@@ -753,6 +813,9 @@ class WebhookEndpointOut(BaseModel):
     active: bool
     created_by: str
     created_at: datetime
+    previous_secret_until: datetime | None = Field(
+        description="During a secret rotation, until when the old secret signs beside the new one"
+    )
 
 
 class WebhookAttemptOut(BaseModel):
@@ -761,20 +824,69 @@ class WebhookAttemptOut(BaseModel):
     duration_ms: float
     status_code: int | None = Field(description="The receiver's HTTP status; null when it did not answer")
     succeeded: bool
-    error: str | None
+    error: str | None = Field(
+        description="Why it failed, in general terms: 'HTTP 5xx', 'timed out', 'could not connect', "
+        "'could not resolve the name', 'invalid URL', 'refused: ...' (the address policy)"
+    )
+
+
+class WebhookAssessment(BaseModel):
+    """The assessment as it was when the event happened."""
+
+    id: int
+    href: str = Field(description="The whole record over the API")
+    status: Literal[ASSESSMENT_STATUSES]
+    category: Literal[CATEGORIES]
+    rule: str
+    reason: str | None
+    tilt_margin_deg: float | None
+    critical_bump_height_m: float | None
+    booking_ref: str | None
+    trailer_type_id: int
+    site_id: int | None
+    cargo_id: int | None
+    created_by: str
+    created_at: datetime
+    decided_by: str | None
+    decided_at: datetime | None
+    decision_comment: str | None
+
+
+class AssessmentEvent(BaseModel):
+    """The body of an assessment event; its ``id`` is also the ``webhook-id`` header."""
+
+    id: str = Field(description="The event's id: the same for every endpoint and every retry; deduplicate on it")
+    type: WebhookEvent
+    occurred_at: datetime
+    assessment: WebhookAssessment
+
+
+class WebhookEndpointRef(BaseModel):
+    id: int
+    href: str
+
+
+class TestEvent(BaseModel):
+    """The body of a test event, sent when an admin asks for one."""
+
+    __test__ = False  # not a test class, for pytest
+    id: str
+    type: Literal["webhook.test"]
+    occurred_at: datetime
+    endpoint: WebhookEndpointRef
 
 
 class WebhookDeliveryOut(BaseModel):
     id: int
     event_id: str
-    event_type: WebhookEvent
+    event_type: WebhookEvent | Literal["webhook.test"]
     status: Literal["pending", "delivered", "failed"]
     attempts: int
     next_attempt_at: datetime | None = Field(description="When a pending delivery is tried next")
     delivered_at: datetime | None
     last_error: str | None
     created_at: datetime
-    payload: dict[str, Any]
+    payload: AssessmentEvent | TestEvent
     attempt_log: list[WebhookAttemptOut]
 
 
@@ -874,9 +986,7 @@ def assessment_out(assessment) -> AssessmentOut:
 
 
 def cargo_out(cargo) -> CargoOut:
-    inertia = None
-    if cargo.inertia_xx_kgm2 is not None:
-        inertia = (cargo.inertia_xx_kgm2, cargo.inertia_yy_kgm2, cargo.inertia_zz_kgm2)
+    named = {name: getattr(cargo, name) for name in INERTIA_FIELDS}
     return CargoOut(
         id=cargo.id,
         description=cargo.description,
@@ -888,7 +998,8 @@ def cargo_out(cargo) -> CargoOut:
         cg_lateral_offset_m=cargo.cg_lateral_offset_m,
         cg_from_rear_m=cargo.cg_from_rear_m,
         cg_height_above_deck_m=cargo.cg_height_above_deck_m,
-        inertia_kgm2=inertia,
+        **named,
+        inertia_kgm2=core_inertia(named),
         **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         created_by=cargo.created_by,
         created_at=cargo.created_at,
@@ -903,6 +1014,7 @@ def webhook_endpoint_out(endpoint) -> WebhookEndpointOut:
     return WebhookEndpointOut(
         id=endpoint.id, url=endpoint.url, events=list(endpoint.events), description=endpoint.description,
         active=endpoint.active, created_by=endpoint.created_by, created_at=endpoint.created_at,
+        previous_secret_until=webhook_limits.rotation_ends_at(endpoint),
     )
 
 

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from app.limits import CONDITIONS, DEFAULT_MAX_BODY_BYTES
@@ -62,9 +63,17 @@ class Settings(BaseSettings):
     # memory back): 0 in either leaves both as the C library has them [bytes].
     allocator_mmap_threshold_bytes: int = Field(default=1 << 20, ge=0, le=1 << 25)
     allocator_trim_threshold_bytes: int = Field(default=16 << 20, ge=0, le=1 << 30)
+    # Each server process runs the integrator once when it starts (app/warm_up.py), and
+    # /readyz answers 503 until it has. false: ready at once, and the first towing request
+    # waits for numba instead.
+    warm_up: bool = True
     # Worker processes of `rollover serve` (uvicorn's process manager). More than one
     # wants PostgreSQL; SQLite allows it with one writer at a time.
     workers: int = Field(default=1, ge=1, le=64)
+    # Threads each worker process gives the towing simulation's speed sweep, whose speeds
+    # run at once. Unset: the machine's cores shared among the workers, at least one each,
+    # so that N workers do not start N × cores threads (towing_thread_count).
+    towing_threads: int | None = Field(default=None, ge=1, le=256)
     # One log event per request, as JSON lines for a log collector or as text for people.
     log_format: Literal["json", "text"] = "text"
     # GET /metrics answers loopback clients only, unless a token is set: then it answers
@@ -80,8 +89,24 @@ class Settings(BaseSettings):
     webhook_retry_max_seconds: float = Field(default=3600.0, gt=0.0, le=86400.0, allow_inf_nan=False)
     # Attempts before a delivery is given up as failed.
     webhook_max_attempts: int = Field(default=15, ge=1, le=100)
-    # How long the receiver has to answer one attempt [s].
+    # How long one attempt may take in all: connecting, sending and the answer [s].
     webhook_timeout_seconds: float = Field(default=10.0, gt=0.0, le=300.0, allow_inf_nan=False)
+    # Deliveries in flight at once, each to a different endpoint.
+    webhook_workers: int = Field(default=16, ge=1, le=256)
+    # Ports a webhook URL may use: "80,443" or with ranges, "80,443,8000-8099".
+    webhook_allowed_ports: str = "80,443"
+    # true lets webhooks reach loopback and private addresses (a terminal's own network);
+    # by default the sender only connects to public addresses.
+    webhook_allow_private: bool = False
+
+    @field_validator("webhook_allowed_ports")
+    @classmethod
+    def _ports_readable(cls, value: str) -> str:
+        from app.services.webhook_urls import parse_ports
+
+        if not parse_ports(value):
+            raise ValueError("name at least one port")
+        return value
 
     @model_validator(mode="after")
     def _refuse_default_secret_outside_development(self) -> "Settings":
@@ -98,6 +123,13 @@ class Settings(BaseSettings):
         if self.session_cookie_secure is not None:
             return self.session_cookie_secure
         return self.environment != "development"
+
+    @property
+    def towing_thread_count(self) -> int:
+        """The towing sweep's threads per worker process: the setting, or cores ÷ workers."""
+        if self.towing_threads is not None:
+            return self.towing_threads
+        return max(1, (os.cpu_count() or 1) // self.workers)
 
     @property
     def uses_development_secret(self) -> bool:

@@ -109,6 +109,7 @@ def record(base_url: str, database_url: str) -> dict[str, dict[str, Any]]:
         run = Recorder(client)
         run("getServerHealth", "GET", "/healthz", {})
         run("getHealth", "GET", "/api/v1/healthz", {})
+        run("getReadiness", "GET", "/readyz", {})
         trailers = run("listTrailerTypes", "GET", "/api/v1/trailer-types", booking)
         run("getTrailerType", "GET", f"/api/v1/trailer-types/{trailers[0]['id']}", booking)
         trailer = run("createTrailerType", "POST", "/api/v1/trailer-types", admin, TRAILER)
@@ -134,11 +135,17 @@ def record(base_url: str, database_url: str) -> dict[str, dict[str, Any]]:
             {"comment": "Centre of gravity not confirmed by the shipper"})
         run("getAssessmentReportPdf", "GET", f"/api/v1/assessments/{created['id']}/report.pdf", booking)
         run("getAssessmentReportHtml", "GET", f"/api/v1/assessments/{created['id']}/report.html", booking)
-        endpoint = run("createWebhookEndpoint", "POST", "/api/v1/webhooks", admin,
-                       {"url": "http://127.0.0.1:9/rollover-events", "events": ["assessment.approved"],
+        endpoint = run("createWebhook", "POST", "/api/v1/webhooks", admin,
+                       {"url": "https://booking.example.com/rollover-events", "events": ["assessment.approved"],
                         "secret": "example-secret-0123456789abcdef", "description": "Booking system"})
-        run("listWebhookEndpoints", "GET", "/api/v1/webhooks", admin)
-        run("updateWebhookEndpoint", "PATCH", f"/api/v1/webhooks/{endpoint['id']}", admin, {"active": False})
+        run("listWebhooks", "GET", "/api/v1/webhooks", admin)
+        run("getWebhook", "GET", f"/api/v1/webhooks/{endpoint['id']}", admin)
+        run("rotateWebhookSecret", "POST", f"/api/v1/webhooks/{endpoint['id']}/secret", admin,
+            {"secret": "example-secret-rotated-0123456789", "overlap_seconds": 3600})
+        test = run("sendTestWebhookEvent", "POST", f"/api/v1/webhooks/{endpoint['id']}/test", admin)
+        run("changeWebhook", "PATCH", f"/api/v1/webhooks/{endpoint['id']}", admin, {"active": False})
+        run("redeliverWebhookDelivery", "POST",
+            f"/api/v1/webhooks/{endpoint['id']}/deliveries/{test['id']}/redeliver", admin)
         run("listWebhookDeliveries", "GET", f"/api/v1/webhooks/{endpoint['id']}/deliveries", admin)
     return run.examples
 
@@ -162,8 +169,9 @@ def main() -> None:
             deadline = time.monotonic() + 60
             while True:
                 try:
-                    httpx.get(f"{base_url}/healthz", timeout=2)
-                    break
+                    if httpx.get(f"{base_url}/readyz", timeout=2).status_code == 200:
+                        break
+                    time.sleep(0.2)
                 except httpx.TransportError:
                     if time.monotonic() > deadline or server.poll() is not None:
                         raise SystemExit("the server did not start")

@@ -18,12 +18,23 @@ from app.pages import forms, site_forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import CATEGORY_WORDS, environment, page_context, render
 from app.pictures import drop_sketch_svg
-from app.reports import RenderGate, RenderQueueFull, Values, assessment_view, pictures_for, report_context, report_filename, report_pdf
+from app.reports import (
+    RenderGate,
+    RenderQueueFull,
+    Values,
+    assessment_view,
+    report_context,
+    report_filename,
+    report_pdf,
+    verdict_pictures,
+)
 from app.services import assessments as assessment_service
 from app.services import audit as audit_service
+from app.services import renderings
 from app.services import sites as site_service
 from app.services import trailers as trailer_service
 from app.services.errors import InvalidInput, ServiceError
+from app.words import SAVED, WHY_NOT_APPROVE, decided as decided_words
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
@@ -122,7 +133,7 @@ def _result_context(db: Session, parsed: forms.ParsedForm, evaluation) -> dict[s
         "result": Values(evaluation.results),
         "inputs": evaluation.inputs,
         "cargo_mass_kg": evaluation.inputs["cargo"]["mass_kg"],
-        "pictures": pictures_for(evaluation.inputs, evaluation.results),
+        "pictures": verdict_pictures(evaluation.verdict),
         "options": _trailer_options(db, parsed, evaluation),
         "chosen_trailer_id": evaluation.trailer.id,
     }
@@ -291,23 +302,13 @@ def _stored_assessment(db: Session, assessment_id: str):
     return forms.stored_record(db, assessment_id, assessment_service.get_assessment)
 
 
-# The decision rules are the service's; these say to a person why the Approve button is missing.
-WHY_NOT_APPROVE = {
-    "role": "Waiting for an approver. Planners cannot approve or reject assessments.",
-    "own": "You created this assessment, so another approver must approve or reject it.",
-    "unsafe": "This assessment is unsafe, so it cannot be approved. Reject it, and assess the cargo "
-              "on another trailer type or under other conditions (a lower or centred centre of "
-              "gravity, or a site with a lower design drop).",
-}
-
-
 def _detail_page(request: Request, db: Session, user: User, record, status_code: int = 200,
                  decision_error: str | None = None, comment: str = "", flash: str | None = None):
     events, _ = audit_service.list_events(db, entity="assessment", entity_id=record.id)
     rights = assessment_service.decision_rights(actor_of(user), record)
     return render(
         request, "pages/assessment_detail.html", status_code=status_code, user=user, section="list",
-        view=assessment_view(record), record=record, events=events,
+        view=assessment_view(db, record), record=record, events=events,
         decision_error=decision_error, comment=comment, flash=flash, rights=rights,
         why_not=WHY_NOT_APPROVE.get(rights.approve_refused_by),
     )
@@ -321,9 +322,9 @@ def assessment_detail(request: Request, assessment_id: str, saved: str = "", dec
         return _not_found(request, user, f"Assessment {assessment_id[:40]}")
     flash = None
     if saved == "1":
-        flash = "Saved. The assessment is pending until an approver approves or rejects it."
+        flash = SAVED
     elif decided in ("approved", "rejected"):
-        flash = f"Assessment {decided}. It can no longer be changed."
+        flash = decided_words(decided)
     return _detail_page(request, db, user, record, flash=flash)
 
 
@@ -368,24 +369,29 @@ def report(request: Request, assessment_id: str, user: User = Depends(current_us
     record = _stored_assessment(db, assessment_id)
     if record is None:
         return _not_found(request, user, f"Assessment {assessment_id[:40]}")
-    return render(request, "report/report.html", user=user, **report_context(record, for_pdf=False))
+    return render(request, "report/report.html", user=user, **report_context(db, record, for_pdf=False))
 
 
-def report_html_of(request: Request, user, record) -> str:
+def report_html_of(request: Request, db: Session, user, record) -> str:
     """The report page of a stored assessment, as the page and the API serve it."""
     return environment.get_template("report/report.html").render(
-        page_context(request, user, **report_context(record, for_pdf=False))
+        page_context(request, user, **report_context(db, record, for_pdf=False))
     )
 
 
-def report_pdf_of(request: Request, user, record) -> bytes:
-    """The report PDF of a stored assessment, as the page and the API serve it; raises
-    RenderQueueFull when too many are being rendered."""
-    html = environment.get_template("report/report.html").render(
-        page_context(request, user, **report_context(record, for_pdf=True))
-    )
-    with request.app.state.pdf_renders.slot():
-        return report_pdf(html)
+def report_pdf_of(request: Request, db: Session, user, record) -> bytes:
+    """The report PDF of a stored assessment, as the page and the API serve it: drawn once
+    per software version and state (pending, approved, rejected), then served as stored;
+    raises RenderQueueFull when too many are being rendered."""
+    def draw() -> bytes:
+        html = environment.get_template("report/report.html").render(
+            page_context(request, user, **report_context(db, record, for_pdf=True))
+        )
+        with request.app.state.pdf_renders.slot():
+            return report_pdf(html)
+
+    return renderings.drawn_once(db, record.id, assessment_service.software_version(),
+                                 f"report-pdf-{record.status}", "application/pdf", draw)
 
 
 @router.get("/assessments/{assessment_id}/report.pdf")
@@ -395,7 +401,7 @@ def report_download(request: Request, assessment_id: str, user: User = Depends(c
     if record is None:
         return _not_found(request, user, f"Assessment {assessment_id[:40]}")
     try:
-        pdf = report_pdf_of(request, user, record)
+        pdf = report_pdf_of(request, db, user, record)
     except RenderQueueFull:
         response = _error_page(request, user, 503, "Busy rendering reports",
                                f"Too many PDF reports are being made right now. Try again in "

@@ -16,8 +16,9 @@ OPERATIONS = {
     "listTrailerTypes", "createTrailerType", "getTrailerType", "updateTrailerType", "listSites", "createSite",
     "getSite", "updateSite", "createCargo", "listCargo", "getCargo", "createAssessment", "listAssessments",
     "getAssessment", "approveAssessment", "rejectAssessment", "getAssessmentReportPdf", "getAssessmentReportHtml",
-    "evaluateAssessment", "listTrailerOptions", "listWebhookEndpoints", "createWebhookEndpoint",
-    "updateWebhookEndpoint", "listWebhookDeliveries", "getHealth", "getServerHealth",
+    "evaluateAssessment", "listTrailerOptions", "listWebhooks", "createWebhook",
+    "changeWebhook", "getWebhook", "rotateWebhookSecret", "sendTestWebhookEvent", "listWebhookDeliveries",
+    "redeliverWebhookDelivery", "getHealth", "getServerHealth", "getReadiness",
 }
 
 

@@ -151,7 +151,7 @@ class Requests:
                                                   headers=self.keys["booking"]).json()["id"]
         if "{endpoint_id}" in path:
             values["endpoint_id"] = self.client.post(
-                "/api/v1/webhooks", json=self.examples["createWebhookEndpoint"]["request"], headers=admin).json()["id"]
+                "/api/v1/webhooks", json=self.examples["createWebhook"]["request"], headers=admin).json()["id"]
         return values
 
     def headers(self, operation: dict) -> dict[str, str]:
@@ -170,7 +170,7 @@ class Requests:
         operation_id = operation["operationId"]
         path_values = self.path_values(operation_id, path)
         body = copy.deepcopy(self.examples[operation_id].get("request"))
-        if isinstance(body, dict) and "name" in body and operation_id != "createWebhookEndpoint":
+        if isinstance(body, dict) and "name" in body and operation_id != "createWebhook":
             body["name"] = _text(20)
         headers = dict(self.headers(operation))
         query = {}
