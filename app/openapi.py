@@ -56,6 +56,7 @@ def _unused_schemas_removed(document: dict[str, Any]) -> None:
 def build_openapi(app: FastAPI) -> dict[str, Any]:
     document = get_openapi(
         title=app.title, version=app.version, description=app.description, routes=app.routes,
+        webhooks=app.webhooks.routes,
     )
     examples = load_examples()
     for _path, _method, operation in _operations(document):

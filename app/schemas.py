@@ -189,7 +189,7 @@ class CargoFigures(_Input):
         description="Measured yaw inertia: about the vertical axis through the cargo's own centre of "
         "gravity [kg·m²]",
     )
-    inertia_kgm2: tuple[InertiaFigure, InertiaFigure, InertiaFigure] | None = Field(
+    inertia_kgm2: InertiaTriple | None = Field(
         default=None,
         description="Deprecated, accepted for one more release: use inertia_roll_kgm2, inertia_pitch_kgm2 "
         "and inertia_yaw_kgm2. The measured inertia about the cargo's own centre of gravity "
@@ -360,7 +360,7 @@ class CargoOut(BaseModel):
     inertia_roll_kgm2: float | None = Field(description="About the longitudinal axis [kg·m²]; null: a uniform box")
     inertia_pitch_kgm2: float | None = Field(description="About the lateral axis [kg·m²]")
     inertia_yaw_kgm2: float | None = Field(description="About the vertical axis [kg·m²]")
-    inertia_kgm2: tuple[float, float, float] | None = Field(
+    inertia_kgm2: Annotated[tuple[float, ...], Field(min_length=3, max_length=3)] | None = Field(
         description="Deprecated, given for one more release: (Ixx, Iyy, Izz) = (pitch, roll, yaw) [kg·m²]",
         json_schema_extra={"deprecated": True},
     )
@@ -713,7 +713,9 @@ class CargoSnapshot(BaseModel):
     cg_lateral_offset_m: float
     cg_from_rear_m: float
     cg_height_above_deck_m: float
-    inertia_kgm2: list[float] | None
+    inertia_roll_kgm2: float | None = Field(description="About the longitudinal axis [kg·m²]; null: a uniform box")
+    inertia_pitch_kgm2: float | None = Field(description="About the lateral axis [kg·m²]")
+    inertia_yaw_kgm2: float | None = Field(description="About the vertical axis [kg·m²]")
     tol_cg_height_m: float | None
     tol_cg_lateral_m: float | None
     tol_cg_along_m: float | None
@@ -835,9 +837,9 @@ class WebhookAssessment(BaseModel):
 
     id: int
     href: str = Field(description="The whole record over the API")
-    status: Literal[ASSESSMENT_STATUSES]
-    category: Literal[CATEGORIES]
-    rule: str
+    status: AssessmentStatus
+    category: Category
+    rule: Rule
     reason: str | None
     tilt_margin_deg: float | None
     critical_bump_height_m: float | None

@@ -91,7 +91,7 @@ def rotate_webhook_secret(
     status_code=status.HTTP_202_ACCEPTED,
     summary="Send a test event to an endpoint (admin)",
     description="A `webhook.test` event goes through the outbox like any other; follow it in the deliveries.",
-    responses=errors(400, 401, 403, 404),
+    responses=errors(401, 403, 404, 422),
 )
 def send_test_webhook_event(endpoint_id: PathId, session: SessionDep, actor: AdminActor) -> WebhookDeliveryOut:
     delivery = webhooks.send_test_event(session, endpoint_id, actor=actor)
@@ -117,7 +117,7 @@ def list_webhook_deliveries(
     summary="Send a delivery again, now (admin)",
     description="The same event (same `webhook-id`), signed anew. A failed delivery gets one more attempt; "
     "a delivered or pending one the usual retries.",
-    responses=errors(400, 401, 403, 404),
+    responses=errors(401, 403, 404, 422),
 )
 def redeliver_webhook_delivery(endpoint_id: PathId, delivery_id: PathId, session: SessionDep, actor: AdminActor) -> WebhookDeliveryOut:
     webhooks.redeliver(session, endpoint_id, delivery_id, actor=actor)

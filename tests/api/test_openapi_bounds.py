@@ -152,6 +152,9 @@ class Requests:
         if "{endpoint_id}" in path:
             values["endpoint_id"] = self.client.post(
                 "/api/v1/webhooks", json=self.examples["createWebhook"]["request"], headers=admin).json()["id"]
+        if "{delivery_id}" in path:
+            values["delivery_id"] = self.client.post(
+                f"/api/v1/webhooks/{values['endpoint_id']}/test", headers=admin).json()["id"]
         return values
 
     def headers(self, operation: dict) -> dict[str, str]:

@@ -67,8 +67,8 @@ def test_a_critical_assessment_is_approved_with_conditions_printed_on_the_report
     conditions = "Ramp lip ground flat; escort at walking pace."
     assert approver_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": conditions}).status_code == 303
     report = approver_client.get(f"/assessments/{assessment_id}/report").text
-    row = next(e for e in elements(report) if e.tag == "th" and e.text == "Conditions of approval")
-    assert row is not None and conditions in report
+    comment = next(e for e in elements(report) if e.attrs.get("class") == "comment")
+    assert "Conditions of approval:" in comment.text and conditions in comment.text
 
 
 # --- The form's limits -----------------------------------------------------------------

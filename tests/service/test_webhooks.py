@@ -727,8 +727,9 @@ def test_the_openapi_document_describes_each_events_payload(client):
         assert "webhook-signature" in operation["description"]
     event_schema = document["components"]["schemas"]["AssessmentEvent"]
     assert set(event_schema["required"]) == {"id", "type", "occurred_at", "assessment"}
-    assert document["components"]["schemas"]["WebhookAssessment"]["properties"]["category"]["enum"] == [
-        "safe", "critical", "unsafe"]
+    assert document["components"]["schemas"]["WebhookAssessment"]["properties"]["category"] == {
+        "$ref": "#/components/schemas/Category"}
+    assert document["components"]["schemas"]["Category"]["enum"] == ["safe", "critical", "unsafe"]
     operation_ids = {operation["operationId"] for path in document["paths"].values() for operation in path.values()
                      if "webhooks" in operation.get("tags", [])}
     assert operation_ids >= {"createWebhook", "listWebhooks", "rotateWebhookSecret", "sendTestWebhookEvent",
