@@ -68,7 +68,8 @@ def test_a_critical_assessment_is_approved_with_conditions_printed_on_the_report
     assert approver_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": conditions}).status_code == 303
     report = approver_client.get(f"/assessments/{assessment_id}/report").text
     comment = next(e for e in elements(report) if e.attrs.get("class") == "comment")
-    assert "Conditions of approval:" in comment.text and conditions in comment.text
+    assert conditions in comment.text
+    assert '<div class="comment"><strong>Conditions of approval:</strong>' in report
 
 
 # --- The form's limits -----------------------------------------------------------------
