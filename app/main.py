@@ -7,10 +7,15 @@ from contextlib import asynccontextmanager
 
 from anyio import to_thread
 from fastapi import Depends, FastAPI
+from fastapi_offline import FastAPIOffline
+from starlette.middleware.gzip import GZipMiddleware
 
 from app.api import api_router
 from app.api import health
+from app.api import webhooks as webhook_routes
+from app.api.contract import operation_id
 from app.api.routing import api_lane
+from app.openapi import install_openapi
 from app.db import create_db_engine, create_session_factory
 from app.errors import install_error_handlers
 from app.http_rules import HttpRulesMiddleware
@@ -22,6 +27,8 @@ from app.server import tune_allocator
 from app.services.assessments import software_version
 from app.services.auth import VerifiedKeyCache
 from app.settings import Settings, get_settings
+from app.warm_up import WarmUp
+from rollover_core.simulation.towing import set_branch_threads
 
 logger = logging.getLogger(__name__)
 
@@ -44,6 +51,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
     # Here, because every worker process builds its own app.
     tune_allocator(settings)
+    set_branch_threads(settings.towing_thread_count)
     engine = create_db_engine(settings.database_url, sqlite_busy_timeout_ms=settings.sqlite_busy_timeout_ms)
     count_database_errors(engine)
 
@@ -51,30 +59,43 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(_app: FastAPI):
         to_thread.current_default_thread_limiter().total_tokens = settings.worker_threads
         api_lane().total_tokens = settings.api_threads
+        if settings.warm_up:
+            _app.state.warm_up.start()
+        else:
+            _app.state.warm_up.skip()
         yield
         engine.dispose()
 
-    app = FastAPI(
+    # Swagger UI (/docs) and ReDoc (/redoc) from the scripts packaged with fastapi-offline,
+    # not from a CDN: a site's network often has no way out.
+    app = FastAPIOffline(
         title="Rollover assessment",
         version=software_version(),
         description=DESCRIPTION,
         lifespan=lifespan,
         dependencies=[Depends(note_route)],
+        generate_unique_id_function=operation_id,
     )
     app.state.settings = settings
     app.state.engine = engine
     app.state.session_factory = create_session_factory(engine)
     app.state.verified_api_keys = VerifiedKeyCache(ttl_s=settings.api_key_cache_seconds)
+    app.state.warm_up = WarmUp()
     app.state.pdf_renders = RenderGate(concurrent=settings.pdf_renders, queued=settings.pdf_render_queue)
 
     install_error_handlers(app)
     app.include_router(api_router)
-    app.include_router(health.router)
+    webhook_routes.describe_events(app)
+    app.include_router(health.root_router)
+    install_openapi(app)
 
     from app.pages import install as install_pages
 
     install_pages(app)
     app.add_api_route("/metrics", metrics_endpoint, include_in_schema=False)
+    # Answers over 1 KB are sent gzipped to clients that accept it (an assessment with its
+    # towing is about 23 KB of JSON).
+    app.add_middleware(GZipMiddleware, minimum_size=1024)
     # A body is refused before any other middleware (CSRF reads forms) reads it.
     app.add_middleware(HttpRulesMiddleware, max_body_bytes=settings.max_body_bytes)
     # Outermost, so that its duration and status cover everything, refusals and error pages included.

@@ -8,6 +8,7 @@ from typing import Any
 from sqlalchemy import (
     JSON,
     Boolean,
+    LargeBinary,
     CheckConstraint,
     DateTime,
     Float,
@@ -145,10 +146,11 @@ class Cargo(Base):
     cg_lateral_offset_m: Mapped[float] = mapped_column(Float)
     cg_from_rear_m: Mapped[float] = mapped_column(Float)
     cg_height_above_deck_m: Mapped[float] = mapped_column(Float)
-    # A measured inertia about the cargo's own CG; a uniform box is assumed when absent.
-    inertia_xx_kgm2: Mapped[float | None] = mapped_column(Float)
-    inertia_yy_kgm2: Mapped[float | None] = mapped_column(Float)
-    inertia_zz_kgm2: Mapped[float | None] = mapped_column(Float)
+    # A measured inertia about the cargo's own CG, by axis: roll about the longitudinal,
+    # pitch about the lateral, yaw about the vertical one; a uniform box when absent.
+    inertia_roll_kgm2: Mapped[float | None] = mapped_column(Float)
+    inertia_pitch_kgm2: Mapped[float | None] = mapped_column(Float)
+    inertia_yaw_kgm2: Mapped[float | None] = mapped_column(Float)
     # ± on the declared CG and mass; NULL: the site's default tolerance applies.
     tol_cg_height_m: Mapped[float | None] = mapped_column(Float)
     tol_cg_lateral_m: Mapped[float | None] = mapped_column(Float)
@@ -257,6 +259,23 @@ def _decided_assessments_are_read_only(_mapper, _connection, target: Assessment)
         raise Conflict(f"assessment {target.id} is {status_before} and cannot change")
 
 
+class Rendering(Base):
+    """An assessment drawn once and kept: its pictures (SVG) or its report (PDF), as one
+    software version drew them. Later views serve the stored body; a new version draws
+    the same stored verdict again, once."""
+
+    __tablename__ = "renderings"
+    __table_args__ = (UniqueConstraint("assessment_id", "software_version", "kind"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    assessment_id: Mapped[int] = mapped_column(ForeignKey("assessments.id"))
+    software_version: Mapped[str] = mapped_column(String(32))
+    kind: Mapped[str] = mapped_column(String(32))
+    media_type: Mapped[str] = mapped_column(String(64))
+    body: Mapped[bytes] = mapped_column(LargeBinary)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
 class ApiKey(Base):
     __tablename__ = "api_keys"
     __table_args__ = (CheckConstraint(_in("role", API_KEY_ROLES), name="role_known"),)
@@ -348,6 +367,9 @@ class WebhookEndpoint(Base):
     # Kept in clear: the sender needs it to sign every delivery (HMAC), as the receiver
     # does to check them. Never shown again after registration.
     secret: Mapped[str] = mapped_column(String(200))
+    # After a rotation the old secret signs too, beside the new one, until then.
+    previous_secret: Mapped[str | None] = mapped_column(String(200))
+    previous_secret_until: Mapped[datetime | None] = mapped_column()
     description: Mapped[str] = mapped_column(Text, default="")
     active: Mapped[bool] = mapped_column(Boolean, default=True)
     created_by: Mapped[str] = mapped_column(String(200))
@@ -363,6 +385,7 @@ class WebhookDelivery(Base):
         UniqueConstraint("event_id", "endpoint_id"),
         CheckConstraint(_in("status", WEBHOOK_DELIVERY_STATUSES), name="status_known"),
         Index("ix_webhook_outbox_status_next_attempt_at", "status", "next_attempt_at"),
+        Index("ix_webhook_outbox_endpoint_id_status", "endpoint_id", "status"),
     )
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
@@ -376,6 +399,8 @@ class WebhookDelivery(Base):
     next_attempt_at: Mapped[datetime] = mapped_column(default=utcnow)
     # A sender that took the delivery holds it until then; after that another may.
     locked_until: Mapped[datetime | None] = mapped_column()
+    # Which sender's lease that is: its completion counts only while it still holds it.
+    lease_token: Mapped[str | None] = mapped_column(String(32))
     delivered_at: Mapped[datetime | None] = mapped_column()
     last_error: Mapped[str | None] = mapped_column(Text)
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
@@ -395,3 +420,23 @@ class WebhookAttempt(Base):
     status_code: Mapped[int | None] = mapped_column(Integer)
     succeeded: Mapped[bool] = mapped_column(Boolean)
     error: Mapped[str | None] = mapped_column(Text)
+
+
+class IdempotentRequest(Base):
+    """A POST made with an ``Idempotency-Key``, and the record it made or changed, so that
+    a repeat of the same request answers with that record instead of doing it again.
+    Assessments keep their keys in columns of their own."""
+
+    __tablename__ = "idempotent_requests"
+    __table_args__ = (UniqueConstraint("owner", "key"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    # The caller's label (app.services.actors.Actor.label): keys are per API key.
+    owner: Mapped[str] = mapped_column(String(200))
+    key: Mapped[str] = mapped_column(String(255))
+    # The operation's id in the OpenAPI document, e.g. "createCargo".
+    operation: Mapped[str] = mapped_column(String(64))
+    # SHA-256 of the request: the path's record id and the canonical body.
+    fingerprint: Mapped[str] = mapped_column(String(64))
+    record_id: Mapped[int] = mapped_column(Integer)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)

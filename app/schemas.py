@@ -6,26 +6,102 @@ service refuses what the form refuses.
 
 from __future__ import annotations
 
+import re
 from datetime import datetime
+from enum import StrEnum
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict, WithJsonSchema
 from pydantic_core import PydanticCustomError
 from rollover_core.bump import DEFAULT_FORMULATION
 
 from app import limits
+from app.inertia import CORE_INERTIA_AXES, INERTIA_FIELDS, LEGACY_INERTIA_ORDER, core_inertia, inertia_problems
 from app.limits import MAX_RECORD_ID, Limit
 from app.limits import CONDITION_LIMITS, MAX_ROUTE_CHANGES, ROUTE_LIMITS, SITE_LIMITS, TOLERANCE_LIMITS
 
-Formulation = Literal["impulse", "exact", "thesis"]
+# Shared named enums: each is one schema component, so a generated client gets one class
+# for each concept. A member's name is its value (database drivers that adapt an enum by
+# its name store the same text).
+
+
+class Formulation(StrEnum):
+    """How the impact at the landing running gear keeps energy."""
+
+    impulse = "impulse"
+    exact = "exact"
+    thesis = "thesis"
+
+
+class Category(StrEnum):
+    """The answer: safe, critical (only with the approver's explicit consent) or unsafe."""
+
+    safe = "safe"
+    critical = "critical"
+    unsafe = "unsafe"
+
+
+class Rule(StrEnum):
+    """The rule that decided the category (docs/design.md, "Categories and the rule that decides")."""
+
+    over_swl = "over_swl"
+    unstable_at_rest = "unstable_at_rest"
+    running_gear_over_capacity = "running_gear_over_capacity"
+    coupling_over_capacity = "coupling_over_capacity"
+    rollover_at_design_bump = "rollover_at_design_bump"
+    rollover_on_route = "rollover_on_route"
+    ground_contact = "ground_contact"
+    tilt_margin_below_safety_margin = "tilt_margin_below_safety_margin"
+    tilt_margin_below_safety_margin_on_route = "tilt_margin_below_safety_margin_on_route"
+    within_margins = "within_margins"
+
+
+class AssessmentStatus(StrEnum):
+    """Where a stored assessment is in its decision: pending until approved or rejected."""
+
+    pending = "pending"
+    approved = "approved"
+    rejected = "rejected"
+
+
+class Side(StrEnum):
+    """A side of the unit: left (running gear A) or right (running gear B)."""
+
+    left = "left"
+    right = "right"
+
+
+class WorseSide(StrEnum):
+    """The side whose drop tilts the unit more; either when both give the same result."""
+
+    left = "left"
+    right = "right"
+    either = "either"
+
+
+class RouteSide(StrEnum):
+    """Under which running gear a route's level change is: left (A), right (B) or both."""
+
+    left = "left"
+    right = "right"
+    both = "both"
+
+
+# The error codes are their own module: app.errors needs them and cannot import this one.
+from app.error_codes import ErrorCode  # noqa: E402
+
+
 FORMULATION_HELP = (
     "How the impact at the landing running gear keeps energy: 'impulse' (default) conserves the "
     "angular momentum about the new tipping axis, as a rigid body does; 'exact' is the thesis' "
     "energy heuristic (eq. 17); 'thesis' reproduces the thesis' published figures"
 )
 
-from app.models import WEBHOOK_EVENTS
+from app.models import ASSESSMENT_STATUSES, CATEGORIES, WEBHOOK_EVENTS
 from app.services import webhooks as webhook_limits
+
+WebhookEvent = StrEnum("WebhookEvent", {event.replace(".", "_"): event for event in WEBHOOK_EVENTS})
+WebhookEvent.__doc__ = "An event a webhook endpoint can subscribe to."
 
 # JSON allows NaN and Infinity through Python's parser; no physical input is either.
 # Strict: a JSON number only, so that true or "60 t" is refused instead of read as 1.0 or
@@ -40,17 +116,43 @@ def _plain_text(value: str) -> str:
     return value
 
 
+# The characters _plain_text refuses, as the OpenAPI document states them (an ECMA-262
+# pattern; lone surrogates cannot be sent in UTF-8 at all).
+_CONTROLS = "\\u0000-\\u0008\\u000b\\u000c\\u000e-\\u001f\\u007f-\\u009f"
+CONTROL_FREE_PATTERN = f"^[^{_CONTROLS}]*$"
+
 # Any text a person or a booking system sends: control characters are refused.
-PlainText = Annotated[str, AfterValidator(_plain_text)]
+PlainText = Annotated[str, AfterValidator(_plain_text), Field(json_schema_extra={"pattern": CONTROL_FREE_PATTERN})]
+
+
+def _without_default(schema: dict[str, Any]) -> None:
+    schema.pop("default", None)
+
+
+def _present_or_absent(limit_field) -> Any:
+    """A field that may be left out but, when given, must be a number: not nullable, and
+    the document shows no null default."""
+    limit_field.json_schema_extra = _without_default
+    return limit_field
 
 
 def figure(limit: Limit, description: str, **field_options: Any) -> Any:
     """A number field with its range from app.limits (OpenAPI minimum and maximum)."""
-    return Field(ge=limit.minimum, le=limit.maximum, description=description, **field_options)
+    return Field(**limit.field_bounds(), description=description, **field_options)
 
 
 _INERTIA = limits.CARGO["inertia_kgm2"]
-InertiaFigure = Annotated[FiniteFloat, Field(ge=_INERTIA.minimum, le=_INERTIA.maximum)]
+InertiaFigure = Annotated[FiniteFloat, Field(**_INERTIA.field_bounds())]
+# Three numbers, each checked by its axis (a missing one is named: inertia_kgm2.Izz); in the
+# document an array of three, which generated clients and validators read better than a
+# fixed tuple.
+InertiaTriple = Annotated[
+    tuple[InertiaFigure, InertiaFigure, InertiaFigure],
+    WithJsonSchema({"type": "array", "minItems": 3, "maxItems": 3,
+                    "items": {"type": "number", **{("exclusiveMinimum" if key == "gt" else
+                                                    "minimum" if key == "ge" else "maximum"): value
+                                                   for key, value in _INERTIA.field_bounds().items()}}}),
+]
 _CARGO = limits.CARGO
 _TRAILER = limits.TRAILER_TYPE
 _CONDITIONS = limits.CONDITIONS
@@ -84,11 +186,40 @@ class CargoFigures(_Input):
     )
     cg_height_above_deck_m: FiniteFloat = figure(_CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]"
     )
-    inertia_kgm2: tuple[InertiaFigure, InertiaFigure, InertiaFigure] | None = Field(
+    inertia_roll_kgm2: InertiaFigure | None = Field(
         default=None,
-        description="Measured (Ixx, Iyy, Izz) about the cargo's own centre of gravity "
-        "[kg·m²]; a uniform box is assumed when absent",
+        description="Measured roll inertia: about the longitudinal axis through the cargo's own centre of "
+        "gravity [kg·m²]; give roll, pitch and yaw together, or none for a uniform box",
     )
+    inertia_pitch_kgm2: InertiaFigure | None = Field(
+        default=None,
+        description="Measured pitch inertia: about the lateral axis through the cargo's own centre of "
+        "gravity [kg·m²]",
+    )
+    inertia_yaw_kgm2: InertiaFigure | None = Field(
+        default=None,
+        description="Measured yaw inertia: about the vertical axis through the cargo's own centre of "
+        "gravity [kg·m²]",
+    )
+    inertia_kgm2: InertiaTriple | None = Field(
+        default=None,
+        description="Deprecated, accepted for one more release: use inertia_roll_kgm2, inertia_pitch_kgm2 "
+        "and inertia_yaw_kgm2. The measured inertia about the cargo's own centre of gravity "
+        "[kg·m²] in the physics core's axis order (Ixx, Iyy, Izz): Ixx about the lateral axis "
+        "(pitch), Iyy about the longitudinal axis (roll), Izz about the vertical axis (yaw)",
+        json_schema_extra={"deprecated": True},
+    )
+
+    def named_inertia(self) -> dict[str, float | None]:
+        """The inertia by axis name, from the named fields or the deprecated tuple."""
+        if self.inertia_kgm2 is not None:
+            return dict(zip(LEGACY_INERTIA_ORDER, self.inertia_kgm2))
+        return {name: getattr(self, name) for name in INERTIA_FIELDS}
+
+    def core_inertia(self) -> tuple[float, float, float] | None:
+        """The inertia as the physics core takes it, (Ixx, Iyy, Izz); None for a uniform box
+        (or an incomplete one, which ``inertia_problems`` reports)."""
+        return core_inertia(self.named_inertia())
 
 
 def _limited(limits, name: str, description: str, **extra):
@@ -124,15 +255,20 @@ class ConditionsIn(_Input):
     Heel, the turn and the wind are magnitudes: each side is assessed with them pushing
     toward it."""
 
-    heel_deg: FiniteFloat | None = _limited(CONDITION_LIMITS, "heel_deg", "Heel or cross-fall [deg]", default=None)
-    slope_deg: FiniteFloat | None = _limited(
+    # Left out: the site's value; null is no value (only the turn and the wind's details
+    # have a meaning for null).
+    heel_deg: FiniteFloat = _present_or_absent(
+        _limited(CONDITION_LIMITS, "heel_deg", "Heel or cross-fall [deg]", default=None))
+    slope_deg: FiniteFloat = _present_or_absent(_limited(
         CONDITION_LIMITS, "slope_deg", "Longitudinal slope, + when the front is higher [deg]", default=None
-    )
+    ))
     turn_radius_m: FiniteFloat | None = _limited(
         CONDITION_LIMITS, "turn_radius_m", "Radius of the turn; null: straight ahead [m]", default=None
     )
-    towing_speed_kmh: FiniteFloat | None = _limited(CONDITION_LIMITS, "towing_speed_kmh", "Towing speed [km/h]", default=None)
-    wind_speed_ms: FiniteFloat | None = _limited(CONDITION_LIMITS, "wind_speed_ms", "Wind speed across the unit [m/s]", default=None)
+    towing_speed_kmh: FiniteFloat = _present_or_absent(
+        _limited(CONDITION_LIMITS, "towing_speed_kmh", "Towing speed [km/h]", default=None))
+    wind_speed_ms: FiniteFloat = _present_or_absent(
+        _limited(CONDITION_LIMITS, "wind_speed_ms", "Wind speed across the unit [m/s]", default=None))
     wind_drag_coefficient: FiniteFloat | None = _limited(
         CONDITION_LIMITS, "wind_drag_coefficient", "Drag coefficient C_d of the cargo's side [-]; 1.2 if absent", default=None
     )
@@ -148,7 +284,7 @@ class ConditionsIn(_Input):
 class RouteChangeIn(_Input):
     position_m: FiniteFloat = _limited(ROUTE_LIMITS, "position_m", "Distance along the route [m]")
     height_change_m: FiniteFloat = _limited(ROUTE_LIMITS, "height_change_m", "Change of the ground level, + a rise [m]")
-    side: Literal["left", "right", "both"] = Field(description="Under which running gear: left (A), right (B) or both")
+    side: RouteSide = Field(description="Under which running gear: left (A), right (B) or both")
 
 
 class SiteIn(_Input):
@@ -185,6 +321,12 @@ class SiteIn(_Input):
     is_default: bool = Field(default=False, description="The site of a request that names none")
 
 
+class RouteChangeOut(BaseModel):
+    position_m: float = Field(description="Distance along the route [m]")
+    height_change_m: float = Field(description="Change of the ground level, + a rise [m]")
+    side: RouteSide
+
+
 class SiteOut(BaseModel):
     id: int
     site_key: str
@@ -203,7 +345,7 @@ class SiteOut(BaseModel):
     tol_cg_lateral_m: float
     tol_cg_along_m: float
     tol_mass_fraction: float
-    route: list[dict[str, Any]]
+    route: list[RouteChangeOut]
     note: str
     data_source: str
     created_by: str
@@ -227,7 +369,13 @@ class CargoOut(BaseModel):
     cg_lateral_offset_m: float
     cg_from_rear_m: float
     cg_height_above_deck_m: float
-    inertia_kgm2: tuple[float, float, float] | None
+    inertia_roll_kgm2: float | None = Field(description="About the longitudinal axis [kg·m²]; null: a uniform box")
+    inertia_pitch_kgm2: float | None = Field(description="About the lateral axis [kg·m²]")
+    inertia_yaw_kgm2: float | None = Field(description="About the vertical axis [kg·m²]")
+    inertia_kgm2: Annotated[tuple[float, ...], Field(min_length=3, max_length=3)] | None = Field(
+        description="Deprecated, given for one more release: (Ixx, Iyy, Izz) = (pitch, roll, yaw) [kg·m²]",
+        json_schema_extra={"deprecated": True},
+    )
     tol_cg_height_m: float | None = None
     tol_cg_lateral_m: float | None = None
     tol_cg_along_m: float | None = None
@@ -338,8 +486,17 @@ CRITICAL_DROP = (
 DROP_MARGIN = "Drop margin [m]: critical drop height minus design drop height; null without a critical drop height"
 
 
+# A catalogue entry's stable key (type_key, site_key), which every version shares.
+CatalogueKey = Annotated[str, Field(min_length=1, max_length=80, pattern=r"^[a-z0-9][a-z0-9-]*$")]
+TRAILER_TYPE_ID_HELP = "The trailer type version; or name the current version by `trailer_type_key`"
+TRAILER_TYPE_KEY_HELP = "The trailer type's stable key (`type_key`): its current version, instead of `trailer_type_id`"
+SITE_KEY_HELP = "The site profile's stable key (`site_key`): its current version, instead of `site_id`"
+
+
 class AssessmentRequest(_Input):
-    trailer_type_id: RecordId
+    trailer_type_id: RecordId | None = Field(default=None, description=TRAILER_TYPE_ID_HELP)
+    trailer_type_key: CatalogueKey | None = Field(default=None, description=TRAILER_TYPE_KEY_HELP)
+    site_key: CatalogueKey | None = Field(default=None, description=SITE_KEY_HELP)
     cargo: CargoIn | None = Field(
         default=None, description="The cargo inline; it is stored as a cargo record"
     )
@@ -356,6 +513,7 @@ class AssessmentRequest(_Input):
 class TrailerOptionsRequest(_Input):
     cargo: CargoIn | None = None
     cargo_id: RecordId | None = None
+    site_key: CatalogueKey | None = Field(default=None, description=SITE_KEY_HELP)
     site_id: RecordId | None = Field(default=None, description="The site profile; the default site if absent")
     conditions: ConditionsIn | None = Field(default=None, description="Overrides of the site's conditions")
     include_towing: bool = Field(
@@ -378,7 +536,7 @@ class OverhangOut(BaseModel):
 
 
 class GroundContactOut(BaseModel):
-    side: Literal["left", "right"] = Field(description="The side whose ground drops, the tipping side")
+    side: Side = Field(description="The side whose ground drops, the tipping side")
     touches: bool = Field(description="An outer bottom edge reaches the ground before the unit comes to rest")
     body: Literal["cargo", "platform"] = Field(description="The edge that touches first, or has least clearance")
     touch_tilt_deg: float | None = Field(
@@ -401,8 +559,8 @@ class LoadCheckOut(BaseModel):
 class EvaluationOut(BaseModel):
     """The physics answer for one trailer and cargo, as stored or as a what-if."""
 
-    category: Literal["safe", "critical", "unsafe"]
-    rule: str
+    category: Category
+    rule: Rule
     reason: str
     findings: list[str] = Field(
         default_factory=list,
@@ -416,7 +574,7 @@ class EvaluationOut(BaseModel):
     tilt_margin_deg: float | None = Field(description="90° − ϕ2 on the worse side [deg]; null on rollover")
     critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
     bump_margin_m: float | None = Field(description=DROP_MARGIN)
-    worse_side: Literal["left", "right", "either"] = Field(
+    worse_side: WorseSide = Field(
         description="The side whose drop tilts the unit more: 'left' (under A) or 'right' (under B); "
                     "'either' when both give the same result"
     )
@@ -441,7 +599,7 @@ class EvaluationOut(BaseModel):
     safety_margin_deg: float
     design_bump_height_m: float = Field(description=DESIGN_DROP)
     model: str
-    formulation: str
+    formulation: Formulation
     software_version: str
     trailer_type_id: int
     site_id: int | None = Field(
@@ -468,7 +626,8 @@ class EvaluationOut(BaseModel):
     uncertainty: dict[str, Any] | None = Field(
         default=None,
         description="The worst case within the CG tolerances (which decides the category), p_rollover, "
-        "p_below_margin, samples and seed; null without tolerances",
+        "p_below_margin and their standard errors (p_rollover_standard_error, p_below_margin_standard_error), "
+        "samples and seed; null without tolerances",
     )
     nominal: dict[str, Any] | None = Field(
         default=None, description="The declared cargo's own result when the worst case within the tolerances decided"
@@ -483,7 +642,7 @@ class EvaluationOut(BaseModel):
 class AssessmentOut(EvaluationOut):
     id: int
     cargo_id: int
-    status: Literal["pending", "approved", "rejected"]
+    status: AssessmentStatus
     created_by: str
     created_at: datetime
     updated_at: datetime
@@ -500,11 +659,35 @@ class AssessmentList(BaseModel):
 
 
 class DecisionIn(_Input):
+    """An approval: the body may be left out, except for a critical assessment."""
+
     comment: PlainText = Field(
         default="",
         max_length=limits.DECISION_COMMENT_LENGTH,
-        description="Printed on the report. Required to reject (why), and to approve a "
-        "critical assessment (the conditions of approval: the measures taken)",
+        description="Printed on the report. Required to approve a critical assessment (the "
+        "conditions of approval: the measures taken); leading and trailing spaces are dropped",
+    )
+
+
+# No control character, and at least one character that is not a space (ECMA-262's \\s,
+# which also counts U+FEFF).
+REASON_PATTERN = f"^[^{_CONTROLS}]*[^{_CONTROLS}\\s][^{_CONTROLS}]*$"
+
+
+def _not_blank(value: str) -> str:
+    if re.fullmatch(r"[\s\ufeff]*", value):
+        raise PydanticCustomError("blank", "say why the assessment is rejected")
+    return value
+
+
+class RejectIn(_Input):
+    """A rejection, always with its reason."""
+
+    comment: Annotated[PlainText, AfterValidator(_not_blank)] = Field(
+        min_length=1,
+        max_length=limits.DECISION_COMMENT_LENGTH,
+        json_schema_extra={"pattern": REASON_PATTERN},
+        description="Why the assessment is rejected; printed on the report",
     )
 
 
@@ -512,8 +695,8 @@ class TrailerOptionOut(BaseModel):
     trailer_type_id: int
     trailer_type_name: str
     fits: bool
-    category: Literal["safe", "critical", "unsafe"] | None
-    rule: str | None
+    category: Category | None
+    rule: Rule | None
     reason: str
     field: str | None = Field(
         default=None, description="When the cargo does not fit: the cargo field that decides it"
@@ -522,20 +705,67 @@ class TrailerOptionOut(BaseModel):
     bump_margin_m: float | None = Field(description=DROP_MARGIN)
     critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
     phi2_deg: float | None
-    worse_side: str | None
+    worse_side: WorseSide | None
     static_rollover_threshold_g: float | None
     towing_assessed: bool = Field(
         default=False, description="The towing over the site's route is part of this option's category"
     )
 
 
+class CargoSnapshot(BaseModel):
+    """The cargo values as assessed: a stored record's (with its id) or the request's (id null)."""
+
+    id: int | None
+    description: str
+    booking_ref: str | None
+    mass_kg: float
+    length_m: float
+    width_m: float
+    height_m: float
+    cg_lateral_offset_m: float
+    cg_from_rear_m: float
+    cg_height_above_deck_m: float
+    inertia_roll_kgm2: float | None = Field(description="About the longitudinal axis [kg·m²]; null: a uniform box")
+    inertia_pitch_kgm2: float | None = Field(description="About the lateral axis [kg·m²]")
+    inertia_yaw_kgm2: float | None = Field(description="About the vertical axis [kg·m²]")
+    tol_cg_height_m: float | None
+    tol_cg_lateral_m: float | None
+    tol_cg_along_m: float | None
+    tol_mass_fraction: float | None
+
+
+class ValueSource(StrEnum):
+    """Where a condition's value came from: the site profile or the request's override."""
+
+    site = "site"
+    request = "request"
+
+
+class RequestedValue(BaseModel):
+    value: float | None = Field(description="In the field's unit; null: none (straight ahead, or the default)")
+    source: ValueSource
+
+
+class RequestedConditions(BaseModel):
+    """Each operating condition with where its value came from."""
+
+    heel_deg: RequestedValue
+    slope_deg: RequestedValue
+    turn_radius_m: RequestedValue
+    towing_speed_kmh: RequestedValue
+    wind_speed_ms: RequestedValue
+    wind_drag_coefficient: RequestedValue
+    wind_area_m2: RequestedValue
+    wind_centre_height_above_deck_m: RequestedValue
+
+
 class TrailerOptionsOut(BaseModel):
-    cargo: dict[str, Any]
+    cargo: CargoSnapshot
     site: SiteRef
-    conditions: dict[str, Any] = Field(description="The conditions as requested (site values and overrides)")
+    conditions: RequestedConditions = Field(description="The conditions as requested (site values and overrides)")
     design_bump_height_m: float = Field(description=DESIGN_DROP)
     safety_margin_deg: float
-    formulation: str
+    formulation: Formulation
     software_version: str
     options: list[TrailerOptionOut] = Field(
         description="Every current trailer type, best first: safe, critical, unsafe (each "
@@ -549,29 +779,57 @@ class HealthOut(BaseModel):
     version: str
 
 
+class ReadyOut(BaseModel):
+    status: Literal["ready", "warming", "degraded"]
+    database: Literal["ok", "unreachable"]
+    version: str
+
+
+WEBHOOK_SECRET_HELP = (
+    "Shared with the receiver, which checks each delivery's signature with it; never shown again. "
+    "Either Standard Webhooks' form, 'whsec_' and the base64 of 24 to 64 random bytes, or any "
+    f"{webhook_limits.SECRET_MIN_LENGTH} to {webhook_limits.SECRET_MAX_LENGTH} characters (whose UTF-8 bytes are the key)"
+)
+
+
 class WebhookEndpointIn(_Input):
-    url: str = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
-                     description="Where to POST the events: an http:// or https:// address")
-    events: list[Literal[WEBHOOK_EVENTS]] = Field(min_length=1, description="The events this endpoint wants")
-    secret: str = Field(
+    url: PlainText = Field(min_length=1, max_length=webhook_limits.URL_MAX_LENGTH,
+                           json_schema_extra={"format": "uri"},
+                           description="Where to POST the events: an http:// or https:// address")
+    events: list[WebhookEvent] = Field(min_length=1, description="The events this endpoint wants")
+    secret: PlainText = Field(
         min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
-        description="Shared with the receiver, which checks each delivery's signature with it; never shown again",
+        description=WEBHOOK_SECRET_HELP,
     )
-    description: str = Field(default="", max_length=webhook_limits.DESCRIPTION_MAX_LENGTH)
+    description: PlainText = Field(default="", max_length=webhook_limits.DESCRIPTION_MAX_LENGTH)
 
 
 class WebhookEndpointChange(_Input):
     active: bool = Field(description="false pauses the endpoint (its deliveries wait); true resumes it")
 
 
+class WebhookSecretRotation(_Input):
+    secret: PlainText = Field(
+        min_length=webhook_limits.SECRET_MIN_LENGTH, max_length=webhook_limits.SECRET_MAX_LENGTH,
+        description="The new secret. " + WEBHOOK_SECRET_HELP,
+    )
+    overlap_seconds: int = Field(
+        default=webhook_limits.ROTATION_OVERLAP_S, ge=0, le=webhook_limits.ROTATION_OVERLAP_MAX_S, strict=True,
+        description="How long the old secret keeps signing beside the new one [s]; 0 ends it at once",
+    )
+
+
 class WebhookEndpointOut(BaseModel):
     id: int
-    url: str
-    events: list[str]
+    url: str = Field(json_schema_extra={"format": "uri"})
+    events: list[WebhookEvent]
     description: str
     active: bool
     created_by: str
     created_at: datetime
+    previous_secret_until: datetime | None = Field(
+        description="During a secret rotation, until when the old secret signs beside the new one"
+    )
 
 
 class WebhookAttemptOut(BaseModel):
@@ -580,20 +838,69 @@ class WebhookAttemptOut(BaseModel):
     duration_ms: float
     status_code: int | None = Field(description="The receiver's HTTP status; null when it did not answer")
     succeeded: bool
-    error: str | None
+    error: str | None = Field(
+        description="Why it failed, in general terms: 'HTTP 5xx', 'timed out', 'could not connect', "
+        "'could not resolve the name', 'invalid URL', 'refused: ...' (the address policy)"
+    )
+
+
+class WebhookAssessment(BaseModel):
+    """The assessment as it was when the event happened."""
+
+    id: int
+    href: str = Field(description="The whole record over the API")
+    status: AssessmentStatus
+    category: Category
+    rule: Rule
+    reason: str | None
+    tilt_margin_deg: float | None
+    critical_bump_height_m: float | None
+    booking_ref: str | None
+    trailer_type_id: int
+    site_id: int | None
+    cargo_id: int | None
+    created_by: str
+    created_at: datetime
+    decided_by: str | None
+    decided_at: datetime | None
+    decision_comment: str | None
+
+
+class AssessmentEvent(BaseModel):
+    """The body of an assessment event; its ``id`` is also the ``webhook-id`` header."""
+
+    id: str = Field(description="The event's id: the same for every endpoint and every retry; deduplicate on it")
+    type: WebhookEvent
+    occurred_at: datetime
+    assessment: WebhookAssessment
+
+
+class WebhookEndpointRef(BaseModel):
+    id: int
+    href: str
+
+
+class TestEvent(BaseModel):
+    """The body of a test event, sent when an admin asks for one."""
+
+    __test__ = False  # not a test class, for pytest
+    id: str
+    type: Literal["webhook.test"]
+    occurred_at: datetime
+    endpoint: WebhookEndpointRef
 
 
 class WebhookDeliveryOut(BaseModel):
     id: int
     event_id: str
-    event_type: str
+    event_type: WebhookEvent | Literal["webhook.test"]
     status: Literal["pending", "delivered", "failed"]
     attempts: int
     next_attempt_at: datetime | None = Field(description="When a pending delivery is tried next")
     delivered_at: datetime | None
     last_error: str | None
     created_at: datetime
-    payload: dict[str, Any]
+    payload: AssessmentEvent | TestEvent
     attempt_log: list[WebhookAttemptOut]
 
 
@@ -604,9 +911,11 @@ class ErrorField(BaseModel):
 
 class ErrorBody(BaseModel):
     status: int
-    code: str
+    code: ErrorCode
     message: str
-    fields: list[ErrorField] = []
+    fields: list[ErrorField] = Field(
+        default_factory=list, description="Every wrong field with the reason; empty when no field is to blame"
+    )
 
 
 class ErrorOut(BaseModel):
@@ -691,9 +1000,7 @@ def assessment_out(assessment) -> AssessmentOut:
 
 
 def cargo_out(cargo) -> CargoOut:
-    inertia = None
-    if cargo.inertia_xx_kgm2 is not None:
-        inertia = (cargo.inertia_xx_kgm2, cargo.inertia_yy_kgm2, cargo.inertia_zz_kgm2)
+    named = {name: getattr(cargo, name) for name in INERTIA_FIELDS}
     return CargoOut(
         id=cargo.id,
         description=cargo.description,
@@ -705,7 +1012,8 @@ def cargo_out(cargo) -> CargoOut:
         cg_lateral_offset_m=cargo.cg_lateral_offset_m,
         cg_from_rear_m=cargo.cg_from_rear_m,
         cg_height_above_deck_m=cargo.cg_height_above_deck_m,
-        inertia_kgm2=inertia,
+        **named,
+        inertia_kgm2=core_inertia(named),
         **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         created_by=cargo.created_by,
         created_at=cargo.created_at,
@@ -720,6 +1028,7 @@ def webhook_endpoint_out(endpoint) -> WebhookEndpointOut:
     return WebhookEndpointOut(
         id=endpoint.id, url=endpoint.url, events=list(endpoint.events), description=endpoint.description,
         active=endpoint.active, created_by=endpoint.created_by, created_at=endpoint.created_at,
+        previous_secret_until=webhook_limits.rotation_ends_at(endpoint),
     )
 
 

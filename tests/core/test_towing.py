@@ -239,6 +239,24 @@ def test_sweeps_at_once_in_several_threads_give_each_its_own_answer():
     assert alone[0] != alone[1]
 
 
+def test_the_sweep_runs_on_as_many_threads_as_set():
+    from rollover_core.simulation import towing
+
+    route = RoadProfile.steps([-0.03, -0.02], [1.0, 2.8])
+    speeds = np.array([1.0, 4.0, 13.0]) / KMH
+    on_all_cores = _phi_max_of_sweep(route, speeds)
+    try:
+        towing.set_branch_threads(1)
+        assert towing.branch_threads() == 1 and towing._branch_pool()._max_workers == 1
+        assert _phi_max_of_sweep(route, speeds) == on_all_cores
+        with pytest.raises(InputError) as error:
+            towing.set_branch_threads(0)
+        assert error.value.field == "towing_threads"
+    finally:
+        towing.set_branch_threads(None)
+    assert towing.branch_threads() == (os.cpu_count() or 1)
+
+
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
 def test_a_forked_process_sweeps_with_threads_of_its_own():
     route = RoadProfile.steps([-0.03, -0.02], [1.0, 2.8])
@@ -346,6 +364,18 @@ def test_drive_takes_both_profiles_conditions_contact_and_duration(capsys):
     assert data["rollover"] is expected.rollover and expected.time_s[-1] == pytest.approx(2.5)
 
 
+@pytest.mark.parametrize("command", ["drive", "critical-speed"])
+def test_profile_a_alone_has_level_ground_under_b(capsys, command):
+    argv = [command, "--profile-a", "1:0,1:-0.05", "--json"]
+    argv += ["--speed-kmh", "7"] if command == "drive" else ["--speeds-kmh", "7:7:1"]
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 0, err
+    expected = towing_run(STANDARD, RoadProfile.steps([-0.05], [1.0]), None, 7.0 / KMH)
+    phi_max_deg = json.loads(out)["phi_max_deg"]
+    assert (phi_max_deg if command == "drive" else phi_max_deg[0]) == pytest.approx(expected.phi_max_deg, abs=1e-9)
+    assert expected.phi_max_deg > 0.5  # the drop under A tilts the unit
+
+
 def test_drive_text_reports_the_roll_period(capsys):
     code, out, _ = run_cli(capsys, "drive", "--profile-b", "1:0,1:-0.05", "--speed-kmh", "5")
     assert code == 0 and "phi_max" in out and "roll period    0.260 s" in out
@@ -370,7 +400,7 @@ def test_critical_speed_json_and_text(capsys):
 
 @pytest.mark.parametrize("argv, words", [
     (["drive", "--profile-b", "1:0,1:-0.05"], "--speed-kmh"),
-    (["drive", "--speed-kmh", "5"], "--profile-b"),
+    (["drive", "--speed-kmh", "5"], "--profile-a or --profile-b"),
     (["drive", "--profile-b", "1:0.1", "--speed-kmh", "5"], "--profile-b: the first height"),
     (["drive", "--profile-b", "1;0", "--speed-kmh", "5"], "x:z pairs"),
     (["drive", "--profile-b", "0:0,1:abc", "--speed-kmh", "5"], "not a number"),
