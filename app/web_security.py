@@ -51,8 +51,10 @@ def csp_nonce(scope: Scope) -> str:
 
 
 def csrf_token(scope: Scope) -> str:
-    """The token for a form's hidden field, for the request's session as it is now."""
-    return scope[CSRF_SCOPE_KEY]()
+    """The token for a form's hidden field, for the request's session as it is now; empty
+    outside the pages (the API renders the report for a key, with no session and no form)."""
+    token = scope.get(CSRF_SCOPE_KEY)
+    return token() if token is not None else ""
 
 
 def content_security_policy(nonce: str) -> str:

@@ -1,4 +1,4 @@
-"""Migration 0008 (issue 25 row 8): API keys get a person, and assessments the person behind
+"""Migration 0012 (issue 25 row 8): API keys get a person, and assessments the person behind
 their creator, filled in for those a user created; on SQLite and PostgreSQL."""
 
 from __future__ import annotations
@@ -14,12 +14,12 @@ from .test_database import INSERT_CARGO, INSERT_ASSESSMENT
 
 
 @pytest.mark.parametrize("empty_database_url", ["sqlite", "postgresql"], indirect=True)
-def test_migration_0008_names_the_person_behind_each_user_created_assessment(empty_database_url):
+def test_migration_0012_names_the_person_behind_each_user_created_assessment(empty_database_url):
     engine = create_engine(empty_database_url)
     at = datetime.now(timezone.utc)
     creators = ["user:pia", "api-key:booking-system", "user:anna", "system:tests", "api-key:user:odd"]
     try:
-        upgrade_database(empty_database_url, "0007")
+        upgrade_database(empty_database_url, "0011")
         with engine.begin() as connection:
             connection.execute(text(INSERT_CARGO), {"at": at})
             for creator in creators:
@@ -34,7 +34,7 @@ def test_migration_0008_names_the_person_behind_each_user_created_assessment(emp
         keys = {fk["name"]: fk for fk in inspect(engine).get_foreign_keys("api_keys")}
         assert keys["fk_api_keys_user_id_users"]["referred_table"] == "users"
 
-        downgrade_database(empty_database_url, "0007")
+        downgrade_database(empty_database_url, "0011")
         engine.dispose()
         assert "created_by_person" not in {c["name"] for c in inspect(engine).get_columns("assessments")}
         assert "user_id" not in {c["name"] for c in inspect(engine).get_columns("api_keys")}
