@@ -94,8 +94,11 @@ def test_a_405_lists_every_allowed_method(client, booking):
     assert response.headers["allow"] == "GET, HEAD, POST"
     response = client.put("/api/v1/assessments/1/approve", headers=booking)
     assert response.headers["allow"] == "POST"
-    assert client.delete("/assessments/new").headers["allow"] == "GET, HEAD, POST"
-    assert client.post("/healthz").headers["allow"] == "GET, HEAD"
+    # Outside the API an unsafe request without the session's CSRF token is refused before
+    # routing, whatever its method.
+    assert client.delete("/assessments/new").status_code == 403
+    assert client.post("/healthz").status_code == 403
+    assert client.put("/api/v1/healthz").headers["allow"] == "GET, HEAD"
 
 
 def test_openapi_documents_the_error_answers(client):

@@ -13,15 +13,21 @@ def _schema_range(model, name):
     properties = model.model_json_schema()["properties"][name]
     if "anyOf" in properties:  # optional: the number's branch carries the range
         properties = next(branch for branch in properties["anyOf"] if branch.get("type") == "number")
-    return properties["minimum"], properties["maximum"]
+    low = properties["exclusiveMinimum"] if "exclusiveMinimum" in properties else properties["minimum"]
+    return low, properties["maximum"]
 
 
 @pytest.mark.parametrize("name", list(limits.CARGO))
 def test_cargo_schema_ranges_are_the_limits(name):
     limit = limits.CARGO[name]
+    if name != "inertia_kgm2":
+        schema = CargoIn.model_json_schema()["properties"][name]
+        branch = next((b for b in schema.get("anyOf", []) if b.get("type") == "number"), schema)
+        assert ("exclusiveMinimum" in branch) == limit.above_minimum
     if name == "inertia_kgm2":
-        item = CargoIn.model_json_schema()["properties"][name]["anyOf"][0]["prefixItems"][0]
-        assert (item["minimum"], item["maximum"]) == (limit.minimum, limit.maximum)
+        item = CargoIn.model_json_schema()["properties"][name]["anyOf"][0]["items"]
+        low = item["exclusiveMinimum"] if limit.above_minimum else item["minimum"]
+        assert (low, item["maximum"]) == (limit.minimum, limit.maximum)
     else:
         assert _schema_range(CargoIn, name) == (limit.minimum, limit.maximum)
 

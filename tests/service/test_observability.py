@@ -69,7 +69,8 @@ def test_metrics_count_requests_assessments_physics_and_database_errors(metrics_
     assert grew("rollover_http_request_duration_seconds_count", route="/api/v1/assessments", method="POST") == 1
     assert grew("rollover_assessments_total", event="created", category=category) == 1
     assert grew("rollover_assessments_total", event="approved", category=category) == 1
-    assert grew("rollover_physics_duration_seconds_count") == 1
+    # Once at creation, once at the decision, which adds the simulated tilt curve to the record.
+    assert grew("rollover_physics_duration_seconds_count") == 2
     assert grew("rollover_physics_duration_seconds_sum") > 0
     assert sum(value for (name, _), value in after.items() if name == "rollover_database_errors_total") > sum(
         value for (name, _), value in before.items() if name == "rollover_database_errors_total")

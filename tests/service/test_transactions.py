@@ -38,7 +38,8 @@ def _app_with_probe_routes(database_url):
     app = create_app(make_settings(database_url))
     router = APIRouter(route_class=CommittingRoute)
 
-    @router.post("/probe/{outcome}")
+    # Under /api/v1, which the CSRF check of the pages leaves to its API keys.
+    @router.post("/api/v1/probe/{outcome}")
     def probe(outcome: str, session: SessionDep) -> dict:
         insert_record(session, AuditEvent(action=f"probe.{outcome}", entity="probe", entity_id="1", actor="test"))
         if outcome == "fails":
@@ -57,8 +58,8 @@ def test_the_endpoint_commits_its_writes_and_a_failing_one_commits_nothing(sqlit
 
     app = _app_with_probe_routes(sqlite_database_url)
     with TestClient(app, raise_server_exceptions=False) as client:
-        assert client.post("/probe/succeeds").status_code == 200
-        assert client.post("/probe/fails").status_code == 500
+        assert client.post("/api/v1/probe/succeeds").status_code == 200
+        assert client.post("/api/v1/probe/fails").status_code == 500
         with app.state.session_factory() as session:
             actions = session.scalars(select(AuditEvent.action).where(AuditEvent.entity == "probe")).all()
     assert actions == ["probe.succeeds"]
