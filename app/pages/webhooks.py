@@ -180,7 +180,7 @@ def rotate_secret(request: Request, endpoint_id: str, user: User = Depends(curre
 
 
 @router.post("/catalogue/webhooks/{endpoint_id}/deliveries/{delivery_id}/redeliver")
-def redeliver(request: Request, endpoint_id: str, delivery_id: int, user: User = Depends(current_user),
+def redeliver(request: Request, endpoint_id: str, delivery_id: str, user: User = Depends(current_user),
               db: Session = Depends(get_session, scope="function"),
               form: FormData = Depends(forms.submitted_form)):
     if user.role != "admin":

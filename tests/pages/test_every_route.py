@@ -20,7 +20,8 @@ from fastapi.routing import APIRoute, iter_route_contexts
 from app.services.actors import Actor
 from app.services.assessments import create_assessment
 from app.services.auth import create_api_key, create_user
-from app.services.webhooks import EndpointValues, register_endpoint
+from app.services.webhook_urls import AddressPolicy
+from app.services.webhooks import EndpointValues, register_endpoint, send_test_event
 
 from .conftest import make_page_settings
 from .helpers import GENERATOR_FORM, PASSWORDS, PageClient
@@ -32,11 +33,6 @@ CARGO = {
     "width_m": 2.4, "height_m": 3.2, "cg_lateral_offset_m": 0.0, "cg_from_rear_m": 4.0,
     "cg_height_above_deck_m": 1.2,
 }
-WEBHOOK_TEXT_PENDING = (
-    "webhook url/description/secret with NUL are stored on SQLite (on PostgreSQL the DataError is a "
-    "422): refused on the webhook branch (issue 25 rows 1, 4, 7, owned there); remove this mark when "
-    "it is merged"
-)
 
 
 @pytest.fixture
@@ -81,6 +77,7 @@ def _site_body(world) -> dict:
 
 WEBHOOK = {"url": "https://receiver.example/hooks", "events": ["assessment.created"],
            "secret": "s" * 32, "description": "booking system"}
+NEW_SECRET = "t" * 32
 
 CASES: dict[tuple[str, str], Case] = {
     ("GET", "/openapi.json"): Case(no_input=True),
@@ -101,16 +98,24 @@ CASES: dict[tuple[str, str], Case] = {
     ("POST", "/api/v1/assessments"): Case(body={"trailer_type_id": 2, "cargo": CARGO, "formulation": "impulse"}),
     ("GET", "/api/v1/assessments"): Case(text_filters=("booking_ref", "category", "status")),
     ("GET", "/api/v1/assessments/{assessment_id}"): Case(),
+    ("GET", "/api/v1/assessments/{assessment_id}/report.pdf"): Case(),
+    ("GET", "/api/v1/assessments/{assessment_id}/report.html"): Case(),
     ("POST", "/api/v1/assessments/{assessment_id}/approve"): Case(body={"comment": "ok"}),
     ("POST", "/api/v1/assessments/{assessment_id}/reject"): Case(body={"comment": "no"}),
     ("POST", "/api/v1/evaluate"): Case(body={"trailer_type_id": 2, "cargo": CARGO}),
     ("POST", "/api/v1/evaluate/trailer-options"): Case(body={"cargo": CARGO}),
     ("GET", "/api/v1/webhooks"): Case(),
-    ("POST", "/api/v1/webhooks"): Case(body=WEBHOOK, pending=WEBHOOK_TEXT_PENDING),
+    ("POST", "/api/v1/webhooks"): Case(body=WEBHOOK),
+    ("GET", "/api/v1/webhooks/{endpoint_id}"): Case(),
     ("PATCH", "/api/v1/webhooks/{endpoint_id}"): Case(body={"active": False}),
+    ("POST", "/api/v1/webhooks/{endpoint_id}/secret"): Case(body={"secret": NEW_SECRET, "overlap_seconds": 3600}),
+    ("POST", "/api/v1/webhooks/{endpoint_id}/test"): Case(success=(202,)),
     ("GET", "/api/v1/webhooks/{endpoint_id}/deliveries"): Case(),
+    ("POST", "/api/v1/webhooks/{endpoint_id}/deliveries/{delivery_id}/redeliver"): Case(success=(202,)),
     ("GET", "/api/v1/healthz"): Case(),
     ("GET", "/healthz"): Case(),
+    # Ready at once: the page settings skip the warm-up (see the world fixture).
+    ("GET", "/readyz"): Case(),
     # The test client is no loopback peer and sends no token.
     ("GET", "/metrics"): Case(no_input=True, success=(403,)),
     ("GET", "/login"): Case(api=False),
@@ -132,11 +137,14 @@ CASES: dict[tuple[str, str], Case] = {
     ("POST", "/catalogue/sites/{site_id}/edit"): Case(api=False, form_from="/catalogue/sites/{site_id}/edit",
                                                       choices=("is_default",)),
     ("GET", "/catalogue/webhooks"): Case(api=False),
-    ("POST", "/catalogue/webhooks"): Case(api=False, form=WEBHOOK | {"events": "assessment.created"},
-                                          pending=WEBHOOK_TEXT_PENDING),
+    ("POST", "/catalogue/webhooks"): Case(api=False, form=WEBHOOK | {"events": "assessment.created"}),
     ("GET", "/catalogue/webhooks/{endpoint_id}"): Case(api=False),
     ("POST", "/catalogue/webhooks/{endpoint_id}/active"): Case(api=False, form={"active": "false"},
                                                                choices=("active",)),
+    ("POST", "/catalogue/webhooks/{endpoint_id}/test"): Case(api=False, form={}),
+    ("POST", "/catalogue/webhooks/{endpoint_id}/secret"): Case(
+        api=False, form={"secret": NEW_SECRET, "overlap_hours": "2"}),
+    ("POST", "/catalogue/webhooks/{endpoint_id}/deliveries/{delivery_id}/redeliver"): Case(api=False, form={}),
     ("GET", "/assessments/new"): Case(api=False),
     ("POST", "/assessments/new"): Case(api=False, form=GENERATOR_FORM | {"action": "save"}, choices=("action",)),
     # The live preview answers 200 with the fields' messages.
@@ -241,9 +249,14 @@ def world(page_app) -> World:
         assessment = create_assessment(session, trailer_type_id=2, cargo=CARGO,
                                        actor=Actor(kind="user", name="pia", role="planner"))
         endpoint = register_endpoint(session, values=EndpointValues(
-            url=WEBHOOK["url"], events=("assessment.created",), secret=WEBHOOK["secret"]), actor=system)
+            url=WEBHOOK["url"], events=("assessment.created",), secret=WEBHOOK["secret"]),
+            addresses=AddressPolicy.from_settings(page_app.state.settings), actor=system)
+        # A delivery for the redeliver routes (the test event, as the test routes make one).
+        delivery = send_test_event(session, endpoint.id, actor=system)
         ids = {"assessment_id": assessment.id, "cargo_id": assessment.cargo_id, "trailer_type_id": 1,
-               "site_id": assessment.site_id, "endpoint_id": endpoint.id}
+               "site_id": assessment.site_id, "endpoint_id": endpoint.id, "delivery_id": delivery.id}
+    # What the lifespan does with ROLLOVER_WARM_UP=false; the test client runs no lifespan.
+    page_app.state.warm_up.skip()
     page = PageClient(page_app)
     assert page.login("adam").status_code == 303
     return World(page=page, api_headers={"Authorization": f"Bearer {key}"}, ids=ids)
