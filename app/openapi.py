@@ -46,7 +46,7 @@ def _add_examples(operation: dict[str, Any], example: dict[str, Any]) -> None:
 
 def _unused_schemas_removed(document: dict[str, Any]) -> None:
     # FastAPI adds its own 422 body's schemas even where every 422 is declared as ours.
-    text = json.dumps(document["paths"])
+    text = json.dumps([document["paths"], document.get("webhooks", {})])
     schemas = document.get("components", {}).get("schemas", {})
     for name in ("HTTPValidationError", "ValidationError"):
         if f"#/components/schemas/{name}" not in text:
@@ -66,6 +66,10 @@ def build_openapi(app: FastAPI) -> dict[str, Any]:
                 answer.pop("content", None)
         if operation.get("operationId") in examples:
             _add_examples(operation, examples[operation["operationId"]])
+    # A webhook is the service's own POST to the receiver: it answers no 422 of ours.
+    for item in document.get("webhooks", {}).values():
+        for operation in item.values():
+            operation.get("responses", {}).pop("422", None)
     _unused_schemas_removed(document)
     return document
 

@@ -121,12 +121,14 @@ def test_the_saved_assessment_shows_its_site_and_conditions_on_its_page_and_repo
     assert "heel deg entered for this assessment" in _text(page.locator("main"))
 
     page.goto(f"{path}/report")
-    section = page.locator("section", has=page.locator("h2", has_text="Operating conditions"))
-    assert STERN_RAMP in _text(section.locator("p").first)
-    assert "site profile version 1; heel deg entered for this assessment" in _text(section)
-    assert _text(_row(page, "section", "Heel (toward either side)")) == "0.0°"
-    assert _text(_row(page, "section", "Slope (+ front higher)")) == "7.0°"
-    assert _text(_row(page, "section", "Turn radius / speed")) == "15 m / 5.0 km/h"
+    # Page 1 names the site and its conditions, beside the decision and the signatures.
+    site = page.locator("p.site-name")
+    assert STERN_RAMP in _text(site)
+    assert "site profile version 1; heel deg entered for this assessment" in _text(site)
+    conditions = page.locator("table.site-conditions")
+    for label, value in (("Heel (toward either side)", "0.0°"), ("Slope (+ front higher)", "7.0°"),
+                         ("Turn radius / speed", "15 m / 5.0 km/h")):
+        assert _text(conditions.locator(f'th:text-is("{label}") + td')) == value
 
     # The list names the site, and its filter finds the assessment.
     page.goto("/assessments")

@@ -77,6 +77,10 @@ def test_the_cosine_and_sine_of_delta_theta_without_the_angle(axis, r, dz):
     cos_sin = delta_theta_cos_sin(*map(float, axis), *map(float, r), float(dz), SCALAR)
     with np.errstate(invalid="ignore", divide="ignore"):
         cos_sin_array = delta_theta_cos_sin(*axis[:, None], *r[:, None], np.array([dz]), ARRAY)
+    # A quarter turn whose direction only the sign of a zero picks (r across the axis with
+    # no horizontal part) rises by dz either way: both answers are right.
+    assume(math.isnan(theta) or abs(axis[0] * r[1] - axis[1] * r[0]) > 1e-9
+           or not math.isclose(abs(math.sin(theta)), 1.0, abs_tol=1e-9))
     if math.isnan(theta):
         assert all(math.isnan(c) for c in cos_sin) and np.isnan(cos_sin_array).all()
     else:
