@@ -4,8 +4,9 @@ sec. 5; docs/model.md, "The bump problem".)
 
 The outer bottom edges on the tipping side are followed through the bump's two rotations
 (eq. 14 and 20–21): rotation 0–1 about A–C by θ01, then rotation 1–2 about B–C by θ12, the
-axis through B where it lands. The cargo's edge is its bottom on the deck at its outer
-side; the platform's is the underside of the deck slab (at pivot height, where the model's
+axis through B where it lands. The cargo's edge is its bottom at its outer side, on the deck
+or, for a cargo of several items, each item's at the height of its underside (on a cradle,
+say), so that the lowest outer edge of any item counts; the platform's is the underside of the deck slab (at pivot height, where the model's
 slab ends) at the deck's outer side. Each edge runs along the trailer, and a rotation moves
 its points' heights linearly along it, so its lowest point is one of its two ends.
 
@@ -39,8 +40,9 @@ class GroundContact:
     ``clearance_at_rest_m`` is the smallest gap between an edge and the ground at ϕ2
     (negative: that far below the ground surface, i.e. it touched); None on rollover.
     ``body`` names the edge that decides: the one that touches first, or else the one
-    with the least clearance at rest. ``clearance_before_bump_m`` is the lowest edge's
-    height above the ground standing on level ground.
+    with the least clearance at rest; ``item`` the cargo item it belongs to (its index among
+    the cargo's items; None for a one-box cargo or the platform). ``clearance_before_bump_m``
+    is the lowest edge's height above the ground standing on level ground.
     """
 
     side: str
@@ -49,22 +51,27 @@ class GroundContact:
     touch_tilt_deg: float | None
     clearance_at_rest_m: float | None
     clearance_before_bump_m: float
+    item: int | None = None
 
 
-def _edge_points(trailer: TrailerType, cargo: Cargo, mirror: bool) -> dict[str, tuple]:
-    """The two ends of each outer bottom edge on the tipping side, model frame [m]: the right
-    side's, or with ``mirror`` the left side's as seen in the mirrored unit."""
+def _edge_points(trailer: TrailerType, cargo: Cargo, mirror: bool) -> list[tuple[str, int | None, tuple]]:
+    """The two ends of each outer bottom edge on the tipping side, model frame [m], as
+    (body, item, ends): the right side's, or with ``mirror`` the left side's as seen in the
+    mirrored unit. The cargo's edges come first, one per item."""
     centre_x = trailer.pivot_track_m / 2.0
     deck_z = trailer.deck_height_m - trailer.pivot_height_m
-    offset = -cargo.cg_lateral_offset_m if mirror else cargo.cg_lateral_offset_m
-    cargo_x = centre_x + offset + cargo.width_m / 2.0
-    cargo_rear = cargo.cg_from_rear_m - cargo.length_m / 2.0 - trailer.pivot_from_rear_m
+    edges = []
+    for box in cargo.footprints():
+        offset = -box.lateral_centre_m if mirror else box.lateral_centre_m
+        cargo_x = centre_x + offset + box.width_m / 2.0
+        cargo_rear = box.centre_from_rear_m - box.length_m / 2.0 - trailer.pivot_from_rear_m
+        base_z = deck_z + box.base_above_deck_m
+        edges.append(("cargo", box.item, ((cargo_x, cargo_rear, base_z), (cargo_x, cargo_rear + box.length_m, base_z))))
     platform_x = centre_x + trailer.platform_width_m / 2.0
     platform_rear = -trailer.pivot_from_rear_m
-    return {
-        "cargo": ((cargo_x, cargo_rear, deck_z), (cargo_x, cargo_rear + cargo.length_m, deck_z)),
-        "platform": ((platform_x, platform_rear, 0.0), (platform_x, platform_rear + trailer.platform_length_m, 0.0)),
-    }
+    edges.append(("platform", None, ((platform_x, platform_rear, 0.0),
+                                     (platform_x, platform_rear + trailer.platform_length_m, 0.0))))
+    return edges
 
 
 def _rotated(point, through, axis, angle):
@@ -126,7 +133,7 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
     r_B, r_C, r_G = unit.r_B_m, unit.r_C_m, unit.r_G_m
     m_G, m_A = unit.mass_G_kg, unit.mass_A_kg
     origin = (0.0, 0.0, 0.0)
-    lowest_before = min(p[2] for points in edges.values() for p in points) + trailer.pivot_height_m
+    lowest_before = min(p[2] for _, _, points in edges for p in points) + trailer.pivot_height_m
 
     # Rotation 0–1 about A–C (eq. 14): B drops by d.
     axis_01 = _unit_vector(r_C)
@@ -163,8 +170,7 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
         return math.degrees(tilt_in_field(bc1, tuple(t / (m_G + m_A) for t in turned), inner_1, field))
 
     found = []
-    for body in BODIES:
-        points = edges[body]
+    for body, item, points in edges:
         touch_01 = _first_touch(axis_01, origin, points, ground_z, theta01)
         points_1 = [_rotated(p, origin, axis_01, theta01) for p in points]
         touch_12 = _first_touch(axis_12, b1, points_1, ground_z, tipping)
@@ -172,12 +178,12 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
         if not rolls_over:
             clearance = min(_rotated(p, b1, axis_12, theta12)[2] for p in points_1) - ground_z
         if touch_01 <= abs(theta01):
-            found.append((True, (0, touch_01), body, tilt_01(math.copysign(touch_01, theta01)), clearance))
+            found.append((True, (0, touch_01), body, tilt_01(math.copysign(touch_01, theta01)), clearance, item))
             continue
         reached = touch_12 <= abs(tipping)
         touches = reached and touch_12 <= abs(theta12)
         found.append((touches, (1, touch_12), body, tilt_12(math.copysign(touch_12, tipping)) if reached else None,
-                      clearance))
+                      clearance, item))
     touching = [entry for entry in found if entry[0]]
     if touching:
         decisive = min(touching, key=lambda entry: entry[1])
@@ -193,4 +199,5 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
         touch_tilt_deg=decisive[3],
         clearance_at_rest_m=min(clearances) if clearances else None,
         clearance_before_bump_m=lowest_before,
+        item=decisive[5],
     )

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError, checked_number
+from .items import CargoItem, combine_items
 from .rigid_unit import RigidUnit, box_principal_inertia
 
 
@@ -145,6 +146,12 @@ class Cargo:
     inertia_kgm2 : (float, float, float) or None
         Measured principal inertia (Ixx lateral, Iyy longitudinal, Izz vertical axis)
         about the cargo's centre of gravity [kg·m²]; None for a homogeneous box.
+    items : tuple of CargoItem or None
+        The pieces the cargo is made of (:mod:`rollover_core.items`); None for one box. Build
+        such a cargo with :meth:`Cargo.of_items`: its mass and centre of gravity are then the
+        items' combined ones, its length, width and height those of the box enclosing them
+        (the height up to the highest top above the deck), and overhang and ground contact
+        are those of each item's own box.
     """
 
     mass_kg: float
@@ -155,8 +162,19 @@ class Cargo:
     cg_from_rear_m: float
     cg_height_above_deck_m: float
     inertia_kgm2: tuple[float, float, float] | None = None
+    items: tuple[CargoItem, ...] | None = None
 
     def __post_init__(self):
+        if self.items is not None:
+            items = tuple(self.items)
+            if not items:
+                raise InputError("items", "must hold at least one item")
+            for index, item in enumerate(items):
+                if not isinstance(item, CargoItem):
+                    raise InputError(f"items[{index}]", "must be a cargo item")
+            if self.inertia_kgm2 is not None:
+                raise InputError("inertia_kgm2", "give the measured inertia by item, not for the whole cargo")
+            object.__setattr__(self, "items", items)
         for field_name in ("mass_kg", "length_m", "width_m", "height_m", "cg_from_rear_m", "cg_height_above_deck_m"):
             checked_number(field_name, getattr(self, field_name), minimum=0.0)
         checked_number("cg_lateral_offset_m", self.cg_lateral_offset_m)
@@ -171,12 +189,67 @@ class Cargo:
         if problems:
             raise problems[0]
 
+    @classmethod
+    def of_items(cls, items) -> "Cargo":
+        """The cargo of several items, with their combined mass and centre of gravity
+        (:func:`rollover_core.items.combine_items`)."""
+        combined = combine_items(items)
+        return cls(mass_kg=combined.mass_kg, length_m=combined.length_m, width_m=combined.width_m,
+                   height_m=combined.height_m, cg_lateral_offset_m=combined.cg_lateral_offset_m,
+                   cg_from_rear_m=combined.cg_from_rear_m, cg_height_above_deck_m=combined.cg_height_above_deck_m,
+                   items=tuple(items))
+
     def principal_inertia(self) -> tuple[float, float, float]:
         """Inertia about the cargo's centre of gravity (Ixx, Iyy, Izz), model axes [kg·m²]:
-        the measured one, or a homogeneous box's."""
+        the measured one, or a homogeneous box's; of items, the diagonal of
+        :meth:`inertia_tensor`."""
+        if self.items is not None:
+            tensor = self.inertia_tensor()
+            return (tensor[0][0], tensor[1][1], tensor[2][2])
         if self.inertia_kgm2 is not None:
             return self.inertia_kgm2
         return box_principal_inertia(self.mass_kg, self.width_m, self.length_m, self.height_m)
+
+    def inertia_tensor(self) -> tuple:
+        """Inertia tensor about the cargo's centre of gravity, model axes [kg·m²]: the
+        principal one as a diagonal, or the items' combined (scaled with the mass when a
+        tolerance varies it)."""
+        if self.items is None:
+            principal = self.principal_inertia()
+            return tuple(tuple(principal[i] if i == j else 0.0 for j in range(3)) for i in range(3))
+        combined = combine_items(self.items)
+        scale = self.mass_kg / combined.mass_kg
+        return combined.inertia_kgm2 if scale == 1.0 else tuple(tuple(v * scale for v in row)
+                                                                for row in combined.inertia_kgm2)
+
+    def footprints(self) -> tuple["Footprint", ...]:
+        """The boxes that stand on the deck: the cargo's one, centred on its CG and standing on
+        the deck, or each item's."""
+        if self.items is None:
+            return (Footprint(self.cg_lateral_offset_m, self.cg_from_rear_m, 0.0, self.length_m, self.width_m,
+                              self.height_m, None),)
+        return tuple(Footprint(item.centre_lateral_offset_m, item.centre_from_rear_m, item.base_above_deck_m,
+                               item.length_m, item.width_m, item.height_m, index)
+                     for index, item in enumerate(self.items))
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """One box of the cargo on the deck: centre of its footprint (lateral offset, from the
+    rear end), its underside above the deck, length, width, height [m]; ``item`` its index
+    among the cargo's items (None for a one-box cargo)."""
+
+    lateral_centre_m: float
+    centre_from_rear_m: float
+    base_above_deck_m: float
+    length_m: float
+    width_m: float
+    height_m: float
+    item: int | None
+
+    def field(self, name: str, single: str) -> str:
+        """The input field to name: the item's ``name`` or the one-box cargo's ``single``."""
+        return single if self.item is None else f"items[{self.item}].{name}"
 
 
 def cargo_consistency_problems(height_m, cg_height_above_deck_m, inertia_kgm2=None) -> list[InputError]:
@@ -224,18 +297,24 @@ class Overhang:
         return max(self.left_m, self.right_m, self.rear_m, self.front_m) > 0.0
 
 
-def cargo_overhang(trailer: TrailerType, cargo: Cargo) -> Overhang:
-    """The cargo's overhang beyond the deck as placed (box centred on its CG) [m]."""
+def _footprint_overhang(trailer: TrailerType, box: "Footprint") -> Overhang:
     half_deck = trailer.platform_width_m / 2.0
-    half_width = cargo.width_m / 2.0
-    rear_end = cargo.cg_from_rear_m - cargo.length_m / 2.0
-    front_end = cargo.cg_from_rear_m + cargo.length_m / 2.0
+    half_width = box.width_m / 2.0
+    rear_end = box.centre_from_rear_m - box.length_m / 2.0
+    front_end = box.centre_from_rear_m + box.length_m / 2.0
     return Overhang(
-        left_m=max(0.0, half_width - cargo.cg_lateral_offset_m - half_deck),
-        right_m=max(0.0, half_width + cargo.cg_lateral_offset_m - half_deck),
+        left_m=max(0.0, half_width - box.lateral_centre_m - half_deck),
+        right_m=max(0.0, half_width + box.lateral_centre_m - half_deck),
         rear_m=max(0.0, -rear_end),
         front_m=max(0.0, front_end - trailer.platform_length_m),
     )
+
+
+def cargo_overhang(trailer: TrailerType, cargo: Cargo) -> Overhang:
+    """The cargo's overhang beyond the deck as placed (box centred on its CG; of items, the
+    furthest any item stands out at each edge) [m]."""
+    each = [_footprint_overhang(trailer, box) for box in cargo.footprints()]
+    return Overhang(*(max(getattr(o, edge) for o in each) for edge in ("left_m", "right_m", "rear_m", "front_m")))
 
 
 def check_cargo_fits(trailer: TrailerType, cargo: Cargo) -> Overhang:
@@ -243,47 +322,64 @@ def check_cargo_fits(trailer: TrailerType, cargo: Cargo) -> Overhang:
     the trailer's overhang limits with its centre of gravity over the deck.
 
     The field named is the one to change: ``width_m`` or ``length_m`` when the cargo could not
-    stand within the limits even centred, else the CG position that pushes it past one.
+    stand within the limits even centred, else the CG position that pushes it past one. Of
+    items, each item is checked with its own box and centre, and the field is the item's
+    (``items[1].centre_lateral_offset_m``).
     """
     side, rear, front = trailer.side_overhang_limit_m, trailer.rear_overhang_limit_m, trailer.front_overhang_limit_m
     widest = trailer.platform_width_m + 2.0 * side
-    if cargo.width_m > widest + 1e-12:
-        raise InputError("width_m", f"the cargo is {cargo.width_m:g} m wide, wider than the deck "
-                                    f"({trailer.platform_width_m:g} m) with its side overhang limit of {side:g} m "
-                                    f"allows ({widest:g} m)")
     longest = trailer.platform_length_m + rear + front
-    if cargo.length_m > longest + 1e-12:
-        raise InputError("length_m", f"the cargo is {cargo.length_m:g} m long, longer than the deck "
-                                     f"({trailer.platform_length_m:g} m) with its end overhang limits of {rear:g} m "
-                                     f"rear and {front:g} m front allows ({longest:g} m)")
-    if abs(cargo.cg_lateral_offset_m) > trailer.platform_width_m / 2.0:
-        raise InputError("cg_lateral_offset_m", "the centre of gravity must lie over the deck")
-    if not 0.0 <= cargo.cg_from_rear_m <= trailer.platform_length_m:
-        raise InputError("cg_from_rear_m", "the centre of gravity must lie over the deck")
-    overhang = cargo_overhang(trailer, cargo)
-    for name, value, limit, where in (("rear", overhang.rear_m, rear, "rear end"),
-                                      ("front", overhang.front_m, front, "front end")):
-        if value > limit + 1e-12:
-            raise InputError("cg_from_rear_m", f"the cargo would overhang the {where} of the deck by {value:.2f} m; "
-                                               f"the trailer allows at most {limit:g} m")
-    for value, where in ((overhang.left_m, "left"), (overhang.right_m, "right")):
-        if value > side + 1e-12:
-            raise InputError("cg_lateral_offset_m", f"the cargo would overhang the {where} side of the deck by "
-                                                    f"{value:.2f} m; the trailer allows at most {side:g} m")
-    return overhang
+    what = "the cargo" if cargo.items is None else None
+    for box in cargo.footprints():
+        name = what or f"item {box.item + 1}"
+        if box.width_m > widest + 1e-12:
+            raise InputError(box.field("width_m", "width_m"),
+                             f"{name} is {box.width_m:g} m wide, wider than the deck "
+                             f"({trailer.platform_width_m:g} m) with its side overhang limit of {side:g} m "
+                             f"allows ({widest:g} m)")
+        if box.length_m > longest + 1e-12:
+            raise InputError(box.field("length_m", "length_m"),
+                             f"{name} is {box.length_m:g} m long, longer than the deck "
+                             f"({trailer.platform_length_m:g} m) with its end overhang limits of {rear:g} m "
+                             f"rear and {front:g} m front allows ({longest:g} m)")
+        lateral = box.field("centre_lateral_offset_m", "cg_lateral_offset_m")
+        along = box.field("centre_from_rear_m", "cg_from_rear_m")
+        centre = "the centre of gravity" if box.item is None else "the item's centre"
+        if abs(box.lateral_centre_m) > trailer.platform_width_m / 2.0:
+            raise InputError(lateral, f"{centre} must lie over the deck")
+        if not 0.0 <= box.centre_from_rear_m <= trailer.platform_length_m:
+            raise InputError(along, f"{centre} must lie over the deck")
+        overhang = _footprint_overhang(trailer, box)
+        for value, limit, where in ((overhang.rear_m, rear, "rear end"), (overhang.front_m, front, "front end")):
+            if value > limit + 1e-12:
+                raise InputError(along, f"{name} would overhang the {where} of the deck by {value:.2f} m; "
+                                        f"the trailer allows at most {limit:g} m")
+        for value, where in ((overhang.left_m, "left"), (overhang.right_m, "right")):
+            if value > side + 1e-12:
+                raise InputError(lateral, f"{name} would overhang the {where} side of the deck by "
+                                          f"{value:.2f} m; the trailer allows at most {side:g} m")
+    if cargo.items is not None:
+        if abs(cargo.cg_lateral_offset_m) > trailer.platform_width_m / 2.0 or not (
+                0.0 <= cargo.cg_from_rear_m <= trailer.platform_length_m):
+            raise InputError("items", "the items' combined centre of gravity must lie over the deck")
+    return cargo_overhang(trailer, cargo)
 
 
-def _shifted_inertia(principal: tuple, mass: float, offset: tuple) -> list:
-    """Parallel-axis theorem: the inertia (given by its diagonal about the body's own CG)
+def _shifted_inertia(tensor: tuple, mass: float, offset: tuple) -> list:
+    """Parallel-axis theorem: the inertia (given as its tensor about the body's own CG)
     about a point ``offset`` away, I + m (|o|² 1 − o oᵀ) [kg·m²]."""
     squared = offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2]
     return [
-        [(principal[i] + mass * squared if i == j else 0.0) - mass * offset[i] * offset[j] for j in range(3)]
+        [(tensor[i][j] + mass * squared if i == j else tensor[i][j]) - mass * offset[i] * offset[j] for j in range(3)]
         for i in range(3)
     ]
 
 
-def _assembly(trailer: TrailerType, cargo_mass, cargo_cg, cargo_principal):
+def _diagonal(principal: tuple) -> tuple:
+    return tuple(tuple(principal[i] if i == j else 0.0 for j in range(3)) for i in range(3))
+
+
+def _assembly(trailer: TrailerType, cargo_mass, cargo_cg, cargo_tensor):
     """Platform and cargo combined: mass [kg], centre of gravity [m] and inertia about it
     [kg·m²] in the model frame. The cargo's figures may be floats, or arrays of one shape
     for many cargoes at once (the sums are the same)."""
@@ -294,8 +390,8 @@ def _assembly(trailer: TrailerType, cargo_mass, cargo_cg, cargo_principal):
     platform_inertia = box_principal_inertia(platform_mass, trailer.platform_width_m, trailer.platform_length_m, deck_z)
     mass = platform_mass + cargo_mass
     cg = tuple((platform_mass * p + cargo_mass * q) / mass for p, q in zip(platform_cg, cargo_cg))
-    about_platform = _shifted_inertia(platform_inertia, platform_mass, tuple(p - g for p, g in zip(platform_cg, cg)))
-    about_cargo = _shifted_inertia(cargo_principal, cargo_mass, tuple(q - g for q, g in zip(cargo_cg, cg)))
+    about_platform = _shifted_inertia(_diagonal(platform_inertia), platform_mass, tuple(p - g for p, g in zip(platform_cg, cg)))
+    about_cargo = _shifted_inertia(cargo_tensor, cargo_mass, tuple(q - g for q, g in zip(cargo_cg, cg)))
     return mass, cg, tuple(tuple(p + q for p, q in zip(*rows)) for rows in zip(about_platform, about_cargo))
 
 
@@ -324,7 +420,7 @@ def assemble_unit(trailer: TrailerType, cargo: Cargo) -> RigidUnit:
     # Plain floats, not numpy: for one unit of 3-vectors numpy costs more than the sums.
     mass, cg, inertia = _assembly(trailer, cargo.mass_kg, _cargo_cg(trailer, cargo.cg_lateral_offset_m,
                                                                      cargo.cg_from_rear_m, cargo.cg_height_above_deck_m),
-                                  cargo.principal_inertia())
+                                  cargo.inertia_tensor())
     return RigidUnit(
         pivot_track_m=trailer.pivot_track_m,
         r_C_m=(trailer.pivot_track_m / 2.0, trailer.coupling_ahead_of_pivots_m, trailer.coupling_height_above_pivots_m),
@@ -352,10 +448,11 @@ def varied_unit_arrays(trailer: TrailerType, cargo: Cargo, offsets) -> dict:
     """
     dh, dl, da, dm = (np.asarray(v, dtype=float) for v in offsets)
     scale = 1.0 + dm
-    principal = tuple(value * scale for value in cargo.principal_inertia())
+    # Zeros stay floats: a product of inertia of a box is none, however the mass varies.
+    tensor = tuple(tuple(value * scale if value else 0.0 for value in row) for row in cargo.inertia_tensor())
     mass, cg, inertia = _assembly(trailer, cargo.mass_kg * scale,
                                   _cargo_cg(trailer, cargo.cg_lateral_offset_m + dl, cargo.cg_from_rear_m + da,
-                                            cargo.cg_height_above_deck_m + dh), principal)
+                                            cargo.cg_height_above_deck_m + dh), tensor)
     w = trailer.pivot_track_m
     count = dh.shape
     gx = np.broadcast_to(cg[0], count)
