@@ -79,7 +79,7 @@ async def _request_validation_error(request: Request, exc: RequestValidationErro
     # body, or a cargo record's.
     if isinstance(body.get("cargo"), dict):
         fields = with_consistency(fields, body["cargo"], "cargo")
-    elif "cg_height_above_deck_m" in body:
+    elif "cg_height_above_deck_m" in body or "items" in body:
         fields = with_consistency(fields, body, "")
     message = "; ".join(f"{p.field}: {p.reason}" for p in fields) or "invalid request"
     return error_response(422, message, fields=fields)

@@ -78,6 +78,29 @@ CARGO = {
     "inertia_kgm2": Limit(0.0, 1.0e9),
 }
 
+# A cargo of several pieces (a yacht on its cradle, a machine with its loose parts): each
+# item's figures. Positions are those of the item's footprint centre on the deck.
+CARGO_ITEM = {
+    "mass_kg": CARGO["mass_kg"],
+    "length_m": CARGO["length_m"],
+    "width_m": CARGO["width_m"],
+    "height_m": CARGO["height_m"],
+    "centre_from_rear_m": Limit(0.0, 30.0),
+    "centre_lateral_offset_m": Limit(-3.0, 3.0),
+    # Cribbing, a cradle, a transport frame: an item's underside above the deck.
+    "base_above_deck_m": Limit(0.0, 8.0),
+    "cg_height_above_base_m": Limit(0.0, 8.0),
+    "inertia_roll_kgm2": CARGO["inertia_kgm2"],
+    "inertia_pitch_kgm2": CARGO["inertia_kgm2"],
+    "inertia_yaw_kgm2": CARGO["inertia_kgm2"],
+}
+MIN_CARGO_ITEMS = 1
+MAX_CARGO_ITEMS = 20
+CARGO_ITEM_DESCRIPTION_LENGTH = 200
+
+# A booking list screened at once: a ship's high-and-heavy list has tens to hundreds of units.
+MAX_SCREENING_ROWS = 2000
+
 TRAILER_TYPE = {
     "platform_length_m": Limit(2.0, 30.0),
     "platform_width_m": Limit(1.0, 6.0),

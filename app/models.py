@@ -149,6 +149,9 @@ class Cargo(Base):
     inertia_xx_kgm2: Mapped[float | None] = mapped_column(Float)
     inertia_yy_kgm2: Mapped[float | None] = mapped_column(Float)
     inertia_zz_kgm2: Mapped[float | None] = mapped_column(Float)
+    # A cargo of several pieces: each item's figures as given (app.schemas.CargoItemIn);
+    # the columns above then hold their combined mass and CG and the box enclosing them.
+    items: Mapped[list[Any] | None] = mapped_column(JSON, nullable=True)
     # ± on the declared CG and mass; NULL: the site's default tolerance applies.
     tol_cg_height_m: Mapped[float | None] = mapped_column(Float)
     tol_cg_lateral_m: Mapped[float | None] = mapped_column(Float)

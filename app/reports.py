@@ -19,7 +19,7 @@ from rollover_core.unit import TrailerType as CoreTrailerType
 
 from app.metrics import pdf_render_timer
 from app.pictures import assessment_pictures
-from app.services.physics_inputs import CARGO_FIGURE_FIELDS, TRAILER_FIGURE_FIELDS
+from app.services.physics_inputs import TRAILER_FIGURE_FIELDS, core_cargo_of
 
 # The operators' own handling rules (docs/design.md), printed on every approval.
 HANDLING_RULES = (
@@ -131,9 +131,7 @@ def core_trailer(snapshot: dict[str, Any]) -> CoreTrailerType:
 
 
 def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
-    values = {f: snapshot[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"}
-    inertia = snapshot.get("inertia_kgm2")
-    return CoreCargo(**values, inertia_kgm2=tuple(inertia) if inertia is not None else None)
+    return core_cargo_of(snapshot)
 
 
 def pictures_for(inputs: dict[str, Any], results: dict[str, Any], *, for_print: bool = False,

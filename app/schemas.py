@@ -9,8 +9,9 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, model_validator
 from pydantic_core import PydanticCustomError
+from pydantic_core.core_schema import ErrorType
 from rollover_core.bump import DEFAULT_FORMULATION
 
 from app import limits
@@ -48,6 +49,8 @@ def figure(limit: Limit, description: str, **field_options: Any) -> Any:
     """A number field with its range from app.limits (OpenAPI minimum and maximum)."""
     return Field(ge=limit.minimum, le=limit.maximum, description=description, **field_options)
 
+
+_BUILT_IN_ERROR_TYPES = frozenset(ErrorType.__args__)
 
 _INERTIA = limits.CARGO["inertia_kgm2"]
 InertiaFigure = Annotated[FiniteFloat, Field(ge=_INERTIA.minimum, le=_INERTIA.maximum)]
@@ -102,9 +105,119 @@ class CargoTolerances(_Input):
 TOLERANCE_FIELDS: tuple[str, ...] = tuple(CargoTolerances.model_fields)
 
 
-class CargoIn(CargoFigures, CargoTolerances):
+_ITEM = limits.CARGO_ITEM
+
+
+class CargoItemIn(_Input):
+    """One piece of a cargo of several: its box, where its footprint's centre stands on the
+    deck, and how high its underside is above the deck."""
+
+    description: PlainText = Field(min_length=1, max_length=limits.CARGO_ITEM_DESCRIPTION_LENGTH,
+                                   description="What the item is, e.g. 'yacht' or 'cradle'")
+    mass_kg: FiniteFloat = figure(_ITEM["mass_kg"], "Item mass [kg]")
+    length_m: FiniteFloat = figure(_ITEM["length_m"], "Length along the trailer [m]")
+    width_m: FiniteFloat = figure(_ITEM["width_m"], "Width across the trailer [m]")
+    height_m: FiniteFloat = figure(_ITEM["height_m"], "Height of the item itself [m]")
+    centre_from_rear_m: FiniteFloat = figure(_ITEM["centre_from_rear_m"],
+                                             "Centre of the item's footprint from the trailer's rear end [m]")
+    centre_lateral_offset_m: FiniteFloat = figure(
+        _ITEM["centre_lateral_offset_m"], "Centre of the item's footprint from the centreline, + to the right [m]")
+    base_above_deck_m: FiniteFloat = figure(
+        _ITEM["base_above_deck_m"], "The item's underside above the deck (cribbing, a cradle) [m]", default=0.0)
+    cg_height_above_base_m: FiniteFloat | None = figure(
+        _ITEM["cg_height_above_base_m"], "Centre of gravity above the item's underside [m]; half its height if absent",
+        default=None)
+    inertia_roll_kgm2: FiniteFloat | None = figure(
+        _ITEM["inertia_roll_kgm2"], "Measured inertia about the longitudinal axis through the item's CG [kg·m²]; "
+        "a uniform box's if absent", default=None)
+    inertia_pitch_kgm2: FiniteFloat | None = figure(
+        _ITEM["inertia_pitch_kgm2"], "Measured inertia about the lateral axis through the item's CG [kg·m²]; "
+        "a uniform box's if absent", default=None)
+    inertia_yaw_kgm2: FiniteFloat | None = figure(
+        _ITEM["inertia_yaw_kgm2"], "Measured inertia about the vertical axis through the item's CG [kg·m²]; "
+        "a uniform box's if absent", default=None)
+
+
+CARGO_ITEM_FIELDS: tuple[str, ...] = tuple(CargoItemIn.model_fields)
+SINGLE_BOX_FIELDS: tuple[str, ...] = tuple(CargoFigures.model_fields)
+_REQUIRED_BOX_FIELDS = tuple(name for name in SINGLE_BOX_FIELDS if name != "inertia_kgm2")
+
+
+def _shape_errors(values: Any) -> list[dict[str, Any]]:
+    """A cargo is one box (its figures) or items, not both and not neither: the errors, as
+    pydantic's line errors, so that they come beside those of the fields."""
+    if not isinstance(values, dict):
+        return []
+    box = [name for name in SINGLE_BOX_FIELDS if values.get(name) is not None]
+    if values.get("items") is not None:
+        return [{"type": PydanticCustomError("cargo_shape", "give either the items or the single box's figures, "
+                                                            "not both"), "loc": (name,), "input": values[name]}
+                for name in box]
+    return [{"type": "missing", "loc": (name,), "input": values} for name in _REQUIRED_BOX_FIELDS
+            if values.get(name) is None]
+
+
+class CargoIn(CargoTolerances):
+    """A cargo: one box (``mass_kg`` … ``cg_height_above_deck_m``), or ``items``, 1 to 20
+    pieces each with its own box and place on the deck. Giving both is refused."""
+
     description: PlainText = Field(default="", max_length=limits.CARGO_DESCRIPTION_LENGTH)
     booking_ref: PlainText | None = Field(default=None, min_length=1, max_length=limits.BOOKING_REF_LENGTH)
+    mass_kg: FiniteFloat | None = figure(_CARGO["mass_kg"], "Cargo mass [kg]; required for a single box",
+                                         default=None)
+    length_m: FiniteFloat | None = figure(_CARGO["length_m"], "Length along the trailer [m]; required for a single box",
+                                          default=None)
+    width_m: FiniteFloat | None = figure(_CARGO["width_m"], "Width across the trailer [m]; required for a single box",
+                                         default=None)
+    height_m: FiniteFloat | None = figure(_CARGO["height_m"], "Height above the deck [m]; required for a single box",
+                                          default=None)
+    cg_lateral_offset_m: FiniteFloat | None = figure(
+        _CARGO["cg_lateral_offset_m"], "Centre of gravity from the trailer's centreline, + to the right [m]; "
+        "required for a single box", default=None)
+    cg_from_rear_m: FiniteFloat | None = figure(
+        _CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]; required for a single box",
+        default=None)
+    cg_height_above_deck_m: FiniteFloat | None = figure(
+        _CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]; required for a single box",
+        default=None)
+    inertia_kgm2: tuple[InertiaFigure, InertiaFigure, InertiaFigure] | None = Field(
+        default=None,
+        description="Measured (Ixx, Iyy, Izz) about the cargo's own centre of gravity "
+        "[kg·m²]; a uniform box is assumed when absent",
+    )
+    items: list[CargoItemIn] | None = Field(
+        default=None, min_length=limits.MIN_CARGO_ITEMS, max_length=limits.MAX_CARGO_ITEMS,
+        description="The cargo's pieces, instead of the single box's figures: combined by mass, centre of "
+        "gravity and inertia; overhang and ground contact are checked for each",
+    )
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _one_box_or_items(cls, values: Any, handler):
+        shape = _shape_errors(values)
+        try:
+            parsed = handler(values)
+        except ValidationError as error:
+            if not shape:
+                raise
+            raise ValidationError.from_exception_data(cls.__name__, [*_line_errors(error), *shape]) from None
+        if shape:
+            raise ValidationError.from_exception_data(cls.__name__, shape)
+        return parsed
+
+
+def _line_errors(error: ValidationError) -> list[dict[str, Any]]:
+    """A ValidationError's errors as line errors to raise again beside others."""
+    out = []
+    for item in error.errors():
+        line = {"type": item["type"], "loc": item["loc"], "input": item.get("input")}
+        if "ctx" in item:
+            line["ctx"] = item["ctx"]
+        if item["type"] not in _BUILT_IN_ERROR_TYPES:
+            line["type"] = PydanticCustomError(item["type"], item["msg"])
+            line.pop("ctx", None)
+        out.append(line)
+    return out
 
 
 class ConditionsIn(_Input):
@@ -216,6 +329,9 @@ class CargoOut(BaseModel):
     cg_from_rear_m: float
     cg_height_above_deck_m: float
     inertia_kgm2: tuple[float, float, float] | None
+    items: list[dict[str, Any]] | None = Field(
+        default=None, description="The cargo's pieces as given; the figures above are then their combined ones "
+        "(length, width and height those of the box enclosing them)")
     tol_cg_height_m: float | None = None
     tol_cg_lateral_m: float | None = None
     tol_cg_along_m: float | None = None
@@ -694,6 +810,7 @@ def cargo_out(cargo) -> CargoOut:
         cg_from_rear_m=cargo.cg_from_rear_m,
         cg_height_above_deck_m=cargo.cg_height_above_deck_m,
         inertia_kgm2=inertia,
+        items=cargo.items,
         **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         created_by=cargo.created_by,
         created_at=cargo.created_at,

@@ -11,6 +11,7 @@ theorem. Positions are in the deck's frame: lateral offset from the trailer's ce
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from .errors import InputError, checked_number
@@ -67,13 +68,14 @@ class CargoItem:
                            checked_number("base_above_deck_m", self.base_above_deck_m, minimum=0.0, strictly=False))
         if self.cg_height_above_base_m is not None:
             value = checked_number("cg_height_above_base_m", self.cg_height_above_base_m, minimum=0.0, strictly=False)
-            if value > self.height_m:
-                raise InputError("cg_height_above_base_m",
-                                 "the centre of gravity must lie inside the item, not above its top")
             object.__setattr__(self, "cg_height_above_base_m", value)
         for name in INERTIA_FIELDS:
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, checked_number(name, getattr(self, name), minimum=0.0))
+        pitch, roll, yaw = self.principal_inertia()
+        problems = item_consistency_problems(self.height_m, self.cg_height_above_base_m, roll, pitch, yaw)
+        if problems:
+            raise problems[0]
 
     @property
     def cg_height_above_deck_m(self) -> float:
@@ -95,6 +97,29 @@ class CargoItem:
 
 
 INERTIA_FIELDS = ("inertia_roll_kgm2", "inertia_pitch_kgm2", "inertia_yaw_kgm2")
+
+
+def item_consistency_problems(height_m, cg_height_above_base_m, roll_kgm2=None, pitch_kgm2=None,
+                              yaw_kgm2=None) -> list[InputError]:
+    """The rules that tie an item's figures together, each checked where its figures are
+    numbers (so that a caller can report them beside other problems): the centre of gravity
+    inside the item, and inertias some rigid body has (each at most the sum of the others).
+    Heights [m], inertias [kg·m²]; an inertia of None is not checked."""
+    def number(value):
+        return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+    problems = []
+    if number(height_m) and number(cg_height_above_base_m) and cg_height_above_base_m > height_m:
+        problems.append(InputError("cg_height_above_base_m",
+                                   "the centre of gravity must lie inside the item, not above its top"))
+    values = (roll_kgm2, pitch_kgm2, yaw_kgm2)
+    if all(number(v) for v in values):
+        for name, value, others in zip(INERTIA_FIELDS, values, ((1, 2), (0, 2), (0, 1))):
+            if value > values[others[0]] + values[others[1]]:
+                problems.append(InputError(name, "no rigid body has these inertias (each must not exceed the "
+                                                 "sum of the others)"))
+                break
+    return problems
 
 
 @dataclass(frozen=True)

@@ -41,7 +41,7 @@ from app.services.errors import (
     ServiceError,
     UnsafeCannotBeApproved,
 )
-from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid
+from app.services.physics_inputs import input_error_to_invalid, is_cargo_field
 from app.services.sites import SiteSettings
 from app.services.trailers import TrailerTypeRecord
 from app.services.webhooks import publish_assessment_event
@@ -581,7 +581,7 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSet
             route=site.route if towing_assessed else None,
         )
     except InputError as error:
-        if error.field.split(".", 1)[0] not in CARGO_FIGURE_FIELDS:
+        if not is_cargo_field(error.field):
             raise input_error_to_invalid(error) from None
         # Not fitting this deck says something about this trailer, not about the request.
         return {

@@ -16,39 +16,60 @@ from pydantic import ValidationError
 from app import limits
 from app.db import insert_record
 from app.models import Cargo
-from app.schemas import TOLERANCE_FIELDS, CargoFigures, CargoIn
+from app.schemas import TOLERANCE_FIELDS, CargoFigures, CargoIn, CargoItemIn
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import FieldProblem, InvalidInput, NotFound
-from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid, parse_values
+from app.services.physics_inputs import CARGO_FIGURE_FIELDS, core_cargo_of, input_error_to_invalid, parse_values
 
 _SCALAR_FIGURES = tuple(field for field in CARGO_FIGURE_FIELDS if field != "inertia_kgm2")
 
 
+def _item_values(values: CargoIn) -> list[dict[str, Any]] | None:
+    return None if values.items is None else [item.model_dump() for item in values.items]
+
+
 def validate_cargo(values: Mapping[str, Any] | CargoIn, *, field_prefix: str = "cargo") -> tuple[CargoIn, CoreCargo]:
-    """Check cargo values on their own (types, CG inside the box, ...); raise InvalidInput.
+    """Check cargo values on their own (types, CG inside the box or each item, ...); raise
+    InvalidInput.
 
     Whether the cargo fits a particular deck is checked when it is assessed."""
     parsed = parse_values(CargoIn, values, prefix=field_prefix)
     assert isinstance(parsed, CargoIn)
     try:
-        core = CoreCargo(**{field: getattr(parsed, field) for field in CARGO_FIGURE_FIELDS})
+        core = core_cargo_of(_figures(parsed))
     except InputError as error:
         raise input_error_to_invalid(error, cargo_prefix=field_prefix) from None
     return parsed, core
 
 
+def _figures(values: CargoIn) -> dict[str, Any]:
+    items = _item_values(values)
+    if items is not None:
+        return {"items": items}
+    return {field: getattr(values, field) for field in CARGO_FIGURE_FIELDS}
+
+
+def _record_figures(cargo: Cargo) -> dict[str, Any]:
+    if cargo.items:
+        return {"items": cargo.items}
+    return {**{field: getattr(cargo, field) for field in _SCALAR_FIGURES}, "inertia_kgm2": inertia_of(cargo)}
+
+
 def to_core(cargo: Cargo) -> CoreCargo:
-    return CoreCargo(**{field: getattr(cargo, field) for field in _SCALAR_FIGURES}, inertia_kgm2=inertia_of(cargo))
+    return core_cargo_of(_record_figures(cargo))
 
 
 def stored_to_core(cargo: Cargo) -> CoreCargo:
     """A stored cargo for assessment, checked against today's limits: a record stored
     before they existed is refused with the reason, not assessed."""
-    figures = {field: getattr(cargo, field) for field in _SCALAR_FIGURES}
-    figures["inertia_kgm2"] = inertia_of(cargo)
+    figures = _record_figures(cargo)
     try:
-        CargoFigures.model_validate(figures)
+        if cargo.items:
+            for item in cargo.items:
+                CargoItemIn.model_validate(item)
+        else:
+            CargoFigures.model_validate(figures)
         return to_core(cargo)
     except ValidationError as error:
         problems = [
@@ -66,8 +87,15 @@ def inertia_of(cargo: Cargo) -> tuple[float, float, float] | None:
     return (cargo.inertia_xx_kgm2, cargo.inertia_yy_kgm2, cargo.inertia_zz_kgm2)
 
 
+def _combined_figures(core: CoreCargo) -> dict[str, Any]:
+    """The figures stored beside a cargo's items: their combined mass and centre of gravity
+    and the box enclosing them."""
+    return {field: getattr(core, field) for field in _SCALAR_FIGURES}
+
+
 def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, Any]:
-    """The cargo values an assessment was made with: a stored record, or unstored values."""
+    """The cargo values an assessment was made with: a stored record, or unstored values.
+    A cargo of items keeps them, beside their combined figures."""
     if cargo is not None:
         return {
             "id": cargo.id,
@@ -75,16 +103,21 @@ def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, An
             "booking_ref": cargo.booking_ref,
             **{field: getattr(cargo, field) for field in _SCALAR_FIGURES},
             "inertia_kgm2": list(inertia_of(cargo)) if cargo.inertia_xx_kgm2 is not None else None,
+            "items": cargo.items,
             **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         }
     assert values is not None
     data = values.model_dump()
+    items = _item_values(values)
+    scalars = (_combined_figures(core_cargo_of({"items": items})) if items is not None
+               else {field: data[field] for field in _SCALAR_FIGURES})
     return {
         "id": None,
         "description": data["description"],
         "booking_ref": data["booking_ref"],
-        **{field: data[field] for field in _SCALAR_FIGURES},
+        **scalars,
         "inertia_kgm2": list(data["inertia_kgm2"]) if data["inertia_kgm2"] is not None else None,
+        "items": items,
         **{name: data[name] for name in TOLERANCE_FIELDS},
     }
 
@@ -92,13 +125,17 @@ def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, An
 def new_cargo_record(values: CargoIn, actor: Actor) -> Cargo:
     """A cargo row for already validated values, not yet added to a session."""
     inertia = values.inertia_kgm2
+    items = _item_values(values)
+    scalars = (_combined_figures(core_cargo_of({"items": items})) if items is not None
+               else {field: getattr(values, field) for field in _SCALAR_FIGURES})
     return Cargo(
         description=values.description,
         booking_ref=values.booking_ref,
-        **{field: getattr(values, field) for field in _SCALAR_FIGURES},
+        **scalars,
         inertia_xx_kgm2=inertia[0] if inertia else None,
         inertia_yy_kgm2=inertia[1] if inertia else None,
         inertia_zz_kgm2=inertia[2] if inertia else None,
+        items=items,
         **{name: getattr(values, name) for name in TOLERANCE_FIELDS},
         created_by=actor.label,
     )

@@ -12,10 +12,13 @@ class FieldProblem:
 
 
 _INERTIA_AXES = ("Ixx", "Iyy", "Izz")
+# Lists whose entries are named by their index in brackets: ``cargo.items[2].mass_kg``.
+_INDEXED_LISTS = ("items", "rows")
 
 
 def field_path(location) -> str:
-    """A validation error's location as the request's field name: ``cargo.inertia_kgm2.Iyy``.
+    """A validation error's location as the request's field name: ``cargo.inertia_kgm2.Iyy``,
+    ``cargo.items[2].mass_kg``.
 
     The inertia is a list in the request; its entries are named by axis, as the physics
     core names them, rather than by position."""
@@ -23,7 +26,13 @@ def field_path(location) -> str:
     for index, part in enumerate(parts[:-1]):
         if part == "inertia_kgm2" and parts[index + 1] in ("0", "1", "2"):
             parts[index + 1] = _INERTIA_AXES[int(parts[index + 1])]
-    return ".".join(parts)
+    joined: list[str] = []
+    for part in parts:
+        if joined and part.isdigit() and joined[-1].rsplit(".", 1)[-1].split("[", 1)[0] in _INDEXED_LISTS:
+            joined[-1] += f"[{part}]"
+        else:
+            joined.append(part)
+    return ".".join(joined)
 
 
 class ServiceError(Exception):

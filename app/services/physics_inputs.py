@@ -8,6 +8,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 from rollover_core.errors import InputError
+from rollover_core.items import CargoItem, item_consistency_problems
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
 from rollover_core.unit import cargo_consistency_problems
@@ -18,7 +19,32 @@ from app.services.errors import FieldProblem, InvalidInput, field_path
 TRAILER_FIGURE_FIELDS: tuple[str, ...] = tuple(
     f.name for f in dataclasses.fields(CoreTrailerType) if f.name != "name"
 )
-CARGO_FIGURE_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(CoreCargo))
+CORE_ITEM_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(CargoItem))
+CARGO_FIGURE_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(CoreCargo) if f.name != "items")
+
+
+def is_cargo_field(field: str) -> bool:
+    """Whether a core InputError's field is one of the cargo's (``length_m``, ``items[1].width_m``)."""
+    root = field.split(".", 1)[0].split("[", 1)[0]
+    return root in CARGO_FIGURE_FIELDS or root == "items"
+
+
+def core_cargo_of(values: Mapping[str, Any]) -> CoreCargo:
+    """The core cargo of plain values (a stored snapshot, a checked request): one box, or
+    items (each a mapping of :class:`rollover_core.items.CargoItem`'s fields); raises
+    InputError naming the field, an item's as ``items[1].mass_kg``."""
+    items = values.get("items")
+    if items:
+        built = []
+        for index, item in enumerate(items):
+            try:
+                built.append(CargoItem(**{name: item.get(name) for name in CORE_ITEM_FIELDS if name in item}))
+            except InputError as error:
+                raise InputError(f"items[{index}].{error.field}", error.reason) from None
+        return CoreCargo.of_items(built)
+    inertia = values.get("inertia_kgm2")
+    return CoreCargo(**{f: values[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"},
+                     inertia_kgm2=tuple(inertia) if inertia is not None else None)
 
 
 def _prefixed(prefix: str, field: str) -> str:
@@ -28,7 +54,7 @@ def _prefixed(prefix: str, field: str) -> str:
 def input_error_to_invalid(error: InputError, *, cargo_prefix: str = "cargo", trailer_prefix: str = "trailer_type") -> InvalidInput:
     """Name the request field a core InputError is about (e.g. ``cargo.length_m``)."""
     root = error.field.split(".", 1)[0]
-    if root in CARGO_FIGURE_FIELDS:
+    if is_cargo_field(error.field):
         field = _prefixed(cargo_prefix, error.field)
     elif root in TRAILER_FIGURE_FIELDS or root == "name":
         field = _prefixed(trailer_prefix, error.field)
@@ -54,6 +80,13 @@ def cargo_consistency(values: Any, prefix: str = "cargo") -> list[FieldProblem]:
     request fields, from raw values, so that they are reported beside the fields' own."""
     if not isinstance(values, Mapping):
         return []
+    items = values.get("items")
+    if isinstance(items, list):
+        return [FieldProblem(_prefixed(prefix, f"items[{index}].{problem.field}"), problem.reason)
+                for index, item in enumerate(items) if isinstance(item, Mapping)
+                for problem in item_consistency_problems(
+                    item.get("height_m"), item.get("cg_height_above_base_m"), item.get("inertia_roll_kgm2"),
+                    item.get("inertia_pitch_kgm2"), item.get("inertia_yaw_kgm2"))]
     return [FieldProblem(_prefixed(prefix, problem.field), problem.reason) for problem in cargo_consistency_problems(
         values.get("height_m"), values.get("cg_height_above_deck_m"), values.get("inertia_kgm2"))]
 
@@ -75,6 +108,6 @@ def parse_values(schema: type[BaseModel], values: Mapping[str, Any] | BaseModel,
         return schema.model_validate(dict(values))
     except ValidationError as error:
         invalid = validation_error_to_invalid(error, prefix=prefix)
-        if "cg_height_above_deck_m" in schema.model_fields:
+        if "cg_height_above_deck_m" in schema.model_fields or "items" in schema.model_fields:
             invalid = InvalidInput(with_consistency(list(invalid.fields), values, prefix))
         raise invalid from None
