@@ -7,19 +7,24 @@ conditions (heel, slope and lateral acceleration drawn per scenario) against lev
 heights of 100,000 setups in batch against the scalar critical solver, and one assessment (level; under operating
 conditions; with CG tolerances and their 10,000 samples) and its envelope alone, each per call and as so many scalar
 bump_response calls of the same run; then the assessment with tolerances again in two fresh processes, one with the C
-library's allocator as it starts and one with it set as the server sets it (app/server.py).
+library's allocator as it starts and one with it set as the server sets it (app/server.py). Last, the screening
+of a booking list (rollover_core.screening): 2,000 rows on 5 trailer types (10,000 combinations) in one call, against
+the scalar assess of each combination (the baseline, extrapolated from a sample of the same combinations), with the
+screening's peak of traced memory.
 
-    .venv/bin/python bench/bench_core.py [--scenarios 1000000]
+    .venv/bin/python bench/bench_core.py [--scenarios 1000000] [--screening-only]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 import subprocess
 import sys
 import time
+import tracemalloc
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
@@ -30,7 +35,10 @@ from rollover_core.batch import bump_batch, critical_bump_heights, thesis_arrays
 from rollover_core.bump import DEFAULT_FORMULATION, FORMULATIONS, bump_response  # noqa: E402
 from rollover_core.conditions import Conditions  # noqa: E402
 from rollover_core.critical import critical_bump_height  # noqa: E402
+from rollover_core.errors import InputError  # noqa: E402
+from rollover_core.items import CargoItem  # noqa: E402
 from rollover_core.rigid_unit import thesis_unit  # noqa: E402
+from rollover_core.screening import ScreeningSite, screen  # noqa: E402
 from rollover_core.uncertainty import Tolerances  # noqa: E402
 from rollover_core.unit import Cargo, TrailerType, assemble_unit  # noqa: E402
 
@@ -78,7 +86,12 @@ def main() -> None:
     parser.add_argument("--scenarios", type=int, default=1_000_000)
     parser.add_argument("--scalar-scenarios", type=int, default=2_000)
     parser.add_argument("--critical-setups", type=int, default=100_000)
+    parser.add_argument("--screening-rows", type=int, default=2_000)
+    parser.add_argument("--screening-only", action="store_true", help="only the booking-list screening")
     args = parser.parse_args()
+    if args.screening_only:
+        bench_screening(args.screening_rows)
+        return
 
     setups = random_setups(args.scenarios)
     scalar_units = [
@@ -136,6 +149,79 @@ def main() -> None:
         seconds = _tolerances_in_a_fresh_process(tuned)
         print(f"{label:<27} {seconds * 1e3:11.2f} ms  = {seconds / one_bump:8,.0f} scalar bump_response calls"
               + (" (the server's allocator thresholds)" if tuned else " (the C library's own thresholds)"))
+    bench_screening(args.screening_rows)
+
+
+SCREENING_TRAILERS = (
+    TrailerType(name="40 ft", pivot_track_m=1.1, pivot_height_m=0.35, pivot_from_rear_m=1.5,
+                coupling_ahead_of_pivots_m=11.0, coupling_height_above_pivots_m=0.0, deck_height_m=0.8,
+                platform_length_m=12.2, platform_width_m=2.6, tare_mass_kg=9000.0, running_gear_set_mass_kg=1000.0,
+                swl_kg=120000.0, axle_oscillation_limit_deg=11.0, side_overhang_limit_m=1.0,
+                rear_overhang_limit_m=1.0, front_overhang_limit_m=0.5, running_gear_set_capacity_kg=45000.0,
+                coupling_capacity_kg=60000.0),
+)
+
+
+def _screening_trailers() -> list:
+    base = SCREENING_TRAILERS[0]
+    return [base,
+            dataclasses.replace(base, name="30 ft", platform_length_m=9.1, platform_width_m=3.0,
+                                coupling_ahead_of_pivots_m=9.0, swl_kg=140000.0),
+            dataclasses.replace(base, name="62 ft", platform_length_m=18.9, platform_width_m=3.0, pivot_track_m=1.3,
+                                coupling_ahead_of_pivots_m=17.0, tare_mass_kg=14000.0),
+            dataclasses.replace(base, name="72 ft", platform_length_m=21.9, platform_width_m=3.0, pivot_track_m=1.3,
+                                coupling_ahead_of_pivots_m=20.0, tare_mass_kg=16000.0, swl_kg=160000.0),
+            dataclasses.replace(base, name="low 40 ft", deck_height_m=0.5, side_overhang_limit_m=2.0)]
+
+
+def _screening_cargoes(rows: int) -> list:
+    rng = np.random.default_rng(5)
+    cargoes = []
+    for index in range(rows):
+        if index % 10 == 9:
+            yacht = float(rng.uniform(8_000.0, 30_000.0))
+            cargoes.append(Cargo.of_items([
+                CargoItem("cradle", 2_000.0, 8.0, 2.4, 0.6, 6.1, 0.0),
+                CargoItem("yacht", yacht, 11.0, float(rng.uniform(3.0, 4.4)), 4.0, 6.1, 0.0, base_above_deck_m=0.4,
+                          cg_height_above_base_m=1.6)]))
+            continue
+        height = float(rng.uniform(0.5, 4.0))
+        cargoes.append(Cargo(mass_kg=float(rng.uniform(5_000.0, 100_000.0)), length_m=float(rng.uniform(2.0, 8.0)),
+                             width_m=float(rng.uniform(1.0, 3.0)), height_m=height,
+                             cg_lateral_offset_m=float(rng.uniform(-0.2, 0.2)), cg_from_rear_m=float(rng.uniform(4.5, 6.0)),
+                             cg_height_above_deck_m=float(rng.uniform(0.2, 0.9)) * height))
+    return cargoes
+
+
+def bench_screening(rows: int) -> None:
+    """A booking list of ``rows`` cargoes on every one of five trailer types."""
+    trailers = _screening_trailers()
+    cargoes = _screening_cargoes(rows)
+    cargo_index = np.repeat(np.arange(rows), len(trailers))
+    trailer_index = np.tile(np.arange(len(trailers)), rows)
+    site = ScreeningSite()
+    seconds = best_of(2, lambda: screen(cargoes, trailers, cargo_index, trailer_index, site))
+    sample = range(0, cargo_index.size, max(1, cargo_index.size // 100))
+
+    def scalar():
+        for n in sample:
+            try:
+                assess(trailers[trailer_index[n]], cargoes[cargo_index[n]])
+            except InputError:
+                pass
+
+    scalar_each = best_of(2, scalar) / len(sample)
+    tracemalloc.start()
+    fitting = sum(result.fits for result in screen(cargoes, trailers, cargo_index, trailer_index, site))
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    combinations = cargo_index.size
+    print(f"screening, batch            {seconds:14.3f} s for {rows:,} rows x {len(trailers)} trailer types"
+          f" ({combinations:,} combinations, {fitting:,} fit the deck; target 2 s)")
+    print(f"screening, scalar assess    {scalar_each * combinations:14.3f} s for the same (baseline, extrapolated"
+          f" from {len(sample)})")
+    print(f"screening batch / scalar    {scalar_each * combinations / seconds:14,.1f} x")
+    print(f"screening peak memory       {peak / 2**20:14.1f} MB traced (target < 300 MB)")
 
 
 def _tolerances_in_a_fresh_process(tuned: bool) -> float:

@@ -20,9 +20,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .bump import DEFAULT_FORMULATION, check_formulation, impact_state, tilt_in_field, unit_arrays
+import numpy as np
+
+from .bump import (DEFAULT_FORMULATION, _in_field_frame, _tilt, check_formulation, impact_state, tilt_in_field,
+                   unit_arrays)
 from .errors import InputError
-from .geometry import SCALAR, delta_theta_components, rotate_components
+from .geometry import ARRAY, SCALAR, delta_theta_components, rotate_components
 from .rigid_unit import RigidUnit
 from .unit import Cargo, TrailerType
 
@@ -201,3 +204,122 @@ def ground_contact(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, bump_hei
         clearance_before_bump_m=lowest_before,
         item=decisive[5],
     )
+
+
+def _rotated_arrays(point, through, axis, angle):
+    arm = [p - t for p, t in zip(point, through)]
+    turned = rotate_components(*arm, *axis, angle, ARRAY)
+    return tuple(t + r for t, r in zip(through, turned))
+
+
+def _tilt_arrays(r_axis, r_cg, r_inner, field):
+    """:func:`rollover_core.bump.tilt_in_field` on arrays [rad]."""
+    if field is not None:
+        (r_axis, r_cg, r_inner), _, _ = _in_field_frame((r_axis, r_cg, r_inner), field, ARRAY)
+    return _tilt(*r_axis, *r_cg, r_inner[0], r_inner[1], ARRAY)
+
+
+def _first_touch_arrays(axis, through, points, ground_z, sense):
+    """:func:`_first_touch` for a batch: the smallest rotation per scenario [rad]."""
+    first = np.full(np.shape(sense), np.inf)
+    for point in points:
+        arm = [p - t for p, t in zip(point, through)]
+        angle = delta_theta_components(*axis, *arm, ground_z - point[2], ARRAY)
+        usable = np.isfinite(angle) & (angle != 0.0) & ((angle > 0.0) == (sense > 0.0))
+        first = np.where(usable, np.minimum(first, np.abs(angle)), first)
+    return first
+
+
+def ground_contact_arrays(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, edges, ground_z, d,
+                          formulation: str = DEFAULT_FORMULATION, field=None) -> dict:
+    """:func:`ground_contact` for N units at once, each on the side it is given as (the
+    mirrored unit for the bump under A): the same steps on arrays, no loop per unit.
+
+    Parameters
+    ----------
+    r_B, r_C, r_G : tuple of 3 arrays (N,)
+        As :func:`rollover_core.bump.bump_arrays`; with ``m_G``, ``m_A``, ``m_B`` (N,) and
+        ``inertia_G`` (3 × 3 arrays).
+    edges : sequence of (x, y_rear, y_front, z, usable)
+        Each outer bottom edge on the tipping side in the unit's frame, arrays (N,) [m]:
+        the cargo's (one per item) before the platform's, as :func:`_edge_points` orders
+        them; ``usable`` False where a unit has fewer edges than the list.
+    ground_z : array (N,)
+        The dropped ground's height, −(pivot height + d) [m].
+    d : array (N,) or float
+        The drop [m].
+
+    Returns
+    -------
+    dict of arrays (N,)
+        ``touches`` [bool], ``edge`` (index into ``edges`` of the deciding edge),
+        ``touch_tilt_deg`` (NaN: None), ``clearance_at_rest_m`` (NaN: None).
+    """
+    origin = (0.0, 0.0, 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        length = np.sqrt(r_C[0] ** 2 + r_C[1] ** 2 + r_C[2] ** 2)
+        axis_01 = tuple(c / length for c in r_C)
+        theta01 = delta_theta_components(*axis_01, *r_B, -np.asarray(d, dtype=float), ARRAY)
+        tips_in_01 = ~np.isfinite(theta01)
+        theta01 = np.where(tips_in_01, 0.0, theta01)
+        state = impact_state(r_B, r_C, r_G, m_G, m_A, m_B, inertia_G, d, formulation=formulation, field=field)
+        up = None
+        if field is not None:
+            strength = np.sqrt(field[0] ** 2 + field[1] ** 2 + field[2] ** 2)
+            up = tuple(-f / strength for f in field)
+        rolls_over = state["excess"] >= 0.0
+        b1 = _rotated_arrays(r_B, origin, axis_01, theta01)
+        g1 = _rotated_arrays(r_G, origin, axis_01, theta01)
+        bc1 = tuple(c - b for c, b in zip(r_C, b1))
+        bc_length = np.sqrt(bc1[0] ** 2 + bc1[1] ** 2 + bc1[2] ** 2)
+        axis_12 = tuple(v / bc_length for v in bc1)
+        weighted = tuple(m_G * (g - b) - m_A * b for g, b in zip(g1, b1))
+        tipping = delta_theta_components(*axis_12, *weighted, state["reserve"] * (1.0 - 1e-12), ARRAY, along=up)
+        theta12 = np.where(rolls_over, tipping,
+                           delta_theta_components(*axis_12, *weighted, state["lift"], ARRAY, along=up))
+        inner_1 = tuple(-b for b in b1)
+        total = m_G + m_A
+
+        def tilt_01(angle):
+            b = _rotated_arrays(r_B, origin, axis_01, angle)
+            g = _rotated_arrays(r_G, origin, axis_01, angle)
+            cg = tuple((m_G * (gi - bi) - m_A * bi) / total for gi, bi in zip(g, b))
+            return np.degrees(_tilt_arrays(tuple(c - bi for c, bi in zip(r_C, b)), cg, tuple(-bi for bi in b), field))
+
+        def tilt_12(angle):
+            turned = rotate_components(*weighted, *axis_12, angle, ARRAY)
+            return np.degrees(_tilt_arrays(bc1, tuple(t / total for t in turned), inner_1, field))
+
+        touching, keys, tilts, clearances = [], [], [], []
+        for x, rear, front, z, usable in edges:
+            points = ((x, rear, z), (x, front, z))
+            touch_01 = _first_touch_arrays(axis_01, origin, points, ground_z, theta01)
+            points_1 = [_rotated_arrays(p, origin, axis_01, theta01) for p in points]
+            touch_12 = _first_touch_arrays(axis_12, b1, points_1, ground_z, tipping)
+            clearance = np.minimum(*(_rotated_arrays(p, b1, axis_12, theta12)[2] for p in points_1)) - ground_z
+            in_01 = touch_01 <= np.abs(theta01)
+            reached = touch_12 <= np.abs(tipping)
+            touches = np.where(in_01, True, reached & (touch_12 <= np.abs(theta12)))
+            # Stage 0 before stage 1, then the smaller angle (angles are below 2π).
+            key = np.where(in_01, touch_01, 10.0 + touch_12)
+            tilt = np.where(in_01, tilt_01(np.copysign(touch_01, theta01)),
+                            np.where(reached, tilt_12(np.copysign(touch_12, tipping)), np.nan))
+            usable = np.asarray(usable, dtype=bool)
+            touching.append(touches & usable)
+            keys.append(np.where(usable, key, np.inf))
+            tilts.append(tilt)
+            clearances.append(np.where(usable, clearance, np.inf))
+    touching, keys, tilts, clearances = (np.array(v) for v in (touching, keys, tilts, clearances))
+    any_touch = touching.any(axis=0)
+    by_key_touching = np.argmin(np.where(touching, keys, np.inf), axis=0)
+    by_key = np.argmin(keys, axis=0)
+    by_clearance = np.argmin(clearances, axis=0)
+    edge = np.where(any_touch, by_key_touching, np.where(rolls_over, by_key, by_clearance))
+    edge = np.where(tips_in_01, 0, edge)
+    columns = np.arange(edge.shape[0])
+    return {
+        "touches": np.where(tips_in_01, False, touching[edge, columns]),
+        "edge": edge,
+        "touch_tilt_deg": np.where(tips_in_01, np.nan, tilts[edge, columns]),
+        "clearance_at_rest_m": np.where(tips_in_01 | rolls_over, np.nan, clearances.min(axis=0)),
+    }
