@@ -393,3 +393,24 @@ class WebhookAttempt(Base):
     status_code: Mapped[int | None] = mapped_column(Integer)
     succeeded: Mapped[bool] = mapped_column(Boolean)
     error: Mapped[str | None] = mapped_column(Text)
+
+
+class Screening(Base):
+    """A booking list screened at once: the rows as sent and the answer for each. Never
+    changed once stored; its rows may each become a pending assessment."""
+
+    __tablename__ = "screenings"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    row_count: Mapped[int] = mapped_column(Integer)
+    # Rows by the category of their trailer type (the one asked for, or the best).
+    safe_count: Mapped[int] = mapped_column(Integer)
+    critical_count: Mapped[int] = mapped_column(Integer)
+    unsafe_count: Mapped[int] = mapped_column(Integer)
+    error_count: Mapped[int] = mapped_column(Integer)
+    formulation: Mapped[str] = mapped_column(String(20))
+    software_version: Mapped[str] = mapped_column(String(40))
+    rows: Mapped[list[Any]] = mapped_column(JSON)
+    results: Mapped[list[Any]] = mapped_column(JSON)
+    created_by: Mapped[str] = mapped_column(String(200))
+    created_at: Mapped[datetime] = mapped_column(default=utcnow, index=True)

@@ -647,6 +647,105 @@ class TrailerOptionsOut(BaseModel):
     )
 
 
+class ScreeningRowIn(_Input):
+    """One unit of a booking list: its cargo (a single box or items), the trailer type to
+    screen it on (null: every current type) and the site (null: the default site)."""
+
+    booking_ref: PlainText | None = Field(default=None, min_length=1, max_length=limits.BOOKING_REF_LENGTH)
+    cargo: CargoIn
+    trailer_type_id: RecordId | None = Field(default=None, description="null: every current trailer type")
+    site_id: RecordId | None = Field(default=None, description="null: the default site")
+
+
+class ScreeningRequest(_Input):
+    rows: list[Any] = Field(
+        min_length=1, max_length=limits.MAX_SCREENING_ROWS,
+        description=f"1 to {limits.MAX_SCREENING_ROWS} rows, each as ScreeningRowIn: "
+        '{"booking_ref", "cargo", "trailer_type_id", "site_id"}. A bad row is answered with its errors by '
+        "field; the others are still screened",
+    )
+
+
+class ScreeningResultOut(BaseModel):
+    trailer_type_id: int
+    trailer_type_name: str
+    fits: bool = Field(description="The cargo stands on this deck within its limits; if not, `reason` says why")
+    category: Literal["safe", "critical", "unsafe"] | None
+    rule: str | None
+    reason: str
+    field: str | None = Field(description="When the cargo does not fit: the cargo field that decides it")
+    tilt_margin_deg: float | None = Field(description="90° − ϕ2 on the worse side [deg]; null on rollover")
+    critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
+    phi2_deg: float | None
+    worse_side: str | None
+    load_checks: dict[str, LoadCheckOut] | None
+
+
+class ScreeningErrorOut(BaseModel):
+    field: str = Field(description="The row's field, e.g. cargo.items[2].mass_kg")
+    message: str
+
+
+class ScreeningRowOut(BaseModel):
+    index: int = Field(description="The row's place in the list, from 0")
+    booking_ref: str | None
+    site_id: int | None = Field(description="The site profile version screened on")
+    category: Literal["safe", "critical", "unsafe"] | None = Field(
+        description="The category on the trailer type asked for, or on the best one; null for a bad row or "
+        "when the cargo fits no type")
+    results: list[ScreeningResultOut]
+    best_trailer_type_id: int | None = Field(
+        description="Rows asking for every type: the best one (safe before critical before unsafe, each by "
+        "larger tilt margin); null otherwise or when the cargo fits none")
+    errors: list[ScreeningErrorOut]
+    not_screened: list[str] = Field(description="What the assessment checks and the screening does not")
+    assessment_may_be_stricter: bool = Field(
+        description="The site or cargo has CG tolerances, or the site a route: the assessment may give a "
+        "stricter category")
+
+
+class ScreeningCounts(BaseModel):
+    rows: int
+    safe: int
+    critical: int
+    unsafe: int
+    errors: int
+
+
+class ScreeningSummaryOut(BaseModel):
+    id: int
+    counts: ScreeningCounts
+    formulation: str
+    software_version: str
+    created_by: str
+    created_at: datetime
+
+
+class ScreeningOut(ScreeningSummaryOut):
+    rows: list[ScreeningRowOut]
+
+
+class ScreeningList(BaseModel):
+    items: list[ScreeningSummaryOut]
+    total: int
+    limit: int
+    offset: int
+
+
+class ScreeningPick(_Input):
+    index: int = Field(ge=0, le=limits.MAX_SCREENING_ROWS - 1, strict=True, description="The row's index")
+    trailer_type_id: RecordId | None = Field(
+        default=None, description="The trailer type to assess on; null: the row's own, or its best")
+
+
+class ScreeningAssessmentsRequest(_Input):
+    rows: list[ScreeningPick] = Field(min_length=1, max_length=limits.MAX_SCREENING_ROWS)
+
+
+class ScreeningAssessmentsOut(BaseModel):
+    assessments: list[AssessmentOut] = Field(description="One pending assessment per row picked, in order")
+
+
 class HealthOut(BaseModel):
     status: Literal["ok", "degraded"]
     database: Literal["ok", "unreachable"]
@@ -846,3 +945,19 @@ def webhook_delivery_out(view) -> WebhookDeliveryOut:
 
 def site_out(site) -> SiteOut:
     return SiteOut.model_validate(site, from_attributes=True)
+
+
+def screening_summary_out(screening) -> dict[str, Any]:
+    return {
+        "id": screening.id,
+        "counts": {"rows": screening.row_count, "safe": screening.safe_count, "critical": screening.critical_count,
+                   "unsafe": screening.unsafe_count, "errors": screening.error_count},
+        "formulation": screening.formulation,
+        "software_version": screening.software_version,
+        "created_by": screening.created_by,
+        "created_at": screening.created_at,
+    }
+
+
+def screening_out(screening) -> ScreeningOut:
+    return ScreeningOut(**screening_summary_out(screening), rows=screening.results)

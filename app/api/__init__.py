@@ -2,7 +2,7 @@
 
 from fastapi import APIRouter
 
-from app.api import assessments, cargo, evaluate, health, sites, trailer_types, webhooks
+from app.api import assessments, cargo, evaluate, health, screenings, sites, trailer_types, webhooks
 from app.schemas import ErrorOut
 
 _ERRORS = {
@@ -25,5 +25,6 @@ api_router.include_router(sites.router)
 api_router.include_router(cargo.router)
 api_router.include_router(assessments.router)
 api_router.include_router(evaluate.router)
+api_router.include_router(screenings.router)
 api_router.include_router(webhooks.router)
 api_router.include_router(health.router)

@@ -618,7 +618,8 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSet
     }
 
 
-def _option_order(option: dict[str, Any]) -> tuple:
+def option_order(option: dict[str, Any]) -> tuple:
+    """Best first: fitting before not, then safe, critical, unsafe, each by larger tilt margin."""
     if not option["fits"]:
         return (1, 0, 0.0, option["trailer_type_name"])
     # A rollover has no margin: it sorts after every unit that stays up.
@@ -650,7 +651,7 @@ def trailer_options(
         _option_for(trailer, resolved, settings, formulation, include_towing)
         for trailer in trailer_service.list_trailer_types(session)
     ]
-    options.sort(key=_option_order)
+    options.sort(key=option_order)
     return TrailerOptions(
         cargo=resolved.snapshot(),
         site={"id": settings.site.id, "version": settings.site.version, "name": settings.site.name},

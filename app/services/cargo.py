@@ -20,7 +20,8 @@ from app.schemas import TOLERANCE_FIELDS, CargoFigures, CargoIn, CargoItemIn
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import FieldProblem, InvalidInput, NotFound
-from app.services.physics_inputs import CARGO_FIGURE_FIELDS, core_cargo_of, input_error_to_invalid, parse_values
+from app.services.physics_inputs import (CARGO_FIGURE_FIELDS, core_cargo_of, input_error_to_invalid, parse_values,
+                                         with_consistency)
 
 _SCALAR_FIGURES = tuple(field for field in CARGO_FIGURE_FIELDS if field != "inertia_kgm2")
 
@@ -139,6 +140,11 @@ def new_cargo_record(values: CargoIn, actor: Actor) -> Cargo:
         **{name: getattr(values, name) for name in TOLERANCE_FIELDS},
         created_by=actor.label,
     )
+
+
+def with_consistency_of(problems: list[FieldProblem], cargo_values: Any) -> list[FieldProblem]:
+    """``problems`` of a row that holds a cargo, and the cargo's cross-field ones beside them."""
+    return with_consistency(problems, cargo_values, "cargo")
 
 
 def create_cargo(

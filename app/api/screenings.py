@@ -1,0 +1,76 @@
+from fastapi import APIRouter, Query, Response, status
+
+from app.api.deps import BookingActor, PathId, SessionDep
+from app.api.routing import ApiRoute
+from app.limits import MAX_OFFSET
+from app.schemas import (
+    ScreeningAssessmentsOut,
+    ScreeningAssessmentsRequest,
+    ScreeningList,
+    ScreeningOut,
+    ScreeningRequest,
+    ScreeningSummaryOut,
+    assessment_out,
+    screening_out,
+    screening_summary_out,
+)
+from app.services import screenings
+
+router = APIRouter(prefix="/screenings", tags=["screenings"], route_class=ApiRoute)
+
+
+@router.post(
+    "",
+    response_model=ScreeningOut,
+    status_code=status.HTTP_201_CREATED,
+    operation_id="createScreening",
+    summary="Screen a booking list: every row on its trailer type or on every type, and store the answer",
+    description=(
+        "Up to 2,000 rows of `{booking_ref, cargo, trailer_type_id, site_id}`; the cargo is a single box or "
+        "`items`, `trailer_type_id` null screens the row on every current type (and names the best), "
+        "`site_id` null is the default site. Each row gets, per trailer type, the category, the deciding "
+        "rule in words, the tilt margin, the critical drop and the load checks; a bad row gets its `errors` "
+        "by field and the others are still screened. The envelope, CG tolerances and towing are not part "
+        "of screening (`not_screened`); `assessment_may_be_stricter` says where they could change the "
+        "category. The screening is stored and never changes."
+    ),
+)
+def create_screening(body: ScreeningRequest, session: SessionDep, actor: BookingActor,
+                     response: Response) -> ScreeningOut:
+    screening = screenings.create_screening(session, rows=body.rows, actor=actor)
+    response.headers["Location"] = f"/api/v1/screenings/{screening.id}"
+    return screening_out(screening)
+
+
+@router.get("", response_model=ScreeningList, operation_id="listScreenings",
+            summary="Stored screenings, newest first, with their counts by category")
+def list_screenings(session: SessionDep, actor: BookingActor, limit: int = Query(50, ge=1, le=200),
+                    offset: int = Query(0, ge=0, le=MAX_OFFSET)) -> ScreeningList:
+    items, total = screenings.list_screenings(session, limit=limit, offset=offset)
+    return ScreeningList(items=[ScreeningSummaryOut(**screening_summary_out(s)) for s in items], total=total,
+                         limit=limit, offset=offset)
+
+
+@router.get("/{screening_id}", response_model=ScreeningOut, operation_id="getScreening",
+            summary="One stored screening with every row")
+def get_screening(screening_id: PathId, session: SessionDep, actor: BookingActor) -> ScreeningOut:
+    return screening_out(screenings.get_screening(session, screening_id))
+
+
+@router.post(
+    "/{screening_id}/assessments",
+    response_model=ScreeningAssessmentsOut,
+    status_code=status.HTTP_201_CREATED,
+    operation_id="createAssessmentsFromScreening",
+    summary="Turn rows of a screening into pending assessments",
+    description=(
+        "Each picked row is assessed in full (envelope, CG tolerances and towing included) on the trailer "
+        "type named, or the row's own, or its best, and stored as a pending assessment. Every pick is "
+        "checked first; if one cannot be assessed, none is stored."
+    ),
+)
+def create_assessments_from_screening(screening_id: PathId, body: ScreeningAssessmentsRequest,
+                                      session: SessionDep, actor: BookingActor) -> ScreeningAssessmentsOut:
+    created = screenings.create_assessments(session, screening_id, picks=[p.model_dump() for p in body.rows],
+                                            actor=actor)
+    return ScreeningAssessmentsOut(assessments=[assessment_out(a) for a in created])
