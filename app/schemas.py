@@ -957,7 +957,3 @@ def screening_summary_out(screening) -> dict[str, Any]:
         "created_by": screening.created_by,
         "created_at": screening.created_at,
     }
-
-
-def screening_out(screening) -> ScreeningOut:
-    return ScreeningOut(**screening_summary_out(screening), rows=screening.results)

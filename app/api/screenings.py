@@ -1,3 +1,4 @@
+import orjson
 from fastapi import APIRouter, Query, Response, status
 
 from app.api.deps import BookingActor, PathId, SessionDep
@@ -11,12 +12,20 @@ from app.schemas import (
     ScreeningRequest,
     ScreeningSummaryOut,
     assessment_out,
-    screening_out,
     screening_summary_out,
 )
 from app.services import screenings
 
 router = APIRouter(prefix="/screenings", tags=["screenings"], route_class=ApiRoute)
+
+
+def _screening_response(screening, status_code: int = 200, headers: dict | None = None) -> Response:
+    """A screening as ScreeningOut, from its stored answer as it is: the rows were built to
+    that shape when it was made, and validating 10,000 results again on every read would
+    cost seconds for the largest list."""
+    body = {**ScreeningSummaryOut(**screening_summary_out(screening)).model_dump(mode="json"),
+            "rows": screening.results}
+    return Response(orjson.dumps(body), status_code=status_code, media_type="application/json", headers=headers)
 
 
 @router.post(
@@ -35,11 +44,10 @@ router = APIRouter(prefix="/screenings", tags=["screenings"], route_class=ApiRou
         "category. The screening is stored and never changes."
     ),
 )
-def create_screening(body: ScreeningRequest, session: SessionDep, actor: BookingActor,
-                     response: Response) -> ScreeningOut:
+def create_screening(body: ScreeningRequest, session: SessionDep, actor: BookingActor) -> Response:
     screening = screenings.create_screening(session, rows=body.rows, actor=actor)
-    response.headers["Location"] = f"/api/v1/screenings/{screening.id}"
-    return screening_out(screening)
+    return _screening_response(screening, status.HTTP_201_CREATED,
+                               {"Location": f"/api/v1/screenings/{screening.id}"})
 
 
 @router.get("", response_model=ScreeningList, operation_id="listScreenings",
@@ -53,8 +61,8 @@ def list_screenings(session: SessionDep, actor: BookingActor, limit: int = Query
 
 @router.get("/{screening_id}", response_model=ScreeningOut, operation_id="getScreening",
             summary="One stored screening with every row")
-def get_screening(screening_id: PathId, session: SessionDep, actor: BookingActor) -> ScreeningOut:
-    return screening_out(screenings.get_screening(session, screening_id))
+def get_screening(screening_id: PathId, session: SessionDep, actor: BookingActor) -> Response:
+    return _screening_response(screenings.get_screening(session, screening_id))
 
 
 @router.post(

@@ -9,7 +9,9 @@ each row says so, and says when its assessment may therefore be stricter.
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -182,10 +184,25 @@ def screen_rows(session: Session, rows: Sequence[Any]) -> tuple[list[dict[str, A
     return answers, [None if row.errors else row.values for row in checked]
 
 
+@contextmanager
+def _without_cycle_collection():
+    """The collector paused: screening the largest list makes some hundred thousand small
+    objects and no reference cycles, and the collector's passes over the request's live
+    objects would take a third of its time. It runs again afterwards."""
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if collecting:
+            gc.enable()
+
+
 def create_screening(session: Session, *, rows: Sequence[Any], actor: Actor) -> Screening:
     """Screen a booking list and store the answer."""
     actor.require_role("booking", "Screening a booking list")
-    answers, values = screen_rows(session, rows)
+    with _without_cycle_collection():
+        answers, values = screen_rows(session, rows)
     counts = {category: sum(1 for a in answers if a["category"] == category)
               for category in ("safe", "critical", "unsafe")}
     screening = Screening(
