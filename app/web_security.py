@@ -11,6 +11,7 @@ import json
 import secrets
 
 from asgi_csrf import Errors, asgi_csrf
+from itsdangerous import BadSignature, URLSafeSerializer
 from starlette.datastructures import MutableHeaders
 from starlette.middleware.sessions import SessionMiddleware
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
@@ -21,6 +22,7 @@ CSRF_COOKIE_NAME = "csrftoken"
 CSRF_FORM_FIELD = "csrftoken"
 """asgi-csrf reads the form field of this fixed name from urlencoded and multipart bodies."""
 CSRF_HEADER = "x-csrftoken"
+CSRF_SIGNING_NAMESPACE = "rollover-csrf"
 
 API_PREFIX = "/api/"
 # FastAPI's interactive docs load their own scripts and styles; they get the plain headers
@@ -90,8 +92,37 @@ class SecurityHeadersMiddleware:
         await self.app(scope, receive, send_with_headers)
 
 
+# Forms that upload a file. asgi-csrf cannot read a multipart body with the installed
+# python-multipart (its parser no longer takes a FileClass), so these routes check the same
+# double-submit token themselves, with :func:`upload_token_is_valid`, before reading the file.
+UPLOAD_PATHS = {"/screenings"}
+
+
 def _skip_csrf(scope: Scope) -> bool:
-    return scope.get("path", "").startswith(API_PREFIX)
+    path = scope.get("path", "")
+    if path in UPLOAD_PATHS and _multipart(scope):
+        return True
+    return path.startswith(API_PREFIX)
+
+
+def _multipart(scope: Scope) -> bool:
+    for key, value in scope.get("headers", []):
+        if key == b"content-type":
+            return value.split(b";", 1)[0].strip().lower() == b"multipart/form-data"
+    return False
+
+
+def upload_token_is_valid(cookies: dict[str, str], submitted: str, secret: str) -> bool:
+    """asgi-csrf's double-submit check for an upload form: the form's token is the CSRF
+    cookie's, and the cookie is one this service signed."""
+    cookie = cookies.get(CSRF_COOKIE_NAME, "")
+    if not cookie or not isinstance(submitted, str):
+        return False
+    try:
+        URLSafeSerializer(secret).loads(cookie, CSRF_SIGNING_NAMESPACE)
+    except BadSignature:
+        return False
+    return secrets.compare_digest(submitted, cookie)
 
 
 async def _send_csrf_failed(scope: Scope, send: Send, error: Errors) -> None:
@@ -135,7 +166,7 @@ class CSRFMiddleware:
             cookie_name=CSRF_COOKIE_NAME,
             http_header=CSRF_HEADER,
             signing_secret=secret,
-            signing_namespace="rollover-csrf",
+            signing_namespace=CSRF_SIGNING_NAMESPACE,
             always_protect=ALWAYS_PROTECTED_PATHS,
             skip_if_scope=_skip_csrf,
             cookie_secure=cookie_secure,

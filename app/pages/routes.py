@@ -2,7 +2,7 @@
 
 from fastapi import APIRouter
 
-from app.pages import assessment_pages, auth, catalogue, site_catalogue, webhooks
+from app.pages import assessment_pages, auth, catalogue, screening_pages, site_catalogue, webhooks
 
 router = APIRouter(include_in_schema=False)
 router.include_router(auth.router)
@@ -10,3 +10,4 @@ router.include_router(catalogue.router)
 router.include_router(site_catalogue.router)
 router.include_router(webhooks.router)
 router.include_router(assessment_pages.router)
+router.include_router(screening_pages.router)
