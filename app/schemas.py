@@ -52,6 +52,13 @@ def figure(limit: Limit, description: str, **field_options: Any) -> Any:
 
 _BUILT_IN_ERROR_TYPES = frozenset(ErrorType.__args__)
 
+def optional_figure(limit: Limit, description: str) -> Any:
+    """:func:`figure` for a number that may be absent (null): its range stated on the field
+    itself too, where clients read it, not only inside the number's branch."""
+    return figure(limit, description, default=None,
+                  json_schema_extra={"minimum": limit.minimum, "maximum": limit.maximum})
+
+
 _INERTIA = limits.CARGO["inertia_kgm2"]
 InertiaFigure = Annotated[FiniteFloat, Field(ge=_INERTIA.minimum, le=_INERTIA.maximum)]
 _CARGO = limits.CARGO
@@ -163,23 +170,20 @@ class CargoIn(CargoTolerances):
 
     description: PlainText = Field(default="", max_length=limits.CARGO_DESCRIPTION_LENGTH)
     booking_ref: PlainText | None = Field(default=None, min_length=1, max_length=limits.BOOKING_REF_LENGTH)
-    mass_kg: FiniteFloat | None = figure(_CARGO["mass_kg"], "Cargo mass [kg]; required for a single box",
-                                         default=None)
-    length_m: FiniteFloat | None = figure(_CARGO["length_m"], "Length along the trailer [m]; required for a single box",
-                                          default=None)
-    width_m: FiniteFloat | None = figure(_CARGO["width_m"], "Width across the trailer [m]; required for a single box",
-                                         default=None)
-    height_m: FiniteFloat | None = figure(_CARGO["height_m"], "Height above the deck [m]; required for a single box",
-                                          default=None)
-    cg_lateral_offset_m: FiniteFloat | None = figure(
+    mass_kg: FiniteFloat | None = optional_figure(_CARGO["mass_kg"], "Cargo mass [kg]; required for a single box")
+    length_m: FiniteFloat | None = optional_figure(_CARGO["length_m"],
+                                                   "Length along the trailer [m]; required for a single box")
+    width_m: FiniteFloat | None = optional_figure(_CARGO["width_m"],
+                                                  "Width across the trailer [m]; required for a single box")
+    height_m: FiniteFloat | None = optional_figure(_CARGO["height_m"],
+                                                   "Height above the deck [m]; required for a single box")
+    cg_lateral_offset_m: FiniteFloat | None = optional_figure(
         _CARGO["cg_lateral_offset_m"], "Centre of gravity from the trailer's centreline, + to the right [m]; "
-        "required for a single box", default=None)
-    cg_from_rear_m: FiniteFloat | None = figure(
-        _CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]; required for a single box",
-        default=None)
-    cg_height_above_deck_m: FiniteFloat | None = figure(
-        _CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]; required for a single box",
-        default=None)
+        "required for a single box")
+    cg_from_rear_m: FiniteFloat | None = optional_figure(
+        _CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]; required for a single box")
+    cg_height_above_deck_m: FiniteFloat | None = optional_figure(
+        _CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]; required for a single box")
     inertia_kgm2: tuple[InertiaFigure, InertiaFigure, InertiaFigure] | None = Field(
         default=None,
         description="Measured (Ixx, Iyy, Izz) about the cargo's own centre of gravity "
