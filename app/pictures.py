@@ -198,19 +198,14 @@ def _rotate_about(point, centre, angle_rad):
     return (centre[0] + c * dx - s * dy, centre[1] + s * dx + c * dy)
 
 
-def _cargo_box_lateral(trailer, cargo) -> tuple[float, float]:
-    """Lateral extent of the cargo box in the model frame [m].
-
-    The box is placed centred on its centre of gravity, as the core assumes for a box.
-    """
-    centre = trailer.pivot_track_m / 2.0 + cargo.cg_lateral_offset_m
-    return centre - cargo.width_m / 2.0, centre + cargo.width_m / 2.0
-
-
-def _cargo_box_longitudinal(trailer, cargo) -> tuple[float, float]:
-    """Longitudinal extent of the cargo box, y ahead of the pivot line [m]."""
-    centre = cargo.cg_from_rear_m - trailer.pivot_from_rear_m
-    return centre - cargo.length_m / 2.0, centre + cargo.length_m / 2.0
+def _cargo_boxes(trailer, cargo) -> list[tuple[float, float, float, float, float, float]]:
+    """Each box of the cargo (the one box, or every item) as (left, right, rear, front,
+    bottom above the deck, top above the deck) in the model frame [m]."""
+    centre = trailer.pivot_track_m / 2.0
+    return [(centre + box.lateral_centre_m - box.width_m / 2.0, centre + box.lateral_centre_m + box.width_m / 2.0,
+             box.centre_from_rear_m - trailer.pivot_from_rear_m - box.length_m / 2.0,
+             box.centre_from_rear_m - trailer.pivot_from_rear_m + box.length_m / 2.0,
+             box.base_above_deck_m, box.base_above_deck_m + box.height_m) for box in cargo.footprints()]
 
 
 def _margin_arc(svg: _Svg, pivot, g, margin_deg: float, vertical: float = math.pi / 2) -> None:
@@ -288,8 +283,8 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     centreline = w / 2.0
     # The model's platform is a slab from pivot height up to the deck surface.
     deck_bottom = 0.0
-    cargo_left, cargo_right = _cargo_box_lateral(trailer, cargo)
-    cargo_top = deck_top + cargo.height_m
+    boxes = _cargo_boxes(trailer, cargo)
+    cargo_top = deck_top + max(box[5] for box in boxes)
     g = (unit.r_G_m[0], unit.r_G_m[2])
     drop = result.design_bump_height_m
     drop_on_right = _drawn_side(result) == "right"
@@ -304,8 +299,8 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
 
     deck = [(centreline - half_width, deck_bottom), (centreline + half_width, deck_bottom),
             (centreline + half_width, deck_top), (centreline - half_width, deck_top)]
-    cargo_box = [(cargo_left, deck_top), (cargo_right, deck_top),
-                 (cargo_right, cargo_top), (cargo_left, cargo_top)]
+    cargo_shapes = [[(left, deck_top + bottom), (right, deck_top + bottom), (right, deck_top + top),
+                     (left, deck_top + top)] for left, right, _, _, bottom, top in boxes]
     tilted_g = pose(g)
     tilted_pivot = pose(pivot)
 
@@ -313,7 +308,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     heel_turn, vertical, conditions_caption = standing or (0.0, (0.0, 1.0), "")
     turn_centre = (centreline, ground)
 
-    all_points = deck + cargo_box + [g, (0.0, ground), (w, ground)]
+    all_points = deck + [p for shape in cargo_shapes for p in shape] + [g, (0.0, ground), (w, ground)]
     tilted_points = [pose(p) for p in all_points]
     u_values = [p[0] for p in all_points + tilted_points]
     v_values = [p[1] for p in all_points + tilted_points] + [ground - drop - 0.25]
@@ -358,7 +353,7 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
     svg.polyline([frame(*p) for p in ground_line], stroke=INK, width=2, role="ground-line")
 
     # Rest pose, dashed.
-    for shape in (deck, cargo_box):
+    for shape in (deck, *cargo_shapes):
         svg.polygon([frame(*p) for p in shape], fill="none", stroke=GHOST, width=1.2, dash="5 4")
     for px in (0.0, w):
         svg.circle(frame(px, 0.0), wheel_radius * frame.scale, fill="none", stroke=GHOST,
@@ -373,8 +368,8 @@ def rear_view_svg(trailer, cargo, unit, result, width: int = 560, height: int = 
         centre = frame(*pose((px, 0.0)))
         svg.add("circle", cx=_fmt(centre[0]), cy=_fmt(centre[1]), r="4", fill="#ffffff",
                 stroke=INK, stroke_width="1.5", class_=f"pivot pivot-{label}")
-    svg.polygon([frame(*pose(p)) for p in cargo_box], fill=CARGO_FILL, stroke=CARGO_EDGE,
-                width=1.5, opacity=0.9)
+    for shape in cargo_shapes:
+        svg.polygon([frame(*pose(p)) for p in shape], fill=CARGO_FILL, stroke=CARGO_EDGE, width=1.5, opacity=0.9)
 
     # The 90° line through the tipping axis along the effective vertical, and the line from it to G.
     top = frame(*ninety_top)
@@ -431,8 +426,8 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
     front = trailer.platform_length_m - trailer.pivot_from_rear_m
     half_width = trailer.platform_width_m / 2.0
     centreline = w / 2.0
-    cargo_rear, cargo_front = _cargo_box_longitudinal(trailer, cargo)
-    cargo_left, cargo_right = _cargo_box_lateral(trailer, cargo)
+    boxes = _cargo_boxes(trailer, cargo)
+    cargo_left, cargo_right = min(box[0] for box in boxes), max(box[1] for box in boxes)
 
     # Picture axes: horizontal = y (forward), vertical = x (lateral, A at the top).
     y_min = min(rear, 0.0) - 0.6
@@ -457,9 +452,9 @@ def plan_view_svg(trailer, cargo, unit, result, width: int = 720, height: int = 
     deck = [at(centreline - half_width, rear), at(centreline - half_width, front),
             at(centreline + half_width, front), at(centreline + half_width, rear)]
     svg.polygon(deck, fill="#f5f7fa", stroke=DECK, width=1.5)
-    cargo_box = [at(cargo_left, cargo_rear), at(cargo_left, cargo_front),
-                 at(cargo_right, cargo_front), at(cargo_right, cargo_rear)]
-    svg.polygon(cargo_box, fill=CARGO_FILL, stroke=CARGO_EDGE, width=1.2, opacity=0.55)
+    for left, right, box_rear, box_front, _, _ in boxes:
+        svg.polygon([at(left, box_rear), at(left, box_front), at(right, box_front), at(right, box_rear)],
+                    fill=CARGO_FILL, stroke=CARGO_EDGE, width=1.2, opacity=0.55)
     if c[1] > front:
         svg.line(at(centreline, front), at(*c), stroke=DECK, width=4)
     triangle = [at(0.0, 0.0), at(w, 0.0), at(*c)]
