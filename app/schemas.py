@@ -489,6 +489,8 @@ class GroundContactOut(BaseModel):
     side: Literal["left", "right"] = Field(description="The side whose ground drops, the tipping side")
     touches: bool = Field(description="An outer bottom edge reaches the ground before the unit comes to rest")
     body: Literal["cargo", "platform"] = Field(description="The edge that touches first, or has least clearance")
+    item: int | None = Field(default=None, description="For a cargo of items: the index of the item whose edge it "
+                             "is; null for a one-box cargo or the platform")
     touch_tilt_deg: float | None = Field(
         description="Tilt ϕ at which the first edge would reach the ground [deg]; null if none does before "
         "the unit tips"

@@ -28,6 +28,8 @@ def test_the_yacht_on_its_cradle_is_assessed_and_stored_with_its_items(client, b
     assert response.status_code == 201, response.text
     stored = response.json()
     assert stored["overhang"]["left_m"] == pytest.approx(0.8)
+    for contact in stored["ground_contact"].values():
+        assert contact["item"] == (1 if contact["body"] == "cargo" else None)
     items = stored["inputs"]["cargo"]["items"]
     assert [item["description"] for item in items] == ["cradle", "yacht"]
     assert items[1]["base_above_deck_m"] == 0.4 and items[0]["base_above_deck_m"] == 0.0
