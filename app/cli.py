@@ -10,6 +10,7 @@ import sys
 import tempfile
 import threading
 from contextlib import contextmanager
+from pathlib import Path
 
 from app.services.errors import ServiceError
 from app.settings import get_settings
@@ -116,17 +117,35 @@ def cmd_db_upgrade(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_db_backup(args: argparse.Namespace) -> int:
+    from app.backup import backup
+
+    backup(get_settings().database_url, args.path)
+    print(f"backed up to {args.path}")
+    return 0
+
+
+def cmd_db_restore(args: argparse.Namespace) -> int:
+    from app.backup import restore
+
+    restore(get_settings().database_url, args.path)
+    print(f"restored from {args.path}; `rollover db upgrade` (or serve) brings it to this version's schema")
+    return 0
+
+
 def cmd_api_key_create(args: argparse.Namespace) -> int:
     from app.services.auth import create_api_key
 
     engine, session_factory = _session_factory()
     try:
         with session_factory.begin() as session:
-            created = create_api_key(session, name=args.name, role=args.role, actor=_cli_actor())
+            created = create_api_key(session, name=args.name, role=args.role, actor=_cli_actor(),
+                                     for_user=args.for_user)
             key = created.key
     finally:
         engine.dispose()
-    print(f"Created API key {args.name!r} with role {args.role}. It is shown only now; keep it safe:")
+    person = f" for {args.for_user}" if args.for_user else ""
+    print(f"Created API key {args.name!r} with role {args.role}{person}. It is shown only now; keep it safe:")
     print(key)
     return 0
 
@@ -224,11 +243,22 @@ def build_parser() -> argparse.ArgumentParser:
     upgrade = db.add_parser("upgrade", help="apply the migrations (and the seed data)")
     upgrade.add_argument("revision", nargs="?", default="head")
     upgrade.set_defaults(handler=cmd_db_upgrade)
+    backup = db.add_parser("backup", help="a consistent copy of the database, also while servers write to it")
+    backup.add_argument("path", type=Path, help="the backup file to write (must not exist)")
+    backup.set_defaults(handler=cmd_db_backup)
+    restore = db.add_parser("restore", help="replace the database with a backup; refused while it is in use")
+    restore.add_argument("path", type=Path, help="a file written by rollover db backup")
+    restore.set_defaults(handler=cmd_db_restore)
 
     api_key = commands.add_parser("api-key", help="API keys").add_subparsers(dest="api_key_command", required=True)
     create_key = api_key.add_parser("create", help="create a key; it is printed once, on the last line")
     create_key.add_argument("name")
     create_key.add_argument("--role", required=True, choices=["booking", "approver", "admin"])
+    create_key.add_argument(
+        "--for", dest="for_user", metavar="USER", default=None,
+        help="the user the key acts for (needed for approver and admin keys): nobody decides, with "
+        "their own key, what they created on the pages, nor the reverse",
+    )
     create_key.set_defaults(handler=cmd_api_key_create)
     revoke_key = api_key.add_parser("revoke", help="revoke a key by name")
     revoke_key.add_argument("name")

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from app.limits import CONDITIONS, DEFAULT_MAX_BODY_BYTES
+from app.proxies import TrustedProxies
 
 _SAFETY_MARGIN = CONDITIONS["safety_margin_deg"]
 _DESIGN_BUMP = CONDITIONS["design_bump_height_m"]
@@ -38,8 +40,8 @@ class Settings(BaseSettings):
     # the request's first byte); an idle keep-alive connection closes after the second [s].
     header_timeout_seconds: float = Field(default=10.0, gt=0, allow_inf_nan=False)
     keep_alive_timeout_seconds: int = Field(default=5, ge=1)
-    # PDF reports rendered at once in one server process, and how many more may wait;
-    # beyond that a request gets 503 with Retry-After.
+    # Reports (PDF and HTML) rendered at once in one server process, and how many more may
+    # wait; beyond that a request gets 503 with Retry-After before any of its work is done.
     pdf_renders: int = Field(default=1, ge=1, le=64)
     pdf_render_queue: int = Field(default=4, ge=0, le=1000)
     sqlite_busy_timeout_ms: int = Field(default=5000, ge=0)
@@ -62,14 +64,26 @@ class Settings(BaseSettings):
     # memory back): 0 in either leaves both as the C library has them [bytes].
     allocator_mmap_threshold_bytes: int = Field(default=1 << 20, ge=0, le=1 << 25)
     allocator_trim_threshold_bytes: int = Field(default=16 << 20, ge=0, le=1 << 30)
+    # Each server process runs the integrator once when it starts (app/warm_up.py), and
+    # /readyz answers 503 until it has. false: ready at once, and the first towing request
+    # waits for numba instead.
+    warm_up: bool = True
     # Worker processes of `rollover serve` (uvicorn's process manager). More than one
     # wants PostgreSQL; SQLite allows it with one writer at a time.
     workers: int = Field(default=1, ge=1, le=64)
+    # Threads each worker process gives the towing simulation's speed sweep, whose speeds
+    # run at once. Unset: the machine's cores shared among the workers, at least one each,
+    # so that N workers do not start N × cores threads (towing_thread_count).
+    towing_threads: int | None = Field(default=None, ge=1, le=256)
     # One log event per request, as JSON lines for a log collector or as text for people.
     log_format: Literal["json", "text"] = "text"
     # GET /metrics answers loopback clients only, unless a token is set: then it answers
     # whoever sends `Authorization: Bearer <token>`, and nobody else.
     metrics_token: str | None = Field(default=None, min_length=16)
+    # The reverse proxies in front of the service, whose X-Forwarded-For is believed:
+    # addresses or networks, comma-separated ("127.0.0.1, 10.0.0.0/8"). Empty: none, the
+    # client is the TCP peer. With a proxy, /metrics needs the token (docs/operations.md).
+    trusted_proxies: str = ""
     # Decision webhooks: `rollover serve` runs the sender unless this is false (then run
     # `rollover webhooks run` separately).
     webhook_sender: bool = True
@@ -80,8 +94,34 @@ class Settings(BaseSettings):
     webhook_retry_max_seconds: float = Field(default=3600.0, gt=0.0, le=86400.0, allow_inf_nan=False)
     # Attempts before a delivery is given up as failed.
     webhook_max_attempts: int = Field(default=15, ge=1, le=100)
-    # How long the receiver has to answer one attempt [s].
+    # How long one attempt may take in all: connecting, sending and the answer [s].
     webhook_timeout_seconds: float = Field(default=10.0, gt=0.0, le=300.0, allow_inf_nan=False)
+    # Deliveries in flight at once, each to a different endpoint.
+    webhook_workers: int = Field(default=16, ge=1, le=256)
+    # Ports a webhook URL may use: "80,443" or with ranges, "80,443,8000-8099".
+    webhook_allowed_ports: str = "80,443"
+    # true lets webhooks reach loopback and private addresses (a terminal's own network);
+    # by default the sender only connects to public addresses.
+    webhook_allow_private: bool = False
+
+    @field_validator("webhook_allowed_ports")
+    @classmethod
+    def _ports_readable(cls, value: str) -> str:
+        from app.services.webhook_urls import parse_ports
+
+        if not parse_ports(value):
+            raise ValueError("name at least one port")
+        return value
+
+    @field_validator("trusted_proxies")
+    @classmethod
+    def _proxies_are_addresses(cls, value: str) -> str:
+        TrustedProxies.parse(value)
+        return value
+
+    @property
+    def proxies(self) -> TrustedProxies:
+        return TrustedProxies.parse(self.trusted_proxies)
 
     @model_validator(mode="after")
     def _refuse_default_secret_outside_development(self) -> "Settings":
@@ -98,6 +138,13 @@ class Settings(BaseSettings):
         if self.session_cookie_secure is not None:
             return self.session_cookie_secure
         return self.environment != "development"
+
+    @property
+    def towing_thread_count(self) -> int:
+        """The towing sweep's threads per worker process: the setting, or cores ÷ workers."""
+        if self.towing_threads is not None:
+            return self.towing_threads
+        return max(1, (os.cpu_count() or 1) // self.workers)
 
     @property
     def uses_development_secret(self) -> bool:

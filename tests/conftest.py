@@ -7,7 +7,16 @@ real migrations.
 
 PostgreSQL is expected at ROLLOVER_TEST_POSTGRES_URL (default
 postgresql+psycopg://postgres@127.0.0.1:5432/test). If it is unreachable its tests are
-skipped, except when CI=true, where that is a failure.
+skipped, except when CI=true, where that is a failure. The tests that run on it carry the
+``postgresql`` marker (``-m "not postgresql"`` is the SQLite half, as ``make test-fast`` runs).
+
+The suite runs in parallel (pytest-xdist): each worker process has its own RUN_ID, so its
+PostgreSQL template and databases have names of their own, and its temporary files are
+under its own basetemp.
+
+Passwords are hashed with cheap argon2 parameters in this process (the page tests log in
+hundreds of times); servers the tests start as processes keep the production default,
+which tests/service/test_auth_service.py checks.
 """
 
 from __future__ import annotations
@@ -26,6 +35,8 @@ from pathlib import Path
 
 import httpx
 import pytest
+from pwdlib import PasswordHash
+from pwdlib.hashers.argon2 import Argon2Hasher
 from sqlalchemy import create_engine, text
 from sqlalchemy.engine import make_url
 
@@ -37,8 +48,28 @@ POSTGRES_ADMIN_URL = os.environ.get(
 )
 TEST_SECRET_KEY = "test-secret-key-not-for-production-0123456789"
 RUN_ID = uuid.uuid4().hex[:10]
+"""Drawn once per process, so once per xdist worker too."""
 ROLLOVER = str(Path(sys.executable).parent / "rollover")
 """The ``rollover`` command of the environment the tests run in."""
+
+
+CHEAP_PASSWORD_HASH = PasswordHash((Argon2Hasher(time_cost=1, memory_cost=1024, parallelism=1),))
+"""argon2 at about a millisecond a hash, for the tests' own users; never for a server."""
+
+
+def pytest_configure(config):
+    from app.services import auth
+
+    auth._password_hash = CHEAP_PASSWORD_HASH
+    auth._DUMMY_PASSWORD_HASH = CHEAP_PASSWORD_HASH.hash("not-a-real-password")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        callspec = getattr(item, "callspec", None)
+        values = callspec.params.values() if callspec else ()
+        if any(isinstance(value, str) and value == "postgresql" for value in values):
+            item.add_marker(pytest.mark.postgresql)
 
 
 def _in_ci() -> bool:
@@ -136,7 +167,10 @@ def empty_database_url(request, tmp_path) -> Iterator[str]:
 
 
 def make_settings(database_url: str, **overrides) -> Settings:
-    values = {"database_url": database_url, "environment": "test", "secret_key": TEST_SECRET_KEY}
+    # The apps of the tests are not warmed up (tests/core/test_warm.py and the readiness
+    # tests check the warm-up); servers started as processes are.
+    values = {"database_url": database_url, "environment": "test", "secret_key": TEST_SECRET_KEY,
+              "warm_up": False}
     values.update(overrides)
     return Settings(**values)
 
@@ -174,11 +208,19 @@ def db_session(app):
 
 
 def create_api_key_headers(app, name: str, role: str) -> dict[str, str]:
+    """A key named ``name``; an approver or admin key acts for a user of the same name and
+    role, made here (without a usable password: a hash costs a second on a busy machine)."""
+    from app.db import insert_record
+    from app.models import User
     from app.services.actors import Actor
-    from app.services.auth import create_api_key
+    from app.services.auth import PERSONLESS_KEY_ROLES, create_api_key
 
     with app.state.session_factory.begin() as session:
-        created = create_api_key(session, name=name, role=role, actor=Actor.system("tests"))
+        for_user = None
+        if role not in PERSONLESS_KEY_ROLES:
+            insert_record(session, User(username=name, role=role, password_hash="!", active=True))
+            for_user = name
+        created = create_api_key(session, name=name, role=role, actor=Actor.system("tests"), for_user=for_user)
     return {"Authorization": f"Bearer {created.key}"}
 
 
@@ -244,7 +286,8 @@ def cli_environment(database_url: str) -> dict[str, str]:
 
 @contextmanager
 def served(database_url: str, **settings: str) -> Iterator[str]:
-    """``rollover serve`` in a subprocess on a free port; yields its base URL once healthy.
+    """``rollover serve`` in a subprocess on a free port; yields its base URL once ready
+    (/readyz: warmed up, so that no test's first towing request waits for the compiler).
 
     ``settings`` become ROLLOVER_* environment variables (``worker_threads="2"``).
     """
@@ -259,15 +302,17 @@ def served(database_url: str, **settings: str) -> Iterator[str]:
     )
     base = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.monotonic() + 60
+        deadline = time.monotonic() + 120
         while True:
             assert server.poll() is None, server.stdout.read()
             try:
-                health = httpx.get(f"{base}/healthz", timeout=2)
-                break
-            except httpx.TransportError:
-                assert time.monotonic() < deadline, "the server did not start within 60 s"
+                health = httpx.get(f"{base}/readyz", timeout=2)
+                if health.status_code == 200:
+                    break
                 time.sleep(0.2)
+            except httpx.TransportError:
+                time.sleep(0.2)
+            assert time.monotonic() < deadline, "the server was not ready within 120 s"
         assert health.status_code == 200 and health.json()["database"] == "ok"
         yield base
     finally:

@@ -17,7 +17,6 @@ from app.pages.auth import actor_of, current_user
 from app.pages.rendering import render
 from app.services import booking_files, screenings
 from app.services.errors import InvalidInput, NotFound, ServiceError
-from app.web_security import CSRF_FORM_FIELD, upload_token_is_valid
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
@@ -71,10 +70,6 @@ def excel_template(user: User = Depends(current_user)):
 def upload(request: Request, user: User = Depends(current_user),
            db: Session = Depends(get_session, scope="function"),
            form: FormData = Depends(forms.submitted_form)):
-    if not upload_token_is_valid(request.cookies, form.get(CSRF_FORM_FIELD, ""), request.app.state.settings.secret_key):
-        return render(request, "pages/error.html", status_code=403, user=user, heading="Form expired",
-                      message="The form's security token is missing or out of date. Reload the page and upload "
-                              "the list again.")
     upload_file = form.get("booking_list")
     if not isinstance(upload_file, UploadFile) or not upload_file.filename:
         return _upload_page(request, db, user, problems=["Choose a CSV or Excel file to upload."], status_code=422)

@@ -14,6 +14,7 @@ from rollover_core.unit import TrailerType as CoreTrailerType
 from rollover_core.unit import cargo_consistency_problems
 
 from app import limits
+from app.inertia import CORE_INERTIA_AXES, INERTIA_FIELDS, core_inertia
 from app.services.errors import FieldProblem, InvalidInput, field_path
 
 TRAILER_FIGURE_FIELDS: tuple[str, ...] = tuple(
@@ -42,19 +43,30 @@ def core_cargo_of(values: Mapping[str, Any]) -> CoreCargo:
             except InputError as error:
                 raise InputError(f"items[{index}].{error.field}", error.reason) from None
         return CoreCargo.of_items(built)
-    inertia = values.get("inertia_kgm2")
     return CoreCargo(**{f: values[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"},
-                     inertia_kgm2=tuple(inertia) if inertia is not None else None)
+                     inertia_kgm2=core_inertia_of(values))
 
 
 def _prefixed(prefix: str, field: str) -> str:
     return f"{prefix}.{field}" if prefix else field
 
 
-def input_error_to_invalid(error: InputError, *, cargo_prefix: str = "cargo", trailer_prefix: str = "trailer_type") -> InvalidInput:
-    """Name the request field a core InputError is about (e.g. ``cargo.length_m``)."""
+def named_inertia_field(core_field: str) -> str:
+    """A core error's inertia field (``inertia_kgm2`` or ``inertia_kgm2.Iyy``) as the
+    request's field named by axis; the whole inertia is reported on the roll."""
+    _, _, axis = core_field.partition(".")
+    return CORE_INERTIA_AXES.get(axis, INERTIA_FIELDS[0])
+
+
+def input_error_to_invalid(error: InputError, *, cargo_prefix: str = "cargo", trailer_prefix: str = "trailer_type",
+                           named_inertia: bool = True) -> InvalidInput:
+    """Name the request field a core InputError is about (e.g. ``cargo.length_m``); an
+    inertia problem names the inertia as the request gave it (by axis, or the deprecated
+    tuple)."""
     root = error.field.split(".", 1)[0]
-    if is_cargo_field(error.field):
+    if root == "inertia_kgm2" and named_inertia:
+        field = _prefixed(cargo_prefix, named_inertia_field(error.field))
+    elif is_cargo_field(error.field):
         field = _prefixed(cargo_prefix, error.field)
     elif root in TRAILER_FIGURE_FIELDS or root == "name":
         field = _prefixed(trailer_prefix, error.field)
@@ -87,8 +99,13 @@ def cargo_consistency(values: Any, prefix: str = "cargo") -> list[FieldProblem]:
                 for problem in item_consistency_problems(
                     item.get("height_m"), item.get("cg_height_above_base_m"), item.get("inertia_roll_kgm2"),
                     item.get("inertia_pitch_kgm2"), item.get("inertia_yaw_kgm2"))]
-    return [FieldProblem(_prefixed(prefix, problem.field), problem.reason) for problem in cargo_consistency_problems(
-        values.get("height_m"), values.get("cg_height_above_deck_m"), values.get("inertia_kgm2"))]
+    legacy = values.get("inertia_kgm2")
+    inertia = legacy if legacy is not None else core_inertia(values)
+    problems = cargo_consistency_problems(values.get("height_m"), values.get("cg_height_above_deck_m"), inertia)
+    return [FieldProblem(_prefixed(prefix, named_inertia_field(problem.field)
+                                   if legacy is None and problem.field.startswith("inertia_kgm2") else problem.field),
+                         problem.reason)
+            for problem in problems]
 
 
 def with_consistency(problems: list[FieldProblem], cargo_values: Any, prefix: str = "cargo") -> list[FieldProblem]:
@@ -111,3 +128,18 @@ def parse_values(schema: type[BaseModel], values: Mapping[str, Any] | BaseModel,
         if "cg_height_above_deck_m" in schema.model_fields or "items" in schema.model_fields:
             invalid = InvalidInput(with_consistency(list(invalid.fields), values, prefix))
         raise invalid from None
+
+
+def core_inertia_of(snapshot: Mapping[str, Any]) -> tuple[float, float, float] | None:
+    # Snapshots before the inertia was named by axis hold the core's (Ixx, Iyy, Izz).
+    legacy = snapshot.get("inertia_kgm2")
+    return tuple(legacy) if legacy is not None else core_inertia(snapshot)
+
+
+def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
+    return core_cargo_of(snapshot)
+
+
+def core_trailer(snapshot: dict[str, Any]) -> CoreTrailerType:
+    # Snapshots from before a figure existed lack it; the core's default is what held then.
+    return CoreTrailerType(name=snapshot["name"], **{f: snapshot[f] for f in TRAILER_FIGURE_FIELDS if f in snapshot})

@@ -22,8 +22,17 @@ HIGH_CG_GENERATOR = {
 
 
 def _api_key(database_url: str, name: str, role: str) -> str:
+    person = []
+    if role != "booking":
+        # An approver's key acts for a person.
+        made = subprocess.run(
+            [ROLLOVER, "user", "create", name, "--role", role, "--password-stdin"], input="a-long-password\n",
+            capture_output=True, text=True, env=cli_environment(database_url), timeout=60,
+        )
+        assert made.returncode == 0, made.stderr
+        person = ["--for", name]
     created = subprocess.run(
-        [ROLLOVER, "api-key", "create", name, "--role", role],
+        [ROLLOVER, "api-key", "create", name, "--role", role, *person],
         capture_output=True, text=True, env=cli_environment(database_url), timeout=60,
     )
     assert created.returncode == 0, created.stderr
@@ -85,7 +94,7 @@ def test_the_client_waits_for_the_approval(live_api):
 
     status, lines, err = _finish(client)
     assert status == 0, err
-    assert lines[0].startswith(f"assessment {assessment_id}: safe (within_margins) - At a 0.050 m drop")
+    assert lines[0].startswith(f"assessment {assessment_id}: safe (within_margins) - After a 5 cm drop")
     assert lines[-1].startswith(f"assessment {assessment_id}: approved by api-key:superintendent at ")
     assert lines[-1].endswith("(Lashing plan LP-17 checked)")
 
