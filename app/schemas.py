@@ -185,17 +185,9 @@ class _Input(BaseModel):
             cls.model_rebuild(force=True)
 
 
-class CargoFigures(_Input):
-    mass_kg: FiniteFloat = figure(_CARGO["mass_kg"], "Cargo mass [kg]")
-    length_m: FiniteFloat = figure(_CARGO["length_m"], "Length along the trailer [m]")
-    width_m: FiniteFloat = figure(_CARGO["width_m"], "Width across the trailer [m]")
-    height_m: FiniteFloat = figure(_CARGO["height_m"], "Height above the deck [m]")
-    cg_lateral_offset_m: FiniteFloat = figure(_CARGO["cg_lateral_offset_m"], "Centre of gravity from the trailer's centreline, + to the right [m]"
-    )
-    cg_from_rear_m: FiniteFloat = figure(_CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]"
-    )
-    cg_height_above_deck_m: FiniteFloat = figure(_CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]"
-    )
+class CargoInertia(_Input):
+    """A measured inertia about the cargo's own centre of gravity, by axis; a uniform box when absent."""
+
     inertia_roll_kgm2: InertiaFigure | None = Field(
         default=None,
         description="Measured roll inertia: about the longitudinal axis through the cargo's own centre of "
@@ -230,6 +222,19 @@ class CargoFigures(_Input):
         """The inertia as the physics core takes it, (Ixx, Iyy, Izz); None for a uniform box
         (or an incomplete one, which ``inertia_problems`` reports)."""
         return core_inertia(self.named_inertia())
+
+
+class CargoFigures(CargoInertia):
+    mass_kg: FiniteFloat = figure(_CARGO["mass_kg"], "Cargo mass [kg]")
+    length_m: FiniteFloat = figure(_CARGO["length_m"], "Length along the trailer [m]")
+    width_m: FiniteFloat = figure(_CARGO["width_m"], "Width across the trailer [m]")
+    height_m: FiniteFloat = figure(_CARGO["height_m"], "Height above the deck [m]")
+    cg_lateral_offset_m: FiniteFloat = figure(_CARGO["cg_lateral_offset_m"], "Centre of gravity from the trailer's centreline, + to the right [m]"
+    )
+    cg_from_rear_m: FiniteFloat = figure(_CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]"
+    )
+    cg_height_above_deck_m: FiniteFloat = figure(_CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]"
+    )
 
 
 def _limited(limits, name: str, description: str, **extra):
@@ -307,7 +312,7 @@ def _shape_errors(values: Any) -> list[dict[str, Any]]:
             if values.get(name) is None]
 
 
-class CargoIn(CargoTolerances):
+class CargoIn(CargoInertia, CargoTolerances):
     """A cargo: one box (``mass_kg`` … ``cg_height_above_deck_m``), or ``items``, 1 to 20
     pieces each with its own box and place on the deck. Giving both is refused."""
 
@@ -327,11 +332,6 @@ class CargoIn(CargoTolerances):
         _CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]; required for a single box")
     cg_height_above_deck_m: FiniteFloat | None = optional_figure(
         _CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]; required for a single box")
-    inertia_kgm2: tuple[InertiaFigure, InertiaFigure, InertiaFigure] | None = Field(
-        default=None,
-        description="Measured (Ixx, Iyy, Izz) about the cargo's own centre of gravity "
-        "[kg·m²]; a uniform box is assumed when absent",
-    )
     items: list[CargoItemIn] | None = Field(
         default=None, min_length=limits.MIN_CARGO_ITEMS, max_length=limits.MAX_CARGO_ITEMS,
         description="The cargo's pieces, instead of the single box's figures: combined by mass, centre of "

@@ -21,8 +21,11 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from .assessment import (SIDE_TIE_DEG, SIDES, LoadCheck, SideResult, _prefixed, categorise, check_safety_margin,
-                         conditions_words)
+from .assessment.evaluation import SIDE_TIE_DEG
+from .assessment.rules import categorise
+from .assessment.types import (Contact, ContactBody, LoadCheck, Side, SideResult, Support, WorseSide,
+                               check_safety_margin)
+from .assessment.words import conditions_words, prefixed
 from .batch import bump_batch, critical_bump_heights
 from .bump import DEFAULT_FORMULATION, check_bump_height, check_formulation
 from .conditions import LEVEL, Conditions, resolve
@@ -76,7 +79,7 @@ class Screened:
     phi2_deg: float | None
     worse_side: str | None
     overhang: Overhang | None
-    load_checks: dict | None
+    load_checks: tuple[LoadCheck, ...] | None
 
 
 def _trailer_arrays(trailers, index) -> SimpleNamespace:
@@ -293,7 +296,7 @@ def _screen_fitting(cargoes, trailers, cargo_index, trailer_index, overhang, sit
 
     # Ground contact on each side, its tipping side's edges.
     contacts = {}
-    for index, side in enumerate(SIDES):
+    for index, side in enumerate(("left", "right")):
         edges, most = _edges(trailers, cargoes, cargo_index, trailer_index, mirror=side == "left")
         part = {name: (value[..., index * n:(index + 1) * n]) for name, value in both.items()}
         found = ground_contact_arrays(tuple(part["r_B"]), tuple(part["r_C"]), tuple(part["r_G"]), part["m_G"],
@@ -328,30 +331,31 @@ def _screen_fitting(cargoes, trailers, cargo_index, trailer_index, overhang, sit
     for k in range(n):
         side = worse_side[k]
         critical_k = worse_critical[k]
-        worse = SideResult("right" if side == "either" else side, worse_phi0[k], 0.0, worse_phi2[k],
+        worse = SideResult(Side.RIGHT if side == "either" else Side(side), worse_phi0[k], 0.0, worse_phi2[k],
                            worse_rollover[k], critical_k if math.isfinite(critical_k) else None, 0.0, 0.0, 0.0, 0.0)
-        checks = {
-            "running_gear_a": LoadCheck.of("running_gear_a", loads[0][k], capacities_a[k]),
-            "running_gear_b": LoadCheck.of("running_gear_b", loads[1][k], capacities_a[k]),
-            "coupling": LoadCheck.of("coupling", loads[2][k], capacities_c[k]),
-        }
-        touching = {}
+        checks = (
+            LoadCheck.of(Support.RUNNING_GEAR_A, loads[0][k], capacities_a[k]),
+            LoadCheck.of(Support.RUNNING_GEAR_B, loads[1][k], capacities_a[k]),
+            LoadCheck.of(Support.COUPLING, loads[2][k], capacities_c[k]),
+        )
+        touching = []
         for contact_side, (found, most) in contacts.items():
             if touches[contact_side][k]:
                 edge = int(found["edge"][k])
                 cargo_edge = edge < most
                 tilt = float(found["touch_tilt_deg"][k])
                 clearance = float(found["clearance_at_rest_m"][k])
-                touching[contact_side] = GroundContact(
-                    contact_side, True, "cargo" if cargo_edge else "platform", None if math.isnan(tilt) else tilt,
-                    None if math.isnan(clearance) else clearance, 0.0,
-                    cargoes[cargo_index[k]].footprints()[edge].item if cargo_edge else None)
+                touching.append(Contact(
+                    Side(contact_side), True, ContactBody.CARGO if cargo_edge else ContactBody.PLATFORM,
+                    None if math.isnan(tilt) else tilt, None if math.isnan(clearance) else clearance, 0.0,
+                    cargoes[cargo_index[k]].footprints()[edge].item if cargo_edge else None))
         category, rule, reason = categorise(
             cargo_mass_kg=masses[k], swl_kg=swl[k], stable=stands[k], worse=worse, critical_height_m=lowest[k],
-            design_bump_height_m=d, safety_margin_deg=margin, checks=checks, contacts=touching, worse_side=side)
+            design_bump_height_m=d, safety_margin_deg=margin, checks=checks, contacts=tuple(touching),
+            worse_side=WorseSide(side))
         results[positions[k]] = Screened(
             cargo=int(cargo_index[k]), trailer=int(trailer_index[k]), fits=True, category=category, rule=rule,
-            reason=_prefixed(words, reason), field=None,
+            reason=prefixed(words, reason), field=None,
             tilt_margin_deg=None if worse.rollover else 90.0 - worse.phi2_deg,
             critical_bump_height_m=lowest[k], phi2_deg=worse.phi2_deg, worse_side=side,
             overhang=Overhang(*overhangs[k]), load_checks=checks)

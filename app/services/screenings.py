@@ -129,7 +129,7 @@ def _result(trailer, screened) -> dict[str, Any]:
         "load_checks": None if screened.load_checks is None else {
             support: {"load_kg": check.load_kg, "capacity_kg": check.capacity_kg, "excess_kg": check.excess_kg,
                       "utilisation": check.utilisation}
-            for support, check in screened.load_checks.items()},
+            for support, check in ((check.support.value, check) for check in screened.load_checks)},
     }
 
 

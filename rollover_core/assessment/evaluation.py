@@ -141,7 +141,7 @@ def ground_contacts(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, d: floa
         contact = ground_contact(unit, trailer, cargo, d, formulation, side.value, field)
         found.append(Contact(side=side, touches=bool(contact.touches), body=ContactBody(contact.body),
                              touch_tilt_deg=contact.touch_tilt_deg, clearance_at_rest_m=contact.clearance_at_rest_m,
-                             clearance_before_bump_m=contact.clearance_before_bump_m))
+                             clearance_before_bump_m=contact.clearance_before_bump_m, item=contact.item))
     return GroundContacts(*found)
 
 

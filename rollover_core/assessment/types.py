@@ -291,7 +291,8 @@ class Contact:
     """Ground contact for the bump under one side (:class:`rollover_core.ground_contact.GroundContact`).
     Heights [m], angles [°]: whether an outer edge reaches the ground before the unit
     comes to rest, the tilt at which it would, the clearance at rest (negative: below the
-    ground) and the lowest edge's clearance on level ground."""
+    ground) and the lowest edge's clearance on level ground; ``item`` the index of the cargo
+    item whose edge it is (None for a one-box cargo or the platform)."""
 
     side: Side
     touches: bool
@@ -299,6 +300,7 @@ class Contact:
     touch_tilt_deg: float | None
     clearance_at_rest_m: float | None
     clearance_before_bump_m: float
+    item: int | None = None
 
 
 @dataclass(frozen=True)
