@@ -284,9 +284,9 @@ def _screen_fitting(cargoes, trailers, cargo_index, trailer_index, overhang, sit
     critical = critical.reshape(2, n)
 
     # Statics: the unit stands with the conditions pushing either way (unit_statics).
-    field_tuple = None if field is None else tuple(field)
-    forces = normal_forces(unit, field_tuple)
-    mirrored_forces = normal_forces(unit.mirrored(), field_tuple)
+    # The (3, N) array as it is: a tuple of arrays would be compared with the level field.
+    forces = normal_forces(unit, field)
+    mirrored_forces = normal_forces(unit.mirrored(), field)
     stable = np.logical_and.reduce([np.asarray(f) > 0.0 for f in (*forces, *mirrored_forces)])
     # Load checks: each set with the conditions pushing toward it (load_checks).
     n_a, n_b, n_c = (np.broadcast_to(f, (n,)) for f in forces)

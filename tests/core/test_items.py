@@ -56,8 +56,8 @@ def test_two_equal_halves_side_by_side_assess_as_the_box_they_fill(mass, length,
         assert abs(first.critical_bump_height_m - second.critical_bump_height_m) <= 2e-9
     for edge in ("left_m", "right_m", "rear_m", "front_m"):
         assert _close(getattr(first.overhang, edge), getattr(second.overhang, edge))
-    for side in ("left", "right"):
-        assert first.ground_contact[side].touches == second.ground_contact[side].touches
+    for one_side, other_side in zip(first.ground_contact, second.ground_contact):
+        assert one_side.touches == other_side.touches
 
 
 def test_moving_an_item_moves_the_cg_as_the_hand_formula_says():
@@ -105,7 +105,7 @@ def test_the_yacht_on_its_cradle_is_assessed_with_the_hull_overhanging_and_the_c
                     cg_from_rear_m=6.1, cg_height_above_deck_m=cargo.cg_height_above_deck_m)
     # A single enclosing box would put the hull's edge on the deck: less clearance at rest.
     boxed = assess(HOUCON_40, one_box)
-    assert result.ground_contact["right"].clearance_at_rest_m > boxed.ground_contact["right"].clearance_at_rest_m
+    assert result.ground_contact.right.clearance_at_rest_m > boxed.ground_contact.right.clearance_at_rest_m
 
 
 def test_an_item_beyond_the_overhang_limit_is_named():

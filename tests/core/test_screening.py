@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from rollover_core.assessment import assess
+from rollover_core.assessment import Criteria, Detail, Site, assess
 from rollover_core.conditions import Conditions
 from rollover_core.errors import InputError
 from rollover_core.items import CargoItem
@@ -60,8 +60,9 @@ def test_every_combination_agrees_with_the_scalar_assessment(site, rules_expecte
     for result, c, t in zip(screened, cargo_index, trailer_index):
         assert (result.cargo, result.trailer) == (c, t)
         try:
-            expected = assess(TRAILERS[t], cargoes[c], site.design_bump_height_m, site.safety_margin_deg,
-                              site.formulation, conditions=site.conditions)
+            expected = assess(TRAILERS[t], cargoes[c],
+                              Criteria(site.design_bump_height_m, site.safety_margin_deg, site.formulation),
+                              Site(conditions=site.conditions), Detail.VERDICT)
         except InputError as error:
             assert not result.fits and result.field == error.field and result.reason == error.reason
             rules.add("does_not_fit")
@@ -77,8 +78,7 @@ def test_every_combination_agrees_with_the_scalar_assessment(site, rules_expecte
             # Both solvers narrow the crossing to 1e-9 m.
             assert result.critical_bump_height_m == pytest.approx(expected.critical_bump_height_m, abs=1e-9)
         assert result.overhang == expected.overhang
-        for support, check in expected.load_checks.items():
-            assert result.load_checks[support] == check
+        assert result.load_checks == tuple(expected.load_checks)
     assert rules_expected <= rules, rules
 
 
