@@ -295,7 +295,9 @@ class CargoItemIn(_Input):
 
 CARGO_ITEM_FIELDS: tuple[str, ...] = tuple(CargoItemIn.model_fields)
 SINGLE_BOX_FIELDS: tuple[str, ...] = tuple(CargoFigures.model_fields)
-_REQUIRED_BOX_FIELDS = tuple(name for name in SINGLE_BOX_FIELDS if name != "inertia_kgm2")
+# A measured inertia is optional for a box (a uniform one when absent), but no field of a box
+# goes with items.
+_REQUIRED_BOX_FIELDS = tuple(name for name in SINGLE_BOX_FIELDS if name not in CargoInertia.model_fields)
 
 
 def _shape_errors(values: Any) -> list[dict[str, Any]]:
