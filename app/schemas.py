@@ -148,7 +148,8 @@ def optional_figure(limit: Limit, description: str) -> Any:
     """:func:`figure` for a number that may be absent (null): its range stated on the field
     itself too, where clients read it, not only inside the number's branch."""
     return figure(limit, description, default=None,
-                  json_schema_extra={"minimum": limit.minimum, "maximum": limit.maximum})
+                  json_schema_extra={("exclusiveMinimum" if limit.above_minimum else "minimum"): limit.minimum,
+                                     "maximum": limit.maximum})
 
 
 _INERTIA = limits.CARGO["inertia_kgm2"]
@@ -920,14 +921,14 @@ class ScreeningResultOut(BaseModel):
     trailer_type_id: int
     trailer_type_name: str
     fits: bool = Field(description="The cargo stands on this deck within its limits; if not, `reason` says why")
-    category: Literal["safe", "critical", "unsafe"] | None
-    rule: str | None
+    category: Category | None
+    rule: Rule | None
     reason: str
     field: str | None = Field(description="When the cargo does not fit: the cargo field that decides it")
     tilt_margin_deg: float | None = Field(description="90° − ϕ2 on the worse side [deg]; null on rollover")
     critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
     phi2_deg: float | None
-    worse_side: str | None
+    worse_side: WorseSide | None
     load_checks: dict[str, LoadCheckOut] | None
 
 
@@ -940,7 +941,7 @@ class ScreeningRowOut(BaseModel):
     index: int = Field(description="The row's place in the list, from 0")
     booking_ref: str | None
     site_id: int | None = Field(description="The site profile version screened on")
-    category: Literal["safe", "critical", "unsafe"] | None = Field(
+    category: Category | None = Field(
         description="The category on the trailer type asked for, or on the best one; null for a bad row or "
         "when the cargo fits no type")
     results: list[ScreeningResultOut]

@@ -1,7 +1,9 @@
 import orjson
 from fastapi import APIRouter, Query, Response, status
 
-from app.api.deps import BookingActor, PathId, SessionDep
+from app.api.contract import IDEMPOTENCY_CONFLICT, errors, reading, with_headers
+from app.api.deps import BookingActor, IdempotencyKey, PathId, SessionDep
+from app.api.idempotent import creating
 from app.api.routing import ApiRoute
 from app.limits import MAX_OFFSET
 from app.schemas import (
@@ -15,6 +17,7 @@ from app.schemas import (
     screening_summary_out,
 )
 from app.services import screenings
+from app.services.idempotency import run_once
 
 router = APIRouter(prefix="/screenings", tags=["screenings"], route_class=ApiRoute)
 
@@ -41,17 +44,26 @@ def _screening_response(screening, status_code: int = 200, headers: dict | None 
         "rule in words, the tilt margin, the critical drop and the load checks; a bad row gets its `errors` "
         "by field and the others are still screened. The envelope, CG tolerances and towing are not part "
         "of screening (`not_screened`); `assessment_may_be_stricter` says where they could change the "
-        "category. The screening is stored and never changes."
+        "category. The screening is stored and never changes. With an `Idempotency-Key`, a repeat of the "
+        "same request answers 200 with the first screening and `Idempotent-Replayed: true`."
     ),
+    responses=creating(errors(400, 401, 409, 413, 415, 422, conflict=IDEMPOTENCY_CONFLICT), ScreeningOut),
 )
-def create_screening(body: ScreeningRequest, session: SessionDep, actor: BookingActor) -> Response:
-    screening = screenings.create_screening(session, rows=body.rows, actor=actor)
-    return _screening_response(screening, status.HTTP_201_CREATED,
-                               {"Location": f"/api/v1/screenings/{screening.id}"})
+def create_screening(body: ScreeningRequest, session: SessionDep, actor: BookingActor,
+                     idempotency_key: IdempotencyKey = None) -> Response:
+    once = run_once(session, actor=actor, key=idempotency_key, operation="createScreening",
+                    request=body.model_dump(mode="json"),
+                    run=lambda: screenings.create_screening(session, rows=body.rows, actor=actor).id)
+    headers = {"Location": f"/api/v1/screenings/{once.record_id}"}
+    if once.replayed:
+        headers["Idempotent-Replayed"] = "true"
+    return _screening_response(screenings.get_screening(session, once.record_id),
+                               status.HTTP_200_OK if once.replayed else status.HTTP_201_CREATED, headers)
 
 
 @router.get("", response_model=ScreeningList, operation_id="listScreenings",
-            summary="Stored screenings, newest first, with their counts by category")
+            summary="Stored screenings, newest first, with their counts by category",
+            responses=with_headers(reading(), 200, "ETag"))
 def list_screenings(session: SessionDep, actor: BookingActor, limit: int = Query(50, ge=1, le=200),
                     offset: int = Query(0, ge=0, le=MAX_OFFSET)) -> ScreeningList:
     items, total = screenings.list_screenings(session, limit=limit, offset=offset)
@@ -60,7 +72,7 @@ def list_screenings(session: SessionDep, actor: BookingActor, limit: int = Query
 
 
 @router.get("/{screening_id}", response_model=ScreeningOut, operation_id="getScreening",
-            summary="One stored screening with every row")
+            summary="One stored screening with every row", responses=with_headers(reading(404), 200, "ETag"))
 def get_screening(screening_id: PathId, session: SessionDep, actor: BookingActor) -> Response:
     return _screening_response(screenings.get_screening(session, screening_id))
 
@@ -69,13 +81,14 @@ def get_screening(screening_id: PathId, session: SessionDep, actor: BookingActor
     "/{screening_id}/assessments",
     response_model=ScreeningAssessmentsOut,
     status_code=status.HTTP_201_CREATED,
-    operation_id="createAssessmentsFromScreening",
+    operation_id="assessScreeningRows",
     summary="Turn rows of a screening into pending assessments",
     description=(
         "Each picked row is assessed in full (envelope, CG tolerances and towing included) on the trailer "
         "type named, or the row's own, or its best, and stored as a pending assessment. Every pick is "
         "checked first; if one cannot be assessed, none is stored."
     ),
+    responses=errors(400, 401, 404, 413, 415, 422),
 )
 def create_assessments_from_screening(screening_id: PathId, body: ScreeningAssessmentsRequest,
                                       session: SessionDep, actor: BookingActor) -> ScreeningAssessmentsOut:

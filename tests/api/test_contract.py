@@ -18,7 +18,8 @@ OPERATIONS = {
     "getAssessment", "approveAssessment", "rejectAssessment", "getAssessmentReportPdf", "getAssessmentReportHtml",
     "evaluateAssessment", "listTrailerOptions", "listWebhooks", "createWebhook",
     "changeWebhook", "getWebhook", "rotateWebhookSecret", "sendTestWebhookEvent", "listWebhookDeliveries",
-    "redeliverWebhookDelivery", "getHealth", "getServerHealth", "getReadiness",
+    "redeliverWebhookDelivery", "getHealth", "getServerHealth", "getReadiness", "createScreening",
+    "listScreenings", "getScreening", "assessScreeningRows",
 }
 
 
