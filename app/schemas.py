@@ -922,7 +922,8 @@ class ScreeningResultOut(BaseModel):
     trailer_type_name: str
     fits: bool = Field(description="The cargo stands on this deck within its limits; if not, `reason` says why")
     category: Category | None
-    rule: Rule | None
+    rule: Rule | Literal["does_not_fit"] = Field(
+        description="The rule that decided the category, or does_not_fit when the cargo does not stand on this deck")
     reason: str
     field: str | None = Field(description="When the cargo does not fit: the cargo field that decides it")
     tilt_margin_deg: float | None = Field(description="90° − ϕ2 on the worse side [deg]; null on rollover")

@@ -142,6 +142,19 @@ def record(base_url: str, database_url: str) -> dict[str, dict[str, Any]]:
             {"comment": "Centre of gravity not confirmed by the shipper"})
         run("getAssessmentReportPdf", "GET", f"/api/v1/assessments/{created['id']}/report.pdf", booking)
         run("getAssessmentReportHtml", "GET", f"/api/v1/assessments/{created['id']}/report.html", booking)
+        screening = run("createScreening", "POST", "/api/v1/screenings", booking, {"rows": [
+            {"booking_ref": "BK-1001", "cargo": CARGO, "trailer_type_id": trailers[0]["id"]},
+            {"booking_ref": "BK-1002", "cargo": {"items": [
+                {"description": "Cradle", "mass_kg": 2000.0, "length_m": 8.0, "width_m": 2.4, "height_m": 0.6,
+                 "centre_from_rear_m": 6.1, "centre_lateral_offset_m": 0.0},
+                {"description": "Yacht", "mass_kg": 18000.0, "length_m": 11.0, "width_m": 3.0, "height_m": 4.0,
+                 "centre_from_rear_m": 6.1, "centre_lateral_offset_m": 0.0, "base_above_deck_m": 0.4,
+                 "cg_height_above_base_m": 1.6}]}, "trailer_type_id": None},
+        ]})
+        run("listScreenings", "GET", "/api/v1/screenings", booking, params={"limit": 1})
+        run("getScreening", "GET", f"/api/v1/screenings/{screening['id']}", booking)
+        run("assessScreeningRows", "POST", f"/api/v1/screenings/{screening['id']}/assessments", booking,
+            {"rows": [{"index": 1}]})
         endpoint = run("createWebhook", "POST", "/api/v1/webhooks", admin,
                        {"url": "https://booking.example.com/rollover-events", "events": ["assessment.approved"],
                         "secret": "example-secret-0123456789abcdef", "description": "Booking system"})

@@ -3,6 +3,7 @@ from fastapi import APIRouter, Query, Response, status
 
 from app.api.contract import IDEMPOTENCY_CONFLICT, errors, reading, with_headers
 from app.api.deps import BookingActor, IdempotencyKey, PathId, SessionDep
+from app.api.evaluate import ASSESSING_CONFLICT
 from app.api.idempotent import creating
 from app.api.routing import ApiRoute
 from app.limits import MAX_OFFSET
@@ -88,7 +89,7 @@ def get_screening(screening_id: PathId, session: SessionDep, actor: BookingActor
         "type named, or the row's own, or its best, and stored as a pending assessment. Every pick is "
         "checked first; if one cannot be assessed, none is stored."
     ),
-    responses=errors(400, 401, 404, 413, 415, 422),
+    responses=errors(400, 401, 404, 409, 413, 415, 422, conflict=ASSESSING_CONFLICT),
 )
 def create_assessments_from_screening(screening_id: PathId, body: ScreeningAssessmentsRequest,
                                       session: SessionDep, actor: BookingActor) -> ScreeningAssessmentsOut:

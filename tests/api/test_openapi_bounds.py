@@ -119,7 +119,10 @@ def _error_field(bound: Bound) -> str:
     for index, part in enumerate(parts[:-1]):
         if part == "inertia_kgm2":
             parts[index + 1] = _INERTIA_AXES[int(parts[index + 1])]
-    return ".".join(parts) if bound.where == "body" else bound.field
+    if bound.where != "body":
+        return bound.field
+    # A list's element as the service names it: rows[0].index.
+    return "".join(f"[{part}]" if part.isdigit() else (f".{part}" if i else part) for i, part in enumerate(parts))
 
 
 class Requests:
@@ -149,6 +152,10 @@ class Requests:
         if "{cargo_id}" in path:
             values["cargo_id"] = self.client.post("/api/v1/cargo", json=self.examples["createCargo"]["request"],
                                                   headers=self.keys["booking"]).json()["id"]
+        if "{screening_id}" in path:
+            values["screening_id"] = self.client.post(
+                "/api/v1/screenings", json=self.examples["createScreening"]["request"],
+                headers=self.keys["booking"]).json()["id"]
         if "{endpoint_id}" in path:
             values["endpoint_id"] = self.client.post(
                 "/api/v1/webhooks", json=self.examples["createWebhook"]["request"], headers=admin).json()["id"]
