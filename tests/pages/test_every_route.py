@@ -26,6 +26,9 @@ from app.services.webhooks import EndpointValues, register_endpoint, send_test_e
 from .conftest import make_page_settings
 from .helpers import GENERATOR_FORM, PASSWORDS, PageClient
 
+BOOKING_LIST = ("booking_ref,description,mass_kg,length_m,width_m,height_m,cg_lateral_offset_m,cg_from_rear_m,"
+                "cg_height_above_deck_m,trailer_type_id,site_id\nBK-1001,Diesel generator set,40000,6,2.4,3.2,0,4,1.2,2,\n"
+                ).encode()
 HUGE_IDS = ("2147483648", "9223372036854775808", "1" + "0" * 20)
 NUL = "bad\x00text"
 CARGO = {
@@ -57,6 +60,9 @@ class Case:
     no_input: bool = False  # takes nothing from the request that could be poisoned
     refusal: tuple[int, ...] = (422,)
     errors_in_json: bool = False  # the refusal names the field in {"errors": {field: message}}
+    files: dict[str, tuple[str, bytes, str]] | None = None  # page: files uploaded with the form
+    # A booking list: a bad row is answered with the others, its errors naming the field.
+    errors_in_rows: bool = False
 
 
 def _trailer_body(world) -> dict:
@@ -112,6 +118,12 @@ CASES: dict[tuple[str, str], Case] = {
     ("POST", "/api/v1/webhooks/{endpoint_id}/test"): Case(success=(202,)),
     ("GET", "/api/v1/webhooks/{endpoint_id}/deliveries"): Case(),
     ("POST", "/api/v1/webhooks/{endpoint_id}/deliveries/{delivery_id}/redeliver"): Case(success=(202,)),
+    ("POST", "/api/v1/screenings"): Case(body={"rows": [{"booking_ref": "BK-1001", "cargo": CARGO,
+                                                          "trailer_type_id": None}]},
+                                         refusal=(201,), errors_in_rows=True),
+    ("GET", "/api/v1/screenings"): Case(),
+    ("GET", "/api/v1/screenings/{screening_id}"): Case(),
+    ("POST", "/api/v1/screenings/{screening_id}/assessments"): Case(body={"rows": [{"index": 0}]}),
     ("GET", "/api/v1/healthz"): Case(),
     ("GET", "/healthz"): Case(),
     # Ready at once: the page settings skip the warm-up (see the world fixture).
@@ -156,6 +168,14 @@ CASES: dict[tuple[str, str], Case] = {
     ("POST", "/assessments/{assessment_id}/reject"): Case(api=False, form={"comment": "no"}),
     ("GET", "/assessments/{assessment_id}/report"): Case(api=False),
     ("GET", "/assessments/{assessment_id}/report.pdf"): Case(api=False),
+    ("GET", "/screenings"): Case(api=False),
+    ("GET", "/screenings/template.csv"): Case(api=False, no_input=True),
+    ("GET", "/screenings/template.xlsx"): Case(api=False, no_input=True),
+    ("POST", "/screenings"): Case(api=False, form={}, files={"booking_list": ("list.csv", BOOKING_LIST, "text/csv")}),
+    ("GET", "/screenings/{screening_id}"): Case(api=False),
+    ("GET", "/screenings/{screening_id}/results.csv"): Case(api=False),
+    ("GET", "/screenings/{screening_id}/results.xlsx"): Case(api=False),
+    ("POST", "/screenings/{screening_id}/assessments"): Case(api=False, form={"row": "0"}),
 }
 
 
@@ -236,7 +256,7 @@ class World:
             return self.page.http.request(method, path, headers=self.api_headers, json=body, params=params)
         if method == "GET":
             return self.page.http.get(path, params=params)
-        return self.page.post_form(path, body)
+        return self.page.post_form(path, body, files=case.files)
 
 
 @pytest.fixture
@@ -259,7 +279,11 @@ def world(page_app) -> World:
     page_app.state.warm_up.skip()
     page = PageClient(page_app)
     assert page.login("adam").status_code == 303
-    return World(page=page, api_headers={"Authorization": f"Bearer {key}"}, ids=ids)
+    headers = {"Authorization": f"Bearer {key}"}
+    screening = page.http.post("/api/v1/screenings", headers=headers,
+                               json={"rows": [{"booking_ref": "BK-1001", "cargo": CARGO, "trailer_type_id": 2}]})
+    assert screening.status_code == 201, screening.text
+    return World(page=page, api_headers=headers, ids=ids | {"screening_id": screening.json()["id"]})
 
 
 def _text_leaves(value, path=()):
@@ -339,6 +363,11 @@ def test_no_route_answers_500_and_text_and_ids_are_checked(request, world, page_
         check(label, response, case.refusal)
         if case.errors_in_json and leaf[0] not in response.json()["errors"]:
             problems.append(f"{label}: not named in {response.json()['errors']}")
+        if case.errors_in_rows:
+            row = response.json()["rows"][leaf[1]]
+            named = [error["field"] for error in row["errors"]]
+            if ".".join(map(str, leaf[2:])) not in named or row["results"]:
+                problems.append(f"{label}: not named in the row's errors {named}, or the row was screened")
     # The valid request (a decision can be made once) ...
     check("valid request", world.send(case, method, world.path(template), body=body), case.success)
     # ... and a NUL in a value that chooses, which may then pick no choice and succeed; a
