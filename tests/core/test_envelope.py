@@ -134,7 +134,10 @@ def test_every_envelope_value_keeps_the_category_and_a_little_more_does_not(setu
         at = Site(conditions=SEARCHED[name](site.conditions, limit.value), tolerances=site.tolerances)
         if limit.bounded_by == Bound.RANGE:
             assert limit.value == end
-            assert category_of(trailer, cargo, criteria, at).rank <= category.rank, name
+            # Nothing is worse than unsafe, and at the range's end the wind on a light unit
+            # may be past what the model takes (more than 1 g): no probe there.
+            if category != Category.UNSAFE:
+                assert category_of(trailer, cargo, criteria, at).rank <= category.rank, name
             continue
         here = category_of(trailer, cargo, criteria, at)
         beyond = limit.value + 2.0 * ENVELOPE_RESOLUTION * end
