@@ -301,9 +301,8 @@ def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
     centreline = w / 2.0
     # The model's platform is a slab from pivot height up to the deck surface.
     deck_bottom = 0.0
-    cargo = geometry.cargo[0]
-    cargo_left, cargo_right = cargo.x_min_m, cargo.x_max_m
-    cargo_top = cargo.z_max_m
+    boxes = geometry.cargo
+    cargo_top = max(box.z_max_m for box in boxes)
     g = (geometry.cg_m[0], geometry.cg_m[2])
     drop = result.design_bump_height_m
     drop_on_right = _drawn_side(result) == "right"
@@ -318,8 +317,8 @@ def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
 
     deck = [(platform.x_min_m, deck_bottom), (platform.x_max_m, deck_bottom),
             (platform.x_max_m, deck_top), (platform.x_min_m, deck_top)]
-    cargo_box = [(cargo_left, cargo.z_min_m), (cargo_right, cargo.z_min_m),
-                 (cargo_right, cargo_top), (cargo_left, cargo_top)]
+    cargo_shapes = [[(box.x_min_m, box.z_min_m), (box.x_max_m, box.z_min_m), (box.x_max_m, box.z_max_m),
+                     (box.x_min_m, box.z_max_m)] for box in boxes]
     tilted_g = pose(g)
     tilted_pivot = pose(pivot)
 
@@ -327,7 +326,7 @@ def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
     heel_turn, vertical, conditions_caption = standing or (0.0, (0.0, 1.0), "")
     turn_centre = (centreline, ground)
 
-    all_points = deck + cargo_box + [g, (0.0, ground), (w, ground)]
+    all_points = deck + [p for shape in cargo_shapes for p in shape] + [g, (0.0, ground), (w, ground)]
     tilted_points = [pose(p) for p in all_points]
     u_values = [p[0] for p in all_points + tilted_points]
     v_values = [p[1] for p in all_points + tilted_points] + [ground - drop - 0.25]
@@ -372,7 +371,7 @@ def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
     svg.polyline([frame(*p) for p in ground_line], stroke=INK, width=2, role="ground-line")
 
     # Rest pose, dashed.
-    for shape in (deck, cargo_box):
+    for shape in (deck, *cargo_shapes):
         svg.polygon([frame(*p) for p in shape], fill="none", stroke=GHOST, width=1.2, dash="5 4")
     for px in (0.0, w):
         svg.circle(frame(px, 0.0), wheel_radius * frame.scale, fill="none", stroke=GHOST,
@@ -387,8 +386,8 @@ def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
         centre = frame(*pose((px, 0.0)))
         svg.add("circle", cx=_fmt(centre[0]), cy=_fmt(centre[1]), r="4", fill="#ffffff",
                 stroke=INK, stroke_width="1.5", class_=f"pivot pivot-{label}")
-    svg.polygon([frame(*pose(p)) for p in cargo_box], fill=CARGO_FILL, stroke=CARGO_EDGE,
-                width=1.5, opacity=0.9)
+    for shape in cargo_shapes:
+        svg.polygon([frame(*pose(p)) for p in shape], fill=CARGO_FILL, stroke=CARGO_EDGE, width=1.5, opacity=0.9)
 
     # The 90° line through the tipping axis along the effective vertical, and the line from it to G.
     top = frame(*ninety_top)
@@ -447,9 +446,8 @@ def plan_view_svg(result: Verdict, width: int = 720, height: int = 260) -> str:
     platform = geometry.platform
     rear, front = platform.y_min_m, platform.y_max_m
     centreline = w / 2.0
-    cargo = geometry.cargo[0]
-    cargo_rear, cargo_front = cargo.y_min_m, cargo.y_max_m
-    cargo_left, cargo_right = cargo.x_min_m, cargo.x_max_m
+    boxes = geometry.cargo
+    cargo_left, cargo_right = min(box.x_min_m for box in boxes), max(box.x_max_m for box in boxes)
 
     # Picture axes: horizontal = y (forward), vertical = x (lateral, A at the top).
     y_min = min(rear, 0.0) - 0.6
@@ -474,9 +472,10 @@ def plan_view_svg(result: Verdict, width: int = 720, height: int = 260) -> str:
     deck = [at(platform.x_min_m, rear), at(platform.x_min_m, front),
             at(platform.x_max_m, front), at(platform.x_max_m, rear)]
     svg.polygon(deck, fill="#f5f7fa", stroke=DECK, width=1.5)
-    cargo_box = [at(cargo_left, cargo_rear), at(cargo_left, cargo_front),
-                 at(cargo_right, cargo_front), at(cargo_right, cargo_rear)]
-    svg.polygon(cargo_box, fill=CARGO_FILL, stroke=CARGO_EDGE, width=1.2, opacity=0.55)
+    for box in boxes:
+        svg.polygon([at(box.x_min_m, box.y_min_m), at(box.x_min_m, box.y_max_m), at(box.x_max_m, box.y_max_m),
+                     at(box.x_max_m, box.y_min_m)],
+                    fill=CARGO_FILL, stroke=CARGO_EDGE, width=1.2, opacity=0.55)
     if c[1] > front:
         svg.line(at(centreline, front), at(*c), stroke=DECK, width=4)
     triangle = [at(0.0, 0.0), at(w, 0.0), at(*c)]

@@ -11,8 +11,9 @@ from datetime import datetime
 from enum import StrEnum
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict, WithJsonSchema
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict, ValidationError, WithJsonSchema, model_validator
 from pydantic_core import PydanticCustomError
+from pydantic_core.core_schema import ErrorType
 from rollover_core.bump import DEFAULT_FORMULATION
 
 from app import limits
@@ -141,6 +142,16 @@ def figure(limit: Limit, description: str, **field_options: Any) -> Any:
     return Field(**limit.field_bounds(), description=description, **field_options)
 
 
+_BUILT_IN_ERROR_TYPES = frozenset(ErrorType.__args__)
+
+def optional_figure(limit: Limit, description: str) -> Any:
+    """:func:`figure` for a number that may be absent (null): its range stated on the field
+    itself too, where clients read it, not only inside the number's branch."""
+    return figure(limit, description, default=None,
+                  json_schema_extra={("exclusiveMinimum" if limit.above_minimum else "minimum"): limit.minimum,
+                                     "maximum": limit.maximum})
+
+
 _INERTIA = limits.CARGO["inertia_kgm2"]
 InertiaFigure = Annotated[FiniteFloat, Field(**_INERTIA.field_bounds())]
 # Three numbers, each checked by its axis (a missing one is named: inertia_kgm2.Izz); in the
@@ -175,17 +186,9 @@ class _Input(BaseModel):
             cls.model_rebuild(force=True)
 
 
-class CargoFigures(_Input):
-    mass_kg: FiniteFloat = figure(_CARGO["mass_kg"], "Cargo mass [kg]")
-    length_m: FiniteFloat = figure(_CARGO["length_m"], "Length along the trailer [m]")
-    width_m: FiniteFloat = figure(_CARGO["width_m"], "Width across the trailer [m]")
-    height_m: FiniteFloat = figure(_CARGO["height_m"], "Height above the deck [m]")
-    cg_lateral_offset_m: FiniteFloat = figure(_CARGO["cg_lateral_offset_m"], "Centre of gravity from the trailer's centreline, + to the right [m]"
-    )
-    cg_from_rear_m: FiniteFloat = figure(_CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]"
-    )
-    cg_height_above_deck_m: FiniteFloat = figure(_CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]"
-    )
+class CargoInertia(_Input):
+    """A measured inertia about the cargo's own centre of gravity, by axis; a uniform box when absent."""
+
     inertia_roll_kgm2: InertiaFigure | None = Field(
         default=None,
         description="Measured roll inertia: about the longitudinal axis through the cargo's own centre of "
@@ -222,6 +225,19 @@ class CargoFigures(_Input):
         return core_inertia(self.named_inertia())
 
 
+class CargoFigures(CargoInertia):
+    mass_kg: FiniteFloat = figure(_CARGO["mass_kg"], "Cargo mass [kg]")
+    length_m: FiniteFloat = figure(_CARGO["length_m"], "Length along the trailer [m]")
+    width_m: FiniteFloat = figure(_CARGO["width_m"], "Width across the trailer [m]")
+    height_m: FiniteFloat = figure(_CARGO["height_m"], "Height above the deck [m]")
+    cg_lateral_offset_m: FiniteFloat = figure(_CARGO["cg_lateral_offset_m"], "Centre of gravity from the trailer's centreline, + to the right [m]"
+    )
+    cg_from_rear_m: FiniteFloat = figure(_CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]"
+    )
+    cg_height_above_deck_m: FiniteFloat = figure(_CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]"
+    )
+
+
 def _limited(limits, name: str, description: str, **extra):
     limit = limits[name]
     return Field(description=f"{description}; {limit.words()}", **limit.field_bounds(), **extra)
@@ -245,9 +261,113 @@ class CargoTolerances(_Input):
 TOLERANCE_FIELDS: tuple[str, ...] = tuple(CargoTolerances.model_fields)
 
 
-class CargoIn(CargoFigures, CargoTolerances):
+_ITEM = limits.CARGO_ITEM
+
+
+class CargoItemIn(_Input):
+    """One piece of a cargo of several: its box, where its footprint's centre stands on the
+    deck, and how high its underside is above the deck."""
+
+    description: PlainText = Field(min_length=1, max_length=limits.CARGO_ITEM_DESCRIPTION_LENGTH,
+                                   description="What the item is, e.g. 'yacht' or 'cradle'")
+    mass_kg: FiniteFloat = figure(_ITEM["mass_kg"], "Item mass [kg]")
+    length_m: FiniteFloat = figure(_ITEM["length_m"], "Length along the trailer [m]")
+    width_m: FiniteFloat = figure(_ITEM["width_m"], "Width across the trailer [m]")
+    height_m: FiniteFloat = figure(_ITEM["height_m"], "Height of the item itself [m]")
+    centre_from_rear_m: FiniteFloat = figure(_ITEM["centre_from_rear_m"],
+                                             "Centre of the item's footprint from the trailer's rear end [m]")
+    centre_lateral_offset_m: FiniteFloat = figure(
+        _ITEM["centre_lateral_offset_m"], "Centre of the item's footprint from the centreline, + to the right [m]")
+    base_above_deck_m: FiniteFloat = figure(
+        _ITEM["base_above_deck_m"], "The item's underside above the deck (cribbing, a cradle) [m]", default=0.0)
+    cg_height_above_base_m: FiniteFloat | None = figure(
+        _ITEM["cg_height_above_base_m"], "Centre of gravity above the item's underside [m]; half its height if absent",
+        default=None)
+    inertia_roll_kgm2: FiniteFloat | None = figure(
+        _ITEM["inertia_roll_kgm2"], "Measured inertia about the longitudinal axis through the item's CG [kg·m²]; "
+        "a uniform box's if absent", default=None)
+    inertia_pitch_kgm2: FiniteFloat | None = figure(
+        _ITEM["inertia_pitch_kgm2"], "Measured inertia about the lateral axis through the item's CG [kg·m²]; "
+        "a uniform box's if absent", default=None)
+    inertia_yaw_kgm2: FiniteFloat | None = figure(
+        _ITEM["inertia_yaw_kgm2"], "Measured inertia about the vertical axis through the item's CG [kg·m²]; "
+        "a uniform box's if absent", default=None)
+
+
+CARGO_ITEM_FIELDS: tuple[str, ...] = tuple(CargoItemIn.model_fields)
+SINGLE_BOX_FIELDS: tuple[str, ...] = tuple(CargoFigures.model_fields)
+# A measured inertia is optional for a box (a uniform one when absent), but no field of a box
+# goes with items.
+_REQUIRED_BOX_FIELDS = tuple(name for name in SINGLE_BOX_FIELDS if name not in CargoInertia.model_fields)
+
+
+def _shape_errors(values: Any) -> list[dict[str, Any]]:
+    """A cargo is one box (its figures) or items, not both and not neither: the errors, as
+    pydantic's line errors, so that they come beside those of the fields."""
+    if not isinstance(values, dict):
+        return []
+    box = [name for name in SINGLE_BOX_FIELDS if values.get(name) is not None]
+    if values.get("items") is not None:
+        return [{"type": PydanticCustomError("cargo_shape", "give either the items or the single box's figures, "
+                                                            "not both"), "loc": (name,), "input": values[name]}
+                for name in box]
+    return [{"type": "missing", "loc": (name,), "input": values} for name in _REQUIRED_BOX_FIELDS
+            if values.get(name) is None]
+
+
+class CargoIn(CargoInertia, CargoTolerances):
+    """A cargo: one box (``mass_kg`` … ``cg_height_above_deck_m``), or ``items``, 1 to 20
+    pieces each with its own box and place on the deck. Giving both is refused."""
+
     description: PlainText = Field(default="", max_length=limits.CARGO_DESCRIPTION_LENGTH)
     booking_ref: PlainText | None = Field(default=None, min_length=1, max_length=limits.BOOKING_REF_LENGTH)
+    mass_kg: FiniteFloat | None = optional_figure(_CARGO["mass_kg"], "Cargo mass [kg]; required for a single box")
+    length_m: FiniteFloat | None = optional_figure(_CARGO["length_m"],
+                                                   "Length along the trailer [m]; required for a single box")
+    width_m: FiniteFloat | None = optional_figure(_CARGO["width_m"],
+                                                  "Width across the trailer [m]; required for a single box")
+    height_m: FiniteFloat | None = optional_figure(_CARGO["height_m"],
+                                                   "Height above the deck [m]; required for a single box")
+    cg_lateral_offset_m: FiniteFloat | None = optional_figure(
+        _CARGO["cg_lateral_offset_m"], "Centre of gravity from the trailer's centreline, + to the right [m]; "
+        "required for a single box")
+    cg_from_rear_m: FiniteFloat | None = optional_figure(
+        _CARGO["cg_from_rear_m"], "Centre of gravity from the trailer's rear end [m]; required for a single box")
+    cg_height_above_deck_m: FiniteFloat | None = optional_figure(
+        _CARGO["cg_height_above_deck_m"], "Centre of gravity above the deck surface [m]; required for a single box")
+    items: list[CargoItemIn] | None = Field(
+        default=None, min_length=limits.MIN_CARGO_ITEMS, max_length=limits.MAX_CARGO_ITEMS,
+        description="The cargo's pieces, instead of the single box's figures: combined by mass, centre of "
+        "gravity and inertia; overhang and ground contact are checked for each",
+    )
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _one_box_or_items(cls, values: Any, handler):
+        shape = _shape_errors(values)
+        try:
+            parsed = handler(values)
+        except ValidationError as error:
+            if not shape:
+                raise
+            raise ValidationError.from_exception_data(cls.__name__, [*_line_errors(error), *shape]) from None
+        if shape:
+            raise ValidationError.from_exception_data(cls.__name__, shape)
+        return parsed
+
+
+def _line_errors(error: ValidationError) -> list[dict[str, Any]]:
+    """A ValidationError's errors as line errors to raise again beside others."""
+    out = []
+    for item in error.errors():
+        line = {"type": item["type"], "loc": item["loc"], "input": item.get("input")}
+        if "ctx" in item:
+            line["ctx"] = item["ctx"]
+        if item["type"] not in _BUILT_IN_ERROR_TYPES:
+            line["type"] = PydanticCustomError(item["type"], item["msg"])
+            line.pop("ctx", None)
+        out.append(line)
+    return out
 
 
 class ConditionsIn(_Input):
@@ -376,6 +496,9 @@ class CargoOut(BaseModel):
         description="Deprecated, given for one more release: (Ixx, Iyy, Izz) = (pitch, roll, yaw) [kg·m²]",
         json_schema_extra={"deprecated": True},
     )
+    items: list[dict[str, Any]] | None = Field(
+        default=None, description="The cargo's pieces as given; the figures above are then their combined ones "
+        "(length, width and height those of the box enclosing them)")
     tol_cg_height_m: float | None = None
     tol_cg_lateral_m: float | None = None
     tol_cg_along_m: float | None = None
@@ -539,6 +662,8 @@ class GroundContactOut(BaseModel):
     side: Side = Field(description="The side whose ground drops, the tipping side")
     touches: bool = Field(description="An outer bottom edge reaches the ground before the unit comes to rest")
     body: Literal["cargo", "platform"] = Field(description="The edge that touches first, or has least clearance")
+    item: int | None = Field(default=None, description="For a cargo of items: the index of the item whose edge it "
+                             "is; null for a one-box cargo or the platform")
     touch_tilt_deg: float | None = Field(
         description="Tilt ϕ at which the first edge would reach the ground [deg]; null if none does before "
         "the unit tips"
@@ -771,6 +896,106 @@ class TrailerOptionsOut(BaseModel):
         description="Every current trailer type, best first: safe, critical, unsafe (each "
         "by larger tilt margin), then the types the cargo does not fit"
     )
+
+
+class ScreeningRowIn(_Input):
+    """One unit of a booking list: its cargo (a single box or items), the trailer type to
+    screen it on (null: every current type) and the site (null: the default site)."""
+
+    booking_ref: PlainText | None = Field(default=None, min_length=1, max_length=limits.BOOKING_REF_LENGTH)
+    cargo: CargoIn
+    trailer_type_id: RecordId | None = Field(default=None, description="null: every current trailer type")
+    site_id: RecordId | None = Field(default=None, description="null: the default site")
+
+
+class ScreeningRequest(_Input):
+    rows: list[Any] = Field(
+        min_length=1, max_length=limits.MAX_SCREENING_ROWS,
+        description=f"1 to {limits.MAX_SCREENING_ROWS} rows, each as ScreeningRowIn: "
+        '{"booking_ref", "cargo", "trailer_type_id", "site_id"}. A bad row is answered with its errors by '
+        "field; the others are still screened",
+    )
+
+
+class ScreeningResultOut(BaseModel):
+    trailer_type_id: int
+    trailer_type_name: str
+    fits: bool = Field(description="The cargo stands on this deck within its limits; if not, `reason` says why")
+    category: Category | None
+    rule: Rule | Literal["does_not_fit"] = Field(
+        description="The rule that decided the category, or does_not_fit when the cargo does not stand on this deck")
+    reason: str
+    field: str | None = Field(description="When the cargo does not fit: the cargo field that decides it")
+    tilt_margin_deg: float | None = Field(description="90° − ϕ2 on the worse side [deg]; null on rollover")
+    critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
+    phi2_deg: float | None
+    worse_side: WorseSide | None
+    load_checks: dict[str, LoadCheckOut] | None
+
+
+class ScreeningErrorOut(BaseModel):
+    field: str = Field(description="The row's field, e.g. cargo.items[2].mass_kg")
+    message: str
+
+
+class ScreeningRowOut(BaseModel):
+    index: int = Field(description="The row's place in the list, from 0")
+    booking_ref: str | None
+    site_id: int | None = Field(description="The site profile version screened on")
+    category: Category | None = Field(
+        description="The category on the trailer type asked for, or on the best one; null for a bad row or "
+        "when the cargo fits no type")
+    results: list[ScreeningResultOut]
+    best_trailer_type_id: int | None = Field(
+        description="Rows asking for every type: the best one (safe before critical before unsafe, each by "
+        "larger tilt margin); null otherwise or when the cargo fits none")
+    errors: list[ScreeningErrorOut]
+    not_screened: list[str] = Field(description="What the assessment checks and the screening does not")
+    assessment_may_be_stricter: bool = Field(
+        description="The site or cargo has CG tolerances, or the site a route: the assessment may give a "
+        "stricter category")
+
+
+class ScreeningCounts(BaseModel):
+    rows: int
+    safe: int
+    critical: int
+    unsafe: int
+    errors: int
+
+
+class ScreeningSummaryOut(BaseModel):
+    id: int
+    counts: ScreeningCounts
+    formulation: str
+    software_version: str
+    created_by: str
+    created_at: datetime
+
+
+class ScreeningOut(ScreeningSummaryOut):
+    rows: list[ScreeningRowOut]
+
+
+class ScreeningList(BaseModel):
+    items: list[ScreeningSummaryOut]
+    total: int
+    limit: int
+    offset: int
+
+
+class ScreeningPick(_Input):
+    index: int = Field(ge=0, le=limits.MAX_SCREENING_ROWS - 1, strict=True, description="The row's index")
+    trailer_type_id: RecordId | None = Field(
+        default=None, description="The trailer type to assess on; null: the row's own, or its best")
+
+
+class ScreeningAssessmentsRequest(_Input):
+    rows: list[ScreeningPick] = Field(min_length=1, max_length=limits.MAX_SCREENING_ROWS)
+
+
+class ScreeningAssessmentsOut(BaseModel):
+    assessments: list[AssessmentOut] = Field(description="One pending assessment per row picked, in order")
 
 
 class HealthOut(BaseModel):
@@ -1014,6 +1239,7 @@ def cargo_out(cargo) -> CargoOut:
         cg_height_above_deck_m=cargo.cg_height_above_deck_m,
         **named,
         inertia_kgm2=core_inertia(named),
+        items=cargo.items,
         **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         created_by=cargo.created_by,
         created_at=cargo.created_at,
@@ -1050,3 +1276,15 @@ def webhook_delivery_out(view) -> WebhookDeliveryOut:
 
 def site_out(site) -> SiteOut:
     return SiteOut.model_validate(site, from_attributes=True)
+
+
+def screening_summary_out(screening) -> dict[str, Any]:
+    return {
+        "id": screening.id,
+        "counts": {"rows": screening.row_count, "safe": screening.safe_count, "critical": screening.critical_count,
+                   "unsafe": screening.unsafe_count, "errors": screening.error_count},
+        "formulation": screening.formulation,
+        "software_version": screening.software_version,
+        "created_by": screening.created_by,
+        "created_at": screening.created_at,
+    }

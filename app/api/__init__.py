@@ -2,7 +2,7 @@
 
 from fastapi import APIRouter
 
-from app.api import assessments, cargo, evaluate, health, sites, trailer_types, webhooks
+from app.api import assessments, cargo, evaluate, health, screenings, sites, trailer_types, webhooks
 
 api_router = APIRouter(prefix="/api/v1")
 api_router.include_router(trailer_types.router)
@@ -11,5 +11,6 @@ api_router.include_router(cargo.router)
 api_router.include_router(assessments.router)
 api_router.include_router(assessments.reports_router)
 api_router.include_router(evaluate.router)
+api_router.include_router(screenings.router)
 api_router.include_router(webhooks.router)
 api_router.include_router(health.router)

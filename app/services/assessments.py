@@ -43,7 +43,7 @@ from app.services.errors import (
     ServiceError,
     UnsafeCannotBeApproved,
 )
-from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid
+from app.services.physics_inputs import input_error_to_invalid, is_cargo_field
 from app.services.sites import SiteSettings
 from app.services.trailers import TrailerTypeRecord
 from app.services.webhooks import publish_assessment_event
@@ -678,7 +678,7 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSet
             Detail.VERDICT,
         )
     except InputError as error:
-        if error.field.split(".", 1)[0] not in CARGO_FIGURE_FIELDS:
+        if not is_cargo_field(error.field):
             raise input_error_to_invalid(error) from None
         # Not fitting this deck says something about this trailer, not about the request.
         return {
@@ -715,7 +715,8 @@ def _option_for(trailer: TrailerTypeRecord, cargo: _ResolvedCargo, site: SiteSet
     }
 
 
-def _option_order(option: dict[str, Any]) -> tuple:
+def option_order(option: dict[str, Any]) -> tuple:
+    """Best first: fitting before not, then safe, critical, unsafe, each by larger tilt margin."""
     if not option["fits"]:
         return (1, 0, 0.0, option["trailer_type_name"])
     # A rollover has no margin: it sorts after every unit that stays up.
@@ -747,7 +748,7 @@ def trailer_options(
         _option_for(trailer, resolved, settings, formulation, include_towing)
         for trailer in trailer_service.list_trailer_types(session)
     ]
-    options.sort(key=_option_order)
+    options.sort(key=option_order)
     return TrailerOptions(
         cargo=resolved.snapshot(),
         site={"id": settings.site.id, "version": settings.site.version, "name": settings.site.name},

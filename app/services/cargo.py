@@ -17,17 +17,23 @@ from app import limits
 from app.db import insert_record
 from app.models import Cargo
 from app.inertia import INERTIA_FIELDS, core_inertia, inertia_problems
-from app.schemas import TOLERANCE_FIELDS, CargoFigures, CargoIn
+from app.schemas import TOLERANCE_FIELDS, CargoFigures, CargoIn, CargoItemIn
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import FieldProblem, InvalidInput, NotFound
-from app.services.physics_inputs import CARGO_FIGURE_FIELDS, input_error_to_invalid, parse_values
+from app.services.physics_inputs import (CARGO_FIGURE_FIELDS, core_cargo_of, input_error_to_invalid, parse_values,
+                                         with_consistency)
 
 _SCALAR_FIGURES = tuple(field for field in CARGO_FIGURE_FIELDS if field != "inertia_kgm2")
 
 
+def _item_values(values: CargoIn) -> list[dict[str, Any]] | None:
+    return None if values.items is None else [item.model_dump() for item in values.items]
+
+
 def validate_cargo(values: Mapping[str, Any] | CargoIn, *, field_prefix: str = "cargo") -> tuple[CargoIn, CoreCargo]:
-    """Check cargo values on their own (types, CG inside the box, ...); raise InvalidInput.
+    """Check cargo values on their own (types, CG inside the box or each item, ...); raise
+    InvalidInput.
 
     Whether the cargo fits a particular deck is checked when it is assessed."""
     parsed = parse_values(CargoIn, values, prefix=field_prefix)
@@ -37,16 +43,28 @@ def validate_cargo(values: Mapping[str, Any] | CargoIn, *, field_prefix: str = "
         raise InvalidInput([FieldProblem(f"{field_prefix}.{name}" if field_prefix else name, reason)
                             for name, reason in halves])
     try:
-        core = CoreCargo(**{field: getattr(parsed, field) for field in _SCALAR_FIGURES},
-                         inertia_kgm2=parsed.core_inertia())
+        core = core_cargo_of(_figures(parsed))
     except InputError as error:
         raise input_error_to_invalid(error, cargo_prefix=field_prefix,
                                      named_inertia=parsed.inertia_kgm2 is None) from None
     return parsed, core
 
 
+def _figures(values: CargoIn) -> dict[str, Any]:
+    items = _item_values(values)
+    if items is not None:
+        return {"items": items}
+    return {**{field: getattr(values, field) for field in _SCALAR_FIGURES}, "inertia_kgm2": values.core_inertia()}
+
+
+def _record_figures(cargo: Cargo) -> dict[str, Any]:
+    if cargo.items:
+        return {"items": cargo.items}
+    return {**{field: getattr(cargo, field) for field in _SCALAR_FIGURES}, "inertia_kgm2": inertia_of(cargo)}
+
+
 def to_core(cargo: Cargo) -> CoreCargo:
-    return CoreCargo(**{field: getattr(cargo, field) for field in _SCALAR_FIGURES}, inertia_kgm2=inertia_of(cargo))
+    return core_cargo_of(_record_figures(cargo))
 
 
 def stored_to_core(cargo: Cargo) -> CoreCargo:
@@ -55,7 +73,11 @@ def stored_to_core(cargo: Cargo) -> CoreCargo:
     figures = {field: getattr(cargo, field) for field in _SCALAR_FIGURES}
     figures.update(named_inertia(cargo))
     try:
-        CargoFigures.model_validate(figures)
+        if cargo.items:
+            for item in cargo.items:
+                CargoItemIn.model_validate(item)
+        else:
+            CargoFigures.model_validate(figures)
         return to_core(cargo)
     except ValidationError as error:
         problems = [
@@ -76,8 +98,15 @@ def inertia_of(cargo: Cargo) -> tuple[float, float, float] | None:
     return core_inertia(named_inertia(cargo))
 
 
+def _combined_figures(core: CoreCargo) -> dict[str, Any]:
+    """The figures stored beside a cargo's items: their combined mass and centre of gravity
+    and the box enclosing them."""
+    return {field: getattr(core, field) for field in _SCALAR_FIGURES}
+
+
 def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, Any]:
-    """The cargo values an assessment was made with: a stored record, or unstored values."""
+    """The cargo values an assessment was made with: a stored record, or unstored values.
+    A cargo of items keeps them, beside their combined figures."""
     if cargo is not None:
         return {
             "id": cargo.id,
@@ -85,30 +114,44 @@ def snapshot(cargo: Cargo | None, values: CargoIn | None = None) -> dict[str, An
             "booking_ref": cargo.booking_ref,
             **{field: getattr(cargo, field) for field in _SCALAR_FIGURES},
             **named_inertia(cargo),
+            "items": cargo.items,
             **{name: getattr(cargo, name) for name in TOLERANCE_FIELDS},
         }
     assert values is not None
     data = values.model_dump()
+    items = _item_values(values)
+    scalars = (_combined_figures(core_cargo_of({"items": items})) if items is not None
+               else {field: data[field] for field in _SCALAR_FIGURES})
     return {
         "id": None,
         "description": data["description"],
         "booking_ref": data["booking_ref"],
-        **{field: data[field] for field in _SCALAR_FIGURES},
+        **scalars,
         **values.named_inertia(),
+        "items": items,
         **{name: data[name] for name in TOLERANCE_FIELDS},
     }
 
 
 def new_cargo_record(values: CargoIn, actor: Actor) -> Cargo:
     """A cargo row for already validated values, not yet added to a session."""
+    items = _item_values(values)
+    scalars = (_combined_figures(core_cargo_of({"items": items})) if items is not None
+               else {field: getattr(values, field) for field in _SCALAR_FIGURES})
     return Cargo(
         description=values.description,
         booking_ref=values.booking_ref,
-        **{field: getattr(values, field) for field in _SCALAR_FIGURES},
+        **scalars,
         **values.named_inertia(),
+        items=items,
         **{name: getattr(values, name) for name in TOLERANCE_FIELDS},
         created_by=actor.label,
     )
+
+
+def with_consistency_of(problems: list[FieldProblem], cargo_values: Any) -> list[FieldProblem]:
+    """``problems`` of a row that holds a cargo, and the cargo's cross-field ones beside them."""
+    return with_consistency(problems, cargo_values, "cargo")
 
 
 def create_cargo(

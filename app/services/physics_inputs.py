@@ -8,6 +8,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 from rollover_core.errors import InputError
+from rollover_core.items import CargoItem, item_consistency_problems
 from rollover_core.unit import Cargo as CoreCargo
 from rollover_core.unit import TrailerType as CoreTrailerType
 from rollover_core.unit import cargo_consistency_problems
@@ -19,7 +20,31 @@ from app.services.errors import FieldProblem, InvalidInput, field_path
 TRAILER_FIGURE_FIELDS: tuple[str, ...] = tuple(
     f.name for f in dataclasses.fields(CoreTrailerType) if f.name != "name"
 )
-CARGO_FIGURE_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(CoreCargo))
+CORE_ITEM_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(CargoItem))
+CARGO_FIGURE_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(CoreCargo) if f.name != "items")
+
+
+def is_cargo_field(field: str) -> bool:
+    """Whether a core InputError's field is one of the cargo's (``length_m``, ``items[1].width_m``)."""
+    root = field.split(".", 1)[0].split("[", 1)[0]
+    return root in CARGO_FIGURE_FIELDS or root == "items"
+
+
+def core_cargo_of(values: Mapping[str, Any]) -> CoreCargo:
+    """The core cargo of plain values (a stored snapshot, a checked request): one box, or
+    items (each a mapping of :class:`rollover_core.items.CargoItem`'s fields); raises
+    InputError naming the field, an item's as ``items[1].mass_kg``."""
+    items = values.get("items")
+    if items:
+        built = []
+        for index, item in enumerate(items):
+            try:
+                built.append(CargoItem(**{name: item.get(name) for name in CORE_ITEM_FIELDS if name in item}))
+            except InputError as error:
+                raise InputError(f"items[{index}].{error.field}", error.reason) from None
+        return CoreCargo.of_items(built)
+    return CoreCargo(**{f: values[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"},
+                     inertia_kgm2=core_inertia_of(values))
 
 
 def _prefixed(prefix: str, field: str) -> str:
@@ -41,7 +66,7 @@ def input_error_to_invalid(error: InputError, *, cargo_prefix: str = "cargo", tr
     root = error.field.split(".", 1)[0]
     if root == "inertia_kgm2" and named_inertia:
         field = _prefixed(cargo_prefix, named_inertia_field(error.field))
-    elif root in CARGO_FIGURE_FIELDS:
+    elif is_cargo_field(error.field):
         field = _prefixed(cargo_prefix, error.field)
     elif root in TRAILER_FIGURE_FIELDS or root == "name":
         field = _prefixed(trailer_prefix, error.field)
@@ -67,6 +92,13 @@ def cargo_consistency(values: Any, prefix: str = "cargo") -> list[FieldProblem]:
     request fields, from raw values, so that they are reported beside the fields' own."""
     if not isinstance(values, Mapping):
         return []
+    items = values.get("items")
+    if isinstance(items, list):
+        return [FieldProblem(_prefixed(prefix, f"items[{index}].{problem.field}"), problem.reason)
+                for index, item in enumerate(items) if isinstance(item, Mapping)
+                for problem in item_consistency_problems(
+                    item.get("height_m"), item.get("cg_height_above_base_m"), item.get("inertia_roll_kgm2"),
+                    item.get("inertia_pitch_kgm2"), item.get("inertia_yaw_kgm2"))]
     legacy = values.get("inertia_kgm2")
     inertia = legacy if legacy is not None else core_inertia(values)
     problems = cargo_consistency_problems(values.get("height_m"), values.get("cg_height_above_deck_m"), inertia)
@@ -93,20 +125,19 @@ def parse_values(schema: type[BaseModel], values: Mapping[str, Any] | BaseModel,
         return schema.model_validate(dict(values))
     except ValidationError as error:
         invalid = validation_error_to_invalid(error, prefix=prefix)
-        if "cg_height_above_deck_m" in schema.model_fields:
+        if "cg_height_above_deck_m" in schema.model_fields or "items" in schema.model_fields:
             invalid = InvalidInput(with_consistency(list(invalid.fields), values, prefix))
         raise invalid from None
 
 
-def core_inertia_of(snapshot: dict[str, Any]) -> tuple[float, float, float] | None:
+def core_inertia_of(snapshot: Mapping[str, Any]) -> tuple[float, float, float] | None:
     # Snapshots before the inertia was named by axis hold the core's (Ixx, Iyy, Izz).
     legacy = snapshot.get("inertia_kgm2")
     return tuple(legacy) if legacy is not None else core_inertia(snapshot)
 
 
 def core_cargo(snapshot: dict[str, Any]) -> CoreCargo:
-    values = {f: snapshot[f] for f in CARGO_FIGURE_FIELDS if f != "inertia_kgm2"}
-    return CoreCargo(**values, inertia_kgm2=core_inertia_of(snapshot))
+    return core_cargo_of(snapshot)
 
 
 def core_trailer(snapshot: dict[str, Any]) -> CoreTrailerType:

@@ -170,13 +170,18 @@ def conditions_of(assessed: AssessedConditions) -> Conditions:
 
 
 def cargo_boxes(trailer: TrailerType, cargo: Cargo) -> tuple[Box, ...]:
-    """The cargo as boxes in the model frame, each centred horizontally on its CG and
-    standing on the deck, as the core assumes for a box [m]."""
-    x = trailer.pivot_track_m / 2.0 + cargo.cg_lateral_offset_m
-    y = cargo.cg_from_rear_m - trailer.pivot_from_rear_m
+    """The cargo as boxes in the model frame [m]: one box centred horizontally on its CG and
+    standing on the deck, as the core assumes for a box, or each item's at its place."""
+    centre = trailer.pivot_track_m / 2.0
     deck = trailer.deck_height_m - trailer.pivot_height_m
-    return (Box(x - cargo.width_m / 2.0, x + cargo.width_m / 2.0, y - cargo.length_m / 2.0, y + cargo.length_m / 2.0,
-                deck, deck + cargo.height_m),)
+    boxes = []
+    for box in cargo.footprints():
+        x = centre + box.lateral_centre_m
+        y = box.centre_from_rear_m - trailer.pivot_from_rear_m
+        bottom = deck + box.base_above_deck_m
+        boxes.append(Box(x - box.width_m / 2.0, x + box.width_m / 2.0, y - box.length_m / 2.0,
+                         y + box.length_m / 2.0, bottom, bottom + box.height_m))
+    return tuple(boxes)
 
 
 def geometry(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, resolved: ResolvedConditions) -> Geometry:
