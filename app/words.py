@@ -90,6 +90,13 @@ WHY_NOT_APPROVE = {
 
 
 
+ADMINS_ONLY = "Admins only"
+NOT_FOUND = "Not found"
+TRAILER_CATALOGUE_KEPT_BY_ADMINS = ("The trailer catalogue is kept by admins. Ask an admin to add or correct a "
+                                    "trailer type.")
+SITES_KEPT_BY_ADMINS = "Site profiles are kept by admins. Ask an admin to add or correct a site."
+WEBHOOKS_KEPT_BY_ADMINS = "Webhook endpoints are kept by admins."
+
 SAVED = "Saved. The assessment is pending until an approver approves or rejects it."
 
 

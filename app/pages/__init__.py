@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from fastapi import FastAPI
 
-from app.pages.auth import LoginRequired, login_required_handler
+from app.pages.auth import LoginRequired, PageRefused, login_required_handler, page_refused_handler
 from app.pages.routes import router
 from app.web_security import add_browser_security
 
@@ -18,6 +18,7 @@ def install(app: FastAPI) -> None:
     settings = app.state.settings  # set by create_app before it installs the pages
     app.include_router(router)
     app.add_exception_handler(LoginRequired, login_required_handler)
+    app.add_exception_handler(PageRefused, page_refused_handler)
     add_browser_security(
         app,
         secret_key=settings.secret_key,

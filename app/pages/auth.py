@@ -10,6 +10,7 @@ Failed logins are throttled per user name and per client address
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from urllib.parse import quote, urlsplit
 
 from fastapi import APIRouter, Depends, Request
@@ -21,6 +22,7 @@ from app.db import CommittingRoute, get_session
 from app.models import User
 from app.observability import set_actor
 from app.pages.forms import submitted_form
+from app import words
 from app.pages.rendering import render
 from app.limits import has_control_characters
 from app.services import auth as auth_service
@@ -35,6 +37,32 @@ router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
 
 class LoginRequired(Exception):
     """Raised by page dependencies when no valid session exists."""
+
+
+@dataclass(frozen=True)
+class SignedIn:
+    """What the page's frame shows of the user, kept apart from the database session,
+    which has ended by the time an error page is drawn."""
+
+    username: str
+    role: str
+
+
+class PageRefused(Exception):
+    """Raised by page dependencies when the signed-in user cannot see what the URL asks
+    for: rendered as the error page with its status, heading and message."""
+
+    def __init__(self, status_code: int, heading: str, message: str, user: User, back_url: str | None = None):
+        super().__init__(message)
+        self.status_code = status_code
+        self.heading = heading
+        self.message = message
+        self.user = SignedIn(username=user.username, role=user.role)
+        self.back_url = back_url
+
+    @classmethod
+    def not_found(cls, user: User, message: str, back_url: str) -> "PageRefused":
+        return cls(404, words.NOT_FOUND, message, user, back_url)
 
 
 def _session_user(request: Request, db: Session) -> User | None:
@@ -83,6 +111,18 @@ def actor_of(user: User) -> Actor:
     return auth_service.actor_for_user(user)
 
 
+def admin_only(refusal: str):
+    """A page dependency: the signed-in user when they keep the catalogues (the services'
+    role rule), or the error page with ``refusal`` saying who to ask."""
+
+    def signed_in_admin(user: User = Depends(current_user)) -> User:
+        if not actor_of(user).has_role("admin"):
+            raise PageRefused(403, words.ADMINS_ONLY, refusal, user)
+        return user
+
+    return signed_in_admin
+
+
 def safe_next_url(candidate: str | None) -> str:
     """Only a path on this site: an open redirect would let a link log people in elsewhere."""
     if not candidate:
@@ -102,6 +142,12 @@ async def login_required_handler(request: Request, exc: LoginRequired):
     if request.method != "GET":
         target = "/"
     return RedirectResponse(f"/login?next={quote(target, safe='/')}", status_code=303)
+
+
+async def page_refused_handler(request: Request, exc: PageRefused):
+    values = {"back_url": exc.back_url} if exc.back_url else {}
+    return render(request, "pages/error.html", status_code=exc.status_code, user=exc.user, heading=exc.heading,
+                  message=exc.message, **values)
 
 
 LOGGED_OUT = "You are logged out."

@@ -10,10 +10,11 @@ from fastapi import APIRouter, Depends, Request
 from sqlalchemy.orm import Session
 from starlette.datastructures import FormData
 
+from app import words
 from app.db import CommittingRoute, get_session
 from app.models import User
 from app.pages import forms
-from app.pages.auth import actor_of, current_user
+from app.pages.auth import actor_of, admin_only
 from app.pages.rendering import render
 from app.pages.versioned import CataloguePages, wants_history
 from app.services import trailers as trailer_service
@@ -24,9 +25,7 @@ PAGES = CataloguePages(list_url="/catalogue/trailer-types", noun="Trailer type",
                        get=trailer_service.get_trailer_type, form_field_for=forms.trailer_form_field_for)
 
 
-def _forbidden(request: Request, user: User):
-    return PAGES.forbidden(request, user, "The trailer catalogue is kept by admins. Ask an admin to add or "
-                                          "correct a trailer type.")
+admin = admin_only(words.TRAILER_CATALOGUE_KEPT_BY_ADMINS)
 
 
 def _form_page(request: Request, user: User, *, raw, errors, trailer=None, status_code=200):
@@ -39,10 +38,8 @@ def _form_page(request: Request, user: User, *, raw, errors, trailer=None, statu
 
 
 @router.get("/catalogue/trailer-types")
-def catalogue(request: Request, saved: str = "", history: str = "", user: User = Depends(current_user),
+def catalogue(request: Request, saved: str = "", history: str = "", user: User = Depends(admin),
               db: Session = Depends(get_session, scope="function")):
-    if user.role != "admin":
-        return _forbidden(request, user)
     with_history = wants_history(history)
     return render(request, "pages/trailer_list.html", user=user, section="catalogue",
                   trailer_types=trailer_service.list_trailer_types(db, include_superseded=with_history),
@@ -50,9 +47,7 @@ def catalogue(request: Request, saved: str = "", history: str = "", user: User =
 
 
 @router.get("/catalogue/trailer-types/new")
-def new_trailer_type(request: Request, user: User = Depends(current_user)):
-    if user.role != "admin":
-        return _forbidden(request, user)
+def new_trailer_type(request: Request, user: User = Depends(admin)):
     defaults = {spec.name: "" for spec in forms.TRAILER_FIELDS}
     defaults.update(tyre_stiffness_n_per_m="10000000", tyre_damping_ns_per_m="150000", side_overhang_limit_m="0",
                     rear_overhang_limit_m="0", front_overhang_limit_m="0")
@@ -60,11 +55,9 @@ def new_trailer_type(request: Request, user: User = Depends(current_user)):
 
 
 @router.post("/catalogue/trailer-types/new")
-def create_trailer_type(request: Request, user: User = Depends(current_user),
+def create_trailer_type(request: Request, user: User = Depends(admin),
                         db: Session = Depends(get_session, scope="function"),
                         form: FormData = Depends(forms.submitted_form)):
-    if user.role != "admin":
-        return _forbidden(request, user)
     parsed = forms.parse_trailer_form(form)
     saved = PAGES.save(db, parsed, lambda values: trailer_service.create_trailer_type(
         db, values=values, actor=actor_of(user)))
@@ -72,25 +65,17 @@ def create_trailer_type(request: Request, user: User = Depends(current_user),
 
 
 @router.get("/catalogue/trailer-types/{trailer_type_id}/edit")
-def edit_trailer_type(request: Request, trailer_type_id: str, user: User = Depends(current_user),
+def edit_trailer_type(request: Request, trailer_type_id: str, user: User = Depends(admin),
                       db: Session = Depends(get_session, scope="function")):
-    if user.role != "admin":
-        return _forbidden(request, user)
-    trailer = PAGES.stored(db, trailer_type_id)
-    if trailer is None:
-        return PAGES.not_found(request, user, trailer_type_id)
+    trailer = PAGES.named(db, user, trailer_type_id)
     return _form_page(request, user, raw=forms.trailer_form_values(trailer), errors={}, trailer=trailer)
 
 
 @router.post("/catalogue/trailer-types/{trailer_type_id}/edit")
-def update_trailer_type(request: Request, trailer_type_id: str, user: User = Depends(current_user),
+def update_trailer_type(request: Request, trailer_type_id: str, user: User = Depends(admin),
                         db: Session = Depends(get_session, scope="function"),
                         form: FormData = Depends(forms.submitted_form)):
-    if user.role != "admin":
-        return _forbidden(request, user)
-    trailer = PAGES.stored(db, trailer_type_id)
-    if trailer is None:
-        return PAGES.not_found(request, user, trailer_type_id)
+    trailer = PAGES.named(db, user, trailer_type_id)
     parsed = forms.parse_trailer_form(form)
     saved = PAGES.save(db, parsed, lambda values: trailer_service.update_trailer_type(
         db, trailer.id, values=values, actor=actor_of(user)))

@@ -7,10 +7,11 @@ from fastapi import APIRouter, Depends, Request
 from sqlalchemy.orm import Session
 from starlette.datastructures import FormData
 
+from app import words
 from app.db import CommittingRoute, get_session
 from app.models import User
 from app.pages import forms, site_forms
-from app.pages.auth import actor_of, current_user
+from app.pages.auth import actor_of, admin_only
 from app.pages.rendering import render
 from app.pages.versioned import CataloguePages, wants_history
 from app.services import sites as site_service
@@ -21,8 +22,7 @@ PAGES = CataloguePages(list_url="/catalogue/sites", noun="Site", kept="condition
                        form_field_for=site_forms.site_form_field_for)
 
 
-def _forbidden(request: Request, user: User):
-    return PAGES.forbidden(request, user, "Site profiles are kept by admins. Ask an admin to add or correct a site.")
+admin = admin_only(words.SITES_KEPT_BY_ADMINS)
 
 
 def _form_page(request: Request, user: User, *, raw, errors, site=None, status_code=200):
@@ -36,19 +36,15 @@ def _form_page(request: Request, user: User, *, raw, errors, site=None, status_c
 
 
 @router.get("/catalogue/sites")
-def site_list(request: Request, saved: str = "", history: str = "", user: User = Depends(current_user),
+def site_list(request: Request, saved: str = "", history: str = "", user: User = Depends(admin),
               db: Session = Depends(get_session, scope="function")):
-    if user.role != "admin":
-        return _forbidden(request, user)
     with_history = wants_history(history)
     return render(request, "pages/site_list.html", user=user, section="sites", flash=PAGES.saved_message(db, saved),
                   history=with_history, sites=site_service.list_sites(db, include_superseded=with_history))
 
 
 @router.get("/catalogue/sites/new")
-def new_site(request: Request, user: User = Depends(current_user)):
-    if user.role != "admin":
-        return _forbidden(request, user)
+def new_site(request: Request, user: User = Depends(admin)):
     raw = {spec.name: "" for spec in site_forms.SITE_FIELDS}
     raw.update({spec.name: "0" for spec in site_forms.SITE_NUMBER_FIELDS if spec.required})
     raw.update(design_bump_height_m="0.05", safety_margin_deg="5")
@@ -56,36 +52,26 @@ def new_site(request: Request, user: User = Depends(current_user)):
 
 
 @router.post("/catalogue/sites/new")
-def create_site(request: Request, user: User = Depends(current_user),
+def create_site(request: Request, user: User = Depends(admin),
                 db: Session = Depends(get_session, scope="function"),
                 form: FormData = Depends(forms.submitted_form)):
-    if user.role != "admin":
-        return _forbidden(request, user)
     parsed = site_forms.parse_site_form(form)
     saved = PAGES.save(db, parsed, lambda values: site_service.create_site(db, values=values, actor=actor_of(user)))
     return saved or _form_page(request, user, raw=parsed.raw, errors=parsed.errors, status_code=422)
 
 
 @router.get("/catalogue/sites/{site_id}/edit")
-def edit_site(request: Request, site_id: str, user: User = Depends(current_user),
+def edit_site(request: Request, site_id: str, user: User = Depends(admin),
               db: Session = Depends(get_session, scope="function")):
-    if user.role != "admin":
-        return _forbidden(request, user)
-    site = PAGES.stored(db, site_id)
-    if site is None:
-        return PAGES.not_found(request, user, site_id)
+    site = PAGES.named(db, user, site_id)
     return _form_page(request, user, raw=site_forms.site_form_values(site), errors={}, site=site)
 
 
 @router.post("/catalogue/sites/{site_id}/edit")
-def update_site(request: Request, site_id: str, user: User = Depends(current_user),
+def update_site(request: Request, site_id: str, user: User = Depends(admin),
                 db: Session = Depends(get_session, scope="function"),
                 form: FormData = Depends(forms.submitted_form)):
-    if user.role != "admin":
-        return _forbidden(request, user)
-    site = PAGES.stored(db, site_id)
-    if site is None:
-        return PAGES.not_found(request, user, site_id)
+    site = PAGES.named(db, user, site_id)
     parsed = site_forms.parse_site_form(form)
     saved = PAGES.save(db, parsed, lambda values: site_service.update_site(
         db, site.id, values=values, actor=actor_of(user)))

@@ -9,13 +9,12 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from fastapi import Request
 from fastapi.responses import RedirectResponse
 from sqlalchemy.orm import Session
 
 from app.models import User
 from app.pages import forms
-from app.pages.rendering import render
+from app.pages.auth import PageRefused
 from app.services.errors import InvalidInput, ServiceError
 
 
@@ -35,16 +34,16 @@ class CataloguePages:
     get: Callable[[Session, int], Any]
     form_field_for: Callable[[str], str]
 
-    def forbidden(self, request: Request, user: User, message: str):
-        return render(request, "pages/error.html", status_code=403, user=user, heading="Admins only", message=message)
-
     def stored(self, db: Session, record_id: str):
         """The version a URL or query names, or None when there is none (whatever it says)."""
         return forms.stored_record(db, record_id, self.get)
 
-    def not_found(self, request: Request, user: User, record_id: str):
-        return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
-                      message=f"{self.noun} {record_id[:40]} does not exist.", back_url=self.list_url)
+    def named(self, db: Session, user: User, record_id: str):
+        """The version a URL names; the not-found page when there is none."""
+        stored = self.stored(db, record_id)
+        if stored is None:
+            raise PageRefused.not_found(user, f"{self.noun} {record_id[:40]} does not exist.", self.list_url)
+        return stored
 
     def saved_message(self, db: Session, saved: str) -> str | None:
         stored = self.stored(db, saved)

@@ -10,16 +10,19 @@ from fastapi.responses import RedirectResponse
 from sqlalchemy.orm import Session
 from starlette.datastructures import FormData
 
+from app import words
 from app.db import CommittingRoute, get_session
 from app.models import WEBHOOK_EVENTS, User
 from app.pages import forms
-from app.pages.auth import actor_of, current_user
+from app.pages.auth import PageRefused, actor_of, admin_only
 from app.pages.rendering import render
 from app.services import webhooks
 from app.services.errors import InvalidInput, NotFound
 from app.services.webhook_urls import AddressPolicy
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
+
+LIST_URL = "/catalogue/webhooks"
 
 EVENT_WORDS = {
     "assessment.created": "Assessment created",
@@ -34,11 +37,7 @@ DONE_WORDS = {
 }
 
 
-def _forbidden(request: Request, user: User):
-    return render(
-        request, "pages/error.html", status_code=403, user=user, heading="Admins only",
-        message="Webhook endpoints are kept by admins.",
-    )
+admin = admin_only(words.WEBHOOKS_KEPT_BY_ADMINS)
 
 
 def _list_page(request: Request, db: Session, user: User, *, raw=None, errors=None, flash=None, status_code=200):
@@ -50,20 +49,16 @@ def _list_page(request: Request, db: Session, user: User, *, raw=None, errors=No
 
 
 @router.get("/catalogue/webhooks")
-def endpoint_list(request: Request, saved: str = "", user: User = Depends(current_user),
+def endpoint_list(request: Request, saved: str = "", user: User = Depends(admin),
                   db: Session = Depends(get_session, scope="function")):
-    if user.role != "admin":
-        return _forbidden(request, user)
     flash = "Endpoint registered. It gets the chosen events from now on." if saved else None
     return _list_page(request, db, user, flash=flash)
 
 
 @router.post("/catalogue/webhooks")
-def register(request: Request, user: User = Depends(current_user),
+def register(request: Request, user: User = Depends(admin),
              db: Session = Depends(get_session, scope="function"),
              form: FormData = Depends(forms.submitted_form)):
-    if user.role != "admin":
-        return _forbidden(request, user)
     raw = {
         "url": str(form.get("url", "")),
         "events": [str(event) for event in form.getlist("events")],
@@ -84,14 +79,14 @@ def register(request: Request, user: User = Depends(current_user),
     return RedirectResponse("/catalogue/webhooks?saved=1", status_code=303)
 
 
-def _endpoint_or_404(request: Request, db: Session, user: User, endpoint_id: str):
-    # Whatever the URL says (a huge number, letters): an id that names no endpoint is a 404.
+def named_endpoint(endpoint_id: str, user: User = Depends(admin),
+                   db: Session = Depends(get_session, scope="function")):
+    """The endpoint the URL names, for an admin. Whatever the URL says (a huge number,
+    letters): an id that names no endpoint is the not-found page."""
     endpoint = forms.stored_record(db, endpoint_id, webhooks.get_endpoint)
     if endpoint is None:
-        return None, render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
-                            message=f"Webhook endpoint {endpoint_id[:40]} does not exist.",
-                            back_url="/catalogue/webhooks")
-    return endpoint, None
+        raise PageRefused.not_found(user, f"Webhook endpoint {endpoint_id[:40]} does not exist.", LIST_URL)
+    return endpoint
 
 
 def _detail_page(request: Request, db: Session, user: User, endpoint, *, flash=None, raw=None, errors=None,
@@ -119,51 +114,31 @@ def _field_errors(error: InvalidInput, renamed: dict[str, str] | None = None) ->
 
 
 @router.get("/catalogue/webhooks/{endpoint_id}")
-def endpoint_detail(request: Request, endpoint_id: str, done: str = "", user: User = Depends(current_user),
+def endpoint_detail(request: Request, done: str = "", endpoint=Depends(named_endpoint), user: User = Depends(admin),
                     db: Session = Depends(get_session, scope="function")):
-    if user.role != "admin":
-        return _forbidden(request, user)
-    endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
-    if missing is not None:
-        return missing
     return _detail_page(request, db, user, endpoint, flash=DONE_WORDS.get(done))
 
 
 @router.post("/catalogue/webhooks/{endpoint_id}/active")
-def change_active(request: Request, endpoint_id: str, user: User = Depends(current_user),
+def change_active(request: Request, endpoint=Depends(named_endpoint), user: User = Depends(admin),
                   db: Session = Depends(get_session, scope="function"),
                   form: FormData = Depends(forms.submitted_form)):
-    if user.role != "admin":
-        return _forbidden(request, user)
-    endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
-    if missing is not None:
-        return missing
     webhooks.set_endpoint_active(db, endpoint.id, active=form.get("active") == "true", actor=actor_of(user))
     return RedirectResponse(f"/catalogue/webhooks/{endpoint.id}", status_code=303)
 
 
 @router.post("/catalogue/webhooks/{endpoint_id}/test")
-def send_test_event(request: Request, endpoint_id: str, user: User = Depends(current_user),
+def send_test_event(request: Request, endpoint=Depends(named_endpoint), user: User = Depends(admin),
                     db: Session = Depends(get_session, scope="function"),
                     form: FormData = Depends(forms.submitted_form)):
-    if user.role != "admin":
-        return _forbidden(request, user)
-    endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
-    if missing is not None:
-        return missing
     webhooks.send_test_event(db, endpoint.id, actor=actor_of(user))
     return RedirectResponse(f"/catalogue/webhooks/{endpoint.id}?done=test", status_code=303)
 
 
 @router.post("/catalogue/webhooks/{endpoint_id}/secret")
-def rotate_secret(request: Request, endpoint_id: str, user: User = Depends(current_user),
+def rotate_secret(request: Request, endpoint=Depends(named_endpoint), user: User = Depends(admin),
                   db: Session = Depends(get_session, scope="function"),
                   form: FormData = Depends(forms.submitted_form)):
-    if user.role != "admin":
-        return _forbidden(request, user)
-    endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
-    if missing is not None:
-        return missing
     raw = {"overlap_hours": str(form.get("overlap_hours", ""))}
     hours = _hours(raw["overlap_hours"])
     try:
@@ -180,20 +155,14 @@ def rotate_secret(request: Request, endpoint_id: str, user: User = Depends(curre
 
 
 @router.post("/catalogue/webhooks/{endpoint_id}/deliveries/{delivery_id}/redeliver")
-def redeliver(request: Request, endpoint_id: str, delivery_id: str, user: User = Depends(current_user),
+def redeliver(request: Request, delivery_id: str, endpoint=Depends(named_endpoint), user: User = Depends(admin),
               db: Session = Depends(get_session, scope="function"),
               form: FormData = Depends(forms.submitted_form)):
-    if user.role != "admin":
-        return _forbidden(request, user)
-    endpoint, missing = _endpoint_or_404(request, db, user, endpoint_id)
-    if missing is not None:
-        return missing
     delivery = forms.record_id(delivery_id)
     try:
         if delivery is None:
             raise NotFound(f"webhook delivery {delivery_id[:40]} does not exist")
         webhooks.redeliver(db, endpoint.id, delivery, actor=actor_of(user))
     except NotFound as error:
-        return render(request, "pages/error.html", status_code=404, user=user, heading="Not found",
-                      message=str(error)[:1].upper() + str(error)[1:] + ".", back_url="/catalogue/webhooks")
+        raise PageRefused.not_found(user, str(error)[:1].upper() + str(error)[1:] + ".", LIST_URL) from error
     return RedirectResponse(f"/catalogue/webhooks/{endpoint.id}?done=redelivered", status_code=303)

@@ -69,6 +69,23 @@ def test_webhooks_are_for_admins_only(login_as):
     assert _register(approver).status_code == 403
 
 
+@pytest.mark.parametrize("method, path", [
+    ("get", "/catalogue/webhooks/1"), ("post", "/catalogue/webhooks/1/active"),
+    ("post", "/catalogue/webhooks/1/test"), ("post", "/catalogue/webhooks/1/secret"),
+    ("post", "/catalogue/webhooks/1/deliveries/1/redeliver"), ("get", "/catalogue/webhooks/999999999999999999999"),
+])
+def test_every_endpoint_page_refuses_a_non_admin_before_looking_the_endpoint_up(login_as, method, path):
+    admin = login_as("adam")
+    admin.get("/catalogue/webhooks")
+    assert _register(admin).status_code == 303
+    approver = login_as("anna")
+    response = approver.get(path) if method == "get" else approver.post_form(path, {"active": "false"})
+    assert response.status_code == 403
+    assert "Admins only" in response.text and "Webhook endpoints are kept by admins." in response.text
+    # The page's frame still shows who is signed in.
+    assert "anna" in response.text
+
+
 @pytest.mark.parametrize("url", ["http://a..b/", "http://127.0.0.1:abc/", "http://[::1/", "http://x.org/a\r\nX: 1",
                                  "http://x.org/\x00"])
 def test_a_url_the_sender_cannot_build_gets_its_message_next_to_the_field(login_as, url):
