@@ -72,19 +72,13 @@ def _free_port() -> int:
 def _key(database_url: str, name: str, role: str) -> dict[str, str]:
     from app.db import create_session_factory
     from app.services.actors import Actor
-    from app.services.auth import create_api_key, create_user
+    from app.services.auth import create_api_key_and_person
 
     engine = create_engine(database_url)
     try:
         with create_session_factory(engine).begin() as session:
-            # A key for any role but booking acts for a person (four eyes compare people).
-            person = None
-            if role != "booking":
-                person = name
-                create_user(session, username=name, role=role, password=f"{name}-examples-password",
-                            actor=Actor.system("examples"))
-            key = create_api_key(session, name=name, role=role, actor=Actor.system("examples"),
-                                 for_user=person).key
+            key = create_api_key_and_person(session, name=name, role=role, password=f"{name}-examples-password",
+                                            actor=Actor.system("examples")).key
     finally:
         engine.dispose()
     return {"Authorization": f"Bearer {key}"}

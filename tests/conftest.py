@@ -209,18 +209,13 @@ def db_session(app):
 
 def create_api_key_headers(app, name: str, role: str) -> dict[str, str]:
     """A key named ``name``; an approver or admin key acts for a user of the same name and
-    role, made here (without a usable password: a hash costs a second on a busy machine)."""
-    from app.db import insert_record
-    from app.models import User
+    role, made with it."""
     from app.services.actors import Actor
-    from app.services.auth import PERSONLESS_KEY_ROLES, create_api_key
+    from app.services.auth import create_api_key_and_person
 
     with app.state.session_factory.begin() as session:
-        for_user = None
-        if role not in PERSONLESS_KEY_ROLES:
-            insert_record(session, User(username=name, role=role, password_hash="!", active=True))
-            for_user = name
-        created = create_api_key(session, name=name, role=role, actor=Actor.system("tests"), for_user=for_user)
+        created = create_api_key_and_person(session, name=name, role=role, password=f"{name}-tests-password",
+                                            actor=Actor.system("tests"))
     return {"Authorization": f"Bearer {created.key}"}
 
 

@@ -170,7 +170,7 @@ def _fresh_client(directory: Path):
     from app.main import create_app
     from app.migrate import upgrade_database
     from app.services.actors import Actor
-    from app.services.auth import create_api_key, create_user
+    from app.services.auth import create_api_key_and_person
     from app.settings import Settings
 
     database_url = f"sqlite:///{directory / 'docs.db'}"
@@ -180,14 +180,9 @@ def _fresh_client(directory: Path):
     keys = {}
     with app.state.session_factory.begin() as session:
         for variable, (name, role) in KEY_ROLES.items():
-            # A key for any role but booking acts for a person, as the walkthrough creates it.
-            person = None
-            if role != "booking":
-                person = name
-                create_user(session, username=name, role=role, password=f"{name}-docs-password",
-                            actor=Actor.system("docs"))
-            keys[variable] = create_api_key(session, name=name, role=role, actor=Actor.system("docs"),
-                                            for_user=person).key
+            # As the walkthrough makes them: any key but a booking key acts for a person.
+            keys[variable] = create_api_key_and_person(session, name=name, role=role, password=f"{name}-docs-password",
+                                                       actor=Actor.system("docs")).key
     return TestClient(app), keys
 
 

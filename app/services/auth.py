@@ -103,6 +103,18 @@ def create_api_key(session: Session, *, name: str, role: str, actor: Actor, for_
     return NewApiKey(record=record, key=key)
 
 
+def create_api_key_and_person(session: Session, *, name: str, role: str, password: str,
+                              actor: Actor) -> NewApiKey:
+    """A key named ``name`` for a new integration. A key of a role that acts for a person
+    comes with a new user of the same name and role, with ``password``; a booking key
+    belongs to nobody."""
+    for_user = None
+    if role not in PERSONLESS_KEY_ROLES:
+        create_user(session, username=name, role=role, password=password, actor=actor)
+        for_user = name
+    return create_api_key(session, name=name, role=role, actor=actor, for_user=for_user)
+
+
 def authenticate_api_key(session: Session, presented_key: str | None) -> Actor:
     """The actor for a presented key; NotAuthenticated for a missing, unknown or revoked key."""
     if not presented_key:

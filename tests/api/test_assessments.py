@@ -147,7 +147,7 @@ def test_impossible_input_is_422_naming_the_field_and_stores_nothing(client, boo
     assert_error(client.post("/api/v1/assessments", json=body, headers=booking), 422, "validation_error", field)
     assert _count(db_session, Assessment) == 0
     assert _count(db_session, Cargo) == 0
-    assert db_session.scalars(select(AuditEvent.action).where(AuditEvent.entity != "api_key")).all() == []
+    assert db_session.scalars(select(AuditEvent.action).where(AuditEvent.entity.not_in(("api_key", "user")))).all() == []
 
 
 @pytest.mark.parametrize("literal", ["NaN", "Infinity", "-Infinity"])

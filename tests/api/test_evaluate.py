@@ -10,7 +10,7 @@ def _stored_rows(session) -> tuple[int, int, int]:
     return (
         session.scalar(select(func.count()).select_from(Assessment)),
         session.scalar(select(func.count()).select_from(Cargo)),
-        session.scalar(select(func.count()).select_from(AuditEvent).where(AuditEvent.entity != "api_key")),
+        session.scalar(select(func.count()).select_from(AuditEvent).where(AuditEvent.entity.not_in(("api_key", "user")))),
     )
 
 

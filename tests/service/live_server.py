@@ -51,21 +51,13 @@ def rollover(environment: dict[str, str], *args: str) -> subprocess.CompletedPro
 def create_key(database_url: str, name: str, role: str) -> dict[str, str]:
     from app.db import create_session_factory
     from app.services.actors import Actor
-    from app.services.auth import create_api_key
-
-    from app.db import insert_record
-    from app.models import User
-    from app.services.auth import PERSONLESS_KEY_ROLES
+    from app.services.auth import create_api_key_and_person
 
     engine = create_engine(database_url)
     try:
         with create_session_factory(engine).begin() as session:
-            for_user = None
-            if role not in PERSONLESS_KEY_ROLES:
-                # An approver's or admin's key acts for a person (without a usable password here).
-                insert_record(session, User(username=name, role=role, password_hash="!", active=True))
-                for_user = name
-            key = create_api_key(session, name=name, role=role, actor=Actor.system("tests"), for_user=for_user).key
+            key = create_api_key_and_person(session, name=name, role=role, password=f"{name}-tests-password",
+                                            actor=Actor.system("tests")).key
     finally:
         engine.dispose()
     return {"Authorization": f"Bearer {key}"}

@@ -12,6 +12,7 @@ from app.services.auth import (
     authenticate_api_key,
     authenticate_user,
     create_api_key,
+    create_api_key_and_person,
     create_user,
 )
 from app.services.errors import Conflict, InvalidInput, NotAuthenticated
@@ -130,3 +131,14 @@ def test_a_server_hashes_passwords_with_the_production_argon2_parameters():
     hashed, dummy = done.stdout.split()
     assert hashed.startswith("$argon2id$v=19$m=65536,t=3,p=4$")
     assert dummy.startswith("$argon2id$v=19$m=65536,t=3,p=4$")
+
+
+def test_an_approver_key_comes_with_its_person_and_a_booking_key_with_nobody(session):
+    approver = create_api_key_and_person(session, name="chief", role="approver", password="chief-password-1",
+                                         actor=CLI)
+    assert authenticate_api_key(session, approver.key).person == "chief"
+    assert authenticate_user(session, "chief", "chief-password-1").role == "approver"
+    booking = create_api_key_and_person(session, name="terminal-booking", role="booking", password="unused-pass",
+                                        actor=CLI)
+    assert authenticate_api_key(session, booking.key).person is None
+    assert session.scalars(select(User).where(User.username == "terminal-booking")).one_or_none() is None
