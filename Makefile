@@ -46,7 +46,7 @@ run: warm
 	$(VENV)/bin/rollover serve --host $(HOST) --port $(PORT)
 
 test: warm
-	$(PYTEST)
+	$(PYTEST) --durations=15
 
 test-fast: warm
 	$(PYTEST) tests/core tests/api tests/docs -m "not postgresql"
