@@ -204,7 +204,7 @@ def _document(media_type: str, description: str) -> dict:
             description=REPORT, responses=_document("application/pdf", "The report, A4"))
 def get_assessment_report_pdf(assessment_id: PathId, request: Request, session: SessionDep,
                               actor: BookingActor) -> Response:
-    from app.pages.assessment_pages import report_pdf_of
+    from app.services.reports import report_pdf_of
 
     record = assessments.get_assessment(session, assessment_id)
     return _report(request, session, record, report_pdf_of, "application/pdf",
@@ -216,7 +216,7 @@ def get_assessment_report_pdf(assessment_id: PathId, request: Request, session: 
             responses=_document("text/html", "The report page"))
 def get_assessment_report_html(assessment_id: PathId, request: Request, session: SessionDep,
                                actor: BookingActor) -> Response:
-    from app.pages.assessment_pages import report_html_of
+    from app.services.reports import report_html_of
 
     return _report(request, session, assessments.get_assessment(session, assessment_id), report_html_of,
                    "text/html; charset=utf-8", {})

@@ -25,15 +25,14 @@ from app.reports import (
     assessment_view,
     report_context,
     report_filename,
-    report_pdf,
     verdict_pictures,
 )
 from app.services import assessments as assessment_service
 from app.services import audit as audit_service
-from app.services import renderings
 from app.services import sites as site_service
 from app.services import trailers as trailer_service
 from app.services.errors import InvalidInput, ServiceError
+from app.services.reports import report_pdf_of
 from app.words import SAVED, WHY_NOT_APPROVE, decided as decided_words
 
 router = APIRouter(include_in_schema=False, route_class=CommittingRoute)
@@ -384,30 +383,6 @@ def report(request: Request, assessment_id: str, user: User = Depends(current_us
             return render(request, "report/report.html", user=user, **report_context(db, record, for_pdf=False))
     except RenderQueueFull:
         return _renders_busy(request, user)
-
-
-def report_html_of(request: Request, db: Session, user, record) -> str:
-    """The report page of a stored assessment, as the page and the API serve it; the render
-    slot is taken before any of it is built (RenderQueueFull when none is free)."""
-    with request.app.state.pdf_renders.slot():
-        return environment.get_template("report/report.html").render(
-            page_context(request, user, **report_context(db, record, for_pdf=False))
-        )
-
-
-def report_pdf_of(request: Request, db: Session, user, record) -> bytes:
-    """The report PDF of a stored assessment, as the page and the API serve it: drawn once
-    per software version and state (pending, approved, rejected), then served as stored;
-    the render slot is taken before the report is built, RenderQueueFull when none is free."""
-    def draw() -> bytes:
-        with request.app.state.pdf_renders.slot():
-            html = environment.get_template("report/report.html").render(
-                page_context(request, user, **report_context(db, record, for_pdf=True))
-            )
-            return report_pdf(html)
-
-    return renderings.drawn_once(db, record.id, assessment_service.software_version(),
-                                 f"report-pdf-{record.status}", "application/pdf", draw)
 
 
 @router.get("/assessments/{assessment_id}/report.pdf")

@@ -6,6 +6,7 @@ from __future__ import annotations
 import pytest
 
 from app.pages import assessment_pages
+from app.services import reports as report_service
 
 from .conftest import make_page_settings
 from .helpers import saved_assessment_id
@@ -21,8 +22,10 @@ def test_a_busy_render_slot_answers_503_before_building_the_report(page_app, pla
     assessment_id = saved_assessment_id(planner_client)
     built = []
     real_context = assessment_pages.report_context
-    monkeypatch.setattr(assessment_pages, "report_context",
-                        lambda *args, **kwargs: built.append(1) or real_context(*args, **kwargs))
+    # The page builds the HTML report, the report service the PDF.
+    for module in (assessment_pages, report_service):
+        monkeypatch.setattr(module, "report_context",
+                            lambda *args, **kwargs: built.append(1) or real_context(*args, **kwargs))
     with page_app.state.pdf_renders.slot():  # a render in progress
         response = planner_client.get(f"/assessments/{assessment_id}/{report}")
     assert response.status_code == 503
