@@ -182,10 +182,43 @@ def condition_words(inputs: dict[str, Any], results: dict[str, Any]) -> tuple[st
     return envelope, worst
 
 
+COMMENT_ON_PAGE_ONE = (900, 8)
+"""At most this many characters and lines of the decision's comment on page 1 [-]; the
+rest follows on page 2. Page 1 is what is signed, and the comment may be 4,000 characters."""
+REASON_ON_PAGE_ONE = (700, 4)
+"""The same for the verdict's reason: the words module's longest stay under 700 characters."""
+
+
+@dataclass(frozen=True)
+class PageOneText:
+    """A text as page 1 prints it: its head, and the rest that follows on page 2 ("" when
+    it all fits)."""
+
+    head: str
+    rest: str = ""
+
+
+def page_one_text(text: str | None, bound: tuple[int, int]) -> PageOneText:
+    """Cut ``text`` after ``bound`` = (characters, lines) at the last space before, so that
+    its head fits page 1 however long it is."""
+    text = (text or "").strip()
+    characters, lines = bound
+    breaks = [index for index, character in enumerate(text) if character == "\n"]
+    cut = min(len(text), characters, breaks[lines - 1] if len(breaks) >= lines else len(text))
+    if cut == len(text):
+        return PageOneText(text)
+    space = max(text.rfind(" ", 0, cut + 1), text.rfind("\n", 0, cut + 1))
+    if space > cut // 2:
+        cut = space
+    return PageOneText(text[:cut].rstrip(), text[cut:].strip())
+
+
 def report_context(session, record, *, for_pdf: bool) -> dict[str, Any]:
     view = assessment_view(session, record, for_print=True)
     envelope, worst = condition_words(record.inputs, record.results)
     return {
+        "comment_on_page_one": page_one_text(record.decision_comment, COMMENT_ON_PAGE_ONE),
+        "reason_on_page_one": page_one_text(record.results.get("reason"), REASON_ON_PAGE_ONE),
         "view": view,
         "record": record,
         "trailer": view.trailer,

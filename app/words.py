@@ -99,6 +99,9 @@ def decided(decision: str) -> str:
 
 REPORT_WORDS = {
     "findings_overleaf": "The findings are listed on page 2.",
+    "continued_on_page": "continued on page",
+    "continued_below": "continued below",
+    "continued": "{heading}, continued",
     "pending": "PENDING — not yet approved. This document is not a loading approval until an approver has signed it off.",
     "rejected": "REJECTED — this unit must not be loaded as assessed.",
 }

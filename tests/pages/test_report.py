@@ -193,3 +193,81 @@ def test_no_page_carries_only_the_handling_rules(planner_client, approved_id):
     assert len(holding) == 1 and "date and signature" in holding[0]
     # Every page has more on it than a few lines.
     assert all(len(text.split()) > 60 for text in pages), [len(text.split()) for text in pages]
+
+
+def _page_lines(pdf: bytes) -> list[list[str]]:
+    """The PDF's pages, each as its lines of text (PDFium's reading, as a copy from a viewer)."""
+    return [[line for line in text.splitlines() if line.strip()] for text in _page_texts(pdf)]
+
+
+def _longest_reports(planner_client, approver_client, db, comment: str) -> tuple[int, bytes]:
+    """A critical assessment approved with the given conditions, its reason and findings
+    made as long as the report must bear: the longest reason the words can say, four times."""
+    from app.models import Assessment
+
+    assessment_id = saved_assessment_id(planner_client, cg_height_above_deck_m="1.0", site_id="2",
+                                        wind_speed_ms="8")
+    stored = db.get(Assessment, assessment_id)
+    assert stored.category == "critical"
+    long_reason = (" ".join([stored.results["reason"]] * 8))[:MAXIMAL_REASON_LENGTH]
+    stored.results = {**stored.results, "reason": long_reason, "findings": [long_reason[:300]] * 10}
+    db.commit()
+    approver_client.get(f"/assessments/{assessment_id}")
+    response = approver_client.post_form(f"/assessments/{assessment_id}/approve", {"comment": comment})
+    assert response.status_code == 303, response.text
+    return assessment_id, _pdf(planner_client, assessment_id)
+
+
+MAXIMAL_REASON_LENGTH = 1500
+"""Longer than any reason the words module says (a route's, a worst case's and the
+conditions' words together stay under 700 characters)."""
+
+SIGNED_ON_PAGE_ONE = ("CRITICAL", "Approved by anna", "Conditions of approval", "Stern ramp, loading",
+                      "Heel (toward either side)", "Wind speed", "Handling rules", "Planner",
+                      "Approver (cargo superintendent", "date and signature")
+
+
+@pytest.mark.parametrize("shape", ["words", "lines"])
+def test_page_one_holds_what_is_signed_with_the_longest_comment_and_reason(planner_client, approver_client, db,
+                                                                            shape):
+    from app.limits import DECISION_COMMENT_LENGTH
+
+    if shape == "words":
+        comment = ("Chock the cradle on both sides and lash it with eight chains of 10 t; tow at walking pace. "
+                   * 60)[:DECISION_COMMENT_LENGTH - 4].rstrip() + " END"
+    else:
+        # Short lines, each a line of its own on paper.
+        comment = ("\n".join(f"{i}. check lashing" for i in range(400)))[:DECISION_COMMENT_LENGTH - 4] + " END"
+    assert len(comment) <= DECISION_COMMENT_LENGTH
+    assessment_id, pdf = _longest_reports(planner_client, approver_client, db, comment)
+    ARTIFACTS.mkdir(exist_ok=True)
+    (ARTIFACTS / f"report-longest-{shape}.pdf").write_bytes(pdf)
+    pages = _page_texts(pdf)
+    first = " ".join(pages[0].split())
+    for text in SIGNED_ON_PAGE_ONE:
+        assert text in first, text
+    # The comment runs on after page 1, said there, and all of it is printed.
+    assert "continued on page 2" in first
+    everything = " ".join(" ".join(page.split()) for page in pages)
+    assert everything.count(" END") >= 1 and "END" not in first
+    assert "Conditions of approval, continued" in " ".join(pages[1].split())
+
+
+def test_a_comment_that_fits_is_printed_whole_on_page_one(planner_client, approved_id):
+    pages = _page_texts(_pdf(planner_client, approved_id))
+    first = " ".join(pages[0].split())
+    assert "Lashing as per plan L-7." in first and "continued on page" not in first
+
+
+def test_no_page_carries_only_a_few_lines(planner_client, approver_client, db):
+    """Whatever the length of the comment, no page is a few stray lines: every page but the
+    last has at least 25 lines of text, the last at least 8."""
+    from app.limits import DECISION_COMMENT_LENGTH
+
+    for comment in ("Lashing as per plan L-7.", "lash and chock; " * (DECISION_COMMENT_LENGTH // 16)):
+        _, pdf = _longest_reports(planner_client, approver_client, db, comment.strip())
+        pages = _page_texts(pdf)
+        lines = [len(page) for page in _page_lines(pdf)]
+        assert all(count >= 25 for count in lines[:-1]) and lines[-1] >= 8, lines
+        holding = [page for page in pages if "Handling rules" in page]
+        assert len(holding) == 1 and "date and signature" in holding[0]
