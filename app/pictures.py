@@ -69,6 +69,10 @@ class _Svg:
         self.title = title
         self.description = description
         self.parts: list[str] = []
+        # What is drawn so far, so that labels placed last keep clear of it.
+        self.segments: list[tuple[tuple[float, float], tuple[float, float]]] = []
+        self.boxes: list[tuple[float, float, float, float]] = []
+        self._pending: list[tuple[list, str, dict]] = []
 
     def add(self, tag: str, text: str | None = None, **attributes) -> None:
         rendered = " ".join(
@@ -87,6 +91,7 @@ class _Svg:
 
     def line(self, p, q, stroke=INK, width=1.5, dash=None, **extra) -> None:
         # ``class_`` and other extras pass through add(), which escapes them.
+        self.segments.append((p, q))
         self.add(
             "line",
             x1=_fmt(p[0]), y1=_fmt(p[1]), x2=_fmt(q[0]), y2=_fmt(q[1]),
@@ -94,6 +99,9 @@ class _Svg:
         )
 
     def polygon(self, points, fill, stroke=INK, width=1.5, dash=None, opacity=None) -> None:
+        points = list(points)
+        if stroke != "none":
+            self.segments += list(zip(points, points[1:] + points[:1]))
         self.add(
             "polygon", points=_points(points), fill=fill, stroke=stroke,
             stroke_width=width, stroke_dasharray=dash, fill_opacity=opacity,
@@ -101,6 +109,8 @@ class _Svg:
         )
 
     def polyline(self, points, stroke, width=2.0, dash=None, role=None) -> None:
+        points = list(points)
+        self.segments += list(zip(points, points[1:]))
         self.add(
             "polyline", points=_points(points), fill="none", stroke=stroke,
             stroke_width=width, stroke_dasharray=dash, stroke_linejoin="round", class_=role,
@@ -113,6 +123,7 @@ class _Svg:
         )
 
     def text(self, position, words, size=12, anchor="start", fill=INK, weight=None) -> None:
+        self.boxes.append(_label_box(position, words, size, anchor))
         self.parts.append(
             f'<text x="{_fmt(position[0])}" y="{_fmt(position[1])}" font-size="{size}" '
             f'text-anchor="{anchor}" fill="{fill}" {FONT}'
@@ -135,7 +146,30 @@ class _Svg:
             f'A{_fmt(r)},{_fmt(r)} 0 0,0 {_fmt(x)},{_fmt(y + r)} Z" fill="{INK}"/></g>'
         )
 
+    def label(self, places, words, size=12, fill=INK, weight=None) -> None:
+        """A text at the first of ``places`` ((x, y) or (x, y, anchor)) where it crosses no
+        line, outline or arc and covers no other text, inside the picture; placed when the
+        picture is rendered, so that it keeps clear of everything drawn before and after."""
+        self._pending.append((list(places), words, {"size": size, "fill": fill, "weight": weight}))
+
+    def _clear(self, box) -> bool:
+        left, top, right, bottom = box
+        return (0 <= left and right <= self.width and 0 <= top and bottom <= self.height
+                and not _crosses(box, self.segments) and not any(_overlap(box, other) for other in self.boxes))
+
+    def _place_labels(self) -> None:
+        for places, words, style_ in self._pending:
+            chosen = places[0]
+            for place in places:
+                anchor = place[2] if len(place) > 2 else "start"
+                if self._clear(_label_box(place[:2], words, style_["size"], anchor)):
+                    chosen = place
+                    break
+            self.text(chosen[:2], words, anchor=chosen[2] if len(chosen) > 2 else "start", **style_)
+        self._pending = []
+
     def render(self) -> str:
+        self._place_labels()
         head = (
             f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {_fmt(self.width)} '
             f'{_fmt(self.height)}" width="{_fmt(self.width)}" height="{_fmt(self.height)}" '
@@ -199,11 +233,16 @@ def _rotate_about(point, centre, angle_rad):
 
 
 def _label_box(position, words: str, size: float, anchor: str = "start") -> tuple[float, float, float, float]:
-    """The box a label takes (about 0.62 em a character, baseline at the position) [px]."""
-    width = 0.62 * size * len(words)
+    """The box a label takes, generously (0.62 em a character and 0.1 em, where DejaVu Sans
+    averages 0.5; baseline at the position) [px]."""
+    width = (0.62 * len(words) + 0.1) * size
     x, y = position
     left = x - width if anchor == "end" else x - width / 2 if anchor == "middle" else x
     return (left, y - size, left + width, y + 0.25 * size)
+
+
+def _overlap(box, other) -> bool:
+    return box[0] < other[2] and other[0] < box[2] and box[1] < other[3] and other[1] < box[3]
 
 
 def _crosses(box, segments) -> bool:
@@ -219,16 +258,9 @@ def _crosses(box, segments) -> bool:
     return False
 
 
-def _clear_of(point, words: str, size: float, segments, offsets=((10, -8), (10, 16), (-20, -8), (-20, 16),
-                                                                 (10, 5), (-20, 5), (-6, -14), (-6, 26),
-                                                                 (14, -20), (14, 28), (-24, -20), (-24, 28))):
-    """The first of the label positions around a point whose box no segment crosses
-    (the first when none is clear)."""
-    for dx, dy in offsets:
-        position = (point[0] + dx, point[1] + dy)
-        if not _crosses(_label_box(position, words, size), segments):
-            return position
-    return (point[0] + offsets[0][0], point[1] + offsets[0][1])
+AROUND_G = ((10, -8), (10, 16), (-20, -8), (-20, 16), (10, 5), (-20, 5), (-6, -14), (-6, 26),
+            (14, -20), (14, 28), (-24, -20), (-24, 28), (18, -30), (-28, -30), (18, 38), (-28, 38))
+"""Label positions around a point, nearest first [px]."""
 
 
 def _margin_arc(svg: _Svg, pivot, g, margin_deg: float, vertical: float = math.pi / 2) -> None:
@@ -246,14 +278,20 @@ def _margin_arc(svg: _Svg, pivot, g, margin_deg: float, vertical: float = math.p
         return (pivot[0] + r * math.cos(angle), pivot[1] - r * math.sin(angle))
 
     first, last = point(start), point(end)
+    steps = 24
+    arc = [point(start + (end - start) * i / steps) for i in range(steps + 1)]
+    svg.segments += list(zip(arc, arc[1:]))
     svg.raw(
         f'<path class="margin-arc" d="M{_fmt(first[0])},{_fmt(first[1])} A{_fmt(radius)},{_fmt(radius)} '
         f'0 0,0 {_fmt(last[0])},{_fmt(last[1])}" fill="none" stroke="{AXIS}" stroke-width="1.5"/>'
     )
-    middle = (start + end) / 2
-    label = point(middle, radius + 8)
-    svg.text(label, f"{margin_deg:.1f}°", size=11, fill=AXIS,
-             anchor="end" if math.cos(middle) < 0 else "start")
+    places = []
+    for extra in (8, 14, 22, 30, 40):
+        # Inside the arc's wedge where it is wide enough, else beside it.
+        for share in (0.5, 0.3, 0.7, -0.5, 1.5, -1.5, 2.5, -3.0, 4.0):
+            angle = start + (end - start) * share
+            places.append((*point(angle, radius + extra), "end" if math.cos(angle) < 0 else "start"))
+    svg.label(places, f"{margin_deg:.1f}°", size=11, fill=AXIS)
 
 
 def _standing(result: Verdict, drop_on_right: bool):
@@ -339,7 +377,8 @@ def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
     turned = [_rotate_about(p, turn_centre, heel_turn) for p in corners]
     display_bounds = (min(p[0] for p in turned), max(p[0] for p in turned),
                       min(p[1] for p in turned), max(p[1] for p in turned))
-    top_room = 14 * len(_caption_lines(conditions_caption, width)) + 4 if standing else 0
+    # Under operating conditions the caption and the legend of ê stand above the drawing.
+    top_room = 14 * len(_caption_lines(conditions_caption, width)) + 18 if standing else 0
     base = _fit(display_bounds, width, height - 44 - top_room, 16)
     frame = _TurnedFrame(_Frame(base.scale, base.x0, base.y0 + top_room), turn_centre, heel_turn)
 
@@ -393,8 +432,12 @@ def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
     top = frame(*ninety_top)
     pivot_at = frame(*tilted_pivot)
     svg.line(pivot_at, top, stroke=AXIS, width=1.5, dash="7 4", class_="ninety-degree-line")
-    svg.text((top[0] + (-6 if drop_on_right else 6), top[1] + 12), "90° line: rollover",
-             size=11, anchor="end" if drop_on_right else "start", fill=AXIS)
+    toward, away = ("end", "start") if drop_on_right else ("start", "end")
+    beside = [(top[0] + (-6 if anchor == "end" else 6), top[1] + dy, anchor)
+              for dy in range(12, 160, 14) for anchor in (toward, away)]
+    above = [(top[0], top[1] - 4, "middle"), (top[0] + 4, top[1] - 4, "start"), (top[0] - 4, top[1] - 4, "end")]
+    svg.label(beside[:2] + above + beside[2:],
+              "90° line: rollover", size=11, fill=AXIS)
     svg.line(pivot_at, frame(*tilted_g), stroke=INK, width=1, dash="2 3")
     _margin_arc(svg, pivot_at, frame(*tilted_g), 90.0 - result.phi2_deg,
                 vertical=math.atan2(pivot_at[1] - top[1], top[0] - pivot_at[0]))
@@ -405,26 +448,33 @@ def rear_view_svg(result: Verdict, width: int = 560, height: int = 360) -> str:
         lower = (tilted_g[0] - reach * vertical[0], tilted_g[1] - reach * vertical[1])
         svg.line(frame(*upper), frame(*lower), stroke=style.SIMULATION, width=1.5, dash="4 2",
                  class_="effective-vertical")
-        svg.text((frame(*lower)[0] + 6, frame(*lower)[1]), "ê: effective vertical", size=11,
-                 fill=style.SIMULATION)
+        # Named "ê" beside the line; the words say what it is, above the drawing.
+        ends = (frame(*lower), frame(*upper))
+        svg.label([(x + dx, y + dy, "start" if dx > 0 else "end") for x, y in ends for dy in (0, 14, -14, 28, -28)
+                   for dx in (6, -6)], "ê", size=12, fill=style.SIMULATION, weight="bold")
     svg.add("circle", cx=_fmt(frame(*g)[0]), cy=_fmt(frame(*g)[1]), r="3", fill=GHOST,
             class_="cg-at-rest")
     svg.cg_symbol(frame(*tilted_g), role="cg-tilted")
     # Beside G, clear of the 90° line and the line from the tipping axis to G.
     g_at = frame(*tilted_g)
-    svg.text(_clear_of(g_at, "G", 13, [(pivot_at, top), (pivot_at, g_at)]), "G", size=13, weight="bold")
+    svg.label([(g_at[0] + dx, g_at[1] + dy) for dx, dy in AROUND_G], "G", size=13, weight="bold")
 
     # Pivot labels on the tilted pose.
     for label, px in (("A", 0.0), ("B", w)):
         centre = frame(*pose((px, 0.0)))
-        svg.text((centre[0], centre[1] + wheel_radius * frame.scale + 14), label, size=13,
-                 anchor="middle", weight="bold")
+        r = wheel_radius * frame.scale
+        svg.label([(centre[0], centre[1] + r + below, "middle") for below in (14, 20, 28)]
+                  + [(centre[0] - r - 6, centre[1] + 5, "end"), (centre[0] + r + 6, centre[1] + 5, "start")],
+                  label, size=13, weight="bold")
 
+    foot = 12 if width >= 480 else 11
     svg.text((12, height - 24), f"ϕ0 {result.phi0_deg:.1f}° at rest · ϕ2 {result.phi2_deg:.1f}° after "
-             f"a {drop * 1000:.0f} mm drop under {'B' if drop_on_right else 'A'}", size=12)
+             f"a {drop * 1000:.0f} mm drop under {'B' if drop_on_right else 'A'}", size=foot)
     svg.text((12, height - 8), "rolls over: G passes over the tipping axis" if result.rollover
-             else f"tilt margin 90° − ϕ2 = {90.0 - result.phi2_deg:.1f}°", size=12)
+             else f"tilt margin 90° − ϕ2 = {90.0 - result.phi2_deg:.1f}°", size=foot)
     svg.text((width - 12, 18 + top_room), "dashed: at rest", size=11, anchor="end", fill=MUTED)
+    if standing:
+        svg.text((width - 12, 32 + top_room), "ê: effective vertical", size=11, anchor="end", fill=style.SIMULATION)
     if standing:
         svg.raw('<g class="conditions-caption">')
         for row, words in enumerate(_caption_lines(conditions_caption, width)):
@@ -488,12 +538,13 @@ def plan_view_svg(result: Verdict, width: int = 720, height: int = 260) -> str:
                  class_="tipping-line" + (" worse" if is_worse else ""))
     for label, point, offset in (("A", (0.0, 0.0), -8), ("B", (w, 0.0), 16), ("C", c, -8)):
         svg.circle(at(*point), 4.5, fill="#ffffff", stroke=INK, width=1.5)
-        svg.text((at(*point)[0] - (0 if label == "C" else 10), at(*point)[1] + offset), label,
-                 size=13, anchor="end" if label != "C" else "middle", weight="bold")
+        x, y = at(*point)
+        first = (x, y + offset, "middle") if label == "C" else (x - 10, y + offset, "end")
+        svg.label([first] + [(x + dx, y + dy, "end" if dx < 0 else "start") for dx, dy in AROUND_G], label,
+                  size=13, weight="bold")
     svg.cg_symbol(at(*g), radius=6, role="cg-projection")
     # Beside G's projection, clear of the tipping lines.
-    svg.text(_clear_of(at(*g), "G", 13, [(at(0.0, 0.0), at(*c)), (at(w, 0.0), at(*c)), (at(0.0, 0.0), at(w, 0.0))]),
-             "G", size=13, weight="bold")
+    svg.label([(at(*g)[0] + dx, at(*g)[1] + dy) for dx, dy in AROUND_G], "G", size=13, weight="bold")
     svg.text((width - 12, 16), "front →", size=11, anchor="end", fill=MUTED)
     svg.text((12, 16), "left (A)", size=11, fill=MUTED)
     svg.text((12, height - 40), "right (B)", size=11, fill=MUTED)

@@ -8,9 +8,11 @@ TOP_DEG = 95.0
 """A tilt axis ends a little above 90°, where the unit rolls over [°]."""
 
 
-def tilt_bands(axes, bottom_deg: float, safety_margin_deg: float, *, tilt_on_x: bool = False) -> None:
+def tilt_bands(axes, bottom_deg: float, safety_margin_deg: float, *, tilt_on_x: bool = False,
+               named: bool = True) -> None:
     """Shade the tilt axis from ``bottom_deg`` to :data:`TOP_DEG`: safe below 90° less the
-    margin, critical up to 90°, rollover above; each band named in words at its edge."""
+    margin, critical up to 90°, rollover above; each band named in words at its edge
+    unless ``named`` is False (the chart names them itself)."""
     threshold = 90.0 - safety_margin_deg
     span = axes.axvspan if tilt_on_x else axes.axhspan
     for low, high, colour in ((bottom_deg, threshold, style.SAFE_BAND),
@@ -18,6 +20,8 @@ def tilt_bands(axes, bottom_deg: float, safety_margin_deg: float, *, tilt_on_x: 
                               (90.0, TOP_DEG, style.UNSAFE_BAND)):
         if high > low:
             span(low, high, color=colour, linewidth=0, zorder=0)
+    if not named:
+        return
     words = (("rollover", 90.0, style.ALARM),
              (f"critical (margin < {safety_margin_deg:g}°)", threshold, style.CRITICAL_WORDS),
              ("safe", bottom_deg, style.SAFE_WORDS))

@@ -68,6 +68,14 @@ def movable(text, *places):
     return text
 
 
+AROUND_A_POINT = tuple((dx, dy, "left" if dx > 0 else "right", "baseline")
+                       for dy in (6, -14, 18, -26, 30, -38, -50, -62) for dx in (-8, 8))
+"""Places for a label beside a marked point, in offset points, nearest first."""
+BESIDE_THE_FOOT = tuple((dx, dy, "left" if dx > 0 else "right", "baseline")
+                        for dy in (4, 16, 28, 40) for dx in (4, -4))
+"""Places for a label at the foot of a vertical line, in offset points."""
+
+
 def _place(text, place) -> None:
     x, y, ha, va = place
     if hasattr(text, "xyann"):
@@ -80,7 +88,8 @@ def _place(text, place) -> None:
 
 def _line_points(axes):
     """Every line's points in display coordinates, each segment filled in at 2 px or
-    closer, so that a label box can be tested against the lines as drawn."""
+    closer, and each marker as the square it fills, so that a label box can be tested
+    against the lines as drawn."""
     import numpy as np
 
     points = []
@@ -92,6 +101,11 @@ def _line_points(axes):
         if len(xy) == 0:
             continue
         points.append(xy)
+        if line.get_marker() not in (None, "None", "none", "", " "):
+            reach = line.get_markersize() / 2.0 * axes.figure.dpi / 72.0
+            points += [xy + (dx * reach, dy * reach) for dx in (-1, 0, 1) for dy in (-1, 0, 1)]
+        if line.get_linestyle() in ("None", "none", "", " "):
+            continue
         for (x0, y0), (x1, y1) in zip(xy[:-1], xy[1:]):
             steps = int(max(abs(x1 - x0), abs(y1 - y0)) / 2.0) + 1
             t = np.linspace(0.0, 1.0, steps + 1)[:, None]
@@ -107,8 +121,27 @@ def _hits(box, points, pad: float = 2.0) -> bool:
     return bool(inside.any())
 
 
+CHARACTER_EM = 0.6
+"""A label is taken as at least 0.6 em a character and 0.1 em wide (DejaVu Sans averages
+0.5), so that it also clears its neighbours where the text is drawn wider than measured
+here (another font, a browser's or WeasyPrint's own)."""
+
+
+def _generous_box(text, renderer):
+    """The text's box as drawn, widened from its anchor to the generous estimate."""
+    from matplotlib.transforms import Bbox
+
+    box = text.get_window_extent(renderer)
+    width = (CHARACTER_EM * len(text.get_text().split("\n")[0]) + 0.1) * text.get_fontsize() * text.figure.dpi / 72.0
+    if text.get_rotation() % 180 != 0 or width <= box.width:
+        return box
+    ha = text.get_horizontalalignment()
+    left = box.x0 if ha == "left" else box.x1 - width if ha == "right" else (box.x0 + box.x1 - width) / 2.0
+    return Bbox.from_extents(min(box.x0, left), box.y0, max(box.x1, left + width), box.y1)
+
+
 def _text_boxes(axes, renderer, texts):
-    return [text.get_window_extent(renderer) for text in texts if text.get_visible() and text.get_text()]
+    return [_generous_box(text, renderer) for text in texts if text.get_visible() and text.get_text()]
 
 
 def _renderer(figure):
@@ -131,15 +164,27 @@ def keep_labels_clear(figure) -> None:
         texts = list(axes.texts)
         placed = _text_boxes(axes, renderer, [t for t in texts if not hasattr(t, "chart_places")])
         for text in (t for t in texts if hasattr(t, "chart_places")):
-            for place in text.chart_places:
+            for place in _places_nearest_first(text):
                 _place(text, place)
-                box = text.get_window_extent(renderer)
+                box = _generous_box(text, renderer)
                 if (not _hits(box, points) and not any(box.overlaps(other) for other in placed)
                         and frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1):
                     break
             else:
                 _place(text, text.chart_places[0])
-            placed.append(text.get_window_extent(renderer))
+            placed.append(_generous_box(text, renderer))
+
+
+def _places_nearest_first(text):
+    """A label's own places, then each of them slid sideways, nearest first: where a line
+    or the frame closes both sides of a point, the label moves along to where there is room
+    (offset points for an annotation, axes fractions for a text at the axes' edge)."""
+    yield from text.chart_places
+    steps = [12.0 * i for i in range(1, 41)] if hasattr(text, "xyann") else [0.04 * i for i in range(1, 25)]
+    for step in steps:
+        for x, y, ha, va in text.chart_places:
+            yield (x + step, y, ha, va)
+            yield (x - step, y, ha, va)
 
 
 def label_collisions(figure) -> list[str]:

@@ -8,7 +8,7 @@ from typing import Sequence
 
 from charts import style
 from charts.bands import TOP_DEG, tilt_bands, tilt_bottom
-from charts.drawing import mark, new_figure, render
+from charts.drawing import BESIDE_THE_FOOT, mark, movable, new_figure, render
 from charts.style import SCREEN, Size, label_axes
 
 
@@ -73,15 +73,18 @@ def _panel(axes, scan: Scan, bottom: float, safety_margin_deg: float, role: str,
     mark(axes.plot(values, [min(float(p), TOP_DEG) for p in scan.phi2_deg], color=style.CURVE,
                    linewidth=2.0, zorder=3)[0], f"curve-{role}")
     mark(axes.axvline(scan.site_value, color=style.INK, linewidth=1.0, linestyle=(0, (4, 3))), f"site-{role}")
-    axes.annotate(f"site {scan.site_value:g} {scan.unit}", (scan.site_value, bottom), xytext=(4, 4),
-                  textcoords="offset points", fontsize=style.SMALLEST_TEXT_PT)
+    movable(axes.annotate(f"site {scan.site_value:g} {scan.unit}", (scan.site_value, bottom), xytext=(4, 4),
+                          textcoords="offset points", fontsize=style.SMALLEST_TEXT_PT), *BESIDE_THE_FOOT)
     if scan.limit is not None and not scan.limit_bounded_by_range:
         mark(axes.axvline(scan.limit, color=style.ALARM, linewidth=1.2), f"limit-{role}")
         # Beside the line, on the side with room for the words.
         left_half = scan.limit < (values[0] + values[-1]) / 2.0
-        axes.annotate(f"safe up to {scan.limit:.1f} {scan.unit}", (scan.limit, TOP_DEG),
-                      xytext=(4 if left_half else -4, -14), textcoords="offset points",
-                      ha="left" if left_half else "right", color=style.ALARM, fontsize=style.SMALLEST_TEXT_PT)
+        side = 1 if left_half else -1
+        movable(axes.annotate(f"safe up to {scan.limit:.1f} {scan.unit}", (scan.limit, TOP_DEG),
+                              xytext=(4 * side, -14), textcoords="offset points",
+                              ha="left" if left_half else "right", color=style.ALARM, fontsize=style.SMALLEST_TEXT_PT),
+                *[(4 * s, dy, "left" if s > 0 else "right", "baseline") for dy in (-14, -26, -38, -50)
+                  for s in (side, -side)])
     label_axes(axes, x=(x_words, scan.unit), y=("ϕ2", "°"))
 
 

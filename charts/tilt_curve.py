@@ -7,7 +7,7 @@ from typing import Sequence
 
 from charts import style
 from charts.bands import TOP_DEG, tilt_bands, tilt_bottom
-from charts.drawing import mark, movable, new_figure, render
+from charts.drawing import AROUND_A_POINT, mark, movable, new_figure, render
 from charts.style import PRINT, SCREEN, Size, label_axes
 
 __all__ = ["PRINT", "SCREEN", "TiltCurve", "tilt_curve_chart"]
@@ -133,7 +133,7 @@ def tilt_curve_chart(curve: TiltCurve, size: Size = SCREEN) -> str:
             (design, design_phi), xytext=(6, -14), textcoords="offset points", fontsize=style.TEXT_PT,
         ), (6, -14, "left", "baseline"), (6, -26, "left", "baseline"), (6, 8, "left", "baseline"),
             (-6, -14, "right", "baseline"), (-6, 8, "right", "baseline"), (6, -40, "left", "baseline"),
-            (-6, -26, "right", "baseline"), (6, 20, "left", "baseline"))
+            (-6, -26, "right", "baseline"), (6, 20, "left", "baseline"), *AROUND_A_POINT)
         critical = curve.critical_drop_height_m
         if critical is not None and critical <= heights[-1]:
             mark(axes.plot([critical], [90.0], "D", color=style.ALARM, markeredgecolor="white",
@@ -142,7 +142,8 @@ def tilt_curve_chart(curve: TiltCurve, size: Size = SCREEN) -> str:
                                   textcoords="offset points", ha="right", color=style.ALARM,
                                   fontsize=style.TEXT_PT, fontweight="bold"),
                     (-6, 6, "right", "baseline"), (-8, -14, "right", "baseline"), (8, -14, "left", "baseline"),
-                    (-8, -26, "right", "baseline"), (8, -26, "left", "baseline"), (8, 6, "left", "baseline"))
+                    (-8, -26, "right", "baseline"), (8, -26, "left", "baseline"), (8, 6, "left", "baseline"),
+                    *AROUND_A_POINT)
 
         label_axes(axes, x=("drop height d", "m"), y=("tilt after the drop ϕ2", "°"))
         # Below the plot, so that it never covers a curve and the layout keeps it whole.

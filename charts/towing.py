@@ -8,7 +8,7 @@ from typing import Sequence
 
 from charts import style
 from charts.bands import TOP_DEG, tilt_bands, tilt_bottom
-from charts.drawing import mark, new_figure, render
+from charts.drawing import AROUND_A_POINT, BESIDE_THE_FOOT, mark, movable, new_figure, render
 from charts.style import SCREEN, Size, label_axes
 
 
@@ -52,14 +52,14 @@ def speed_sweep_chart(sweep: SpeedSweep, size: Size = SCREEN) -> str:
                        zorder=3)[0], "curve-speed")
         mark(axes.axvline(sweep.site_speed_kmh, color=style.INK, linewidth=1.0, linestyle=(0, (4, 3))),
              "site-speed")
-        axes.annotate(f"site {sweep.site_speed_kmh:g} km/h", (sweep.site_speed_kmh, bottom), xytext=(4, 4),
-                      textcoords="offset points", fontsize=style.SMALLEST_TEXT_PT)
+        movable(axes.annotate(f"site {sweep.site_speed_kmh:g} km/h", (sweep.site_speed_kmh, bottom), xytext=(4, 4),
+                              textcoords="offset points", fontsize=style.SMALLEST_TEXT_PT), *BESIDE_THE_FOOT)
         if sweep.critical_speed_kmh is not None:
             mark(axes.plot([sweep.critical_speed_kmh], [90.0], "D", color=style.ALARM, markeredgecolor="white",
                            markersize=7, zorder=4)[0], "critical-speed")
-            axes.annotate(f"rolls over from {sweep.critical_speed_kmh:g} km/h", (sweep.critical_speed_kmh, 90.0),
-                          xytext=(-6, 6), textcoords="offset points", ha="right", color=style.ALARM,
-                          fontsize=style.TEXT_PT, fontweight="bold")
+            movable(axes.annotate(f"rolls over from {sweep.critical_speed_kmh:g} km/h", (sweep.critical_speed_kmh, 90.0),
+                                  xytext=(-6, 6), textcoords="offset points", ha="right", color=style.ALARM,
+                                  fontsize=style.TEXT_PT, fontweight="bold"), *AROUND_A_POINT)
         label_axes(axes, x=("towing speed", "km/h"), y=("largest tilt over the route", "°"))
         critical = ("no speed up to "f"{speeds[-1]:g} km/h rolls it over" if sweep.critical_speed_kmh is None
                     else f"it rolls over from {sweep.critical_speed_kmh:g} km/h")
@@ -84,8 +84,9 @@ def tilt_run_chart(run: TiltRun, size: Size = SCREEN) -> str:
         peak = min(run.phi_max_deg, TOP_DEG)
         mark(axes.plot([run.t_peak_s], [peak], "o", color=style.ALARM if run.rollover else style.CURVE,
                        markeredgecolor="white", markersize=7, zorder=4)[0], "peak")
-        axes.annotate("rolls over" if run.rollover else f"peak {run.phi_max_deg:.1f}° at {run.t_peak_s:.2f} s",
-                      (run.t_peak_s, peak), xytext=(6, -14), textcoords="offset points", fontsize=style.TEXT_PT)
+        movable(axes.annotate("rolls over" if run.rollover else f"peak {run.phi_max_deg:.1f}° at {run.t_peak_s:.2f} s",
+                              (run.t_peak_s, peak), xytext=(6, -14), textcoords="offset points", fontsize=style.TEXT_PT),
+                (6, -14, "left", "baseline"), *AROUND_A_POINT)
         label_axes(axes, x=("time", "s"), y=("tilt ϕ", "°"))
         description = (f"Tilt of the multibody simulation against time, towed over the site's route at "
                        f"{run.speed_kmh:g} km/h, from {time[0]:g} to {time[-1]:.1f} s. "

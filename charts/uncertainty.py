@@ -7,7 +7,7 @@ from typing import Sequence
 
 from charts import style
 from charts.bands import TOP_DEG, tilt_bands
-from charts.drawing import mark, new_figure, render
+from charts.drawing import mark, movable, new_figure, render
 from charts.style import SCREEN, Size, label_axes
 
 
@@ -36,6 +36,14 @@ def _description(spread: Phi2Spread) -> str:
             f"{spread.p_below_margin:.1%}.")
 
 
+def _marks(spread: Phi2Spread) -> list[tuple[str, float, str]]:
+    """The words above the bars: the bands at their edges, the declared and the worst ϕ2."""
+    threshold = 90.0 - spread.safety_margin_deg
+    return [("critical", threshold, style.CRITICAL_WORDS), ("rollover", 90.0, style.ALARM),
+            (f"declared {spread.nominal_phi2_deg:.1f}°", spread.nominal_phi2_deg, style.INK),
+            (f"worst corner {spread.worst_phi2_deg:.1f}°", min(spread.worst_phi2_deg, TOP_DEG), style.ALARM)]
+
+
 def phi2_histogram_chart(spread: Phi2Spread, size: Size = SCREEN) -> str:
     """The histogram as inline SVG, with the bands, the required margin, the declared and
     the worst ϕ2 marked."""
@@ -46,7 +54,7 @@ def phi2_histogram_chart(spread: Phi2Spread, size: Size = SCREEN) -> str:
     with new_figure(size) as figure:
         axes = figure.add_subplot()
         axes.set_xlim(left, min(right, TOP_DEG))
-        tilt_bands(axes, left, spread.safety_margin_deg, tilt_on_x=True)
+        tilt_bands(axes, left, spread.safety_margin_deg, tilt_on_x=True, named=False)
         widths = [high - low for low, high in zip(edges, edges[1:])]
         bars = axes.bar(edges[:-1], list(spread.counts), width=widths, align="edge", color=style.CURVE,
                         edgecolor="white", linewidth=0.5, zorder=2)
@@ -58,12 +66,13 @@ def phi2_histogram_chart(spread: Phi2Spread, size: Size = SCREEN) -> str:
         mark(axes.axvline(min(spread.worst_phi2_deg, TOP_DEG), color=style.ALARM, linewidth=1.2,
                           linestyle=(0, (1.5, 2))), "worst-corner")
         top = max(spread.counts) if spread.counts else 1
-        axes.set_ylim(0, top * 1.25)
-        axes.annotate(f"declared {spread.nominal_phi2_deg:.1f}°", (spread.nominal_phi2_deg, top * 1.12),
-                      xytext=(-4, 0), textcoords="offset points", ha="right", fontsize=style.SMALLEST_TEXT_PT)
-        axes.annotate(f"worst corner {spread.worst_phi2_deg:.1f}°", (min(spread.worst_phi2_deg, TOP_DEG), top * 1.2),
-                      xytext=(-4, 0), textcoords="offset points", ha="right", color=style.ALARM,
-                      fontsize=style.SMALLEST_TEXT_PT)
+        # The bars fill the lower two thirds; the words stand above them, clear of the lines.
+        axes.set_ylim(0, top * 1.5)
+        for words, at, colour in _marks(spread):
+            movable(axes.annotate(words, (at, 1.0), xycoords=("data", "axes fraction"), xytext=(-4, -3),
+                                  textcoords="offset points", ha="right", va="top", color=colour,
+                                  fontsize=style.SMALLEST_TEXT_PT),
+                    *[(dx, dy, ha, "top") for dy in (-3, -15, -27) for dx, ha in ((-4, "right"), (4, "left"))])
         axes.set_title(f"P(rollover) {spread.p_rollover:.1%} · P(margin < {spread.safety_margin_deg:g}°) "
                        f"{spread.p_below_margin:.1%} · {spread.samples} samples", loc="left",
                        fontsize=style.SMALLEST_TEXT_PT, color=style.MUTED)
