@@ -182,7 +182,7 @@ def condition_words(inputs: dict[str, Any], results: dict[str, Any]) -> tuple[st
     return envelope, worst
 
 
-COMMENT_ON_PAGE_ONE = (900, 8)
+COMMENT_ON_PAGE_ONE = (1500, 12)
 """At most this many characters and lines of the decision's comment on page 1 [-]; the
 rest follows on page 2. Page 1 is what is signed, and the comment may be 4,000 characters."""
 REASON_ON_PAGE_ONE = (700, 4)
