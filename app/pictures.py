@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from html import escape
 from typing import Iterable, Sequence
 
+from app import words
 from charts import style
 from rollover_core.assessment import Bound, Verdict, WorseSide, conditions_of
 from rollover_core.assessment.words import conditions_words, uncertainty_words
@@ -651,9 +652,14 @@ def envelope_svg(result: Verdict, size, worst_case_words: str = "") -> str:
 
     conditions, limits, pictures = result.conditions, result.envelope, result.pictures
 
+    # An unsafe verdict has no envelope to mark: no limit line says "up to".
+    limit_words = words.ENVELOPE_LIMIT_LABELS.get(result.category)
+
     def scan(quantity, unit, stored, site_value, limit):
+        if limit_words is None:
+            return Scan(quantity, unit, list(stored.values), list(stored.phi2_deg), site_value)
         return Scan(quantity, unit, list(stored.values), list(stored.phi2_deg), site_value, limit.value,
-                    limit.bounded_by == Bound.RANGE)
+                    limit.bounded_by == Bound.RANGE, limit_words)
 
     heel = scan("heel", "°", pictures.heel_scan, conditions.heel_deg, limits.max_heel_deg)
     speed = None
@@ -663,7 +669,7 @@ def envelope_svg(result: Verdict, size, worst_case_words: str = "") -> str:
     return envelope_chart(Envelope(heel=heel, speed=speed, safety_margin_deg=result.safety_margin_deg,
                                    design_drop_height_m=result.design_bump_height_m,
                                    turn_words="" if speed is None else f"on a {conditions.turn_radius_m:g} m turn",
-                                   worst_case_words=worst_case_words),
+                                   worst_case_words=worst_case_words, envelope_words=result.envelope_words),
                           size)
 
 

@@ -90,6 +90,9 @@ WHY_NOT_APPROVE = {
 
 
 
+# The envelope picture's limit line, by the verdict's category (an unsafe one has none).
+ENVELOPE_LIMIT_LABELS = {"safe": "safe up to", "critical": "not unsafe up to"}
+
 ADMINS_ONLY = "Admins only"
 NOT_FOUND = "Not found"
 TRAILER_CATALOGUE_KEPT_BY_ADMINS = ("The trailer catalogue is kept by admins. Ask an admin to add or correct a "

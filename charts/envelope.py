@@ -17,7 +17,8 @@ class Scan:
     """ϕ2 [°] on the worse side against one condition, the others held at the site's values.
 
     ``quantity``/``unit`` name the axis; ``site_value`` is the site's own value and
-    ``limit`` the envelope's (None where it is not drawn), both in ``unit``."""
+    ``limit`` the envelope's (None where it is not drawn), both in ``unit``; ``limit_words``
+    the limit line's label before its value ("safe up to")."""
 
     quantity: str
     unit: str
@@ -26,6 +27,7 @@ class Scan:
     site_value: float
     limit: float | None = None
     limit_bounded_by_range: bool = False
+    limit_words: str = "safe up to"
 
 
 @dataclass(frozen=True)
@@ -42,6 +44,8 @@ class Envelope:
     worst_case_words: str = ""
     """When the worst case within the CG tolerances decided, how it differs from the declared
     cargo: the scans are that case's."""
+    envelope_words: str = ""
+    """The envelope in the verdict's own words, which never contradict its category."""
 
 
 def _description(envelope: Envelope) -> str:
@@ -56,11 +60,9 @@ def _description(envelope: Envelope) -> str:
     for scan in (envelope.heel, envelope.speed):
         if scan is None:
             continue
-        parts.append(f"The site's {scan.quantity} is {scan.site_value:g} {scan.unit}")
-        if scan.limit is not None:
-            parts.append(f"; it stays safe up to {scan.limit:.1f}{'+' if scan.limit_bounded_by_range else ''} "
-                         f"{scan.unit}")
-        parts.append(". ")
+        parts.append(f"The site's {scan.quantity} is {scan.site_value:g} {scan.unit}. ")
+    if envelope.envelope_words:
+        parts.append(f"The envelope: {envelope.envelope_words.rstrip('.')}. ")
     parts.append(f"Bands: safe, critical below a {envelope.safety_margin_deg:g} degree margin, rollover at 90 degrees.")
     return "".join(parts)
 
@@ -80,7 +82,7 @@ def _panel(axes, scan: Scan, bottom: float, safety_margin_deg: float, role: str,
         # Beside the line, on the side with room for the words.
         left_half = scan.limit < (values[0] + values[-1]) / 2.0
         side = 1 if left_half else -1
-        movable(axes.annotate(f"safe up to {scan.limit:.1f} {scan.unit}", (scan.limit, TOP_DEG),
+        movable(axes.annotate(f"{scan.limit_words} {scan.limit:.1f} {scan.unit}", (scan.limit, TOP_DEG),
                               xytext=(4 * side, -14), textcoords="offset points",
                               ha="left" if left_half else "right", color=style.ALARM, fontsize=style.SMALLEST_TEXT_PT),
                 *[(4 * s, dy, "left" if s > 0 else "right", "baseline") for dy in (-14, -26, -38, -50)
