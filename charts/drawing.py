@@ -132,8 +132,13 @@ def _generous_box(text, renderer):
     from matplotlib.transforms import Bbox
 
     box = text.get_window_extent(renderer)
-    width = (CHARACTER_EM * len(text.get_text().split("\n")[0]) + 0.1) * text.get_fontsize() * text.figure.dpi / 72.0
-    if text.get_rotation() % 180 != 0 or width <= box.width:
+    em = text.get_fontsize() * text.figure.dpi / 72.0
+    width = (CHARACTER_EM * len(text.get_text().split("\n")[0]) + 0.1) * em
+    if text.get_rotation() % 180 != 0:
+        return box
+    # A little taller too, for a browser's line box.
+    box = Bbox.from_extents(box.x0, box.y0 - 0.1 * em, box.x1, box.y1 + 0.1 * em)
+    if width <= box.width:
         return box
     ha = text.get_horizontalalignment()
     left = box.x0 if ha == "left" else box.x1 - width if ha == "right" else (box.x0 + box.x1 - width) / 2.0

@@ -51,9 +51,14 @@ def phi2_histogram_chart(spread: Phi2Spread, size: Size = SCREEN) -> str:
     threshold = 90.0 - spread.safety_margin_deg
     left = min(edges[0], threshold, spread.worst_phi2_deg) - 1.0
     right = max(min(edges[-1], 90.0), spread.worst_phi2_deg, threshold) + 1.5
+    if spread.worst_phi2_deg >= 90.0:
+        # Room right of the rollover line for its word, which would cross the required
+        # margin's line on its left when the two are close.
+        right = TOP_DEG
+    right = min(right, TOP_DEG)
     with new_figure(size) as figure:
         axes = figure.add_subplot()
-        axes.set_xlim(left, min(right, TOP_DEG))
+        axes.set_xlim(left, right)
         tilt_bands(axes, left, spread.safety_margin_deg, tilt_on_x=True, named=False)
         widths = [high - low for low, high in zip(edges, edges[1:])]
         bars = axes.bar(edges[:-1], list(spread.counts), width=widths, align="edge", color=style.CURVE,
@@ -68,11 +73,12 @@ def phi2_histogram_chart(spread: Phi2Spread, size: Size = SCREEN) -> str:
         top = max(spread.counts) if spread.counts else 1
         # The bars fill the lower two thirds; the words stand above them, clear of the lines.
         axes.set_ylim(0, top * 1.5)
-        for words, at, colour in _marks(spread):
+        # A band's word only where its edge is on the axis.
+        for words, at, colour in (mark_ for mark_ in _marks(spread) if left <= mark_[1] <= right):
             movable(axes.annotate(words, (at, 1.0), xycoords=("data", "axes fraction"), xytext=(-4, -3),
                                   textcoords="offset points", ha="right", va="top", color=colour,
                                   fontsize=style.SMALLEST_TEXT_PT),
-                    *[(dx, dy, ha, "top") for dy in (-3, -15, -27) for dx, ha in ((-4, "right"), (4, "left"))])
+                    *[(dx, dy, ha, "top") for dy in (-3, -15, -27, -39) for dx, ha in ((-4, "right"), (4, "left"))])
         axes.set_title(f"P(rollover) {spread.p_rollover:.1%} · P(margin < {spread.safety_margin_deg:g}°) "
                        f"{spread.p_below_margin:.1%} · {spread.samples} samples", loc="left",
                        fontsize=style.SMALLEST_TEXT_PT, color=style.MUTED)

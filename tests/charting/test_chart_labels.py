@@ -69,10 +69,7 @@ def test_the_cases_draw_every_picture_and_every_category():
             for case in CASES} == {"safe", "critical", "unsafe"}
 
 
-KNOWN = {
-    ("overload on the stern ramp", "phi2_histogram"): "the rollover and margin edges lie 10 px apart",
-    ("generator on the stern ramp", "tilt_curve", True): "the critical label on the level curve",
-}
+KNOWN: dict = {}
 
 
 @pytest.mark.parametrize("for_print", [False, True], ids=["screen", "print"])
