@@ -1,11 +1,14 @@
 """The validation matrix: the drop in MuJoCo against the project's simulation and the
 analytic formulations; writes docs/validation.md and its two ϕ(t) charts.
 
-The five seeded trailer types (migrations 0002 and 0003, read from there) × three cargos
-(the README's 60 t generator, the issue's 4 m boat, a high-CG machine) × drops of 2, 5 and
-8 cm, on level ground and at 2° heel toward the drop, on the standard and on stiff tyres;
-the critical drop height by bisection for the generator on each trailer (level, stiff,
-runs of 3 s) in both engines; the convergence study of MuJoCo's time step and pad mass.
+The five seeded trailer types (migrations 0002 and 0003, read from there) × four cargos
+(the README's 60 t generator, the issue's 4 m boat, a high-CG machine, and a yacht on its
+cradle, a cargo of two items) × drops of 2, 5 and 8 cm, on level ground and at 2° heel
+toward the drop, on the standard and on stiff tyres; every case outside the tolerances
+taken apart (rollover_core.validation.diagnosis), and for the furthest one the settings
+and model variations that do not remove the difference; the critical drop height by
+bisection for the generator on each trailer (level, stiff, runs of 3 s) in both engines;
+the convergence study of MuJoCo's time step and pad mass.
 
     .venv/bin/python bench/validate.py [--output docs/validation.md]     (make validate)
 """
@@ -33,11 +36,14 @@ import numpy as np  # noqa: E402
 
 from charts import EngineRuns, engine_runs_chart, write  # noqa: E402
 from rollover_core.errors import InputError  # noqa: E402
+from rollover_core.items import CargoItem  # noqa: E402
+from rollover_core.simulation.run import SolverSettings  # noqa: E402
 from rollover_core.unit import Cargo, TrailerType, check_cargo_fits  # noqa: E402
 from rollover_core.validation import (  # noqa: E402
     STANDARD,
     STIFF,
     TYRES,
+    EngineSettings,
     compare,
     convergence_study,
     critical_drop_m,
@@ -46,13 +52,20 @@ from rollover_core.validation import (  # noqa: E402
     physics_hash,
     physics_sources,
 )
-from rollover_core.validation import EngineSettings  # noqa: E402
 from rollover_core.validation.compare import (  # noqa: E402
+    EXPLAINED_WITHIN_DEG,
     IMPULSE_TOLERANCE_DEG,
-    ConvergencePoint,
     SIMULATION_TOLERANCE_DEG,
+    ConvergencePoint,
     drop_case,
     simulated,
+)
+from rollover_core.validation.diagnosis import (  # noqa: E402
+    DIAGNOSIS_TIMESTEP_S,
+    Explanation,
+    coulomb,
+    explain,
+    rigid_unit_with_tyre_law,
 )
 
 HEEL_RAD = math.radians(2.0)
@@ -64,11 +77,21 @@ CARGOS = {
                   cg_from_rear_m=6.1, cg_height_above_deck_m=2.0),
     "high-CG machine": Cargo(mass_kg=25000.0, length_m=5.0, width_m=2.5, height_m=4.0, cg_lateral_offset_m=0.0,
                              cg_from_rear_m=4.0, cg_height_above_deck_m=2.2),
+    # tests/core/test_items.py's: the cradle stands on the deck, the keel 0.4 m above it.
+    "yacht on cradle": Cargo.of_items([
+        CargoItem("cradle", mass_kg=2000.0, length_m=8.0, width_m=2.4, height_m=0.6, centre_from_rear_m=6.1,
+                  centre_lateral_offset_m=0.0),
+        CargoItem("yacht", mass_kg=18000.0, length_m=11.0, width_m=4.2, height_m=4.0, centre_from_rear_m=6.1,
+                  centre_lateral_offset_m=0.0, base_above_deck_m=0.4, cg_height_above_base_m=1.6)]),
 }
 CARGO_WORDS = {
     "generator": "60 t, 6 × 2.5 × 3 m, CG 5 m from the rear and 1.5 m above the deck (the README's)",
     "boat": "20 t, 12 × 4 × 5 m, CG 6.1 m from the rear and 2 m above the deck (issue 10's, 0.7 m overhang each side)",
     "high-CG machine": "25 t, 5 × 2.5 × 4 m, CG 4 m from the rear and 2.2 m above the deck",
+    "yacht on cradle": ("two items: an 18 t yacht, 11 × 4.2 × 4 m, its keel 0.4 m above the deck and its CG 1.6 m "
+                        "above the keel, on a 2 t cradle, 8 × 2.4 × 0.6 m, standing on the deck, both 6.1 m from "
+                        "the rear; our side combines them (`Cargo.of_items`), MuJoCo gets each as a geom of its "
+                        "own and composes them"),
 }
 
 
@@ -107,6 +130,19 @@ class Row:
     drop_m: float
     result: object = None
     refused: str = ""
+    explanation: Explanation | None = None
+
+    @property
+    def explained_by(self) -> str:
+        """"" when the case is not explained: MuJoCo's rigid unit under eq. 27–31 departs from
+        the simulation, or something is left for the pads and MuJoCo's contact. Else what
+        makes most of the difference: "settings" (MuJoCo's matrix settings against a quarter
+        step and the lightest pad) or "contact" (the two contact choices)."""
+        e = self.explanation
+        if e is None or abs(e.rigid_unit_minus_simulation) > EXPLAINED_WITHIN_DEG or \
+                abs(e.remainder) > EXPLAINED_WITHIN_DEG:
+            return ""
+        return "settings" if abs(e.settings_part) > abs(e.friction_part + e.rolling_part) else "contact"
 
 
 def _fmt(value: float, rollover: bool = False) -> str:
@@ -115,6 +151,11 @@ def _fmt(value: float, rollover: bool = False) -> str:
 
 def _diff(value: float) -> str:
     return f"{value:+.3f}"
+
+
+def _diff4(value: float) -> str:
+    """A difference to 0.0001°, a rounded zero without its sign."""
+    return f"{round(value, 4) + 0.0:+.4f}"
 
 
 def _verdict(row: Row) -> str:
@@ -179,7 +220,7 @@ def matrix_table(rows: list[Row]) -> list[str]:
 
 def summary_lines(rows: list[Row]) -> list[str]:
     lines = ["| tyres | ground | cases | both roll over | largest \\|MuJoCo − sim.\\| | "
-             "largest \\|MuJoCo − impulse\\| | largest \\|MuJoCo − exact\\| | outside the tolerances |",
+             "largest \\|MuJoCo − impulse\\| | largest \\|MuJoCo − exact\\| | outside the tolerances (explained) |",
              "|---|---|---|---|---|---|---|---|"]
     for tyres in TYRES:
         for heeled in (False, True):
@@ -188,11 +229,120 @@ def summary_lines(rows: list[Row]) -> list[str]:
             rolled = sum(1 for r in group if r.result.mujoco_rollover and r.result.simulation_rollover)
             to_impulse = [abs(c.mujoco_minus_impulse) for c in standing if c.impulse_deg < 90.0]
             to_exact = [abs(c.mujoco_deg - c.exact_deg) for c in standing if c.exact_deg < 90.0]
-            outside = sum(1 for r in group if _verdict(r))
+            outside = [r for r in group if _verdict(r)]
+            explained = sum(1 for r in outside if r.explained_by)
             lines.append(f"| {tyres.name} | {'2° heel' if heeled else 'level'} | {len(group)} | {rolled} | "
                          f"{max((abs(c.mujoco_minus_simulation) for c in standing), default=0.0):.4f}° | "
-                         f"{max(to_impulse, default=0.0):.4f}° | {max(to_exact, default=0.0):.3f}° | {outside} |")
+                         f"{max(to_impulse, default=0.0):.4f}° | {max(to_exact, default=0.0):.3f}° | "
+                         f"{len(outside)} ({explained} explained) |")
     return lines
+
+
+def _row_case(row: Row, trailers):
+    trailer = next(t for t in trailers if t.name == row.trailer)
+    tyres = next(t for t in TYRES if t.name == row.tyres)
+    return trailer, CARGOS[row.cargo], row.drop_m, tyres, HEEL_RAD if row.heeled else 0.0
+
+
+def explain_outside(rows: list[Row], trailers) -> float:
+    """Take apart every case outside the tolerances (stores the explanation in the row);
+    the time it took [s]."""
+    started = time.perf_counter()
+    for row in rows:
+        if row.refused or not _verdict(row) or row.result.mujoco_rollover or row.result.simulation_rollover:
+            continue
+        trailer, cargo, drop, tyres, heel = _row_case(row, trailers)
+        law = tyres.law(trailer)
+        with_coulomb = simulated(trailer, cargo, drop, tyres, heel_rad=heel, law=coulomb(law)).phi2_deg
+        row.explanation = explain(drop_case(trailer, cargo, drop, tyres, heel_rad=heel), law, tyres.settings,
+                                  row.result.simulation_deg, with_coulomb, row.result.mujoco_deg)
+    return time.perf_counter() - started
+
+
+def _case_words(row: Row) -> str:
+    return (f"{row.tyres} tyres, {'2° heel' if row.heeled else 'level'}, {row.cargo} on the {row.trailer}, "
+            f"d = {row.drop_m:.2f} m")
+
+
+def explanation_table(outside: list[Row]) -> list[str]:
+    lines = ["| case | MuJoCo − sim. | MuJoCo's rigid unit under eq. 27–31 − sim. | MuJoCo's settings: matrix − "
+             "¼ step, lightest pad | friction made Coulomb's | rolling along the heading | remainder: pads and "
+             "MuJoCo's contact | explained by, mostly |",
+             "|---|---|---|---|---|---|---|---|"]
+    words = {"settings": "MuJoCo's settings", "contact": "the two contact choices", "": "not explained"}
+    for row in outside:
+        e = row.explanation
+        if e is None:
+            lines.append(f"| {_case_words(row)} | | | | | | | not explained: one engine rolls over |")
+            continue
+        lines.append(f"| {_case_words(row)} | {_diff4(e.mujoco_deg - e.simulation_deg)} | "
+                     f"{_diff4(e.rigid_unit_minus_simulation)} | {_diff4(e.settings_part)} | {_diff4(e.friction_part)} | "
+                     f"{_diff4(e.rolling_part)} | {_diff4(e.remainder)} | {words[row.explained_by]} |")
+    return lines
+
+
+def _lift_off_words(result) -> str:
+    """When the simulation's sets leave and meet their tyres up to the peak."""
+    time_s, peak = result.time_s, result.t_peak_s
+    words = []
+    for side in "AB":
+        force = getattr(result, f"normal_force_{side}_n")
+        loaded = force > 0.0
+        changes = time_s[1:][np.diff(loaded.astype(int)) != 0]
+        changes = changes[changes <= peak]
+        if not changes.size:
+            words.append(f"the set at {side} {'keeps' if loaded[0] else 'never meets'} its tyre")
+            continue
+        events = []
+        state = bool(loaded[0])
+        for t in changes:
+            state = not state
+            events.append(f"{'meets' if state else 'leaves'} {'its tyre' if not events else 'it'} at {t:.3f} s")
+        words.append(f"the set at {side} " + ", ".join(events))
+    return "; ".join(words) + f", up to the peak at {peak:.3f} s"
+
+
+def variations(row: Row, trailers) -> list[str]:
+    """The furthest case outside, rerun with finer settings and with each model difference
+    in turn: which change removes the difference."""
+    trailer, cargo, drop, tyres, heel = _row_case(row, trailers)
+    case = drop_case(trailer, cargo, drop, tyres, heel_rad=heel)
+    law = tyres.law(trailer)
+    base = tyres.settings
+    matrix_mujoco, matrix_simulation = row.result.mujoco_deg, row.result.simulation_deg
+    fine_solver = SolverSettings(rtol=1e-10, atol=1e-12, max_step_s=2e-5, first_step_s=1e-7, max_steps=5_000_000)
+    lightest = replace(base, timestep_s=1e-5, pad_mass_kg=1e-5 * law.damping_ns_per_m)
+    e = row.explanation
+    lines = ["| change from the matrix's run | MuJoCo ϕ2 [°] | simulation ϕ2 [°] | MuJoCo − simulation [°] |",
+             "|---|---|---|---|"]
+
+    def line(words, mujoco_deg, simulation_deg):
+        lines.append(f"| {words} | {mujoco_deg:.4f} | {simulation_deg:.4f} | {mujoco_deg - simulation_deg:+.4f} |")
+
+    line("none (the matrix)", matrix_mujoco, matrix_simulation)
+    line(f"MuJoCo: step 10⁻⁵ s, pad {lightest.pad_mass_kg:g} kg (the lightest the explicit damper allows)",
+         mujoco_drop(case, lightest, 2.0).phi2_deg, matrix_simulation)
+    line("MuJoCo: a softer contact, impedance 0.999 instead of 0.9999",
+         mujoco_drop(case, replace(base, contact_impedance=0.999), 2.0).phi2_deg, matrix_simulation)
+    line("MuJoCo: a slower contact, time constant 4 steps instead of 2",
+         mujoco_drop(case, replace(base, contact_time_constant_steps=4.0), 2.0).phi2_deg, matrix_simulation)
+    line("simulation: rtol 10⁻¹⁰, atol 10⁻¹², largest step 2·10⁻⁵ s", matrix_mujoco,
+         simulated(trailer, cargo, drop, tyres, heel_rad=heel, solver=fine_solver).phi2_deg)
+    line("both: runs of 3 s instead of 2", mujoco_drop(case, base, 3.0).phi2_deg,
+         simulated(trailer, cargo, drop, tyres, heel_rad=heel, run_length_s=3.0).phi2_deg)
+    line("MuJoCo: its rigid unit under eq. 27–31 at the pivots, no pads (the angle read as in the matrix)",
+         e.rigid_unit_deg, matrix_simulation)
+    line("simulation: friction made Coulomb's at μ = 1", matrix_mujoco, e.simulation_coulomb_deg)
+    line("MuJoCo's rigid unit under eq. 27–31, rolling along the heading; simulation as in the matrix",
+         rigid_unit_with_tyre_law(case, law, "heading"), matrix_simulation)
+    line("MuJoCo's rigid unit under eq. 27–31 with Coulomb friction, rolling along the heading; simulation with "
+         "Coulomb friction", e.rigid_unit_heading_coulomb_deg, e.simulation_coulomb_deg)
+    line("MuJoCo on ¼ step and the lightest pad; its rigid unit under eq. 27–31 with Coulomb friction, rolling along "
+         "the heading (in the simulation's column)", e.mujoco_fine_deg, e.rigid_unit_heading_coulomb_deg)
+    lift_off = _lift_off_words(simulated(trailer, cargo, drop, tyres, heel_rad=heel))
+    return [f"The furthest case, {_case_words(row)}, rerun (MuJoCo's rigid unit under eq. 27–31 at steps of "
+            f"{DIAGNOSIS_TIMESTEP_S:g} s):", "", *lines, "",
+            f"In the simulation {lift_off}.", ""]
 
 
 def critical_heights(trailers) -> tuple[list[str], float, float]:
@@ -288,12 +438,17 @@ def main(argv=None) -> int:
     trailers = catalogue()
     rows, matrix_mujoco_s, matrix_simulation_s = run_matrix(trailers)
     print(f"matrix: {len(rows)} cases, {time.perf_counter() - started:.0f} s", flush=True)
+    explaining_s = explain_outside(rows, trailers)
+    outside = [row for row in rows if not row.refused and _verdict(row)]
+    furthest = max((row for row in outside if row.explanation is not None), default=None,
+                   key=lambda row: abs(row.result.mujoco_minus_simulation))
+    rerun = variations(furthest, trailers) if furthest else []
+    print(f"cases outside taken apart: {len(outside)}, {time.perf_counter() - started:.0f} s", flush=True)
     critical, critical_mujoco_s, critical_simulation_s = critical_heights(trailers)
     print(f"critical heights: {time.perf_counter() - started:.0f} s", flush=True)
     study = convergence(trailers[1])
     figures = charts(trailers, args.output.parent)
     elapsed = time.perf_counter() - started
-    outside = [row for row in rows if not row.refused and _verdict(row)]
     refused = sorted({(row.trailer, row.cargo, row.refused) for row in rows if row.refused})
     text = [
         "# Validation against MuJoCo",
@@ -308,7 +463,7 @@ def main(argv=None) -> int:
         f"- Run time: {elapsed:.0f} s in all. MuJoCo stepping {matrix_mujoco_s + critical_mujoco_s:.1f} s "
         f"(matrix {matrix_mujoco_s:.1f} s, bisections {critical_mujoco_s:.1f} s); the project's simulation "
         f"{matrix_simulation_s + critical_simulation_s:.1f} s (matrix {matrix_simulation_s:.1f} s, bisections "
-        f"{critical_simulation_s:.1f} s).",
+        f"{critical_simulation_s:.1f} s). Taking the cases outside the tolerances apart: {explaining_s:.0f} s.",
         f"- Physics sources hash: `{physics_hash()}`",
         f"- Sources covered: {', '.join(f'`{name}`' for name in physics_sources())}.",
         "",
@@ -336,9 +491,9 @@ def main(argv=None) -> int:
         text.append("")
     text += ["### Cases outside the tolerances", ""]
     if outside:
-        text += [f"- {row.tyres} tyres, {'2° heel' if row.heeled else 'level'}, {row.cargo} on the {row.trailer}, "
-                 f"d = {row.drop_m:.2f} m: {_verdict(row)}." for row in outside]
-        text += ["", OUTSIDE_EXPLANATION, ""]
+        text += [f"- {_case_words(row)}: {_verdict(row)}." for row in outside]
+        text += ["", OUTSIDE_METHOD.format(within=EXPLAINED_WITHIN_DEG), "", *explanation_table(outside), "",
+                 *rerun, outside_words(outside), ""]
     else:
         text += ["None.", ""]
     for tyres in TYRES:
@@ -358,17 +513,76 @@ def main(argv=None) -> int:
     return 0
 
 
-OUTSIDE_EXPLANATION = (
-    "Every case outside is the 60 t generator on the standard tyres: the heaviest load on the softest, least "
-    "damped contact of the matrix (ζ_eff about 0.15, 2.3 cm of static tyre compression). MuJoCo tilts it "
-    "0.02–0.08° more than the simulation, most near the critical drop height, where ϕ2 is steep in the energy "
-    "left after the impact; both agree on rollover and on the critical height. The difference is converged in "
-    "MuJoCo's step and pad mass (below), shrinks as the tyres are damped more (0.020°, 0.016° and 0.010° at "
-    "c = 1.5·10⁵, 4.5·10⁵ and 1.5·10⁶ N·s/m for the generator on the Houcon RR-GC-40ft/120t at 5 cm) and is "
-    "gone on stiff tyres. The models differ where the tyres are soft: in friction (MuJoCo's Coulomb at μ = 1 "
-    "against eq. 28–31's regularised law; made Coulomb's at 1, the simulation comes 0.004° closer) and in the "
-    "tyre of a wheel that has left it (MuJoCo's pad relaxes on c/k, eq. 27 has no memory). Which of them "
-    "accounts for the rest is not established.")
+OUTSIDE_METHOD = (
+    "Each case outside is taken apart (rollover_core.validation.diagnosis) from the simulation to MuJoCo in "
+    "steps, ϕ2 differences in degrees: **MuJoCo's rigid unit under eq. 27–31** is the MuJoCo model of the matrix "
+    "(ball joint, box geoms, point masses, field, reading of ϕ) without its pads and contact, the tyre forces of "
+    "eq. 27–31 applied at the pivots from MuJoCo's state at every step; **friction made Coulomb's** is the "
+    "simulation with eq. 28–31 at μ = c_brk = 1 without the Stribeck drop and the viscous part, MuJoCo's "
+    "friction; **rolling along the heading** is MuJoCo's rigid unit under that Coulomb law with the wheel's "
+    "velocity projected onto the ground before its rolling component is removed (eq. 30 removes the component "
+    "along the unit's own y axis first, then projects), which is what MuJoCo's pad does by sliding freely along "
+    "y; the **remainder** is the full MuJoCo model (on ¼ step and the lightest pad) against the last, what its pads, their lift-off and memory and "
+    "its soft contact add. A case is explained when MuJoCo's rigid unit under eq. 27–31 agrees with the "
+    "simulation and the remainder is nil, both within {within}°; MuJoCo − sim. is then the sum of MuJoCo's "
+    "settings, the friction and the rolling. **MuJoCo's settings** is the full MuJoCo model on the matrix's settings "
+    "against the same on a quarter of the step with the lightest pad its explicit damper then allows (the remainder "
+    "is taken on those). An explained case is named after what makes most of its difference.")
+
+
+def outside_words(outside: list[Row]) -> str:
+    """The confirmed explanation of the cases outside, in figures."""
+    explained = [row for row in outside if row.explained_by == "contact"]
+    by_settings = [row for row in outside if row.explained_by == "settings"]
+    rest = [row for row in outside if not row.explained_by]
+
+    def span(values):
+        low, high = (f"{round(v, 3) + 0.0:+.3f}°" for v in (min(values), max(values)))
+        return low if low == high else f"{low} to {high}"
+
+    def count(rows):
+        return f"{len(rows)} of the {len(outside)} cases outside {'is' if len(rows) == 1 else 'are'}"
+
+    paragraphs = []
+    if by_settings:
+        paragraphs.append(
+            f"{count(by_settings)} MuJoCo's settings: "
+            + "; ".join(f"{_case_words(row)} (ϕ2 {row.result.mujoco_deg:.2f}°)" for row in by_settings)
+            + ". On a quarter of the step with the lightest pad MuJoCo moves by "
+            f"{span([row.explanation.settings_part for row in by_settings])} and lies "
+            f"{span([row.explanation.fine_minus_simulation for row in by_settings])} from the simulation: the matrix's "
+            "settings, converged at 5 cm in the study below, are not yet converged this close to rollover, where ϕ2 "
+            "is steepest in the energy left after the impact.")
+    if explained:
+        paragraphs.append(_contact_words(explained, count(explained), span))
+    if rest:
+        paragraphs.append("Not explained: " + "; ".join(_case_words(row) for row in rest) + ".")
+    return "\n\n".join(paragraphs)
+
+
+def _contact_words(explained: list[Row], counted: str, span) -> str:
+    parts = [row.explanation for row in explained]
+    cargos = sorted({row.cargo for row in explained})
+    words = (
+        f"{counted} the two contact choices ({', '.join(cargos)} on "
+        f"the {', '.join(sorted({row.tyres for row in explained}))} tyres). MuJoCo's rigid unit under the simulation's own "
+        f"tyre law agrees with the simulation ({span([p.rigid_unit_minus_simulation for p in parts])}): the inertia "
+        "MuJoCo composes from the geoms, the ball joint, the field, the reading of ϕ and both integrations are the "
+        f"same, and MuJoCo's settings add little ({span([p.settings_part for p in parts])}). The difference is the "
+        "contact, and two modelling choices in it make all of it: the friction "
+        f"law ({span([p.friction_part for p in parts])}: with eq. 31's constants F_C = 0.8, c_v = 10 s/m, "
+        "f = 4 s/m the sliding friction of eq. 28–31 is never below c_brk F_z and grows with the sliding speed, "
+        "about (1 + 2 s/m · |v_F|) c_brk F_z, where MuJoCo's stays at μ F_z) and the direction the wheel rolls "
+        f"along ({span([p.rolling_part for p in parts])}); what is left for the pads, their lift-off and memory and "
+        f"MuJoCo's soft contact is {span([p.remainder for p in parts])}. Both choices act through friction: in "
+        "these cases the set at B slides sideways at full friction during the impact on the soft tyre; "
+        "eq. 30, removing the rolling component along the unit's tilted y axis before projecting onto the ground, "
+        "leaves part of the wheel's vertical velocity as sliding along the heading, so the simulation's friction "
+        "also brakes the wheel along its heading, where MuJoCo's pad rolls freely. Neither engine is wrong in its "
+        "own terms; the two choices are the simulation's (eq. 28–31 as the model states them). Near the critical "
+        "drop height ϕ2 is steep in the energy left after the impact, so the choices show most there; on stiff "
+        "tyres the impact is short, the sliding small and the difference within the tolerance.")
+    return words
 
 
 if __name__ == "__main__":

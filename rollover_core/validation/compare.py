@@ -45,6 +45,11 @@ SIMULATION_TOLERANCE_DEG = {STANDARD.name: 0.02, STIFF.name: 0.01}
 (docs/validation.md)."""
 IMPULSE_TOLERANCE_DEG = 0.03
 """How far MuJoCo's ϕ2 on stiff tyres may lie from ``impulse`` [deg]."""
+EXPLAINED_WITHIN_DEG = 0.005
+"""A case outside the tolerances is explained by the two contact choices when, taken apart
+(:func:`rollover_core.validation.diagnosis.explain`), MuJoCo's rigid unit under the
+simulation's tyre law agrees with the simulation, and the full MuJoCo model with its rigid
+unit under those two choices, each within this [deg]."""
 
 
 @dataclass(frozen=True)
@@ -77,10 +82,11 @@ def drop_case(trailer: TrailerType, cargo: Cargo, drop_m: float, tyres: Tyres, h
 
 
 def simulated(trailer: TrailerType, cargo: Cargo, drop_m: float, tyres: Tyres, heel_rad: float = 0.0,
-              slope_rad: float = 0.0, run_length_s: float = 2.0):
-    """The project's simulation of the same drop (:func:`rollover_core.simulation.simulate_bump`)."""
-    return simulate_bump(assemble_unit(trailer, cargo), drop_m, contact=tyres.law(trailer),
-                         run_length_s=run_length_s, field=effective_field(heel_rad, slope_rad))
+              slope_rad: float = 0.0, run_length_s: float = 2.0, law: ContactLaw | None = None, solver=None):
+    """The project's simulation of the same drop (:func:`rollover_core.simulation.simulate_bump`),
+    on the tyres' contact law or on ``law``, with the default ``solver`` settings or those."""
+    return simulate_bump(assemble_unit(trailer, cargo), drop_m, contact=law or tyres.law(trailer),
+                         run_length_s=run_length_s, field=effective_field(heel_rad, slope_rad), solver=solver)
 
 
 def compare(trailer: TrailerType, cargo: Cargo, drop_m: float, tyres: Tyres, heel_rad: float = 0.0,

@@ -7,8 +7,11 @@ that slides vertically on a joint spring and damper of the tyre's k and c, and t
 the pivot through a one-sided contact with friction. The ground under B steps down at
 t = 0. Nothing here calls the project's kernel or its simulation: from ``rollover_core``
 only the records' fields are read (:class:`~rollover_core.unit.TrailerType`,
-:class:`~rollover_core.unit.Cargo`, ``TrailerType.platform_mass_kg`` and
-``Cargo.inertia_kgm2``). docs/validation.md states each modelling choice.
+:class:`~rollover_core.unit.Cargo` and its :class:`~rollover_core.items.CargoItem`,
+``TrailerType.platform_mass_kg`` and the measured inertias). A cargo of items is never
+taken as its combined box: each item is a geom of its own, welded into the unit, and
+MuJoCo composes their mass, centre of gravity and inertia. docs/model.md states each
+modelling choice.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ import mujoco.rollout
 import numpy as np
 
 from ..errors import InputError, checked_number
+from ..items import CargoItem
 from ..unit import Cargo, TrailerType
 
 GRAVITY_M_PER_S2 = 9.81
@@ -33,7 +37,8 @@ CONTACT_RADIUS_M = 1.0e-4
 """Radius of the sphere at each pivot [m]; centred one radius above the pivot, so that its
 lowest point, where the contact acts, is the pivot itself while the unit is near level."""
 CONTACT_IMPEDANCE = 0.9999
-"""MuJoCo's constraint impedance (solimp) of the pivot contact: how rigid it is [-]."""
+"""MuJoCo's constraint impedance (solimp) of the pivot contact: how rigid it is [-]; the
+largest MuJoCo takes (it clips higher values to it)."""
 PAD_HALF_SIZE_M = 0.2
 """Half the side of a pad's contact face [m]; only its top face is ever touched."""
 
@@ -49,14 +54,23 @@ class EngineSettings:
     pad_mass_kg : float
         Mass of each pad [kg]. The tyre damper acts on it explicitly, so a step must
         satisfy timestep · c / pad mass ≤ 1 (checked when the model is built).
+    contact_impedance : float
+        MuJoCo's solimp of the pivot contact, at most 0.9999 [-].
+    contact_time_constant_steps : float
+        The contact's time constant (solref) in time steps, at least MuJoCo's 2 [-].
     """
 
     timestep_s: float = 1.0e-4
     pad_mass_kg: float = 20.0
+    contact_impedance: float = CONTACT_IMPEDANCE
+    contact_time_constant_steps: float = 2.0
 
     def __post_init__(self):
         checked_number("timestep_s", self.timestep_s, minimum=0.0)
         checked_number("pad_mass_kg", self.pad_mass_kg, minimum=0.0)
+        checked_number("contact_impedance", self.contact_impedance, minimum=0.0, maximum=CONTACT_IMPEDANCE)
+        checked_number("contact_time_constant_steps", self.contact_time_constant_steps, minimum=2.0,
+                       strictly=False)
 
 
 @dataclass(frozen=True)
@@ -67,8 +81,9 @@ class DropCase:
     Attributes
     ----------
     trailer : TrailerType
-    cargo : Cargo or sequence of Cargo
-        Each item a box of its own on the deck (its figures as in :class:`Cargo`).
+    cargo : Cargo, or a sequence of Cargo and CargoItem
+        Each a box of its own on the deck; a Cargo made of items
+        (:meth:`Cargo.of_items`) stands for its items, not for their combined box.
     drop_m : float
         How far the ground under B drops at t = 0, d [m].
     heel_rad, slope_rad : float
@@ -78,7 +93,7 @@ class DropCase:
     """
 
     trailer: TrailerType
-    cargo: Cargo | Sequence[Cargo]
+    cargo: Cargo | Sequence[Cargo | CargoItem]
     drop_m: float
     heel_rad: float = 0.0
     slope_rad: float = 0.0
@@ -95,8 +110,22 @@ class DropCase:
             checked_number("damping_ns_per_m", self.damping_ns_per_m, minimum=0.0, strictly=False)
 
     @property
-    def items(self) -> tuple[Cargo, ...]:
-        return (self.cargo,) if isinstance(self.cargo, Cargo) else tuple(self.cargo)
+    def items(self) -> tuple[Box, ...]:
+        """The cargo's boxes, one per item."""
+        pieces = (self.cargo,) if isinstance(self.cargo, Cargo) else tuple(self.cargo)
+        boxes = []
+        for index, piece in enumerate(pieces):
+            if isinstance(piece, Cargo) and piece.items is not None:
+                if not math.isclose(sum(item.mass_kg for item in piece.items), piece.mass_kg, rel_tol=1e-9):
+                    raise InputError("cargo", "a cargo of items must weigh what its items weigh")
+                boxes.extend(Box.of_item(item) for item in piece.items)
+            elif isinstance(piece, Cargo):
+                boxes.append(Box.of_cargo(piece))
+            elif isinstance(piece, CargoItem):
+                boxes.append(Box.of_item(piece))
+            else:
+                raise InputError(f"cargo[{index}]", "must be a Cargo or a CargoItem")
+        return tuple(boxes)
 
     @property
     def stiffness(self) -> float:
@@ -112,6 +141,40 @@ class DropCase:
         beta, alpha = self.heel_rad, self.slope_rad
         return GRAVITY_M_PER_S2 * np.array(
             (math.sin(beta), -math.sin(alpha) * math.cos(beta), -math.cos(alpha) * math.cos(beta)))
+
+
+@dataclass(frozen=True)
+class Box:
+    """One box of the cargo as MuJoCo gets it: mass [kg], size across, along and up [m],
+    its centre of gravity (lateral offset, from the rear end, above the deck) [m] and a
+    measured principal inertia about it (Ixx lateral, Iyy longitudinal, Izz vertical)
+    [kg·m²], None for MuJoCo to compute the box's."""
+
+    mass_kg: float
+    size_m: tuple[float, float, float]
+    cg_m: tuple[float, float, float]
+    inertia_kgm2: tuple[float, float, float] | None
+
+    @classmethod
+    def of_cargo(cls, cargo: Cargo) -> Box:
+        return cls(cargo.mass_kg, (cargo.width_m, cargo.length_m, cargo.height_m),
+                   (cargo.cg_lateral_offset_m, cargo.cg_from_rear_m, cargo.cg_height_above_deck_m), cargo.inertia_kgm2)
+
+    @classmethod
+    def of_item(cls, item: CargoItem) -> Box:
+        """An item's box, its centre of gravity where the item declares it (by default half
+        its height above its underside, which may be raised above the deck)."""
+        own = item.height_m / 2.0 if item.cg_height_above_base_m is None else item.cg_height_above_base_m
+        measured = (item.inertia_pitch_kgm2, item.inertia_roll_kgm2, item.inertia_yaw_kgm2)
+        inertia = None
+        if any(value is not None for value in measured):
+            # An axis not measured is the homogeneous box's, m (b² + c²) / 12.
+            w, l, h = item.width_m, item.length_m, item.height_m
+            box = (item.mass_kg * (l * l + h * h) / 12.0, item.mass_kg * (w * w + h * h) / 12.0,
+                   item.mass_kg * (w * w + l * l) / 12.0)
+            inertia = tuple(b if m is None else m for b, m in zip(box, measured))
+        return cls(item.mass_kg, (item.width_m, item.length_m, item.height_m),
+                   (item.centre_lateral_offset_m, item.centre_from_rear_m, item.base_above_deck_m + own), inertia)
 
 
 @dataclass(frozen=True)
@@ -158,17 +221,20 @@ def model_xml(case: DropCase, settings: EngineSettings) -> str:
     platform_centre = np.array((w / 2.0, trailer.platform_length_m / 2.0 - trailer.pivot_from_rear_m, deck_z / 2.0))
     bodies = [_mass_body("platform", platform_centre - coupling, trailer.platform_mass_kg,
                          size=(trailer.platform_width_m, trailer.platform_length_m, deck_z))]
-    for index, item in enumerate(case.items):
-        # Each box centred on its declared centre of gravity, as the records define it.
-        centre = np.array((w / 2.0 + item.cg_lateral_offset_m, item.cg_from_rear_m - trailer.pivot_from_rear_m,
-                           deck_z + item.cg_height_above_deck_m))
-        bodies.append(_mass_body(f"cargo_{index}", centre - coupling, item.mass_kg,
-                                 size=(item.width_m, item.length_m, item.height_m), inertia=item.inertia_kgm2))
+    for index, box in enumerate(case.items):
+        # Each box centred on its declared centre of gravity, as the records define it; a
+        # body of its own, welded into the unit (no joint), so MuJoCo composes them all.
+        lateral, from_rear, height = box.cg_m
+        centre = np.array((w / 2.0 + lateral, from_rear - trailer.pivot_from_rear_m, deck_z + height))
+        bodies.append(_mass_body(f"cargo_{index}", centre - coupling, box.mass_kg, size=box.size_m,
+                                 inertia=box.inertia_kgm2))
     dt = settings.timestep_s
     # A rigid contact: the shortest time constant MuJoCo allows (two steps), critically
     # damped, at an impedance close to 1.
-    contact = (f'condim="3" friction="{FRICTION_COEFFICIENT} 0 0" solref="{2.0 * dt:.17g} 1" '
-               f'solimp="{CONTACT_IMPEDANCE} {CONTACT_IMPEDANCE} 0.001 0.5 2"')
+    impedance = settings.contact_impedance
+    contact = (f'condim="3" friction="{FRICTION_COEFFICIENT} 0 0" '
+               f'solref="{settings.contact_time_constant_steps * dt:.17g} 1" '
+               f'solimp="{impedance:.17g} {impedance:.17g} 0.001 0.5 2"')
     r = CONTACT_RADIUS_M
     gear_mass = trailer.running_gear_set_mass_kg
     # A point mass: MuJoCo needs some inertia, 1 g·m² is nothing beside the unit's.

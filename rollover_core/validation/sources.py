@@ -3,7 +3,7 @@
 docs/validation.md records the hash of the physics it validates; a test recomputes it, so
 that the document cannot outlive a change to the model. The sources are the modules that
 define what the validation runs, found by following their imports from the validation's
-own two modules: the records, the analytic model, the conditions, the statics and the
+own modules: the records, the analytic model, the conditions, the statics and the
 simulation's drop, not the assessment, the command line or the service. Package
 ``__init__`` files are not followed: they only gather names.
 """
@@ -15,7 +15,8 @@ import hashlib
 from pathlib import Path
 
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent
-ENTRY_MODULES = ("rollover_core.validation.engine", "rollover_core.validation.compare")
+ENTRY_MODULES = ("rollover_core.validation.engine", "rollover_core.validation.compare",
+                 "rollover_core.validation.diagnosis")
 
 
 def _path(module: str) -> Path:

@@ -1,6 +1,7 @@
 """The drop in MuJoCo against the project's simulation and the analytic model
 (docs/validation.md): the static loads and the rest tilt read from the engine, three
-cases of the matrix on its converged settings, and the document's freshness."""
+cases of the matrix and its cargo of items on its converged settings, the diagnostic model
+that takes a case apart, and the document's freshness."""
 
 import math
 import re
@@ -9,11 +10,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("mujoco")
+mujoco = pytest.importorskip("mujoco")
 
 from rollover_core.bump import bump_response  # noqa: E402
 from rollover_core.conditions import effective_field  # noqa: E402
 from rollover_core.errors import InputError  # noqa: E402
+from rollover_core.items import CargoItem  # noqa: E402
+from rollover_core.simulation import dynamics  # noqa: E402
 from rollover_core.statics import normal_forces  # noqa: E402
 from rollover_core.unit import Cargo, TrailerType, assemble_unit  # noqa: E402
 from rollover_core.validation import (  # noqa: E402
@@ -27,7 +30,11 @@ from rollover_core.validation import (  # noqa: E402
     physics_hash,
     physics_sources,
 )
-from rollover_core.validation.compare import IMPULSE_TOLERANCE_DEG, SIMULATION_TOLERANCE_DEG  # noqa: E402
+from rollover_core.validation.compare import (  # noqa: E402
+    IMPULSE_TOLERANCE_DEG,
+    SIMULATION_TOLERANCE_DEG,
+)
+from rollover_core.validation.diagnosis import rigid_unit_with_tyre_law  # noqa: E402
 from rollover_core.validation.engine import prepared  # noqa: E402
 
 DOCUMENT = Path(__file__).resolve().parents[2] / "docs" / "validation.md"
@@ -54,6 +61,12 @@ BOAT = Cargo(mass_kg=20000.0, length_m=12.0, width_m=4.0, height_m=5.0, cg_later
 MACHINE = Cargo(mass_kg=25000.0, length_m=5.0, width_m=2.5, height_m=4.0, cg_lateral_offset_m=0.0,
                 cg_from_rear_m=4.0, cg_height_above_deck_m=2.2)
 HEEL = math.radians(2.0)
+# The yacht on its cradle (tests/core/test_items.py): the keel 0.4 m above the deck.
+CRADLE = CargoItem("cradle", mass_kg=2000.0, length_m=8.0, width_m=2.4, height_m=0.6, centre_from_rear_m=6.1,
+                   centre_lateral_offset_m=0.0)
+YACHT = CargoItem("yacht", mass_kg=18000.0, length_m=11.0, width_m=4.2, height_m=4.0, centre_from_rear_m=6.1,
+                  centre_lateral_offset_m=0.0, base_above_deck_m=0.4, cg_height_above_base_m=1.6)
+YACHT_ON_CRADLE = Cargo.of_items([CRADLE, YACHT])
 
 
 @pytest.mark.parametrize("heel, slope", [(0.0, 0.0), (HEEL, 0.0), (-HEEL, math.radians(5.0))])
@@ -84,6 +97,43 @@ def test_items_of_one_box_split_in_two_are_the_same_unit():
     assert split.phi2_deg == pytest.approx(whole.phi2_deg, abs=1e-6)
 
 
+MEASURED_YACHT = Cargo.of_items([CRADLE, CargoItem(**{**vars(YACHT), "inertia_roll_kgm2": 40000.0,
+                                                       "inertia_yaw_kgm2": 190000.0})])
+
+
+@pytest.mark.parametrize("cargo", [YACHT_ON_CRADLE, MEASURED_YACHT], ids=["homogeneous", "measured roll and yaw"])
+def test_mujoco_composes_the_items_it_gets_one_by_one_into_our_combined_cargo(cargo):
+    # Each item a body of its own: MuJoCo's subtree mass and centre of gravity of the cargo
+    # bodies are the combined ones of Cargo.of_items, which MuJoCo is never given.
+    model, data, _, _ = prepared(DropCase(HOUCON_40, cargo, 0.0), STANDARD.settings)
+    bodies = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"cargo_{i}") for i in range(2)]
+    assert -1 not in bodies and mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "cargo_2") == -1
+    masses = model.body_mass[bodies]
+    centre = (masses[:, None] * data.xipos[bodies]).sum(axis=0) / masses.sum()
+    platform = data.xipos[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "platform")]
+    deck_z = HOUCON_40.deck_height_m - HOUCON_40.pivot_height_m
+    assert masses.sum() == pytest.approx(YACHT_ON_CRADLE.mass_kg, rel=1e-12)
+    assert centre[2] - deck_z == pytest.approx(YACHT_ON_CRADLE.cg_height_above_deck_m, abs=1e-12)
+    assert centre[2] - deck_z == pytest.approx((2000.0 * 0.3 + 18000.0 * 2.0) / 20000.0, abs=1e-12)
+    assert centre[1] - platform[1] == pytest.approx(6.1 - HOUCON_40.platform_length_m / 2.0, abs=1e-12)
+    # And the inertia about C MuJoCo composes (its mass matrix of the ball joint at rest) is
+    # the one our side builds from the combined items by the parallel-axis theorem.
+    unit = assemble_unit(HOUCON_40, cargo)
+    ours = dynamics.inertia_about(unit.r_C_m, [(unit.mass_A_kg, (0.0, 0.0, 0.0)), (unit.mass_B_kg, unit.r_B_m),
+                                               (unit.mass_G_kg, unit.r_G_m)], unit.inertia_G_kgm2)
+    full = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, full)
+    np.testing.assert_allclose(full[:3, :3], ours, rtol=1e-9, atol=1e-6 * np.abs(ours).max())
+    assert abs(ours[1][2]) > 1e4  # a product of inertia that the check sees
+
+
+def test_a_cargo_of_items_scaled_away_from_its_items_is_refused():
+    scaled = Cargo(**{**vars(YACHT_ON_CRADLE), "mass_kg": 22000.0})
+    with pytest.raises(InputError) as error:
+        mujoco_drop(DropCase(HOUCON_40, scaled, 0.02), STANDARD.settings, run_length_s=0.01)
+    assert error.value.field == "cargo"
+
+
 def test_a_pad_too_light_for_the_time_step_is_refused():
     with pytest.raises(InputError) as error:
         mujoco_drop(DropCase(HOUCON_40, GENERATOR, 0.05), EngineSettings(timestep_s=1e-4, pad_mass_kg=5.0))
@@ -108,6 +158,31 @@ def test_mujoco_agrees_with_impulse_on_stiff_tyres():
     assert abs(result.mujoco_minus_simulation) <= SIMULATION_TOLERANCE_DEG[STIFF.name]
     # exact is another formulation, measurably apart: the tolerance separates them.
     assert abs(result.mujoco_deg - result.exact_deg) > 0.1
+
+
+def test_mujoco_agrees_on_the_yacht_on_its_cradle_made_of_two_items():
+    # The matrix's cargo of items: MuJoCo builds the two items, our side their combination.
+    standard = compare(HOUCON_40, YACHT_ON_CRADLE, 0.05, STANDARD, run_length_s=1.5)
+    assert not standard.mujoco_rollover and not standard.simulation_rollover
+    assert abs(standard.mujoco_minus_simulation) <= SIMULATION_TOLERANCE_DEG[STANDARD.name]
+    assert abs(standard.mujoco_minus_impulse) > 0.1
+    stiff = compare(HOUCON_40, YACHT_ON_CRADLE, 0.05, STIFF, run_length_s=1.5)
+    assert not stiff.mujoco_rollover
+    assert abs(stiff.mujoco_minus_impulse) <= IMPULSE_TOLERANCE_DEG
+    assert abs(stiff.mujoco_minus_simulation) <= SIMULATION_TOLERANCE_DEG[STIFF.name]
+
+
+def test_mujocos_rigid_unit_under_the_simulations_tyre_law_is_the_simulation():
+    # The diagnostic model that takes the cases outside apart: without pads and MuJoCo's
+    # contact, with eq. 27-31 at the pivots, MuJoCo's rigid unit gives the simulation's
+    # drop; rolling along the heading instead of eq. 30's body axis does not.
+    case = DropCase(HOUCON_40, GENERATOR, 0.05)
+    law = STANDARD.law(HOUCON_40)
+    ours = compare(HOUCON_40, GENERATOR, 0.05, STANDARD, run_length_s=1.2).simulation_deg
+    body = rigid_unit_with_tyre_law(case, law, "body", timestep_s=5e-5, run_length_s=1.2)
+    heading = rigid_unit_with_tyre_law(case, law, "heading", timestep_s=5e-5, run_length_s=1.2)
+    assert body == pytest.approx(ours, abs=0.006)
+    assert heading - body > 0.008
 
 
 def test_the_validation_document_is_as_new_as_the_physics():
