@@ -145,6 +145,11 @@ def ground_contacts(unit: RigidUnit, trailer: TrailerType, cargo: Cargo, d: floa
     return GroundContacts(*found)
 
 
+def item_names(cargo: Cargo) -> tuple[str, ...]:
+    """The descriptions of a cargo's items, in order, for its words; none for one box."""
+    return () if cargo.items is None else tuple(item.description for item in cargo.items)
+
+
 @dataclass(frozen=True)
 class Evaluation:
     """The deterministic part of an assessment for one cargo (declared or worst case)."""
@@ -187,5 +192,6 @@ def evaluate(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, d: float, safe
         cargo_mass_kg=cargo.mass_kg, swl_kg=trailer.swl_kg, stable=statics.stable_at_rest, worse=worse,
         worse_side=worse_side, critical_height_m=critical_height, design_bump_height_m=d,
         safety_margin_deg=safety_margin_deg, checks=tuple(checks), contacts=tuple(contacts),
+        item_names=item_names(cargo),
     )
     return Evaluation(sides, worse, worse_side, critical_height, statics, contacts, checks, category, rule, reason)

@@ -20,15 +20,17 @@ from .types import Category, Contact, LoadCheck, Rule, SideResult, Support, Towi
 
 def categorise(*, cargo_mass_kg: float, swl_kg: float, stable: bool, worse: SideResult, worse_side: WorseSide,
                critical_height_m: float | None, design_bump_height_m: float, safety_margin_deg: float,
-               checks: tuple[LoadCheck, ...] = (), contacts: tuple[Contact, ...] = ()) -> tuple[Category, Rule, str]:
-    """The category, the rule that decided it, and that rule in a planner's words."""
+               checks: tuple[LoadCheck, ...] = (), contacts: tuple[Contact, ...] = (),
+               item_names: tuple[str, ...] = ()) -> tuple[Category, Rule, str]:
+    """The category, the rule that decided it, and that rule in a planner's words (naming a
+    cargo's item by ``item_names``, the items' descriptions)."""
     category, rule = decide(cargo_mass_kg=cargo_mass_kg, swl_kg=swl_kg, stable=stable, worse=worse,
                             safety_margin_deg=safety_margin_deg, checks=checks, contacts=contacts)
     reason = words.rule_reason(
         rule, cargo_mass_kg=cargo_mass_kg, swl_kg=swl_kg, d=design_bump_height_m, worse_side=worse_side,
         phi0_deg=worse.phi0_deg, phi2_deg=worse.phi2_deg, critical_height_m=critical_height_m,
         safety_margin_deg=safety_margin_deg, overloaded=tuple(c for c in checks if c.excess_kg > 0.0),
-        touching=tuple(c for c in contacts if c.touches))
+        touching=tuple(c for c in contacts if c.touches), item_names=item_names)
     return category, rule, reason
 
 

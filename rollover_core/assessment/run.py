@@ -9,11 +9,11 @@
 from __future__ import annotations
 
 from ..conditions import LEVEL, resolved_for
-from ..unit import Cargo, TrailerType, assemble_unit, check_cargo_fits
+from ..unit import Cargo, TrailerType, assemble_unit, check_cargo_fits, footprint_overhangs
 from . import rules, words
 from .curves import assessed_conditions, pictures
 from .envelope import decision_at, envelope
-from .evaluation import Evaluation, evaluate
+from .evaluation import Evaluation, evaluate, item_names
 from .route import towing as towing_run
 from .types import MODEL, Category, Criteria, Detail, Nominal, Rule, Site, Verdict
 from .worst_case import worst_case, worst_case_inputs
@@ -119,7 +119,9 @@ def assess(trailer: TrailerType, cargo: Cargo, criteria: Criteria = Criteria(), 
         overhang=overhang,
         ground_contact=deciding.contacts,
         load_checks=deciding.checks,
-        findings=words.findings(cargo.cg_lateral_offset_m, overhang, deciding.contacts, deciding.checks),
+        findings=words.findings(cargo.cg_lateral_offset_m, overhang, deciding.contacts, deciding.checks,
+                                item_overhangs=() if cargo.items is None else footprint_overhangs(trailer, cargo),
+                                item_names=item_names(cargo)),
         conditions=assessed_conditions(conditions, resolved),
         envelope=found,
         envelope_words=words.envelope_words(found, conditions, category, why, already),

@@ -78,20 +78,35 @@ def overload_words(check: LoadCheck) -> str:
             f"more than its capacity of {tonnes(check.capacity_kg)}.")
 
 
-def contact_words(contact: Contact) -> str:
-    where = "the cargo's" if contact.body == ContactBody.CARGO else "the platform's"
+def item_words(index: int, item_names: tuple[str, ...]) -> str:
+    """An item as a planner finds it on the form: "item 2 (yacht)" (``index`` from 0)."""
+    name = item_names[index].strip() if index < len(item_names) else ""
+    return f"item {index + 1} ({name})" if name else f"item {index + 1}"
+
+
+def contact_words(contact: Contact, item_names: tuple[str, ...] = ()) -> str:
+    """The edge that touches the ground, in a sentence; of a cargo of items (``item_names``
+    their descriptions in order) the item whose edge it is: "… the lower right edge of item 2
+    (yacht) touches the ground …"."""
+    if contact.body == ContactBody.CARGO and contact.item is not None and item_names:
+        edge = f"the lower {contact.side} edge of {item_words(contact.item, item_names)}"
+    else:
+        where = "the cargo's" if contact.body == ContactBody.CARGO else "the platform's"
+        edge = f"{where} lower {contact.side} edge"
     tilt = "" if contact.touch_tilt_deg is None else f" at a tilt of {contact.touch_tilt_deg:.1f}°"
     rest = ("" if contact.clearance_at_rest_m is None
             else f", {-contact.clearance_at_rest_m:.3f} m into the ground at rest" if contact.clearance_at_rest_m < 0
             else "")
-    return (f"With the ground dropping under the {SIDE_WORDS[contact.side]} running gear, {where} lower "
-            f"{contact.side} edge touches the ground{tilt} before the unit comes to rest{rest}.")
+    return (f"With the ground dropping under the {SIDE_WORDS[contact.side]} running gear, {edge} touches the "
+            f"ground{tilt} before the unit comes to rest{rest}.")
 
 
 def rule_reason(rule: Rule, *, cargo_mass_kg: float, swl_kg: float, d: float, worse_side: WorseSide,
                 phi0_deg: float, phi2_deg: float, critical_height_m: float | None, safety_margin_deg: float,
-                overloaded: tuple[LoadCheck, ...] = (), touching: tuple[Contact, ...] = ()) -> str:
-    """The reason of one of the bump's rules (:func:`rollover_core.assessment.rules.categorise`)."""
+                overloaded: tuple[LoadCheck, ...] = (), touching: tuple[Contact, ...] = (),
+                item_names: tuple[str, ...] = ()) -> str:
+    """The reason of one of the bump's rules (:func:`rollover_core.assessment.rules.categorise`);
+    ``item_names``: the descriptions of a cargo's items, in order (none for one box)."""
     if rule == Rule.OVER_SWL:
         return (f"The cargo weighs {tonnes(cargo_mass_kg)}, more than the trailer's safe working load of "
                 f"{tonnes(swl_kg)}.")
@@ -104,7 +119,7 @@ def rule_reason(rule: Rule, *, cargo_mass_kg: float, swl_kg: float, d: float, wo
         return (f"The unit rolls over after a {centimetres(d)} drop {under_words(worse_side)}; "
                 f"{critical_words(critical_height_m)}.")
     if rule == Rule.GROUND_CONTACT:
-        return (" ".join(contact_words(contact) for contact in touching)
+        return (" ".join(contact_words(contact, item_names) for contact in touching)
                 + " The cargo or the trailer would be damaged, and the drop model no longer holds once it "
                   "bears on the ground.")
     margin = 90.0 - phi2_deg
@@ -116,20 +131,34 @@ def rule_reason(rule: Rule, *, cargo_mass_kg: float, swl_kg: float, d: float, wo
     return f"{rolled}; {margin:.1f}° are left (required {safety_margin_deg:.1f}°); {critical_words(critical_height_m)}."
 
 
-def findings(cg_lateral_offset_m: float, overhang, contacts, checks) -> tuple[str, ...]:
-    """What the approver should see about this cargo beyond the category, in words."""
+def overhang_words(overhang, what: str = "the cargo") -> str:
+    """ "The cargo overhangs the deck by 0.70 m on the left, 0.70 m on the right." ("" when it
+    does not); ``what`` names the box, e.g. "item 2 (yacht)"."""
+    parts = [f"{metres(value)} {where}" for value, where in (
+        (overhang.left_m, "on the left"), (overhang.right_m, "on the right"),
+        (overhang.rear_m, "at the rear"), (overhang.front_m, "at the front")) if value > 0.0]
+    if not parts:
+        return ""
+    return what[0].upper() + what[1:] + " overhangs the deck by " + ", ".join(parts) + "."
+
+
+def findings(cg_lateral_offset_m: float, overhang, contacts, checks, item_overhangs=(),
+             item_names: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """What the approver should see about this cargo beyond the category, in words. Of a
+    cargo of items, ``item_overhangs`` (each item's overhang, in order) and ``item_names``
+    (their descriptions) name the item that overhangs or touches the ground."""
     found = []
     offset = cg_lateral_offset_m
     if offset != 0.0:
         found.append(f"CG {abs(offset):.2f} m {'right' if offset > 0 else 'left'} of the centreline.")
-    parts = [f"{metres(value)} {where}" for value, where in (
-        (overhang.left_m, "on the left"), (overhang.right_m, "on the right"),
-        (overhang.rear_m, "at the rear"), (overhang.front_m, "at the front")) if value > 0.0]
-    if parts:
-        found.append("The cargo overhangs the deck by " + ", ".join(parts) + ".")
+    if item_overhangs:
+        found.extend(words for index, each in enumerate(item_overhangs)
+                     if (words := overhang_words(each, item_words(index, item_names))))
+    elif words := overhang_words(overhang):
+        found.append(words)
     for contact in contacts:
         if contact.touches:
-            found.append(contact_words(contact))
+            found.append(contact_words(contact, item_names))
     for check in checks:
         if check.excess_kg > 0.0:
             found.append(overload_words(check))

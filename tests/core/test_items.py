@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rollover_core.assessment import assess
+from rollover_core.assessment import Criteria, assess
 from rollover_core.errors import InputError
 from rollover_core.items import CargoItem, combine_items
 from rollover_core.unit import Cargo, assemble_unit, cargo_overhang, check_cargo_fits
@@ -100,7 +100,9 @@ def test_the_yacht_on_its_cradle_is_assessed_with_the_hull_overhanging_and_the_c
     assert result.overhang.left_m == pytest.approx(0.8) and result.overhang.right_m == pytest.approx(0.8)
     cradle_only = cargo_overhang(HOUCON_40, Cargo.of_items([CRADLE]))
     assert not cradle_only.any
-    assert "The cargo overhangs the deck by 0.80 m on the left, 0.80 m on the right." in result.findings
+    # The hull is named as what overhangs; the cradle, within the deck, is not.
+    assert "Item 2 (yacht) overhangs the deck by 0.80 m on the left, 0.80 m on the right." in result.findings
+    assert not any("overhangs" in finding and "item 2" not in finding.lower() for finding in result.findings)
     one_box = Cargo(mass_kg=20_000.0, length_m=11.0, width_m=4.2, height_m=4.4, cg_lateral_offset_m=0.0,
                     cg_from_rear_m=6.1, cg_height_above_deck_m=cargo.cg_height_above_deck_m)
     # A single enclosing box would put the hull's edge on the deck: less clearance at rest.
@@ -122,3 +124,38 @@ def test_a_cargo_of_items_takes_no_whole_cargo_inertia():
     with pytest.raises(InputError) as caught:
         dataclasses.replace(Cargo.of_items([CRADLE]), inertia_kgm2=(1.0, 1.0, 1.0))
     assert caught.value.field == "inertia_kgm2"
+
+
+def test_the_yachts_hull_touching_the_ground_is_named_and_one_box_is_said_as_before():
+    """On a low deck the hull that stands out beyond it reaches the ground after the drop:
+    the words name the item whose edge it is, and a one-box cargo reads as it always has."""
+    low_deck = dataclasses.replace(HOUCON_40, deck_height_m=0.25, pivot_height_m=0.2)
+    hull = dataclasses.replace(YACHT, base_above_deck_m=0.0, height_m=1.0, cg_height_above_base_m=0.3, width_m=4.6)
+    cradle = dataclasses.replace(CRADLE, height_m=0.3)
+    result = assess(low_deck, Cargo.of_items([cradle, hull]), Criteria(design_bump_height_m=0.1))
+    assert (result.category, result.rule) == ("critical", "ground_contact")
+    assert [contact.item for contact in result.ground_contact] == [1, 1]
+    assert result.reason.startswith(
+        "With the ground dropping under the left (pivot A) running gear, the lower left edge of item 2 (yacht) "
+        "touches the ground at a tilt of ")
+    assert "the cargo's" not in result.reason and "cradle" not in result.reason
+    assert result.findings[0] == "Item 2 (yacht) overhangs the deck by 1.00 m on the left, 1.00 m on the right."
+    assert result.findings[1].startswith("With the ground dropping under the left (pivot A) running gear, the lower "
+                                         "left edge of item 2 (yacht) touches the ground")
+    combined = Cargo.of_items([cradle, hull])
+    one_box = Cargo(mass_kg=combined.mass_kg, length_m=11.0, width_m=4.6, height_m=1.0, cg_lateral_offset_m=0.0,
+                    cg_from_rear_m=6.1, cg_height_above_deck_m=combined.cg_height_above_deck_m)
+    boxed = assess(low_deck, one_box, Criteria(design_bump_height_m=0.1))
+    assert boxed.rule == "ground_contact"
+    assert "the cargo's lower left edge touches the ground" in boxed.reason and "item" not in boxed.reason
+    assert boxed.findings[0] == "The cargo overhangs the deck by 1.00 m on the left, 1.00 m on the right."
+
+
+def test_an_item_without_a_description_is_named_by_its_number():
+    from rollover_core.assessment.types import Contact, ContactBody, Side
+    from rollover_core.assessment.words import contact_words
+
+    contact = Contact(side=Side.RIGHT, touches=True, body=ContactBody.CARGO, touch_tilt_deg=5.0,
+                      clearance_at_rest_m=None, clearance_before_bump_m=0.3, item=0)
+    assert "the lower right edge of item 1 touches" in contact_words(contact, (" ",))
+    assert "the cargo's lower right edge touches" in contact_words(contact)
