@@ -12,9 +12,9 @@ from sqlalchemy.orm import Session
 from starlette.datastructures import FormData
 
 from app.db import CommittingRoute, get_session
-from app.limits import BOOKING_REF_LENGTH, MAX_OFFSET, has_control_characters
+from app.limits import BOOKING_REF_LENGTH, MAX_CARGO_ITEMS, MAX_OFFSET, has_control_characters
 from app.models import ASSESSMENT_STATUSES, CATEGORIES, User
-from app.pages import forms, site_forms
+from app.pages import forms, item_forms, site_forms
 from app.pages.auth import actor_of, current_user
 from app.pages.rendering import CATEGORY_WORDS, environment, page_context, render
 from app.pictures import drop_sketch_svg
@@ -55,9 +55,21 @@ def _form_specs() -> dict[str, Any]:
 
 
 def _parse(form) -> forms.ParsedForm:
-    parsed = forms.parse_assessment_form(form)
+    parsed = forms.parse_assessment_form(form, box=item_forms.shape_of(form) == item_forms.BOX)
+    item_forms.parse_items(form, parsed)
     site_forms.parse_site_choice(form, parsed)
     return parsed
+
+
+def _items_context(parsed: forms.ParsedForm) -> dict[str, Any]:
+    """What the items' fieldsets are drawn from: as many as the form holds."""
+    count = item_forms.count_of(parsed.raw)
+    return {
+        "cargo_shape": item_forms.shape_of(parsed.raw),
+        "item_fieldsets": item_forms.FIELDSETS[:count],
+        "max_items": MAX_CARGO_ITEMS,
+        "item_inertia_open": lambda number: item_forms.inertia_open(parsed.raw, number),
+    }
 
 
 def _service_request(parsed: forms.ParsedForm) -> dict[str, Any]:
@@ -97,7 +109,8 @@ def _selected_trailer(db: Session, parsed: forms.ParsedForm):
 
 def _apply_service_problems(parsed: forms.ParsedForm, error: InvalidInput) -> None:
     for problem in error.fields:
-        name = site_forms.SERVICE_TO_FORM.get(problem.field) or forms.form_field_for(problem.field)
+        name = (site_forms.SERVICE_TO_FORM.get(problem.field) or item_forms.form_field_for(problem.field)
+                or forms.form_field_for(problem.field))
         message = problem.reason[:1].upper() + problem.reason[1:]
         if not message.endswith("."):
             message += "."
@@ -147,6 +160,7 @@ def _field_labels(errors: dict[str, str]) -> dict[str, list[str]]:
     labels = {spec.name: spec.label for spec in forms.CARGO_TEXT_FIELDS + forms.CARGO_NUMBER_FIELDS
               + forms.CARGO_INERTIA_FIELDS + forms.CONDITION_FIELDS + site_forms.OVERRIDE_FIELDS
               + site_forms.CARGO_TOLERANCE_FIELDS}
+    labels.update(item_forms.FIELD_LABELS)
     labels["trailer_type_id"] = "Trailer type"
     labels["site_id"] = "Site"
     named = [(name, message) for name, message in errors.items() if name in labels]
@@ -157,17 +171,23 @@ def _field_labels(errors: dict[str, str]) -> dict[str, list[str]]:
 
 
 def _form_page(request: Request, db: Session, user: User, parsed: forms.ParsedForm, evaluation,
-               status_code: int = 200):
+               status_code: int = 200, focus_item: int | None = None):
+    """The form with what was entered. After an edit of the items (``focus_item``, the item
+    to bring into view) an empty field is not yet a mistake: only the result panel lists
+    what is still to fill in."""
     site = _selected_site(db, parsed)
+    labels = _field_labels(parsed.errors)
+    errors = parsed.errors if focus_item is None else {
+        name: message for name, message in parsed.errors.items() if message not in MISSING_MESSAGES}
     return render(
         request, "pages/assessment_form.html", status_code=status_code, user=user, section="new",
         trailer_types=trailer_service.list_trailer_types(db),
         sites=site_service.list_sites(db), selected_site=site,
         site_placeholders=site_forms.site_placeholders(site),
         selected_trailer=_selected_trailer(db, parsed) if parsed.raw.get("trailer_type_id") else None,
-        raw=parsed.raw, errors=parsed.errors, form_error=parsed.errors.get("__all__"),
-        **_field_labels(parsed.errors),
+        raw=parsed.raw, errors=errors, form_error=parsed.errors.get("__all__"), **labels,
         inertia_open=any(parsed.raw.get(spec.name) for spec in forms.CARGO_INERTIA_FIELDS),
+        focus_item=focus_item, **_items_context(parsed),
         **_result_context(db, parsed, evaluation), **_form_specs(),
     )
 
@@ -185,8 +205,12 @@ def new_assessment(request: Request, trailer_type_id: str = "", user: User = Dep
 def submit_assessment(request: Request, user: User = Depends(current_user),
                       db: Session = Depends(get_session, scope="function"),
                       form: FormData = Depends(forms.submitted_form)):
-    parsed = _parse(form)
+    values, focus_item = item_forms.edited(form)
+    parsed = _parse(values)
     _selected_trailer(db, parsed)
+    if focus_item is not None:
+        # An edit of the items: the same form again, nothing stored.
+        return _form_page(request, db, user, parsed, _evaluate(db, parsed), focus_item=focus_item)
     if form.get("action") == "save" and parsed.ok:
         try:
             assessment = assessment_service.create_assessment(
@@ -209,8 +233,10 @@ def submit_assessment(request: Request, user: User = Depends(current_user),
 def preview(request: Request, user: User = Depends(current_user),
             db: Session = Depends(get_session, scope="function"),
             form: FormData = Depends(forms.submitted_form)):
-    """The live preview: the result panel and the trailer panel as HTML, and field messages."""
-    parsed = _parse(form)
+    """The live preview: the result panel and the trailer panel as HTML, and field messages;
+    with an edit of the items, the items' fieldsets as edited."""
+    values, focus_item = item_forms.edited(form)
+    parsed = _parse(values)
     selected = _selected_trailer(db, parsed)
     site = _selected_site(db, parsed)
     evaluation = _evaluate(db, parsed)
@@ -223,6 +249,11 @@ def preview(request: Request, user: User = Depends(current_user),
     result_bar_html = environment.get_template("pages/_result_bar.html").render(context)
     trailer_html = environment.get_template("pages/_trailer_panel.html").render(context)
     site_html = environment.get_template("pages/_site_panel.html").render(context)
+    items_html = None
+    if focus_item is not None:
+        errors = {name: message for name, message in parsed.errors.items() if message not in MISSING_MESSAGES}
+        items_html = environment.get_template("pages/_cargo_items.html").render(
+            page_context(request, user, raw=parsed.raw, errors=errors, **_items_context(parsed)))
     category = evaluation.results["category"] if evaluation is not None else None
     return JSONResponse(
         {
@@ -235,6 +266,8 @@ def preview(request: Request, user: User = Depends(current_user),
             "trailer_html": trailer_html,
             "site_html": site_html,
             "site_placeholders": site_forms.site_placeholders(site),
+            "items_html": items_html,
+            "focus_item": focus_item,
         },
         headers={"Cache-Control": "no-store"},
     )

@@ -243,8 +243,10 @@ def form_field_for(service_field: str, prefixes: tuple[str, ...] = ("cargo.",)) 
     return "__all__"
 
 
-def parse_assessment_form(form: Mapping[str, Any]) -> ParsedForm:
-    """Trailer choice, cargo and conditions from a posted assessment form."""
+def parse_assessment_form(form: Mapping[str, Any], *, box: bool = True) -> ParsedForm:
+    """Trailer choice, cargo and conditions from a posted assessment form; without ``box``
+    (a cargo of items, :mod:`app.pages.item_forms`) the one box's figures are only kept as
+    typed."""
     parsed = ParsedForm()
     trailer_text = form.get("trailer_type_id", "")
     trailer_text = trailer_text.strip() if isinstance(trailer_text, str) else ""
@@ -254,7 +256,13 @@ def parse_assessment_form(form: Mapping[str, Any]) -> ParsedForm:
         parsed.errors["trailer_type_id"] = "Choose a trailer type."
     else:
         parsed.values["trailer_type_id"] = trailer_type_id
-    parse(CARGO_TEXT_FIELDS + CARGO_NUMBER_FIELDS + CARGO_INERTIA_FIELDS + CONDITION_FIELDS, form, parsed)
+    parse(CARGO_TEXT_FIELDS, form, parsed)
+    if not box:
+        for spec in CARGO_NUMBER_FIELDS + CARGO_INERTIA_FIELDS:
+            text = form.get(spec.name, "")
+            parsed.raw[spec.name] = text if isinstance(text, str) else ""
+        return parse(CONDITION_FIELDS, form, parsed)
+    parse(CARGO_NUMBER_FIELDS + CARGO_INERTIA_FIELDS + CONDITION_FIELDS, form, parsed)
     inertia = [parsed.values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS]
     given = [value is not None for value in inertia]
     if any(given) and not all(given) and not any(spec.name in parsed.errors for spec in CARGO_INERTIA_FIELDS):
@@ -270,14 +278,18 @@ def parse_assessment_form(form: Mapping[str, Any]) -> ParsedForm:
 
 
 def assessment_request(parsed: ParsedForm) -> dict[str, Any]:
-    """The service's assessment body (as the JSON API takes it) from a parsed form."""
+    """The service's assessment body (as the JSON API takes it) from a parsed form: the one
+    box's figures, or the items."""
     values = parsed.values
     cargo = {
         "description": values.get("description", ""),
         "booking_ref": values.get("booking_ref") or None,
-        **{spec.service_name: values[spec.service_name] for spec in CARGO_NUMBER_FIELDS},
     }
-    cargo.update({spec.service_name: values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS})
+    if values.get("items") is not None:
+        cargo["items"] = [dict(item) for item in values["items"]]
+    else:
+        cargo.update({spec.service_name: values[spec.service_name] for spec in CARGO_NUMBER_FIELDS})
+        cargo.update({spec.service_name: values.get(spec.service_name) for spec in CARGO_INERTIA_FIELDS})
     return {"trailer_type_id": values["trailer_type_id"], "cargo": cargo}
 
 

@@ -8,6 +8,9 @@
   var sitePanel = document.getElementById("site-conditions");
   var state = document.getElementById("preview-state");
   var resultBar = document.getElementById("result-bar");
+  var boxPanel = document.getElementById("cargo-box");
+  var itemsPanel = document.getElementById("cargo-items");
+  var ITEM_ACTION = /^(add_item|remove_item_\d+|move_up_\d+|move_down_\d+)$/;
   var token = form.querySelector("input[name='{{ CSRF_FORM_FIELD }}']").value;
   var touched = {};
   var timer = null;
@@ -29,10 +32,27 @@
     }
   }
 
-  function preview() {
+  // One box or several items: only the chosen one's fields are shown (and assessed).
+  function showShape() {
+    var items = form.elements.cargo_shape && form.elements.cargo_shape.value === "items";
+    boxPanel.hidden = items;
+    itemsPanel.hidden = !items;
+  }
+
+  // An item added, removed or moved: the server draws the list again, as without the script.
+  function showItems(html, focus) {
+    itemsPanel.innerHTML = html;
+    var item = document.getElementById("item" + focus);
+    if (!item) { return; }
+    var first = item.querySelector("input:not([type=hidden]), textarea");
+    if (first && !first.value) { first.focus(); } else { item.focus(); }
+  }
+
+  function preview(action) {
     var mine = ++sequence;
     var body = new URLSearchParams(new FormData(form));
     body.delete("action");
+    if (action) { body.set("action", action); }
     state.textContent = "Updating preview…";
     fetch("/pages-api/preview", {
       method: "POST",
@@ -43,7 +63,12 @@
       if (!response.ok) { throw new Error(String(response.status)); }
       return response.json();
     }).then(function (data) {
-      if (mine !== sequence) { return; }
+      // An edit of the items is shown even when typing has sent a newer preview since.
+      if (data.items_html) { showItems(data.items_html, data.focus_item); }
+      if (mine !== sequence) {
+        if (data.items_html) { schedule(); }
+        return;
+      }
       trailerPanel.innerHTML = data.trailer_html;
       sitePanel.innerHTML = data.site_html;
       // An empty condition or tolerance field shows the chosen site's value.
@@ -72,5 +97,15 @@
   }
 
   form.addEventListener("input", schedule);
-  form.addEventListener("change", schedule);
+  form.addEventListener("change", function (event) {
+    if (event.target && event.target.name === "cargo_shape") { showShape(); }
+    schedule(event);
+  });
+  form.addEventListener("click", function (event) {
+    var button = event.target.closest ? event.target.closest("button[name=action]") : null;
+    if (!button || button.disabled || !ITEM_ACTION.test(button.value)) { return; }
+    event.preventDefault();
+    if (timer) { clearTimeout(timer); timer = null; }
+    preview(button.value);
+  });
 })();
