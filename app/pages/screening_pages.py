@@ -45,7 +45,9 @@ def _upload_page(request: Request, db: Session, user: User, *, problems=None, st
     items, _ = screenings.list_screenings(db, limit=20)
     return render(request, "pages/screening_upload.html", status_code=status_code, user=user, section="screenings",
                   problems=problems or [], screenings=items, max_rows=limits.MAX_SCREENING_ROWS,
-                  columns=booking_files.COLUMNS, required=booking_files.REQUIRED)
+                  columns=booking_files.COLUMNS, required=booking_files.REQUIRED,
+                  size_columns=booking_files.SIZE_COLUMNS, item_columns=booking_files.ITEM_NUMBER_COLUMNS,
+                  item_optional=booking_files.ITEM_OPTIONAL_COLUMNS)
 
 
 @router.get("/screenings")
