@@ -125,7 +125,7 @@ def edited(form: Mapping[str, Any]) -> tuple[dict[str, Any], int | None]:
     """The form with the item edit its ``action`` asks for applied, and the number of the item
     to bring into view (None when the action is no item edit). An edit that cannot be made
     (removing the last item, moving the first up, a 21st item) leaves the list as it is."""
-    values = {key: form.get(key) for key in form.keys()}
+    values = {key: form.get(key) for key in form}
     action = _text(form, "action")
     if not is_item_action(action):
         return values, None

@@ -71,8 +71,8 @@ NOT_FOR_A_BOX = ("Row {row}, column {name}: only a row with an item_description 
                  "leave this cell empty for a unit of one box.")
 NO_BOOKING_REF = ("Row {row}, column booking_ref: the cell is empty; an item's row needs the booking reference "
                   "that makes it one unit with its other items.")
-NOT_CONSECUTIVE = ("Row {row}, column booking_ref: '{ref}' was a unit of items in rows {first}–{last}; keep a "
-                   "unit's items in consecutive rows.")
+NOT_CONSECUTIVE = ("Row {row}, column booking_ref: '{ref}' was a unit of items in {rows}; keep a unit's items "
+                   "in consecutive rows.")
 DIFFERS = ("Row {row}, column {name}: differs from row {first}, the unit's first item; give it on the first "
            "item's row only, or the same on each.")
 TOO_MANY_ITEMS = "Row {row}, column item_description: unit '{ref}' has more than {limit} items."
@@ -206,8 +206,9 @@ def _units(lines: list[_Line], problems: list[str]) -> list[list[_Line]]:
             continue
         if ref in seen:
             earlier = seen[ref]
-            problems.append(NOT_CONSECUTIVE.format(row=line.number, ref=ref, first=earlier[0].number,
-                                                   last=earlier[-1].number))
+            rows = (f"row {earlier[0].number}" if len(earlier) == 1
+                    else f"rows {earlier[0].number}–{earlier[-1].number}")
+            problems.append(NOT_CONSECUTIVE.format(row=line.number, ref=ref, rows=rows))
         units.append([line])
         if ref:
             seen.setdefault(ref, units[-1])

@@ -178,20 +178,22 @@ def test_bad_item_rows_are_named_by_row_and_column():
          "Row 3, column centre_lateral_offset_m: the cell is empty; a figure is required."),
         ((CRADLE_ROW, {**YACHT_ROW, "height_m": "four"}), "Row 3, column height_m: 'four' is not a number."),
         ((CRADLE_ROW, {**YACHT_ROW, "cg_from_rear_m": 6}),
-         "Row 3, column cg_from_rear_m: an item's row gives its place with centre_from_rear_m and "
-         "centre_lateral_offset_m, not a one-box CG; leave this cell empty."),
+         ("Row 3, column cg_from_rear_m: an item's row gives its place with centre_from_rear_m and "
+          "centre_lateral_offset_m, not a one-box CG; leave this cell empty.")),
         (({**BOX_ROW, "base_above_deck_m": 0.2},),
-         "Row 2, column base_above_deck_m: only a row with an item_description is an item; give it one, or "
-         "leave this cell empty for a unit of one box."),
+         ("Row 2, column base_above_deck_m: only a row with an item_description is an item; give it one, or "
+          "leave this cell empty for a unit of one box.")),
         ((CRADLE_ROW, {**YACHT_ROW, "trailer_type_id": 3}),
-         "Row 3, column trailer_type_id: differs from row 2, the unit's first item; give it on the first item's "
-         "row only, or the same on each."),
+         ("Row 3, column trailer_type_id: differs from row 2, the unit's first item; give it on the first item's "
+          "row only, or the same on each.")),
         ((CRADLE_ROW, BOX_ROW, YACHT_ROW),
-         "Row 4, column booking_ref: 'BK-Y' was a unit of items in rows 2–2; keep a unit's items in "
-         "consecutive rows."),
+         "Row 4, column booking_ref: 'BK-Y' was a unit of items in row 2; keep a unit's items in consecutive rows."),
+        ((CRADLE_ROW, YACHT_ROW, BOX_ROW, CRADLE_ROW),
+         ("Row 5, column booking_ref: 'BK-Y' was a unit of items in rows 2–3; keep a unit's items in "
+          "consecutive rows.")),
         (({**CRADLE_ROW, "booking_ref": ""},),
-         "Row 2, column booking_ref: the cell is empty; an item's row needs the booking reference that makes it "
-         "one unit with its other items."),
+         ("Row 2, column booking_ref: the cell is empty; an item's row needs the booking reference that makes it "
+          "one unit with its other items.")),
         ((CRADLE_ROW, *[YACHT_ROW] * 20), "Row 22, column item_description: unit 'BK-Y' has more than 20 items."),
     ]
     for rows, message in cases:
