@@ -42,6 +42,9 @@
   // An item added, removed or moved: the server draws the list again, as without the script.
   function showItems(html, focus) {
     itemsPanel.innerHTML = html;
+    // The fields are numbered anew: a figure typed is one to check, an empty one is not yet.
+    var inputs = itemsPanel.querySelectorAll("input[name^=item], textarea[name^=item]");
+    for (var i = 0; i < inputs.length; i++) { touched[inputs[i].name] = !!inputs[i].value; }
     var item = document.getElementById("item" + focus);
     if (!item) { return; }
     var first = item.querySelector("input:not([type=hidden]), textarea");
