@@ -310,15 +310,10 @@ def _footprint_overhang(trailer: TrailerType, box: "Footprint") -> Overhang:
     )
 
 
-def footprint_overhangs(trailer: TrailerType, cargo: Cargo) -> tuple[Overhang, ...]:
-    """Each of the cargo's boxes' overhang beyond the deck (:meth:`Cargo.footprints`) [m]."""
-    return tuple(_footprint_overhang(trailer, box) for box in cargo.footprints())
-
-
 def cargo_overhang(trailer: TrailerType, cargo: Cargo) -> Overhang:
     """The cargo's overhang beyond the deck as placed (box centred on its CG; of items, the
     furthest any item stands out at each edge) [m]."""
-    each = footprint_overhangs(trailer, cargo)
+    each = [_footprint_overhang(trailer, box) for box in cargo.footprints()]
     return Overhang(*(max(getattr(o, edge) for o in each) for edge in ("left_m", "right_m", "rear_m", "front_m")))
 
 

@@ -9,7 +9,7 @@
 from __future__ import annotations
 
 from ..conditions import LEVEL, resolved_for
-from ..unit import Cargo, TrailerType, assemble_unit, check_cargo_fits, footprint_overhangs
+from ..unit import Cargo, TrailerType, assemble_unit, cargo_overhang, check_cargo_fits
 from . import rules, words
 from .curves import assessed_conditions, pictures
 from .envelope import decision_at, envelope
@@ -120,7 +120,7 @@ def assess(trailer: TrailerType, cargo: Cargo, criteria: Criteria = Criteria(), 
         ground_contact=deciding.contacts,
         load_checks=deciding.checks,
         findings=words.findings(cargo.cg_lateral_offset_m, overhang, deciding.contacts, deciding.checks,
-                                item_overhangs=() if cargo.items is None else footprint_overhangs(trailer, cargo),
+                                item_overhangs=_item_overhangs(trailer, cargo),
                                 item_names=item_names(cargo)),
         conditions=assessed_conditions(conditions, resolved),
         envelope=found,
@@ -134,6 +134,13 @@ def assess(trailer: TrailerType, cargo: Cargo, criteria: Criteria = Criteria(), 
         nominal=None if deciding is nominal else _nominal(nominal, d),
         towing=towing,
     )
+
+
+def _item_overhangs(trailer: TrailerType, cargo: Cargo) -> tuple:
+    """Each item's own overhang beyond the deck, for the words that name it; none for one box."""
+    if cargo.items is None:
+        return ()
+    return tuple(cargo_overhang(trailer, Cargo.of_items([item])) for item in cargo.items)
 
 
 def _nominal(nominal: Evaluation, d: float) -> Nominal:
