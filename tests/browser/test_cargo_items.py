@@ -78,7 +78,7 @@ def test_without_javascript_the_same_buttons_edit_the_items_on_the_server(new_pa
     page = new_page(javascript=False)
     _start(page)
     page.check("#cargo_shape_items")
-    page.click("button[value=check]:not(.default-submit)")
+    page.click("button[value=check]")
     page.wait_for_load_state()
     assert page.locator("#cargo-items").is_visible()
     _fill_item(page, 1, CRADLE)

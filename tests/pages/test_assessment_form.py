@@ -242,9 +242,10 @@ def test_the_form_page_carries_the_preview_script_but_works_without_it(planner_c
     form_element = next(e for e in page if e.tag == "form" and e.attrs.get("id") == "assessment-form")
     assert form_element.attrs["method"] == "post" and form_element.attrs["action"] == "/assessments/new"
     buttons = [e for e in page if e.tag == "button" and e.attrs.get("name") == "action"]
-    # Check, save, and the items' edits: each a plain submit button.
-    assert {b.attrs["value"] for b in buttons} == {"check", "save", "add_item", "move_up_1", "move_down_1",
-                                                   "remove_item_1"}
+    # Check (also the default one that Enter presses), save, and the items' edits: each a plain
+    # submit button.
+    assert {b.attrs["value"] for b in buttons} == {"check_on_enter", "check", "save", "add_item", "move_up_1",
+                                                   "move_down_1", "remove_item_1"}
 
 
 def test_markup_in_the_description_is_shown_as_text(planner_client):

@@ -76,7 +76,7 @@ def test_the_form_offers_one_box_or_items_each_field_with_its_limits_and_help(pl
     assert item_forms.ITEM_NUMBER_FIELDS[0].limit is limits.CARGO_ITEM["mass_kg"]
     # Enter in a field checks the form rather than pressing an item's button.
     buttons = [e for e in elements(html) if e.tag == "button" and e.attrs.get("name") == "action"]
-    assert buttons[0].attrs["value"] == "check"
+    assert buttons[0].attrs["value"] == "check_on_enter"
 
 
 def test_choosing_items_and_checking_shows_the_items(planner_client, db):
@@ -225,3 +225,9 @@ def test_the_forms_answer_is_the_apis_for_the_same_items(planner_client, page_ap
     assert {name: check["load_kg"] for name, check in stored["load_checks"].items()} == {
         name: check["load_kg"] for name, check in api["load_checks"].items()}
     assert saved.inputs["cargo"]["items"] == api["inputs"]["cargo"]["items"]
+
+
+def test_enter_in_a_field_checks_the_form_and_leaves_the_items_as_they_are(planner_client, db):
+    html = planner_client.post_form("/assessments/new", items_form(CRADLE, YACHT, action="check_on_enter")).text
+    assert _item_descriptions(html) == ["cradle", "yacht"]
+    assert 'data-category="' in html and _count(db, Assessment) == 0
