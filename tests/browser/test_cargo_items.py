@@ -56,7 +56,7 @@ def test_two_items_are_added_previewed_reordered_and_saved(new_page):
         "() => (document.querySelector('#result .findings') || {}).textContent?.includes('Item 2 (yacht) overhangs')")
     assert page.locator("#result [data-figure=tilt-margin]").inner_text() != alone
     assert page.locator("#result [data-figure=overhang]").inner_text() == "0.80 / 0.80 / 0.00 / 0.00\u00a0m"
-    screenshot(page, "assessment-items")
+    screenshot(page, "assessment-items", readme=True)
     # Moving the yacht up renumbers it, keeps its figures, and the words follow.
     page.click("button[value=move_up_2]")
     page.wait_for_function("() => document.querySelector('#item1_description').value === 'yacht'")
