@@ -153,6 +153,8 @@ def test_saving_two_items_stores_them_in_order_and_the_detail_page_shows_both(pl
     assert [row.attrs["data-item"] for row in rows] == ["1", "2"]
     assert "1. cradle" in detail and "2. yacht" in detail
     assert "Item 2 (yacht) overhangs the deck by 0.80 m on the left, 0.80 m on the right." in detail
+    report = planner_client.get(response.headers["location"].split("?")[0] + "/report").text
+    assert "1. cradle" in report and "2. yacht" in report and "combined from its items" in report
 
 
 def test_a_bad_item_is_named_beside_its_field_and_nothing_is_stored(planner_client, db):
