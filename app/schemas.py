@@ -8,13 +8,18 @@ from __future__ import annotations
 
 import re
 from datetime import datetime
+from functools import cache
 from enum import StrEnum
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict, ValidationError, WithJsonSchema, model_validator
+from pydantic import (AfterValidator, BaseModel, ConfigDict, Field, PlainValidator, Strict, TypeAdapter, ValidationError,
+                      WithJsonSchema, create_model, model_validator)
 from pydantic_core import PydanticCustomError
 from pydantic_core.core_schema import ErrorType
+from rollover_core.assessment.types import (AssessedConditions, Category, Envelope, Formulation, GroundContacts,
+                                            LoadChecks, Nominal, Rule, Sides, Statics, Towing, Uncertainty, WorseSide)
 from rollover_core.bump import DEFAULT_FORMULATION
+from rollover_core.unit import Overhang
 
 from app import limits
 from app.inertia import CORE_INERTIA_AXES, INERTIA_FIELDS, LEGACY_INERTIA_ORDER, core_inertia, inertia_problems
@@ -22,39 +27,10 @@ from app.limits import MAX_RECORD_ID, Limit
 from app.limits import CONDITION_LIMITS, MAX_ROUTE_CHANGES, ROUTE_LIMITS, SITE_LIMITS, TOLERANCE_LIMITS
 
 # Shared named enums: each is one schema component, so a generated client gets one class
-# for each concept. A member's name is its value (database drivers that adapt an enum by
-# its name store the same text).
-
-
-class Formulation(StrEnum):
-    """How the impact at the landing running gear keeps energy."""
-
-    impulse = "impulse"
-    exact = "exact"
-    thesis = "thesis"
-
-
-class Category(StrEnum):
-    """The answer: safe, critical (only with the approver's explicit consent) or unsafe."""
-
-    safe = "safe"
-    critical = "critical"
-    unsafe = "unsafe"
-
-
-class Rule(StrEnum):
-    """The rule that decided the category (docs/design.md, "Categories and the rule that decides")."""
-
-    over_swl = "over_swl"
-    unstable_at_rest = "unstable_at_rest"
-    running_gear_over_capacity = "running_gear_over_capacity"
-    coupling_over_capacity = "coupling_over_capacity"
-    rollover_at_design_bump = "rollover_at_design_bump"
-    rollover_on_route = "rollover_on_route"
-    ground_contact = "ground_contact"
-    tilt_margin_below_safety_margin = "tilt_margin_below_safety_margin"
-    tilt_margin_below_safety_margin_on_route = "tilt_margin_below_safety_margin_on_route"
-    within_margins = "within_margins"
+# for each concept. The physics' own (category, rule, side, formulation, and the parts of
+# the verdict) are the core's, defined once in rollover_core.assessment.types; the database
+# stores their values (text columns), which the drivers take from these str enums as they
+# are. The app's own states are defined here.
 
 
 class AssessmentStatus(StrEnum):
@@ -63,21 +39,6 @@ class AssessmentStatus(StrEnum):
     pending = "pending"
     approved = "approved"
     rejected = "rejected"
-
-
-class Side(StrEnum):
-    """A side of the unit: left (running gear A) or right (running gear B)."""
-
-    left = "left"
-    right = "right"
-
-
-class WorseSide(StrEnum):
-    """The side whose drop tilts the unit more; either when both give the same result."""
-
-    left = "left"
-    right = "right"
-    either = "either"
 
 
 class RouteSide(StrEnum):
@@ -496,7 +457,7 @@ class CargoOut(BaseModel):
         description="Deprecated, given for one more release: (Ixx, Iyy, Izz) = (pitch, roll, yaw) [kg·m²]",
         json_schema_extra={"deprecated": True},
     )
-    items: list[dict[str, Any]] | None = Field(
+    items: list[CargoItemIn] | None = Field(
         default=None, description="The cargo's pieces as given; the figures above are then their combined ones "
         "(length, width and height those of the box enclosing them)")
     tol_cg_height_m: float | None = None
@@ -651,34 +612,25 @@ class TrailerOptionsRequest(_Input):
     formulation: Formulation = Field(default=DEFAULT_FORMULATION, description=FORMULATION_HELP)
 
 
-class OverhangOut(BaseModel):
-    left_m: float = Field(description="Overhang beyond the left edge of the deck [m]; 0 within it")
-    right_m: float
-    rear_m: float
-    front_m: float
-
-
-class GroundContactOut(BaseModel):
-    side: Side = Field(description="The side whose ground drops, the tipping side")
-    touches: bool = Field(description="An outer bottom edge reaches the ground before the unit comes to rest")
-    body: Literal["cargo", "platform"] = Field(description="The edge that touches first, or has least clearance")
-    item: int | None = Field(default=None, description="For a cargo of items: the index of the item whose edge it "
-                             "is; null for a one-box cargo or the platform")
-    touch_tilt_deg: float | None = Field(
-        description="Tilt ϕ at which the first edge would reach the ground [deg]; null if none does before "
-        "the unit tips"
-    )
-    clearance_at_rest_m: float | None = Field(
-        description="Least gap between an edge and the ground at ϕ2 [m] (negative: touched); null on rollover"
-    )
-    clearance_before_bump_m: float = Field(description="Lowest edge above level ground before the bump [m]")
-
-
 class LoadCheckOut(BaseModel):
     load_kg: float = Field(description="Static load N/g [kg]")
     capacity_kg: float | None = Field(description="The trailer type's capacity [kg]; null: not stated")
     excess_kg: float = Field(description="Load above the capacity [kg]; 0 within it")
     utilisation: float | None = Field(description="Load over capacity [-]")
+
+
+class ScreeningLoadChecks(BaseModel):
+    """A screened row's static loads against the trailer type's capacities."""
+
+    running_gear_a: LoadCheckOut
+    running_gear_b: LoadCheckOut
+    coupling: LoadCheckOut
+
+
+# The parts of a stored answer are today's types; an assessment stored before a part had
+# its present form answers null for that part (its category, rule, reason and figures
+# above are still the stored ones).
+_OLD_PART = "; null for an assessment stored before this part had its present form"
 
 
 class EvaluationOut(BaseModel):
@@ -709,12 +661,12 @@ class EvaluationOut(BaseModel):
     static_rollover_threshold_rigid_g: float | None = Field(
         description="The same for the rigid unit [g]; null for assessments made before it was reported"
     )
-    overhang: OverhangOut | None = Field(description="The cargo's overhang beyond the deck as placed")
-    ground_contact: dict[str, GroundContactOut] | None = Field(
-        description="For the drop under each side ('left', 'right'): ground contact on the tipping side"
+    overhang: Overhang | None = Field(description="The cargo's overhang beyond the deck as placed" + _OLD_PART)
+    ground_contact: GroundContacts | None = Field(
+        description="For the drop under each side ('left', 'right'): ground contact on the tipping side" + _OLD_PART
     )
-    load_checks: dict[str, LoadCheckOut] | None = Field(
-        description="Static loads against capacities: 'running_gear_a', 'running_gear_b', 'coupling'"
+    load_checks: LoadChecks | None = Field(
+        description="Static loads against capacities: 'running_gear_a', 'running_gear_b', 'coupling'" + _OLD_PART
     )
     normal_force_a_n: float
     normal_force_b_n: float
@@ -732,35 +684,34 @@ class EvaluationOut(BaseModel):
     )
     cargo_id: int | None
     booking_ref: str | None
-    statics: dict[str, Any]
-    sides: dict[str, Any]
-    inputs: dict[str, Any] = Field(
-        description="The trailer and cargo values exactly as they were assessed"
-    )
+    statics: Statics | None = Field(description="Level-ground statics and static stability" + _OLD_PART)
+    sides: Sides | None = Field(description="The drop under each running gear" + _OLD_PART)
+    inputs: AssessmentInputs = Field(description="The trailer and cargo values exactly as they were assessed")
     site: SiteRef | None = Field(default=None, description="The site profile version assessed on")
-    conditions: dict[str, Any] | None = Field(
+    conditions: AssessedConditions | None = Field(
         default=None,
-        description="The operating conditions as resolved for this unit, with lateral_accel_g and wind_accel_g",
+        description="The operating conditions as resolved for this unit, with lateral_accel_g and wind_accel_g"
+        + _OLD_PART,
     )
-    envelope: dict[str, Any] | None = Field(
+    envelope: Envelope | None = Field(
         default=None,
         description="max_heel_deg, max_towing_speed_kmh, max_wind_speed_ms at which the unit stays safe, "
-        "each {value, bounded_by: 'safe_limit' | 'range'}",
+        "each {value, bounded_by: 'safe_limit' | 'range'}" + _OLD_PART,
     )
     envelope_words: str | None = Field(default=None, description="The envelope in words")
-    uncertainty: dict[str, Any] | None = Field(
+    uncertainty: Uncertainty | None = Field(
         default=None,
         description="The worst case within the CG tolerances (which decides the category), p_rollover, "
         "p_below_margin and their standard errors (p_rollover_standard_error, p_below_margin_standard_error), "
-        "samples and seed; null without tolerances",
+        "samples and seed; null without tolerances" + _OLD_PART,
     )
-    nominal: dict[str, Any] | None = Field(
+    nominal: Nominal | None = Field(
         default=None, description="The declared cargo's own result when the worst case within the tolerances decided"
     )
-    towing: dict[str, Any] | None = Field(
+    towing: Towing | None = Field(
         default=None,
         description="Towing over the site's route: phi_max_deg, rollover, t_peak_s at the site's speed, "
-        "critical_speed_kmh over 1–20 km/h, roll_period_s; null without a route",
+        "critical_speed_kmh over 1–20 km/h, roll_period_s; null without a route" + _OLD_PART,
     )
 
 
@@ -853,6 +804,8 @@ class CargoSnapshot(BaseModel):
     inertia_roll_kgm2: float | None = Field(description="About the longitudinal axis [kg·m²]; null: a uniform box")
     inertia_pitch_kgm2: float | None = Field(description="About the lateral axis [kg·m²]")
     inertia_yaw_kgm2: float | None = Field(description="About the vertical axis [kg·m²]")
+    items: list[CargoItemIn] | None = Field(
+        default=None, description="A cargo of items: its pieces as given; the figures above are their combined ones")
     tol_cg_height_m: float | None
     tol_cg_lateral_m: float | None
     tol_cg_along_m: float | None
@@ -884,6 +837,64 @@ class RequestedConditions(BaseModel):
     wind_centre_height_above_deck_m: RequestedValue
 
 
+class ToleranceSource(StrEnum):
+    """Where a CG tolerance came from: the cargo's own, or the site profile's default."""
+
+    cargo = "cargo"
+    site = "site"
+
+
+class ToleranceFigures(BaseModel):
+    tol_cg_height_m: float | None = Field(description="± on the CG height [m]")
+    tol_cg_lateral_m: float | None = Field(description="± on the CG's lateral offset [m]")
+    tol_cg_along_m: float | None = Field(description="± on the CG's position along the trailer [m]")
+    tol_mass_fraction: float | None = Field(description="± on the cargo mass as a fraction of it [-]")
+
+
+class ToleranceSources(BaseModel):
+    tol_cg_height_m: ToleranceSource
+    tol_cg_lateral_m: ToleranceSource
+    tol_cg_along_m: ToleranceSource
+    tol_mass_fraction: ToleranceSource
+
+
+class ToleranceSnapshot(BaseModel):
+    """The CG tolerances the assessment used, each with where it came from."""
+
+    values: ToleranceFigures
+    sources: ToleranceSources
+
+
+def _snapshot_of(model: type[BaseModel], name: str, doc: str, left_out: tuple[str, ...]) -> type[BaseModel]:
+    """A stored version's values as an assessment keeps them: the record's answer without
+    the fields that belong to the catalogue rather than to the version assessed."""
+    return create_model(name, __doc__=doc, **{field: (info.annotation, info)
+                                               for field, info in model.model_fields.items() if field not in left_out})
+
+
+TrailerTypeSnapshot = _snapshot_of(TrailerTypeOut, "TrailerTypeSnapshot", "The trailer type version as assessed.",
+                                   ("is_current", "created_by", "created_at"))
+SiteSnapshot = _snapshot_of(SiteOut, "SiteSnapshot", "The site profile version as assessed.",
+                            ("is_current", "is_default", "created_by", "created_at"))
+
+
+class AssessmentInputs(BaseModel):
+    """Everything the assessment was made with, as it was then. A part stored before it had
+    its present form is null."""
+
+    trailer_type: TrailerTypeSnapshot | None  # type: ignore[valid-type]
+    cargo: CargoSnapshot | None
+    design_bump_height_m: float = Field(description=DESIGN_DROP)
+    safety_margin_deg: float = Field(description="Required tilt margin [deg]")
+    formulation: Formulation
+    site: SiteSnapshot | None = Field(  # type: ignore[valid-type]
+        description="null for assessments made before site profiles")
+    conditions_requested: RequestedConditions | None = Field(
+        description="The conditions as requested (site values and overrides)")
+    tolerances: ToleranceSnapshot | None
+    conditions: AssessedConditions | None = Field(description="The operating conditions as resolved for this unit")
+
+
 class TrailerOptionsOut(BaseModel):
     cargo: CargoSnapshot
     site: SiteRef
@@ -898,6 +909,11 @@ class TrailerOptionsOut(BaseModel):
     )
 
 
+EvaluationOut.model_rebuild()
+AssessmentOut.model_rebuild()
+AssessmentList.model_rebuild()
+
+
 class ScreeningRowIn(_Input):
     """One unit of a booking list: its cargo (a single box or items), the trailer type to
     screen it on (null: every current type) and the site (null: the default site)."""
@@ -909,9 +925,12 @@ class ScreeningRowIn(_Input):
 
 
 class ScreeningRequest(_Input):
-    rows: list[Any] = Field(
+    # Each row is checked on its own by the screening (a bad row is answered with its errors
+    # and the others still screened), so the request takes the rows as they come; the
+    # document still shows each as a ScreeningRowIn.
+    rows: list[Annotated[Any, PlainValidator(lambda row: row, json_schema_input_type=ScreeningRowIn)]] = Field(
         min_length=1, max_length=limits.MAX_SCREENING_ROWS,
-        description=f"1 to {limits.MAX_SCREENING_ROWS} rows, each as ScreeningRowIn: "
+        description=f"1 to {limits.MAX_SCREENING_ROWS} rows: "
         '{"booking_ref", "cargo", "trailer_type_id", "site_id"}. A bad row is answered with its errors by '
         "field; the others are still screened",
     )
@@ -930,7 +949,7 @@ class ScreeningResultOut(BaseModel):
     critical_bump_height_m: float | None = Field(description=CRITICAL_DROP)
     phi2_deg: float | None
     worse_side: WorseSide | None
-    load_checks: dict[str, LoadCheckOut] | None
+    load_checks: ScreeningLoadChecks | None
 
 
 class ScreeningErrorOut(BaseModel):
@@ -1150,6 +1169,43 @@ class ErrorOut(BaseModel):
 # --- Building answers from records ----------------------------------------------------
 
 
+@cache
+def _adapter(kind) -> TypeAdapter:
+    return TypeAdapter(kind)
+
+
+def _stored(kind, value: Any) -> Any:
+    """A part of a stored assessment as today's type; None when it is absent or was stored
+    before it had its present form."""
+    if value is None:
+        return None
+    try:
+        return _adapter(kind).validate_python(value)
+    except (ValidationError, ValueError, TypeError):
+        return None
+
+
+def _stored_cargo(snapshot: dict[str, Any] | None) -> CargoSnapshot | None:
+    if snapshot is not None and snapshot.get("inertia_kgm2") is not None and "inertia_roll_kgm2" not in snapshot:
+        # Kept as the deprecated tuple before the inertia was named by axis.
+        snapshot = {**snapshot, **dict(zip(LEGACY_INERTIA_ORDER, snapshot["inertia_kgm2"]))}
+    return _stored(CargoSnapshot, snapshot)
+
+
+def _inputs(inputs: dict[str, Any], results: dict[str, Any]) -> AssessmentInputs:
+    return AssessmentInputs(
+        trailer_type=_stored(TrailerTypeSnapshot, inputs.get("trailer_type")),
+        cargo=_stored_cargo(inputs.get("cargo")),
+        design_bump_height_m=inputs.get("design_bump_height_m", results["design_bump_height_m"]),
+        safety_margin_deg=inputs.get("safety_margin_deg", results["safety_margin_deg"]),
+        formulation=inputs.get("formulation", results["formulation"]),
+        site=_stored(SiteSnapshot, inputs.get("site")),
+        conditions_requested=_stored(RequestedConditions, inputs.get("conditions_requested")),
+        tolerances=_stored(ToleranceSnapshot, inputs.get("tolerances")),
+        conditions=_stored(AssessedConditions, inputs.get("conditions")),
+    )
+
+
 def _evaluation_fields(results: dict[str, Any], inputs: dict[str, Any], software_version: str) -> dict[str, Any]:
     statics = results["statics"]
     return {
@@ -1167,9 +1223,9 @@ def _evaluation_fields(results: dict[str, Any], inputs: dict[str, Any], software
         "worse_side": results["worse_side"],
         "static_rollover_threshold_g": statics["static_rollover_threshold_g"],
         "static_rollover_threshold_rigid_g": statics.get("static_rollover_threshold_rigid_g"),
-        "overhang": results.get("overhang"),
-        "ground_contact": results.get("ground_contact"),
-        "load_checks": results.get("load_checks"),
+        "overhang": _stored(Overhang, results.get("overhang")),
+        "ground_contact": _stored(GroundContacts, results.get("ground_contact")),
+        "load_checks": _stored(LoadChecks, results.get("load_checks")),
         "normal_force_a_n": statics["normal_force_a_n"],
         "normal_force_b_n": statics["normal_force_b_n"],
         "normal_force_c_n": statics["normal_force_c_n"],
@@ -1180,20 +1236,20 @@ def _evaluation_fields(results: dict[str, Any], inputs: dict[str, Any], software
         "model": results["model"],
         "formulation": results["formulation"],
         "software_version": software_version,
-        "statics": statics,
-        "sides": results["sides"],
-        "inputs": inputs,
+        "statics": _stored(Statics, statics),
+        "sides": _stored(Sides, results["sides"]),
+        "inputs": _inputs(inputs, results),
         "trailer_type_id": inputs["trailer_type"]["id"],
         "site_id": inputs["site"]["id"] if inputs.get("site") else None,
         "cargo_id": inputs["cargo"]["id"],
         "booking_ref": inputs["cargo"]["booking_ref"],
         "site": _site_ref(inputs.get("site")),
-        "conditions": results.get("conditions"),
-        "envelope": results.get("envelope"),
+        "conditions": _stored(AssessedConditions, results.get("conditions")),
+        "envelope": _stored(Envelope, results.get("envelope")),
         "envelope_words": results.get("envelope_words"),
-        "uncertainty": results.get("uncertainty"),
-        "nominal": results.get("nominal"),
-        "towing": results.get("towing"),
+        "uncertainty": _stored(Uncertainty, results.get("uncertainty")),
+        "nominal": _stored(Nominal, results.get("nominal")),
+        "towing": _stored(Towing, results.get("towing")),
     }
 
 

@@ -90,7 +90,10 @@ def test_each_screened_row_agrees_with_evaluate_at_a_site_without_tolerances_or_
                 # Both solvers narrow the crossing to 1e-9 m.
                 assert result["critical_bump_height_m"] == pytest.approx(evaluated["critical_bump_height_m"],
                                                                          abs=1e-9)
-            assert result["load_checks"] == evaluated["load_checks"]
+            # The screening names each support by its key only.
+            assert result["load_checks"] == {support: {name: value for name, value in check.items() if name != "support"}
+                                             for support, check in evaluated["load_checks"].items()}
+            assert all(check["support"] == support for support, check in evaluated["load_checks"].items())
             compared += 1
     assert compared >= 11
 
