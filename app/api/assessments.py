@@ -5,7 +5,7 @@ from fastapi import APIRouter, Body, Query, Request, Response, status
 from app.api.contract import IDEMPOTENCY_CONFLICT, errors, reading, with_headers
 from app.api.deps import ApproverActor, BookingActor, IdempotencyKey, PathId, SessionDep
 from app.api.evaluate import ASSESSING_CONFLICT, site_request, trailer_type_id
-from app.api.idempotent import answered, creating
+from app.api.idempotent import answered, creating, once
 from app.api.routing import ApiRoute, ContractRoute, matches
 from app.limits import BOOKING_REF_LENGTH, MAX_OFFSET, MAX_RECORD_ID
 from app.reports import RenderGate, RenderQueueFull, report_filename
@@ -22,7 +22,7 @@ from app.schemas import (
 )
 from app.services import assessments
 from app.services.errors import ServiceError
-from app.services.idempotency import run_once
+from app.services.idempotency import Once
 
 router = APIRouter(prefix="/assessments", tags=["assessments"], route_class=ApiRoute)
 # The reports take a second or more to render: in the default thread pool, as the pages'
@@ -73,17 +73,14 @@ def create_assessment(
         "site": site_request(session, body),
         "formulation": str(body.formulation),
     }
+    # The assessment keeps its own key and fingerprint (app.services.assessments), which
+    # replays answer from; the answer is the same as under every other create.
     if idempotency_key is None:
-        assessment = assessments.create_assessment(session, actor=actor, **request)
+        assessment, replayed = assessments.create_assessment(session, actor=actor, **request), False
     else:
-        outcome = assessments.create_assessment_once(
-            session, idempotency_key=idempotency_key, actor=actor, **request
-        )
-        assessment = outcome.assessment
-        if outcome.replayed:
-            response.status_code = status.HTTP_200_OK
-            response.headers["Idempotent-Replayed"] = "true"
-    response.headers["Location"] = f"/api/v1/assessments/{assessment.id}"
+        outcome = assessments.create_assessment_once(session, idempotency_key=idempotency_key, actor=actor, **request)
+        assessment, replayed = outcome.assessment, outcome.replayed
+    answered(response, Once(record_id=assessment.id, replayed=replayed), f"/api/v1/assessments/{assessment.id}")
     return assessment_out(assessment)
 
 
@@ -138,12 +135,11 @@ def approve_assessment(
     idempotency_key: IdempotencyKey = None,
 ) -> AssessmentOut:
     comment = body.comment if body else ""
-    once = run_once(session, actor=actor, key=idempotency_key, operation="approveAssessment",
-                    request={"assessment_id": assessment_id, "comment": comment},
-                    run=lambda: assessments.approve_assessment(session, assessment_id, actor=actor,
-                                                               comment=comment).id)
-    answered(response, once)
-    return assessment_out(assessments.get_assessment(session, once.record_id))
+    decided = once(response, session, actor=actor, key=idempotency_key, operation="approveAssessment",
+                   request={"assessment_id": assessment_id, "comment": comment},
+                   run=lambda: assessments.approve_assessment(session, assessment_id, actor=actor,
+                                                              comment=comment).id)
+    return assessment_out(assessments.get_assessment(session, decided))
 
 
 @router.post(
@@ -158,12 +154,11 @@ def reject_assessment(
     assessment_id: PathId, body: RejectIn, session: SessionDep, actor: ApproverActor, response: Response,
     idempotency_key: IdempotencyKey = None,
 ) -> AssessmentOut:
-    once = run_once(session, actor=actor, key=idempotency_key, operation="rejectAssessment",
-                    request={"assessment_id": assessment_id, "comment": body.comment},
-                    run=lambda: assessments.reject_assessment(session, assessment_id, actor=actor,
-                                                              comment=body.comment).id)
-    answered(response, once)
-    return assessment_out(assessments.get_assessment(session, once.record_id))
+    decided = once(response, session, actor=actor, key=idempotency_key, operation="rejectAssessment",
+                   request={"assessment_id": assessment_id, "comment": body.comment},
+                   run=lambda: assessments.reject_assessment(session, assessment_id, actor=actor,
+                                                             comment=body.comment).id)
+    return assessment_out(assessments.get_assessment(session, decided))
 
 
 def _report_etag(record) -> str:

@@ -4,12 +4,11 @@ from fastapi import APIRouter, Query, Response, status
 
 from app.api.contract import errors, reading, with_headers, IDEMPOTENCY_CONFLICT
 from app.api.deps import BookingActor, IdempotencyKey, PathId, SessionDep
-from app.api.idempotent import answered, creating
+from app.api.idempotent import creating, once
 from app.api.routing import ApiRoute
 from app.limits import BOOKING_REF_LENGTH, MAX_OFFSET
 from app.schemas import CargoIn, CargoList, CargoOut, PlainText, cargo_out
 from app.services import cargo as cargo_service
-from app.services.idempotency import run_once
 
 router = APIRouter(prefix="/cargo", tags=["cargo"], route_class=ApiRoute)
 
@@ -21,12 +20,11 @@ router = APIRouter(prefix="/cargo", tags=["cargo"], route_class=ApiRoute)
 def create_cargo(
     body: CargoIn, session: SessionDep, actor: BookingActor, response: Response, idempotency_key: IdempotencyKey = None
 ) -> CargoOut:
-    once = run_once(session, actor=actor, key=idempotency_key, operation="createCargo",
+    cargo_id = once(response, session, actor=actor, key=idempotency_key, operation="createCargo",
                     request=body.model_dump(mode="json"),
-                    run=lambda: cargo_service.create_cargo(session, values=body, actor=actor).id)
-    answered(response, once)
-    response.headers["Location"] = f"/api/v1/cargo/{once.record_id}"
-    return cargo_out(cargo_service.get_cargo(session, once.record_id))
+                    run=lambda: cargo_service.create_cargo(session, values=body, actor=actor).id,
+                    location="/api/v1/cargo/{id}")
+    return cargo_out(cargo_service.get_cargo(session, cargo_id))
 
 
 @router.get("", response_model=CargoList, summary="Cargo records, newest first",

@@ -4,7 +4,7 @@ from fastapi import APIRouter, Query, Response, status
 from app.api.contract import IDEMPOTENCY_CONFLICT, errors, reading, with_headers
 from app.api.deps import BookingActor, IdempotencyKey, PathId, SessionDep
 from app.api.evaluate import ASSESSING_CONFLICT
-from app.api.idempotent import creating
+from app.api.idempotent import creating, once
 from app.api.routing import ApiRoute
 from app.limits import MAX_OFFSET
 from app.schemas import (
@@ -18,7 +18,6 @@ from app.schemas import (
     screening_summary_out,
 )
 from app.services import screenings
-from app.services.idempotency import run_once
 
 router = APIRouter(prefix="/screenings", tags=["screenings"], route_class=ApiRoute)
 
@@ -50,16 +49,16 @@ def _screening_response(screening, status_code: int = 200, headers: dict | None 
     ),
     responses=creating(errors(400, 401, 409, 413, 415, 422, conflict=IDEMPOTENCY_CONFLICT), ScreeningOut),
 )
-def create_screening(body: ScreeningRequest, session: SessionDep, actor: BookingActor,
+def create_screening(body: ScreeningRequest, session: SessionDep, actor: BookingActor, response: Response,
                      idempotency_key: IdempotencyKey = None) -> Response:
-    once = run_once(session, actor=actor, key=idempotency_key, operation="createScreening",
-                    request=body.model_dump(mode="json"),
-                    run=lambda: screenings.create_screening(session, rows=body.rows, actor=actor).id)
-    headers = {"Location": f"/api/v1/screenings/{once.record_id}"}
-    if once.replayed:
-        headers["Idempotent-Replayed"] = "true"
-    return _screening_response(screenings.get_screening(session, once.record_id),
-                               status.HTTP_200_OK if once.replayed else status.HTTP_201_CREATED, headers)
+    screening_id = once(response, session, actor=actor, key=idempotency_key, operation="createScreening",
+                        request=body.model_dump(mode="json"),
+                        run=lambda: screenings.create_screening(session, rows=body.rows, actor=actor).id,
+                        location="/api/v1/screenings/{id}")
+    # The stored answer goes out as it is (_screening_response): the status and headers
+    # set on `response` go with it.
+    return _screening_response(screenings.get_screening(session, screening_id),
+                               response.status_code or status.HTTP_201_CREATED, dict(response.headers))
 
 
 @router.get("", response_model=ScreeningList, operation_id="listScreenings",

@@ -2,11 +2,10 @@ from fastapi import APIRouter, Query, Response, status
 
 from app.api.contract import IDEMPOTENCY_CONFLICT, errors, reading, with_headers
 from app.api.deps import AdminActor, BookingActor, IdempotencyKey, PathId, SessionDep
-from app.api.idempotent import answered, creating
+from app.api.idempotent import creating, once
 from app.api.routing import ApiRoute
 from app.schemas import SiteIn, SiteOut, site_out
 from app.services import sites
-from app.services.idempotency import run_once
 
 router = APIRouter(prefix="/sites", tags=["sites"], route_class=ApiRoute)
 
@@ -37,12 +36,11 @@ def get_site(site_id: PathId, session: SessionDep, actor: BookingActor) -> SiteO
 def create_site(
     body: SiteIn, session: SessionDep, actor: AdminActor, response: Response, idempotency_key: IdempotencyKey = None
 ) -> SiteOut:
-    once = run_once(session, actor=actor, key=idempotency_key, operation="createSite",
-                    request=body.model_dump(mode="json"),
-                    run=lambda: sites.create_site(session, values=body, actor=actor).id)
-    answered(response, once)
-    response.headers["Location"] = f"/api/v1/sites/{once.record_id}"
-    return site_out(sites.get_site(session, once.record_id))
+    site_id = once(response, session, actor=actor, key=idempotency_key, operation="createSite",
+                   request=body.model_dump(mode="json"),
+                   run=lambda: sites.create_site(session, values=body, actor=actor).id,
+                   location="/api/v1/sites/{id}")
+    return site_out(sites.get_site(session, site_id))
 
 
 @router.put(

@@ -2,11 +2,10 @@ from fastapi import APIRouter, Query, Response, status
 
 from app.api.contract import IDEMPOTENCY_CONFLICT, errors, reading, with_headers
 from app.api.deps import AdminActor, BookingActor, IdempotencyKey, PathId, SessionDep
-from app.api.idempotent import answered, creating
+from app.api.idempotent import creating, once
 from app.api.routing import ApiRoute
 from app.schemas import TrailerTypeIn, TrailerTypeOut, trailer_type_out
 from app.services import trailers
-from app.services.idempotency import run_once
 
 router = APIRouter(prefix="/trailer-types", tags=["trailer types"], route_class=ApiRoute)
 
@@ -38,12 +37,11 @@ def create_trailer_type(
     body: TrailerTypeIn, session: SessionDep, actor: AdminActor, response: Response,
     idempotency_key: IdempotencyKey = None,
 ) -> TrailerTypeOut:
-    once = run_once(session, actor=actor, key=idempotency_key, operation="createTrailerType",
-                    request=body.model_dump(mode="json"),
-                    run=lambda: trailers.create_trailer_type(session, values=body, actor=actor).id)
-    answered(response, once)
-    response.headers["Location"] = f"/api/v1/trailer-types/{once.record_id}"
-    return trailer_type_out(trailers.get_trailer_type(session, once.record_id))
+    trailer_type_id = once(response, session, actor=actor, key=idempotency_key, operation="createTrailerType",
+                           request=body.model_dump(mode="json"),
+                           run=lambda: trailers.create_trailer_type(session, values=body, actor=actor).id,
+                           location="/api/v1/trailer-types/{id}")
+    return trailer_type_out(trailers.get_trailer_type(session, trailer_type_id))
 
 
 @router.put(

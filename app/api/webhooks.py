@@ -2,7 +2,7 @@ from fastapi import APIRouter, FastAPI, Query, Response, status
 
 from app.api.contract import IDEMPOTENCY_CONFLICT, errors, reading, with_headers
 from app.api.deps import AdminActor, IdempotencyKey, PathId, SessionDep, SettingsDep
-from app.api.idempotent import answered, creating
+from app.api.idempotent import creating, once
 from app.api.routing import ApiRoute
 from app.schemas import (
     AssessmentEvent,
@@ -16,7 +16,6 @@ from app.schemas import (
     webhook_endpoint_out,
 )
 from app.services import webhooks
-from app.services.idempotency import run_once
 from app.services.webhook_urls import AddressPolicy
 
 router = APIRouter(prefix="/webhooks", tags=["webhooks"], route_class=ApiRoute)
@@ -48,11 +47,9 @@ def create_webhook(
         return webhooks.register_endpoint(session, values=values, addresses=AddressPolicy.from_settings(settings),
                                           actor=actor).id
 
-    once = run_once(session, actor=actor, key=idempotency_key, operation="createWebhook",
-                    request=body.model_dump(mode="json"), run=register)
-    answered(response, once)
-    response.headers["Location"] = f"/api/v1/webhooks/{once.record_id}"
-    return webhook_endpoint_out(webhooks.get_endpoint(session, once.record_id))
+    endpoint_id = once(response, session, actor=actor, key=idempotency_key, operation="createWebhook",
+                       request=body.model_dump(mode="json"), run=register, location="/api/v1/webhooks/{id}")
+    return webhook_endpoint_out(webhooks.get_endpoint(session, endpoint_id))
 
 
 @router.get("/{endpoint_id}", response_model=WebhookEndpointOut, summary="One webhook endpoint (admin)",

@@ -9,6 +9,7 @@ from openapi_spec_validator import validate
 from sqlalchemy import func, select
 
 from app.models import Cargo
+from app.openapi import load_examples
 
 from .helpers import GENERATOR, HOUCON_40FT, assert_error, assessment_body
 
@@ -228,3 +229,27 @@ def test_an_unreachable_database_is_a_503_with_retry_after(tmp_path, settings_fo
         response = client.get("/api/v1/trailer-types", headers={"Authorization": "Bearer some-key"})
     assert_error(response, 503, "service_unavailable")
     assert int(response.headers["Retry-After"]) > 0
+
+
+CREATES = {
+    "createCargo": "/api/v1/cargo", "createSite": "/api/v1/sites", "createTrailerType": "/api/v1/trailer-types",
+    "createWebhook": "/api/v1/webhooks", "createScreening": "/api/v1/screenings",
+    "createAssessment": "/api/v1/assessments",
+}
+
+
+@pytest.mark.parametrize("operation", sorted(CREATES))
+def test_every_create_answers_201_with_its_location_and_a_replay_200_with_the_same(operation, client, admin):
+    path, body = CREATES[operation], load_examples()[operation]["request"]
+    headers = {**admin, "Idempotency-Key": f"{operation}-once"}
+    first = client.post(path, json=body, headers=headers)
+    assert first.status_code == 201, first.text
+    assert first.headers["Location"] == f"{path}/{first.json()['id']}"
+    assert "Idempotent-Replayed" not in first.headers
+    replay = client.post(path, json=body, headers=headers)
+    assert replay.status_code == 200, replay.text
+    assert replay.headers["Idempotent-Replayed"] == "true" and replay.headers["Location"] == first.headers["Location"]
+    assert replay.json()["id"] == first.json()["id"]
+    unkeyed = client.post(path, json={**body, "name": "Another one"} if "name" in body else body, headers=admin)
+    assert unkeyed.status_code == 201 and unkeyed.json()["id"] != first.json()["id"]
+    assert "Idempotent-Replayed" not in unkeyed.headers
