@@ -4,16 +4,21 @@ print no warning: each would be a part of the document a generated client cannot
 
 from __future__ import annotations
 
+import base64
 import importlib
 import subprocess
 import sys
+import time
 from http import HTTPStatus
 from pathlib import Path
 
+import orjson
 import pytest
+from standardwebhooks import Webhook, WebhookVerificationError
 
 from tests.conftest import served
 from tests.service.live_server import create_key
+from tests.support.webhook_receiver import WebhookReceiver
 
 from .helpers import GENERATOR, HOUCON_40FT
 
@@ -21,6 +26,8 @@ GENERATOR_COMMAND = Path(sys.executable).parent / "openapi-python-client"
 # PDFs are bytes to the generated client (it has no parser of its own for application/pdf);
 # no formatter is run over the generated code.
 CONFIG = "post_hooks: []\ncontent_type_overrides:\n  application/pdf: application/octet-stream\n"
+# Standard Webhooks' form of a secret: whsec_ and the base64 of random bytes.
+WEBHOOK_SECRET = "whsec_" + base64.b64encode(bytes(range(7, 31))).decode()
 
 
 @pytest.fixture
@@ -29,7 +36,10 @@ def generated(database_url, tmp_path, request):
     (tmp_path / "config.yaml").write_text(CONFIG)
     keys = {role: create_key(database_url, f"client-{role}", role) for role in ("booking", "approver", "admin")}
     keys["approver2"] = create_key(database_url, "client-approver-2", "approver")
-    with served(database_url) as base_url:
+    # The receiver listens on a loopback port: the server opts in to its own network, and
+    # its sender looks for due deliveries often.
+    with served(database_url, webhook_allow_private="true", webhook_allowed_ports="1-65535",
+                webhook_poll_seconds="0.1") as base_url:
         done = subprocess.run(
             [str(GENERATOR_COMMAND), "generate", "--url", f"{base_url}/openapi.json", "--meta", "none",
              "--output-path", str(tmp_path / package), "--config", str(tmp_path / "config.yaml")],
@@ -56,12 +66,35 @@ def _api(module, tag: str, operation: str):
     return importlib.import_module(f"{module.__name__}.api.{tag}.{operation}")
 
 
-def test_the_generated_client_runs_the_booking_flow(generated):
+@pytest.fixture
+def receiver():
+    server = WebhookReceiver().start()
+    yield server
+    server.stop()
+
+
+def _delivered(list_deliveries, client, endpoint_id: int, count: int, timeout_s: float = 60.0):
+    """The endpoint's deliveries once ``count`` of them are delivered."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        deliveries = list_deliveries.sync(endpoint_id, client=client)
+        if sum(d.status == "delivered" for d in deliveries) >= count or time.monotonic() > deadline:
+            return deliveries
+        time.sleep(0.05)
+
+
+def test_the_generated_client_runs_the_booking_flow(generated, receiver):
     module, base_url, keys = generated
     models = importlib.import_module(f"{module.__name__}.models")
     booking = _client(module, base_url, keys["booking"])
     approver = _client(module, base_url, keys["approver"])
     approver2 = _client(module, base_url, keys["approver2"])
+    admin = _client(module, base_url, keys["admin"])
+
+    endpoint = _api(module, "webhooks", "create_webhook").sync(client=admin, body=models.WebhookEndpointIn.from_dict(
+        {"url": receiver.url, "events": ["assessment.approved"], "secret": WEBHOOK_SECRET}))
+    assert isinstance(endpoint, models.WebhookEndpointOut), endpoint
+    assert endpoint.events == [models.WebhookEvent.ASSESSMENT_APPROVED]
 
     trailers = _api(module, "trailer_types", "list_trailer_types").sync(client=booking)
     houcon = next(t for t in trailers if t.id == HOUCON_40FT)
@@ -97,6 +130,21 @@ def test_the_generated_client_runs_the_booking_flow(generated):
     approved = _api(module, "assessments", "approve_assessment").sync_detailed(
         created.id, client=approver, idempotency_key="client-approve-1")
     assert approved.status_code == HTTPStatus.OK and approved.parsed.status == models.AssessmentStatus.APPROVED
+
+    # The approval's delivery verifies with Standard Webhooks' own verifier, and its body is
+    # the document's AssessmentEvent.
+    [delivery] = receiver.wait_for(1)
+    verified = Webhook(WEBHOOK_SECRET).verify(delivery.body, delivery.headers)
+    assert verified == orjson.loads(delivery.body)
+    with pytest.raises(WebhookVerificationError):
+        Webhook(WEBHOOK_SECRET).verify(delivery.body.replace(b"approved", b"rejected"), delivery.headers)
+    event = models.AssessmentEvent.from_dict(verified)
+    assert event.type_ == models.WebhookEvent.ASSESSMENT_APPROVED and event.id == delivery.headers["webhook-id"]
+    assert (event.assessment.id, event.assessment.status) == (created.id, models.AssessmentStatus.APPROVED)
+    assert event.assessment.category == models.Category.SAFE
+    deliveries = _delivered(_api(module, "webhooks", "list_webhook_deliveries"), admin, endpoint.id, 1)
+    assert [(d.event_id, d.status) for d in deliveries] == [(event.id, "delivered")]
+    assert isinstance(deliveries[0].payload, models.AssessmentEvent)
     other = create.sync(client=booking, body=request)
     rejected = _api(module, "assessments", "reject_assessment").sync(
         other.id, client=approver2, body=models.RejectIn(comment="Centre of gravity not confirmed"))
