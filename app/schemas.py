@@ -925,14 +925,16 @@ class ScreeningRowIn(_Input):
 
 
 class ScreeningRequest(_Input):
-    # Each row is checked on its own by the screening (a bad row is answered with its errors
-    # and the others still screened), so the request takes the rows as they come; the
-    # document still shows each as a ScreeningRowIn.
-    rows: list[Annotated[Any, PlainValidator(lambda row: row, json_schema_input_type=ScreeningRowIn)]] = Field(
+    # Each row is checked on its own by the screening: a row that is not a ScreeningRowIn is
+    # answered with its errors by field and the others are still screened (issue 26), so
+    # the request takes any value as a row. The document says exactly that, any value or a
+    # ScreeningRowIn, which gives a generated client the row's class without promising a
+    # 422 the service does not send.
+    rows: list[Annotated[Any, PlainValidator(lambda row: row, json_schema_input_type=Any | ScreeningRowIn)]] = Field(
         min_length=1, max_length=limits.MAX_SCREENING_ROWS,
-        description=f"1 to {limits.MAX_SCREENING_ROWS} rows: "
+        description=f"1 to {limits.MAX_SCREENING_ROWS} rows, each a ScreeningRowIn: "
         '{"booking_ref", "cargo", "trailer_type_id", "site_id"}. A bad row is answered with its errors by '
-        "field; the others are still screened",
+        "field (the row's `errors`); the others are still screened",
     )
 
 

@@ -6,6 +6,11 @@ from __future__ import annotations
 
 import pytest
 
+# The one place that takes any value, as the service does: a screening's row that is not a
+# ScreeningRowIn is answered with its errors, the other rows still screened (issue 26). The
+# document offers the ScreeningRowIn beside it.
+ANY_VALUE_ALLOWED = ("ScreeningRequest.rows[].anyOf[0]",)
+
 
 def _untyped(schema, where: str, components: dict, seen: set[str]) -> list[str]:
     """The places under ``schema`` that say nothing of their values' type."""
@@ -24,7 +29,8 @@ def _untyped(schema, where: str, components: dict, seen: set[str]) -> list[str]:
     kinds = schema.get("type")
     kinds = set(kinds) if isinstance(kinds, list) else {kinds} if kinds else set()
     if not kinds and not any(key in schema for key in ("anyOf", "oneOf", "allOf", "enum", "const")):
-        found.append(f"{where}: no type")
+        if where not in ANY_VALUE_ALLOWED:
+            found.append(f"{where}: no type")
     extra = schema.get("additionalProperties")
     if extra is True or extra == {}:
         found.append(f"{where}: additionalProperties free")
@@ -92,7 +98,7 @@ def test_the_stored_answers_parts_are_the_verdicts_types(client):
     cargo_items = components["CargoOut"]["properties"]["items"]["anyOf"][0]["items"]
     assert cargo_items == {"$ref": "#/components/schemas/CargoItemIn"}
     rows = components["ScreeningRequest"]["properties"]["rows"]["items"]
-    assert rows == {"$ref": "#/components/schemas/ScreeningRowIn"}
+    assert rows == {"anyOf": [{}, {"$ref": "#/components/schemas/ScreeningRowIn"}]}
 
 
 def test_a_typed_schema_passes_the_walk():
