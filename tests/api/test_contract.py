@@ -8,7 +8,7 @@ import pytest
 from openapi_spec_validator import validate
 from sqlalchemy import func, select
 
-from app.models import Cargo
+from app.models import Assessment, Cargo
 from app.openapi import load_examples
 
 from .helpers import GENERATOR, HOUCON_40FT, assert_error, assessment_body
@@ -73,6 +73,21 @@ def test_each_concept_is_one_named_enum(document):
     assert text.count("['pending', 'approved', 'rejected']") == 1
     assert schemas["TrailerOptionOut"]["properties"]["worse_side"]["anyOf"][0] == {"$ref": "#/components/schemas/WorseSide"}
     assert schemas["ErrorBody"]["properties"]["code"] == {"$ref": "#/components/schemas/ErrorCode"}
+
+
+def test_the_physics_enums_are_the_cores_own_and_stored_as_their_values(document, client, booking, db_session):
+    from rollover_core.assessment import types as core
+
+    from app import schemas
+
+    for name in ("Category", "Rule", "WorseSide", "Formulation"):
+        assert getattr(schemas, name) is getattr(core, name), name
+    side = document["components"]["schemas"]["SideResult"]["properties"]["side"]
+    assert side == {"$ref": "#/components/schemas/Side"}
+    created = client.post("/api/v1/assessments", json=assessment_body(), headers=booking).json()
+    stored = db_session.execute(select(Assessment.category, Assessment.formulation)
+                                .where(Assessment.id == created["id"])).one()
+    assert tuple(stored) == ("safe", "impulse") == (created["category"], created["formulation"])
 
 
 def test_the_document_says_what_the_service_refuses(document, client, booking, admin):
