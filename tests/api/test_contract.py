@@ -8,7 +8,8 @@ import pytest
 from openapi_spec_validator import validate
 from sqlalchemy import func, select
 
-from app.models import Cargo
+from app.models import Assessment, Cargo
+from app.openapi import load_examples
 
 from .helpers import GENERATOR, HOUCON_40FT, assert_error, assessment_body
 
@@ -72,6 +73,21 @@ def test_each_concept_is_one_named_enum(document):
     assert text.count("['pending', 'approved', 'rejected']") == 1
     assert schemas["TrailerOptionOut"]["properties"]["worse_side"]["anyOf"][0] == {"$ref": "#/components/schemas/WorseSide"}
     assert schemas["ErrorBody"]["properties"]["code"] == {"$ref": "#/components/schemas/ErrorCode"}
+
+
+def test_the_physics_enums_are_the_cores_own_and_stored_as_their_values(document, client, booking, db_session):
+    from rollover_core.assessment import types as core
+
+    from app import schemas
+
+    for name in ("Category", "Rule", "WorseSide", "Formulation"):
+        assert getattr(schemas, name) is getattr(core, name), name
+    side = document["components"]["schemas"]["SideResult"]["properties"]["side"]
+    assert side == {"$ref": "#/components/schemas/Side"}
+    created = client.post("/api/v1/assessments", json=assessment_body(), headers=booking).json()
+    stored = db_session.execute(select(Assessment.category, Assessment.formulation)
+                                .where(Assessment.id == created["id"])).one()
+    assert tuple(stored) == ("safe", "impulse") == (created["category"], created["formulation"])
 
 
 def test_the_document_says_what_the_service_refuses(document, client, booking, admin):
@@ -228,3 +244,27 @@ def test_an_unreachable_database_is_a_503_with_retry_after(tmp_path, settings_fo
         response = client.get("/api/v1/trailer-types", headers={"Authorization": "Bearer some-key"})
     assert_error(response, 503, "service_unavailable")
     assert int(response.headers["Retry-After"]) > 0
+
+
+CREATES = {
+    "createCargo": "/api/v1/cargo", "createSite": "/api/v1/sites", "createTrailerType": "/api/v1/trailer-types",
+    "createWebhook": "/api/v1/webhooks", "createScreening": "/api/v1/screenings",
+    "createAssessment": "/api/v1/assessments",
+}
+
+
+@pytest.mark.parametrize("operation", sorted(CREATES))
+def test_every_create_answers_201_with_its_location_and_a_replay_200_with_the_same(operation, client, admin):
+    path, body = CREATES[operation], load_examples()[operation]["request"]
+    headers = {**admin, "Idempotency-Key": f"{operation}-once"}
+    first = client.post(path, json=body, headers=headers)
+    assert first.status_code == 201, first.text
+    assert first.headers["Location"] == f"{path}/{first.json()['id']}"
+    assert "Idempotent-Replayed" not in first.headers
+    replay = client.post(path, json=body, headers=headers)
+    assert replay.status_code == 200, replay.text
+    assert replay.headers["Idempotent-Replayed"] == "true" and replay.headers["Location"] == first.headers["Location"]
+    assert replay.json()["id"] == first.json()["id"]
+    unkeyed = client.post(path, json={**body, "name": "Another one"} if "name" in body else body, headers=admin)
+    assert unkeyed.status_code == 201 and unkeyed.json()["id"] != first.json()["id"]
+    assert "Idempotent-Replayed" not in unkeyed.headers
