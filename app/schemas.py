@@ -16,8 +16,8 @@ from pydantic import (AfterValidator, BaseModel, ConfigDict, Field, PlainValidat
                       WithJsonSchema, create_model, model_validator)
 from pydantic_core import PydanticCustomError
 from pydantic_core.core_schema import ErrorType
-from rollover_core.assessment.types import (AssessedConditions, Category, Envelope, Formulation, GroundContacts,
-                                            LoadChecks, Nominal, Rule, Sides, Statics, Towing, Uncertainty, WorseSide)
+from rollover_core.assessment import (AssessedConditions, Category, Envelope, Formulation, GroundContacts,
+                                      LoadChecks, Nominal, Rule, Sides, Statics, Towing, Uncertainty, WorseSide)
 from rollover_core.bump import DEFAULT_FORMULATION
 from rollover_core.unit import Overhang
 
