@@ -72,14 +72,16 @@ def _stacked(unit: RigidUnit) -> dict:
 
 
 def tilt_curve(trailer: TrailerType, cargo: Cargo, bump_heights_m, formulation: str = Formulation.IMPULSE,
-               conditions: Conditions = LEVEL) -> TiltCurve:
+               conditions: Conditions = LEVEL, *, unit: RigidUnit | None = None) -> TiltCurve:
     """ϕ2 against bump height on both sides (90 where the unit rolls over) [m, °].
 
     ``conditions``: heel, slope, turn and wind, pushing toward each side as it is assessed.
+    ``unit``: the trailer with the cargo as :func:`rollover_core.unit.assemble_unit` makes
+    it, when the caller has it already.
     """
     check_formulation(formulation)
     heights = check_bump_heights(bump_heights_m)
-    unit = assemble_unit(trailer, cargo)
+    unit = assemble_unit(trailer, cargo) if unit is None else unit
     field = resolved_for(conditions, trailer, cargo, unit).field_toward_b
     both = {name: value[..., None] for name, value in _stacked(unit).items()}
     phi2 = np.degrees(bump_arrays(**both, d=heights[None, :], formulation=formulation, field=field)["phi2"])
@@ -107,12 +109,23 @@ def phi2_against(trailer: TrailerType, cargo: Cargo, conditions: Conditions, des
     ``speed_kmh`` (towing speed [km/h], at least 0; on a straight course the speed adds no
     lateral acceleration). Returns one ϕ2 per value, 90 where either side rolls over.
     """
-    if (heel_deg is None) == (speed_kmh is None):
-        raise InputError("heel_deg", "give exactly one of heel_deg and speed_kmh")
     check_formulation(formulation)
     d = check_bump_height(design_bump_height_m, "design_bump_height_m", maximum=MAX_BUMP_HEIGHT_M)
     unit = assemble_unit(trailer, cargo)
-    resolved = resolved_for(conditions, trailer, cargo, unit)
+    fields = _scan_fields(conditions, resolved_for(conditions, trailer, cargo, unit), heel_deg=heel_deg,
+                          speed_kmh=speed_kmh)
+    worst = np.full(fields.shape[1:], -np.inf)
+    for oriented in (unit, unit.mirrored()):
+        worst = np.maximum(worst, bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation,
+                                              field=fields)["phi2"])
+    return np.degrees(worst)
+
+
+def _scan_fields(conditions: Conditions, resolved: ResolvedConditions, *, heel_deg=None,
+                 speed_kmh=None) -> np.ndarray:
+    """The effective fields of :func:`phi2_against`'s heels or speeds, (3, values) [m/s²]."""
+    if (heel_deg is None) == (speed_kmh is None):
+        raise InputError("heel_deg", "give exactly one of heel_deg and speed_kmh")
     wind = resolved.wind_accel_m_per_s2
     if heel_deg is not None:
         name, values = "heel_deg", np.asarray(heel_deg, dtype=float)
@@ -129,13 +142,34 @@ def phi2_against(trailer: TrailerType, cargo: Cargo, conditions: Conditions, des
         raise InputError(name, "must be a list of finite numbers")
     if not np.all(np.abs(heel) <= MAX_HEEL_RAD):
         raise InputError(name, "must be within 0–30°")
-    fields = effective_field_arrays(heel, np.full(values.shape, conditions.slope_rad),
-                                    np.minimum(lateral, MAX_LATERAL_ACCEL_M_PER_S2))
-    worst = np.full(values.shape, -np.inf)
-    for oriented in (unit, unit.mirrored()):
-        worst = np.maximum(worst, bump_arrays(**unit_arrays(oriented), d=d, formulation=formulation,
-                                              field=fields)["phi2"])
-    return np.degrees(worst)
+    return effective_field_arrays(heel, np.full(values.shape, conditions.slope_rad),
+                                  np.minimum(lateral, MAX_LATERAL_ACCEL_M_PER_S2))
+
+
+def _curves_under_conditions(unit: RigidUnit, conditions: Conditions, resolved: ResolvedConditions,
+                             heights: np.ndarray, d: float, formulation: str):
+    """The tilt curve under the conditions, and the heel and speed scans, from one batch
+    of the bump's array path: every point of them is computed as :func:`tilt_curve` and
+    :func:`phi2_against` compute it, element by element, so the figures are theirs; one
+    batch pays the kernel's fixed cost once instead of five times. Returns the curve's ϕ2
+    (2, heights) [rad] and the scans' ϕ2 on the worse side [°] (the speed scan's None
+    without a turn)."""
+    scans = [_scan_fields(conditions, resolved, heel_deg=HEEL_SCAN_DEG)]
+    if conditions.turn_radius_m is not None:
+        scans.append(_scan_fields(conditions, resolved, speed_kmh=SPEED_SCAN_KMH))
+    curve_field = np.broadcast_to(np.array(resolved.field_toward_b, dtype=float)[:, None], (3, heights.size))
+    field = np.concatenate([curve_field, *scans], axis=1)
+    drops = np.concatenate([heights, np.full(field.shape[1] - heights.size, float(d))])
+    both = {name: value[..., None] for name, value in _stacked(unit).items()}
+    phi2 = bump_arrays(**both, d=drops[None, :], formulation=formulation, field=field)["phi2"]
+    found, start = [], heights.size
+    for scan in scans:
+        part = slice(start, start + scan.shape[1])
+        start = part.stop
+        # As phi2_against takes the worse side: the unit (index 1), then its mirror (index 0).
+        worst = np.maximum(np.maximum(np.full(scan.shape[1], -np.inf), phi2[1, part]), phi2[0, part])
+        found.append(np.degrees(worst))
+    return phi2[:, :heights.size], found[0], found[1] if len(found) > 1 else None
 
 
 def assessed_conditions(conditions: Conditions, resolved: ResolvedConditions) -> AssessedConditions:
@@ -218,20 +252,30 @@ def pictures(trailer: TrailerType, cargo: Cargo, unit: RigidUnit, conditions: Co
     d, formulation = criteria.design_bump_height_m, criteria.formulation
     heights = drop_heights(d, critical_bump_height_m)
     level = resolved.is_level
-    curve = tilt_curve(drawn_trailer, drawn_cargo, heights, formulation, conditions)
-    level_curve = None if level else tilt_curve(drawn_trailer, drawn_cargo, heights, formulation)
+    if drawn_trailer is trailer and drawn_cargo is cargo:
+        drawn_unit, drawn_resolved = unit, resolved
+    else:
+        drawn_unit = assemble_unit(drawn_trailer, drawn_cargo)
+        drawn_resolved = resolved_for(conditions, drawn_trailer, drawn_cargo, drawn_unit)
+    heel_scan = speed_scan = level_curve = None
+    if level:
+        curve = tilt_curve(drawn_trailer, drawn_cargo, heights, formulation, conditions, unit=drawn_unit)
+    else:
+        drops = check_bump_heights(heights)
+        phi2, heel_phi2, speed_phi2 = _curves_under_conditions(drawn_unit, conditions, drawn_resolved, drops, d,
+                                                               formulation)
+        phi2 = np.degrees(phi2)
+        curve = TiltCurve(bump_height_m=tuple(drops.tolist()), phi2_left_deg=tuple(phi2[0].tolist()),
+                          phi2_right_deg=tuple(phi2[1].tolist()))
+        level_curve = tilt_curve(drawn_trailer, drawn_cargo, heights, formulation, unit=drawn_unit)
+        heel_scan = EnvelopeScan(HEEL_SCAN_DEG, tuple(float(v) for v in heel_phi2))
+        if speed_phi2 is not None:
+            speed_scan = EnvelopeScan(SPEED_SCAN_KMH, tuple(float(v) for v in speed_phi2))
     simulated = None
     if simulate:
         simulated = simulated_curve(drawn_trailer, drawn_cargo, drop_heights(d, critical_bump_height_m,
                                                                              SIMULATION_SAMPLES),
                                     drawn_side(worse_side), conditions)
-    heel_scan = speed_scan = None
-    if not level:
-        heel_scan = EnvelopeScan(HEEL_SCAN_DEG, tuple(float(v) for v in phi2_against(
-            drawn_trailer, drawn_cargo, conditions, d, formulation, heel_deg=HEEL_SCAN_DEG)))
-        if conditions.turn_radius_m is not None:
-            speed_scan = EnvelopeScan(SPEED_SCAN_KMH, tuple(float(v) for v in phi2_against(
-                drawn_trailer, drawn_cargo, conditions, d, formulation, speed_kmh=SPEED_SCAN_KMH)))
     worst = None
     if drawn_cargo is not cargo and uncertainty is not None:
         worst = WorstCase(offsets=uncertainty.worst_offsets, cg_lateral_offset_m=drawn_cargo.cg_lateral_offset_m,

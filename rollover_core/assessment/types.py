@@ -23,6 +23,8 @@ from dataclasses import dataclass, fields, is_dataclass
 from enum import StrEnum
 from functools import cache
 
+import orjson
+
 from ..bump import DEFAULT_FORMULATION, Formulation, check_formulation
 from ..conditions import LEVEL, Conditions
 from ..critical import MAX_BUMP_HEIGHT_M
@@ -608,13 +610,30 @@ def _adapter():
     return TypeAdapter(Verdict)
 
 
+@cache
+def _json_adapter():
+    from pydantic import ConfigDict, TypeAdapter
+
+    # A verdict alone cannot take a config (it is a dataclass); in a tuple it can, and the
+    # config reaches every number in it. NaN and infinity are written as the constants
+    # that JSON lacks, so that reading the text back refuses them.
+    return TypeAdapter(tuple[Verdict], config=ConfigDict(ser_json_inf_nan="constants"))
+
+
 def dump_verdict(verdict: Verdict) -> dict:
     """The verdict as plain JSON values (dicts, lists, str, float, int, bool, None).
 
     Raises ValueError if a number is NaN or infinite: the types hold None where a value
     does not exist, never a non-finite number."""
-    data = _adapter().dump_python(verdict, mode="json")
-    _check_finite(verdict)
+    # Written as JSON text and read back: the same values as pydantic's JSON-mode Python
+    # dump, at a third of its cost with the check of every number in it (orjson refuses
+    # the constants).
+    text = _json_adapter().dump_json((verdict,))
+    try:
+        [data] = orjson.loads(text)
+    except orjson.JSONDecodeError:
+        _check_finite(verdict)  # names the number
+        raise
     return data
 
 
