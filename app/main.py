@@ -94,8 +94,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_pages(app)
     app.add_api_route("/metrics", metrics_endpoint, include_in_schema=False)
     # Answers over 1 KB are sent gzipped to clients that accept it (an assessment with its
-    # towing is about 23 KB of JSON).
-    app.add_middleware(GZipMiddleware, minimum_size=1024)
+    # towing is about 23 KB of JSON). At zlib's fastest level: an assessment's answer comes
+    # out 6 % larger than at the default level 9, in a third of the time.
+    app.add_middleware(GZipMiddleware, minimum_size=1024, compresslevel=1)
     # A body is refused before any other middleware (CSRF reads forms) reads it.
     app.add_middleware(HttpRulesMiddleware, max_body_bytes=settings.max_body_bytes)
     # Outermost, so that its duration and status cover everything, refusals and error pages included.

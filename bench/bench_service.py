@@ -31,9 +31,16 @@ the hundredth").
 
     .venv/bin/python bench/bench_service.py [--workers 1 2] [--database-url sqlite]
         [--database-url postgresql+psycopg://postgres@127.0.0.1:5432/test] [--requests 2000] [--clients 8]
-        [--rounds 3] [--views 200] [--cold-start-requests 20] [--cold-start-only]
+        [--rounds 3] [--encoding-rounds 3] [--views 200] [--cold-start-requests 20] [--cold-start-only]
+        [--no-cold-start]
 
-``--rounds 0`` leaves out the site phases, for a short run.
+Then the cost of gzip and of ETags (``--encoding-rounds``): plain assessments and API reads
+of stored assessments sent with ``Accept-Encoding: gzip`` and with ``identity``, and the reads
+revalidated with their ETag (304), in alternating rounds, each against its own health checks.
+
+``--rounds 0`` leaves out the site phases, ``--encoding-rounds 0`` the gzip and ETag phases,
+``--no-cold-start`` the cold start, for a short run. The load average of the machine is
+printed before and after.
 """
 
 from __future__ import annotations
@@ -41,6 +48,7 @@ from __future__ import annotations
 import argparse
 import os
 import random
+import re
 import socket
 import statistics
 import subprocess
@@ -295,6 +303,7 @@ class Run:
     health_cpu_ms: float
     sites: list[SitePhase] = field(default_factory=list)
     views: SiteRound | None = None
+    encodings: list[SitePhase] = field(default_factory=list)
 
     @property
     def ratio(self) -> float:
@@ -310,8 +319,9 @@ def _page_login(base_url: str, environment: dict) -> dict:
     subprocess.run([ROLLOVER, "user", "create", VIEWER[0], "--role", "planner", "--password", VIEWER[1]],
                    env=environment, capture_output=True, text=True, check=True)
     with httpx.Client(base_url=base_url, timeout=30) as browser:
-        browser.get("/login")
-        token = browser.cookies["csrftoken"]
+        # The token is bound to the session: it is in the login form, not in a cookie.
+        form = browser.get("/login").text
+        token = re.search(r'name="csrftoken" value="([^"]+)"', form).group(1)
         response = browser.post("/login", data={"username": VIEWER[0], "password": VIEWER[1], "csrftoken": token})
         if response.status_code != 303:
             raise SystemExit(f"the bench user could not log in: {response.status_code}")
@@ -400,6 +410,7 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
         cpu.append(_cpu_seconds(server.pid))
         views = _view_phase(base_url, environment, headers, server.pid, args)
         site_phases = _site_phases(base_url, environment, headers, trailer_ids, server.pid, args) if args.rounds else []
+        encodings = _encoding_phases(base_url, headers, trailer_ids, server.pid, args) if args.encoding_rounds else []
     finally:
         server.terminate()
         server.wait(timeout=30)
@@ -417,7 +428,7 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
     # the server's own CPU time per request is the cost without them.
     health_cpu_ms = 1000 * (cpu[1] - cpu[0] + cpu[3] - cpu[2]) / (2 * args.health_requests)
     assessment_cpu_ms = 1000 * (cpu[2] - cpu[1]) / args.requests
-    run = Run(label, workers, baseline, assessments, assessment_cpu_ms, health_cpu_ms, site_phases, views)
+    run = Run(label, workers, baseline, assessments, assessment_cpu_ms, health_cpu_ms, site_phases, views, encodings)
     latency_ratio = assessments.percentile_ms(50) / baseline.percentile_ms(50)
     mean_ratio = statistics.fmean(assessments.latencies_s) / statistics.fmean(baseline.latencies_s)
     print(f"cost of an assessment in health checks: {run.ratio:.2f} by throughput, "
@@ -430,7 +441,7 @@ def _run(database_url: str, label: str, workers: int, args: argparse.Namespace) 
     print(f"cost of a detail view in health checks: {views.ratio:.2f} by throughput; server CPU "
           f"{views.assessment_cpu_ms:.2f} ms against {views.health_cpu_ms:.2f} ms "
           f"(ratio {views.assessment_cpu_ms / views.health_cpu_ms:.2f})")
-    for phase in site_phases:
+    for phase in site_phases + encodings:
         print(f"\n{phase.name}")
         for number, one in enumerate(phase.rounds, start=1):
             print(f"round {number}: {one.health.line()}")
@@ -486,6 +497,54 @@ def _site_phases(base_url: str, environment: dict, headers: dict, trailer_ids: l
                                      requests, _assessing(trailer_ids, site_id))
             cpu.append(_cpu_seconds(pid))
             phase.rounds.append(SiteRound(health_phase, assessments, 1000 * (cpu[2] - cpu[1]) / requests,
+                                          1000 * (cpu[1] - cpu[0]) / health_requests))
+    return phases
+
+
+GZIP, IDENTITY = {"Accept-Encoding": "gzip"}, {"Accept-Encoding": "identity"}
+
+
+def _encoding_phases(base_url: str, headers: dict, trailer_ids: list[int], pid: int,
+                     args: argparse.Namespace) -> list[SitePhase]:
+    """What gzip and ETags cost: plain assessments and API reads of stored ones, each sent
+    with ``Accept-Encoding: gzip`` and with ``identity`` (uncompressed), and the reads once
+    more with the ETag of the answer in ``If-None-Match`` (a 304), in alternating rounds,
+    each against a health-check phase of its own."""
+    listed = httpx.get(f"{base_url}/api/v1/assessments?limit=50", headers=headers, timeout=30).json()["items"]
+    ids = [item["id"] for item in listed]
+    etags = {assessment_id: httpx.get(f"{base_url}/api/v1/assessments/{assessment_id}", headers=headers,
+                                      timeout=30).headers["etag"] for assessment_id in ids}
+
+    def reading(client: httpx.Client, rng: random.Random) -> httpx.Response:
+        return client.get(f"/api/v1/assessments/{rng.choice(ids)}")
+
+    def revalidating(client: httpx.Client, rng: random.Random) -> httpx.Response:
+        assessment_id = rng.choice(ids)
+        response = client.get(f"/api/v1/assessments/{assessment_id}", headers={"If-None-Match": etags[assessment_id]})
+        # A 304 is the answer asked for; anything else counts as an error.
+        return httpx.Response(200) if response.status_code == 304 else httpx.Response(599)
+
+    posting = _assessing(trailer_ids)
+    plans = [
+        ("POST /api/v1/assessments, Accept-Encoding: gzip", GZIP, posting),
+        ("POST /api/v1/assessments, Accept-Encoding: identity", IDENTITY, posting),
+        ("GET /api/v1/assessments/{id}, Accept-Encoding: gzip", GZIP, reading),
+        ("GET /api/v1/assessments/{id}, Accept-Encoding: identity", IDENTITY, reading),
+        ("GET /api/v1/assessments/{id}, If-None-Match (304)", GZIP, revalidating),
+    ]
+    phases = [SitePhase(name) for name, _, _ in plans]
+    rounds = args.encoding_rounds
+    requests = max(1, args.requests // (2 * rounds))
+    health_requests = max(1, args.health_requests // (2 * rounds))
+    for _ in range(rounds):
+        for phase, (_, encoding, make_request) in zip(phases, plans):
+            cpu = [_cpu_seconds(pid)]
+            health_phase = _run_phase("GET /healthz", base_url, {**headers, **encoding}, args.clients,
+                                      health_requests, _health)
+            cpu.append(_cpu_seconds(pid))
+            answers = _run_phase(phase.name, base_url, {**headers, **encoding}, args.clients, requests, make_request)
+            cpu.append(_cpu_seconds(pid))
+            phase.rounds.append(SiteRound(health_phase, answers, 1000 * (cpu[2] - cpu[1]) / requests,
                                           1000 * (cpu[1] - cpu[0]) / health_requests))
     return phases
 
@@ -573,6 +632,9 @@ def main() -> int:
     parser.add_argument("--cold-start-requests", type=int, default=20,
                         help="towing requests after the first one of each cold start, the baseline of its ratio")
     parser.add_argument("--cold-start-only", action="store_true", help="run only the cold-start phase")
+    parser.add_argument("--no-cold-start", action="store_true", help="leave out the cold-start phase")
+    parser.add_argument("--encoding-rounds", type=int, default=3,
+                        help="rounds of the gzip / identity / If-None-Match phases; 0 leaves them out")
     args = parser.parse_args()
     if args.cold_start_only:
         with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
@@ -583,6 +645,7 @@ def main() -> int:
     databases = args.databases or ["sqlite"]
 
     runs: list[Run] = []
+    load_before = os.getloadavg()
     with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
         for spec in databases:
             label = "SQLite" if spec == "sqlite" else "PostgreSQL"
@@ -590,7 +653,8 @@ def main() -> int:
                 with _database(spec, directory) as database_url:
                     runs.append(_run(database_url, label, workers, args))
 
-    print(f"\nSummary: {args.clients} clients on this machine's {os.cpu_count()} cores, shared with the server")
+    print(f"\nSummary: {args.clients} clients on this machine's {os.cpu_count()} cores, shared with the server; "
+          f"load average {load_before[0]:.2f} before, {os.getloadavg()[0]:.2f} after")
     print(f"{'database':<11} {'workers':>7} | {'POST /api/v1/assessments':^33} | {'GET /healthz':^33} | "
           f"{'ratio':>5} {'errors':>6}")
     print(f"{'':<11} {'':>7} | {'req/s':>9} {'p50 ms':>11} {'p99 ms':>11} | {'req/s':>9} {'p50 ms':>11} "
@@ -617,12 +681,20 @@ def main() -> int:
             spread = f"{min(phase.ratios):.2f}-{max(phase.ratios):.2f}"
             print(f"{run.database:<11} {run.workers:>7} | {phase.name:<72} | {phase.ratio:>5.2f} {spread:>17} "
                   f"{phase.assessments.percentile_ms(95):>8.1f} {phase.errors:>6}")
-    with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
-        _print_cold_starts(_cold_starts(directory, args))
+    print(f"\n{'database':<11} {'workers':>7} | {'gzip and ETags':<72} | {'ratio':>5} {'rounds':>17} {'p95 ms':>8} "
+          f"{'errors':>6}")
+    for run in runs:
+        for phase in run.encodings:
+            spread = f"{min(phase.ratios):.2f}-{max(phase.ratios):.2f}"
+            print(f"{run.database:<11} {run.workers:>7} | {phase.name:<72} | {phase.ratio:>5.2f} {spread:>17} "
+                  f"{phase.assessments.percentile_ms(95):>8.1f} {phase.errors:>6}")
+    if not args.no_cold_start:
+        with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:
+            _print_cold_starts(_cold_starts(directory, args))
     physics_ms = _physics_cost_ms()
     print(f"physics: rollover_core assess() costs {physics_ms:.2f} ms per call in-process")
     errors = sum(run.assessments.errors + run.health.errors for run in runs)
-    errors += sum(phase.errors for run in runs for phase in run.sites)
+    errors += sum(phase.errors for run in runs for phase in run.sites + run.encodings)
     errors += sum(run.views.assessments.errors + run.views.health.errors for run in runs)
     return 1 if errors else 0
 

@@ -8,6 +8,7 @@ from sqlalchemy import func, insert, select
 from sqlalchemy.orm import Session
 
 from app.models import AuditEvent
+from app.services import catalogue_cache
 from app.services.actors import Actor
 
 _INSERT_EVENT = insert(AuditEvent.__table__)
@@ -22,6 +23,7 @@ def record_event(
     actor: Actor,
     details: dict[str, Any] | None = None,
 ) -> None:
+    catalogue_cache.note_change(session, entity)
     # A plain INSERT on the transaction's connection: nothing reads the event back within
     # the request. The time comes from the column's default.
     session.connection().execute(

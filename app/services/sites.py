@@ -26,6 +26,7 @@ from app import limits
 from app.limits import CONDITION_LIMITS, SITE_LIMITS
 from app.models import SiteProfile
 from app.schemas import TOLERANCE_FIELDS, ConditionsIn, SiteIn
+from app.services import catalogue_cache
 from app.services.actors import Actor
 from app.services.errors import Conflict, FieldProblem, InvalidInput
 from app.services.physics_inputs import parse_values
@@ -242,12 +243,13 @@ def _site_to_assess_on(session: Session, site_id: int | None) -> Row:
 
     Returned as a read-only row with the record's attributes, not as an ORM record: every
     assessment reads one, and loading it through the ORM costs several times as much (as
-    for trailer types).
+    for trailer types); and kept in this process while no catalogue change is made
+    (app.services.catalogue_cache).
     """
     if site_id is None:
         return default_site(session)
-    site = session.connection().execute(_SELECT_SITE_ROW, {"site_id": site_id}).one_or_none() \
-        if limits.is_record_id(site_id) else None
+    site = catalogue_cache.cached(session, ("site", site_id), lambda current: current.connection().execute(
+        _SELECT_SITE_ROW, {"site_id": site_id}).one_or_none()) if limits.is_record_id(site_id) else None
     if site is None:
         raise CATALOGUE.not_found(site_id)
     CATALOGUE.refuse_superseded(session, site)
@@ -256,7 +258,8 @@ def _site_to_assess_on(session: Session, site_id: int | None) -> Row:
 
 def default_site(session: Session) -> Row:
     """The current default site, as a read-only row (see :func:`_site_to_assess_on`)."""
-    site = session.connection().execute(_SELECT_DEFAULT_SITE_ROW).one_or_none()
+    site = catalogue_cache.cached(session, "default site", lambda current: current.connection().execute(
+        _SELECT_DEFAULT_SITE_ROW).one_or_none())
     if site is None:
         raise Conflict("no site profile is the default; an admin must mark one")
     return site

@@ -14,6 +14,7 @@ from sqlalchemy.orm import Session
 from app import limits
 from app.models import TrailerType
 from app.schemas import TrailerTypeIn
+from app.services import catalogue_cache
 from app.services.actors import Actor
 from app.services.physics_inputs import TRAILER_FIGURE_FIELDS, input_error_to_invalid, parse_values
 from app.services.versioned import Catalogue
@@ -75,11 +76,13 @@ def get_current_trailer_type(session: Session, trailer_type_id: int) -> Row:
 
     Returned as a read-only row with the record's attributes, not as an ORM record: every
     assessment reads one, and loading it through the ORM costs four times as much. For the
-    same reason the query goes straight to the transaction's connection.
+    same reason the query goes straight to the transaction's connection, and the row is
+    kept in this process while no catalogue change is made (app.services.catalogue_cache).
     """
     trailer = None
     if limits.is_record_id(trailer_type_id):
-        trailer = session.connection().execute(_SELECT_TRAILER_TYPE_ROW, {"trailer_type_id": trailer_type_id}).one_or_none()
+        trailer = catalogue_cache.cached(session, ("trailer_type", trailer_type_id), lambda current: current.connection(
+        ).execute(_SELECT_TRAILER_TYPE_ROW, {"trailer_type_id": trailer_type_id}).one_or_none())
     if trailer is None:
         raise CATALOGUE.not_found(trailer_type_id)
     CATALOGUE.refuse_superseded(session, trailer)

@@ -26,6 +26,7 @@ from app import limits
 from app.db import insert_record
 from app.metrics import count_assessment_event_on_commit
 from app.models import WEBHOOK_EVENTS, Assessment, WebhookAttempt, WebhookDelivery, WebhookEndpoint, utcnow
+from app.services import catalogue_cache
 from app.services.actors import Actor
 from app.services.audit import record_event
 from app.services.errors import FieldProblem, InvalidInput, NotFound
@@ -331,13 +332,7 @@ def publish_assessment_event(session: Session, event_type: str, assessment: Asse
     """Write the event to the outbox for every active endpoint that wants it, in the
     caller's transaction, and count it in the metrics once that commits."""
     count_assessment_event_on_commit(session, event_type.removeprefix("assessment."), assessment.category)
-    endpoint_ids = [
-        endpoint_id
-        for endpoint_id, events in session.connection().execute(
-            select(WebhookEndpoint.id, WebhookEndpoint.events).where(WebhookEndpoint.active)
-        )
-        if event_type in events
-    ]
+    endpoint_ids = [endpoint_id for endpoint_id, events in _active_endpoints(session) if event_type in events]
     if not endpoint_ids:
         return
     event_id = str(uuid.uuid4())
@@ -349,6 +344,16 @@ def publish_assessment_event(session: Session, event_type: str, assessment: Asse
             for endpoint_id in endpoint_ids
         ],
     )
+
+
+_SELECT_ACTIVE_ENDPOINTS = select(WebhookEndpoint.id, WebhookEndpoint.events).where(WebhookEndpoint.active)
+
+
+def _active_endpoints(session: Session) -> tuple[tuple[int, tuple[str, ...]], ...]:
+    """The active endpoints' ids with their events, kept in this process while no endpoint
+    changes (app.services.catalogue_cache): every assessment asks."""
+    return catalogue_cache.cached(session, "active webhook endpoints", lambda current: tuple(
+        (endpoint_id, tuple(events)) for endpoint_id, events in current.connection().execute(_SELECT_ACTIVE_ENDPOINTS)))
 
 
 def signature(secret: str, timestamp: int, body: bytes) -> str:
