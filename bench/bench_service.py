@@ -16,7 +16,8 @@ physics).
 
 Then, on the same server, three site phases: assessments on a site with the seeded stern
 ramp's conditions only (heel, slope, turn, wind: the envelope under conditions; target at
-most 4 health checks), the same with its CG tolerances (the Monte Carlo; target at most 5),
+most 3.5 health checks), the same with its CG tolerances (the quasi-Monte Carlo; target at
+most 6 with one worker, 4 with two),
 and on the seeded stern ramp itself, whose route is towed at 20 speeds (target: 95 % within
 300 ms). They run in rounds (``--rounds``, 3 by default), the three sites in turn, each
 round of a site against a health-check phase of its own with its share of the requests: a
@@ -95,9 +96,11 @@ class PhaseResult:
         )
 
 
-# The targets for an assessment on a site: tolerances, and towing over a route.
-TARGET_CONDITIONS_RATIO = 4.0
-TARGET_TOLERANCES_RATIO = 5.0
+# The targets for an assessment on a site: conditions, tolerances (with one worker;
+# with two, TARGET_TOLERANCES_RATIO_TWO_WORKERS), and towing over a route.
+TARGET_CONDITIONS_RATIO = 3.5
+TARGET_TOLERANCES_RATIO = 6.0
+TARGET_TOLERANCES_RATIO_TWO_WORKERS = 4.0
 TARGET_ROUTE_P95_MS = 300.0
 SITE_FIELDS = ("name", "design_bump_height_m", "safety_margin_deg", "heel_deg", "slope_deg", "turn_radius_m",
                "towing_speed_kmh", "wind_speed_ms", "tol_cg_height_m", "tol_cg_lateral_m", "tol_cg_along_m",
@@ -477,7 +480,8 @@ def _site_phases(base_url: str, environment: dict, headers: dict, trailer_ids: l
     plans = [
         (f"site with conditions (target <= {TARGET_CONDITIONS_RATIO:g} health checks)",
          new_site("Bench: conditions", route=[], **no_tolerances), args.requests),
-        (f"site with conditions and CG tolerances (target <= {TARGET_TOLERANCES_RATIO:g} health checks)",
+        (f"site with conditions and CG tolerances (target <= {TARGET_TOLERANCES_RATIO:g} health checks; "
+         f"{TARGET_TOLERANCES_RATIO_TWO_WORKERS:g} with 2 workers)",
          new_site("Bench: tolerances", route=[]), max(1, args.requests // 4)),
         (f"seeded site with its route (target p95 <= {TARGET_ROUTE_P95_MS:g} ms)", ramp["id"],
          max(1, args.requests // 10)),
@@ -674,19 +678,19 @@ def main() -> int:
               f"{views.health.requests_per_s:>9.1f} {views.health.percentile_ms(50):>11.2f} "
               f"{views.health.percentile_ms(99):>11.2f} | {views.ratio:>5.2f} "
               f"{views.assessments.errors + views.health.errors:>6}")
-    print(f"\n{'database':<11} {'workers':>7} | {'site phase':<72} | {'ratio':>5} {'rounds':>17} {'p95 ms':>8} "
+    print(f"\n{'database':<11} {'workers':>7} | {'site phase':<86} | {'ratio':>5} {'rounds':>17} {'p95 ms':>8} "
           f"{'errors':>6}")
     for run in runs:
         for phase in run.sites:
             spread = f"{min(phase.ratios):.2f}-{max(phase.ratios):.2f}"
-            print(f"{run.database:<11} {run.workers:>7} | {phase.name:<72} | {phase.ratio:>5.2f} {spread:>17} "
+            print(f"{run.database:<11} {run.workers:>7} | {phase.name:<86} | {phase.ratio:>5.2f} {spread:>17} "
                   f"{phase.assessments.percentile_ms(95):>8.1f} {phase.errors:>6}")
-    print(f"\n{'database':<11} {'workers':>7} | {'gzip and ETags':<72} | {'ratio':>5} {'rounds':>17} {'p95 ms':>8} "
+    print(f"\n{'database':<11} {'workers':>7} | {'gzip and ETags':<86} | {'ratio':>5} {'rounds':>17} {'p95 ms':>8} "
           f"{'errors':>6}")
     for run in runs:
         for phase in run.encodings:
             spread = f"{min(phase.ratios):.2f}-{max(phase.ratios):.2f}"
-            print(f"{run.database:<11} {run.workers:>7} | {phase.name:<72} | {phase.ratio:>5.2f} {spread:>17} "
+            print(f"{run.database:<11} {run.workers:>7} | {phase.name:<86} | {phase.ratio:>5.2f} {spread:>17} "
                   f"{phase.assessments.percentile_ms(95):>8.1f} {phase.errors:>6}")
     if not args.no_cold_start:
         with tempfile.TemporaryDirectory(prefix="rollover-bench-") as directory:

@@ -8,7 +8,7 @@ time: the physics, storing the verdict, the database, the answer's serialising, 
 HTTP machinery. The collapsed stacks are kept with ``--stacks FILE`` for a flame graph.
 
     .venv/bin/python bench/profile_service.py [--requests 3000] [--clients 8] [--stacks FILE]
-        [--accept-encoding gzip]
+        [--accept-encoding gzip] [--summarise FILE]
 """
 
 from __future__ import annotations
@@ -41,7 +41,8 @@ PARTS = (
     ("request body validation", ("request_body_to_args (fastapi", "_validate_request_body (fastapi",
                                  "validate_cargo (app/services/cargo.py")),
     ("authentication", ("app/api/deps.py", "app/services/auth.py")),
-    ("gzip", ("starlette/middleware/gzip.py",)),
+    # The leaf's own: every request's frames run inside the gzip middleware's.
+    ("gzip", ("_compress_body (starlette/middleware/gzip.py",)),
     ("logs and metrics", ("app/logs.py", "app/metrics.py", "logging/__init__.py", "prometheus_client")),
     ("other service code", ("app/services/",)),
     ("HTTP server and framework", ("uvicorn/", "starlette/", "fastapi/", "anyio/", "asyncio/", "h11", "httptools")),
@@ -68,7 +69,11 @@ def main() -> int:
     parser.add_argument("--accept-encoding", default="gzip", help="what the clients accept (gzip, identity)")
     parser.add_argument("--stacks", type=Path, help="keep py-spy's collapsed stacks in this file")
     parser.add_argument("--top", type=int, default=25, help="functions listed by their own time")
+    parser.add_argument("--summarise", type=Path, help="only summarise the collapsed stacks of an earlier run")
     args = parser.parse_args()
+    if args.summarise:
+        _summarise(args.summarise.read_text(), args.top)
+        return 0
     py_spy = shutil.which("py-spy") or str(Path(sys.executable).parent / "py-spy")
 
     with tempfile.TemporaryDirectory(prefix="rollover-profile-") as directory:
@@ -103,7 +108,11 @@ def main() -> int:
         text = stacks.read_text()
         if args.stacks:
             args.stacks.write_text(text)
+    _summarise(text, args.top)
+    return 0
 
+
+def _summarise(text: str, top: int) -> None:
     shares: collections.Counter[str] = collections.Counter()
     own: collections.Counter[str] = collections.Counter()
     for line in text.splitlines():
@@ -117,10 +126,9 @@ def main() -> int:
     print(f"\nbusy samples of the server: {busy} (idle threads left out); per part:")
     for name, count in shares.most_common():
         print(f"  {100 * count / busy:5.1f} %  {name}")
-    print(f"\nfunctions by their own time (top {args.top}):")
-    for frame, count in own.most_common(args.top):
+    print(f"\nfunctions by their own time (top {top}):")
+    for frame, count in own.most_common(top):
         print(f"  {100 * count / busy:5.1f} %  {frame}")
-    return 0
 
 
 if __name__ == "__main__":
