@@ -81,6 +81,10 @@ def cached(session: Session, key: Any, load: Callable[[Session], Any]) -> Any:
     if copies is not None and copies.generation == generation and key in copies.values:
         return copies.values[key]
     value = load(session)
+    if value is None:
+        # What names no record is not kept: ids are the caller's to choose, and copies of
+        # every id a client tries would grow without bound.
+        return value
     with _lock:
         copies = _copies.get(engine)
         if copies is None or copies.generation < generation:

@@ -103,3 +103,15 @@ def test_what_a_transaction_that_edits_the_catalogue_reads_is_not_kept(two_worke
     made = one.post("/api/v1/sites", headers=keys["admin"], json=site_body(name="Quay 9"))
     assert made.status_code == 201, made.text
     assert _assess(one, keys)["trailer_type_id"] == HOUCON_40FT
+
+
+def test_ids_that_name_no_record_are_not_kept(two_workers, keys):
+    from app.services import catalogue_cache
+
+    app, one, _ = two_workers
+    _assess(one, keys)
+    kept = len(catalogue_cache._copies[app.state.engine].values)
+    for missing in range(900_001, 900_041):
+        assert one.post("/api/v1/assessments", headers=keys["booking"],
+                        json={**assessment_body(), "trailer_type_id": missing}).status_code == 404
+    assert len(catalogue_cache._copies[app.state.engine].values) == kept
