@@ -2,7 +2,8 @@
 # make run   - install, warm, migrate and seed, serve at http://127.0.0.1:8000
 #              (another address: make run HOST=0.0.0.0 PORT=8010)
 # make test-fast - the developer's loop: core and API tests on SQLite, in parallel; no server
-#              processes, no browser, no PostgreSQL (about a minute)
+#              processes, no browser, no PostgreSQL, no long sweeps or whole-document walks
+#              (marked thorough; about a minute and a half)
 # make test  - create .venv if needed, install, run the whole test suite in parallel (both
 #              databases, the real browser); TEST_WORKERS processes (default: one per core)
 # make screenshots - the README's screenshots in docs/screenshots/, taken by the browser tests
@@ -49,7 +50,7 @@ test: warm
 	$(PYTEST) --durations=15
 
 test-fast: warm
-	$(PYTEST) tests/core tests/api tests/docs -m "not postgresql"
+	$(PYTEST) tests/core tests/api tests/docs -m "not postgresql and not thorough"
 
 screenshots: $(INSTALLED)
 	rm -rf test-artifacts/readme

@@ -83,6 +83,7 @@ def _delivered(list_deliveries, client, endpoint_id: int, count: int, timeout_s:
         time.sleep(0.05)
 
 
+@pytest.mark.thorough
 def test_the_generated_client_runs_the_booking_flow(generated, receiver):
     module, base_url, keys = generated
     models = importlib.import_module(f"{module.__name__}.models")

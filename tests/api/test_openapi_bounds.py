@@ -14,6 +14,8 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
+import pytest
+
 from app.openapi import load_examples
 
 from .helpers import assessment_body
@@ -231,6 +233,7 @@ def _refused_for_its_range(reasons: list[str], bound: Bound) -> bool:
                for reason in reasons for word in _COMPARISONS)
 
 
+@pytest.mark.thorough
 def test_every_declared_bound_holds_at_the_bound_and_just_past_it(client, api_keys):
     document = client.get("/openapi.json").json()
     examples = load_examples()

@@ -47,6 +47,7 @@ def _checks() -> list:
     return [check for check in CHECKS.get_all() if check.__name__ not in LEFT_OUT]
 
 
+@pytest.mark.thorough
 def test_generated_requests_get_what_the_document_says(fuzz_target):
     operations = _operations(fuzz_target.app)
     assert len(operations) >= 24

@@ -3,6 +3,7 @@
 
 import math
 
+import pytest
 from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
@@ -119,6 +120,7 @@ def category_of(trailer, cargo, criteria, site) -> Category:
     return assess(trailer, cargo, criteria, site, Detail.VERDICT).category
 
 
+@pytest.mark.thorough
 @settings(max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(setup=setups())
 def test_every_envelope_value_keeps_the_category_and_a_little_more_does_not(setup):

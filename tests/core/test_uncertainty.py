@@ -131,6 +131,7 @@ def _plain_monte_carlo(declared, tolerances, samples, seed, margin_deg=5.0, chun
     return rolls / samples, below / samples
 
 
+@pytest.mark.thorough
 def test_the_probabilities_and_their_stated_errors_hold_against_a_million_plain_samples():
     """50 random cargos on the thesis' unit, each near its critical drop: the quasi-Monte
     Carlo estimate lies within five of its stated standard errors of 10⁶ independent
