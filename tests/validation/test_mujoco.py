@@ -37,16 +37,12 @@ from rollover_core.validation.compare import (  # noqa: E402
 from rollover_core.validation.diagnosis import rigid_unit_with_tyre_law  # noqa: E402
 from rollover_core.validation.engine import prepared  # noqa: E402
 
+from tests.core.test_items import CRADLE, YACHT  # noqa: E402
+from tests.core.test_overhang_and_loads import BOAT, GENERATOR, HOUCON_40  # noqa: E402
+
 DOCUMENT = Path(__file__).resolve().parents[2] / "docs" / "validation.md"
 
 # The seeded catalogue's figures (migrations 0002 and 0003).
-HOUCON_40 = TrailerType(
-    name="Houcon RR-GC-40ft/120t", pivot_track_m=1.1, pivot_height_m=0.35, pivot_from_rear_m=1.5,
-    coupling_ahead_of_pivots_m=11.0, coupling_height_above_pivots_m=0.0, deck_height_m=0.8,
-    platform_length_m=12.2, platform_width_m=2.6, tare_mass_kg=9000.0, running_gear_set_mass_kg=1000.0,
-    swl_kg=120000.0, axle_oscillation_limit_deg=11.0, side_overhang_limit_m=1.0, rear_overhang_limit_m=1.0,
-    front_overhang_limit_m=0.5, running_gear_set_capacity_kg=45000.0, coupling_capacity_kg=60000.0,
-)
 CIMIC_62 = TrailerType(
     name="CIMIC Rolltrailer 62'/90T", pivot_track_m=1.2, pivot_height_m=0.35, pivot_from_rear_m=2.0,
     coupling_ahead_of_pivots_m=13.5, coupling_height_above_pivots_m=0.0, deck_height_m=0.8,
@@ -54,18 +50,10 @@ CIMIC_62 = TrailerType(
     swl_kg=90000.0, axle_oscillation_limit_deg=11.0, side_overhang_limit_m=1.0, rear_overhang_limit_m=1.0,
     front_overhang_limit_m=0.5, running_gear_set_capacity_kg=30000.0, coupling_capacity_kg=60000.0,
 )
-GENERATOR = Cargo(mass_kg=60000.0, length_m=6.0, width_m=2.5, height_m=3.0, cg_lateral_offset_m=0.0,
-                  cg_from_rear_m=5.0, cg_height_above_deck_m=1.5)
-BOAT = Cargo(mass_kg=20000.0, length_m=12.0, width_m=4.0, height_m=5.0, cg_lateral_offset_m=0.0,
-             cg_from_rear_m=6.1, cg_height_above_deck_m=2.0)
 MACHINE = Cargo(mass_kg=25000.0, length_m=5.0, width_m=2.5, height_m=4.0, cg_lateral_offset_m=0.0,
                 cg_from_rear_m=4.0, cg_height_above_deck_m=2.2)
 HEEL = math.radians(2.0)
-# The yacht on its cradle (tests/core/test_items.py): the keel 0.4 m above the deck.
-CRADLE = CargoItem("cradle", mass_kg=2000.0, length_m=8.0, width_m=2.4, height_m=0.6, centre_from_rear_m=6.1,
-                   centre_lateral_offset_m=0.0)
-YACHT = CargoItem("yacht", mass_kg=18000.0, length_m=11.0, width_m=4.2, height_m=4.0, centre_from_rear_m=6.1,
-                  centre_lateral_offset_m=0.0, base_above_deck_m=0.4, cg_height_above_base_m=1.6)
+# The yacht on its cradle: the keel 0.4 m above the deck.
 YACHT_ON_CRADLE = Cargo.of_items([CRADLE, YACHT])
 
 
